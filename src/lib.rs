@@ -1,0 +1,28 @@
+//! # mgfmu
+//!
+//! The cyber-resilient distributed microgrid controller of "Auxiliary
+//! Network-Enabled Attack Detection and Resilient Control of Islanded AC
+//! Microgrid" as FMI 2.0 Co-Simulation FMUs compiled from Rust, and a Rust
+//! master that couples them.
+//!
+//! ## Architecture
+//!
+//! * [`system`]: the system file (microgrid, communication graph, attack
+//!   model, controller defaults); the paper's reference system is embedded.
+//! * [`fmu`]: the model side of an FMU, free of FFI. A model declares each
+//!   variable once in a [`fmu::VariableTable`]; that table drives value
+//!   references, get/set rules and the generated `modelDescription.xml`.
+//! * [`models`]: the attack (communication layer Sigma), controller
+//!   (Sigma + auxiliary layer Pi) and plant (droop microgrid) models.
+//! * [`export`]: the only module with `extern "C"`: every function of
+//!   `fmi2Functions.h`, the FMI 2.0 co-simulation state machine, the logger,
+//!   FMU state save/restore. One shared library serves all models; the
+//!   FMU's `resources/mgfmu.toml` says which one it is.
+//! * [`package`]: zips the shared library, the XML and the resources into
+//!   `.fmu` archives (`mgfmu export`).
+
+pub mod export;
+pub mod fmu;
+pub mod models;
+pub mod package;
+pub mod system;
