@@ -415,6 +415,10 @@ impl VariableTable {
         self.by_name.get(name).map(|vr| &self.vars[vr.index()])
     }
 
+    pub fn vars_slice(&self) -> &[Variable] {
+        &self.vars
+    }
+
     pub fn iter(&self) -> impl Iterator<Item = &Variable> {
         self.vars.iter()
     }

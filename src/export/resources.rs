@@ -1,0 +1,95 @@
+//! Finding and reading the FMU's `resources/` at `fmi2Instantiate`.
+//!
+//! `resources/mgfmu.toml` names the model kind and the system file beside
+//! it; the model is built from that system, and its GUID must equal the
+//! `fmuGUID` the master read from the XML.
+
+use crate::fmu::BuiltModel;
+use crate::models::{self, Kind};
+use crate::system::System;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+pub const CONFIG_FILE: &str = "mgfmu.toml";
+
+/// The content of `resources/mgfmu.toml`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResourceConfig {
+    pub kind: Kind,
+    /// The system file, relative to `resources/`.
+    pub system: String,
+}
+
+/// Turn `fmuResourceLocation` into a directory. FMI 2.0 section 2.1.5
+/// requires a URI; `file:///abs`, `file:/abs` and `file://localhost/abs`
+/// are accepted, with percent-encoding. A bare absolute path, which some
+/// tools pass, is accepted too.
+pub fn resource_dir(location: &str) -> Result<PathBuf, String> {
+    let path = if let Some(rest) = location.strip_prefix("file:") {
+        let rest = if let Some(r) = rest.strip_prefix("//") {
+            // authority: empty or localhost
+            let slash = r.find('/').ok_or_else(|| format!("`{location}` has no path after the host"))?;
+            let host = &r[..slash];
+            if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
+                return Err(format!("`{location}` names a remote host `{host}`; only local files are supported"));
+            }
+            &r[slash..]
+        } else {
+            rest
+        };
+        percent_decode(rest)?
+    } else if location.starts_with('/') {
+        location.to_string()
+    } else {
+        return Err(format!("fmuResourceLocation `{location}` is not a file: URI"));
+    };
+    Ok(PathBuf::from(path))
+}
+
+fn percent_decode(s: &str) -> Result<String, String> {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let hex = s.get(i + 1..i + 3).ok_or_else(|| format!("truncated percent-escape in `{s}`"))?;
+            let v = u8::from_str_radix(hex, 16).map_err(|_| format!("bad percent-escape `%{hex}` in `{s}`"))?;
+            out.push(v);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).map_err(|_| format!("`{s}` does not decode to UTF-8"))
+}
+
+/// Read `mgfmu.toml` and the system in a resources directory, and build the model.
+pub fn load_model(dir: &Path) -> Result<BuiltModel, String> {
+    let config_path = dir.join(CONFIG_FILE);
+    let text = std::fs::read_to_string(&config_path)
+        .map_err(|e| format!("cannot read {}: {e}", config_path.display()))?;
+    let config: ResourceConfig =
+        toml::from_str(&text).map_err(|e| format!("{}: {e}", config_path.display()))?;
+    let system_path = dir.join(&config.system);
+    let system = System::from_file(&system_path).map_err(|e| e.to_string())?;
+    models::build(config.kind, &system).map_err(|e| format!("{} model: {e}", config.kind.name()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uris() {
+        assert_eq!(resource_dir("file:///tmp/a%20b/resources/").unwrap(), PathBuf::from("/tmp/a b/resources/"));
+        assert_eq!(resource_dir("file:/tmp/x").unwrap(), PathBuf::from("/tmp/x"));
+        assert_eq!(resource_dir("file://localhost/tmp/x").unwrap(), PathBuf::from("/tmp/x"));
+        assert_eq!(resource_dir("/tmp/x").unwrap(), PathBuf::from("/tmp/x"));
+        assert!(resource_dir("file://server/share").unwrap_err().contains("remote host"));
+        assert!(resource_dir("http://x/y").is_err());
+        assert!(resource_dir("file:///a%2").is_err());
+        assert!(resource_dir("file:///a%zz").is_err());
+    }
+}
