@@ -23,6 +23,7 @@
 
 pub mod export;
 pub mod fmu;
+pub mod import_log;
 pub mod models;
 pub mod package;
 pub mod system;

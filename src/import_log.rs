@@ -1,0 +1,106 @@
+//! Receiving an FMU's log messages when importing it (the master, the
+//! checker, the tests): `fmi2CallbackFunctions` whose variadic logger is the
+//! C shim `csrc/log_shim.c`, and whose `componentEnvironment` points at a
+//! [`LogEnv`] that the shim hands back, so every message arrives with the
+//! environment pointer the FMU was given.
+
+use fmi_sys::fmi2::{fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2Status, fmi2String};
+use std::ffi::{c_char, c_int, c_void, CStr};
+use std::sync::Mutex;
+
+/// One message an FMU sent to its logger.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogRecord {
+    pub instance: String,
+    /// fmi2Status of the message (0 OK, 1 Warning, 2 Discard, 3 Error, 4 Fatal).
+    pub status: i32,
+    pub category: String,
+    pub message: String,
+    /// The componentEnvironment the FMU passed back.
+    pub env: usize,
+}
+
+type Sink = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char);
+
+extern "C" {
+    // Declared with the standard's types, so it is an fmi2CallbackLogger as is.
+    fn mgfmu_log_shim(env: fmi2ComponentEnvironment, instance: fmi2String, status: fmi2Status, category: fmi2String, format: fmi2String, ...);
+}
+
+/// The componentEnvironment: the shim reads `sink` (first member, as the C
+/// struct declares it); the rest is ours.
+#[repr(C)]
+pub struct LogEnv {
+    sink: Sink,
+    records: Mutex<Vec<LogRecord>>,
+    echo: Option<Box<dyn Fn(&LogRecord) + Send + Sync>>,
+}
+
+unsafe fn text(p: *const c_char) -> String {
+    if p.is_null() {
+        "(null)".into()
+    } else {
+        CStr::from_ptr(p).to_string_lossy().into_owned()
+    }
+}
+
+unsafe extern "C" fn sink(env: *mut c_void, instance: *const c_char, status: c_int, category: *const c_char, message: *const c_char) {
+    // A panic must not unwind into the FMU's C frames.
+    let _ = std::panic::catch_unwind(|| {
+        // SAFETY: `env` is the LogEnv we handed to fmi2Instantiate; the
+        // shim only calls us with it.
+        let env_ref = &*(env as *const LogEnv);
+        let record = LogRecord {
+            instance: text(instance),
+            status,
+            category: text(category),
+            message: text(message),
+            env: env as usize,
+        };
+        if let Some(echo) = &env_ref.echo {
+            echo(&record);
+        }
+        env_ref.records.lock().unwrap_or_else(|p| p.into_inner()).push(record);
+    });
+}
+
+impl LogEnv {
+    /// A boxed environment (its address must not move while an FMU holds it).
+    pub fn new(echo: Option<Box<dyn Fn(&LogRecord) + Send + Sync>>) -> Box<LogEnv> {
+        Box::new(LogEnv { sink, records: Mutex::new(Vec::new()), echo })
+    }
+
+    /// Callbacks for `fmi2Instantiate` that log into this environment.
+    pub fn callbacks(self: &LogEnv) -> fmi2CallbackFunctions {
+        fmi2CallbackFunctions {
+            logger: Some(mgfmu_log_shim),
+            allocateMemory: Some(calloc_callback),
+            freeMemory: Some(free_callback),
+            stepFinished: None,
+            componentEnvironment: self as *const LogEnv as fmi2ComponentEnvironment,
+        }
+    }
+
+    pub fn env_ptr(&self) -> usize {
+        self as *const LogEnv as usize
+    }
+
+    /// Take the messages received so far.
+    pub fn take(&self) -> Vec<LogRecord> {
+        std::mem::take(&mut *self.records.lock().unwrap_or_else(|p| p.into_inner()))
+    }
+}
+
+unsafe extern "C" fn calloc_callback(n: usize, size: usize) -> *mut c_void {
+    extern "C" {
+        fn calloc(n: usize, size: usize) -> *mut c_void;
+    }
+    calloc(n, size)
+}
+
+unsafe extern "C" fn free_callback(p: *mut c_void) {
+    extern "C" {
+        fn free(p: *mut c_void);
+    }
+    free(p)
+}
