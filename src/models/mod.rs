@@ -4,6 +4,7 @@
 //! system file, and a state struct implementing [`SimModel`](crate::fmu::SimModel).
 
 pub mod attack;
+pub mod plant;
 
 use crate::fmu::{BuiltModel, ModelError};
 use crate::system::System;
@@ -49,6 +50,6 @@ pub fn build(kind: Kind, system: &System) -> Result<BuiltModel, ModelError> {
     match kind {
         Kind::Attack => attack::build(system),
         Kind::Controller => Err(ModelError::new("the controller model is not built yet")),
-        Kind::Plant => Err(ModelError::new("the plant model is not built yet")),
+        Kind::Plant => plant::build(system),
     }
 }

@@ -1,0 +1,263 @@
+//! Averaged dq fidelity (Pogaku, Prodanovic, Green, IEEE TPEL 2007).
+//!
+//! Per DG, in its own frame turning at omega_i: angle delta_i against the
+//! common frame, filtered P and Q, voltage PI (phi_d, phi_q), current PI
+//! (gamma_d, gamma_q), filter inductor current i_l and capacitor voltage
+//! v_o; 11 states. Every series R-L branch (each DG's coupling inductor
+//! plus feeder, every line, every load) carries its current as a state in
+//! the common frame (DG1's, omega_com = omega_1):
+//!   L_k i_k' = v_a - v_b - R_k i_k - j omega_com L_k i_k.
+//!
+//! Why no virtual node resistor: with no shunt element at a bus, KCL
+//! (sum of branch currents = 0) is a linear invariant of the currents, and
+//! requiring its derivative to vanish gives the bus voltages from
+//!   (A Gamma A^T) v_bus = A (rho + j omega_com) i - (terms of the known DG voltages),
+//! Gamma = diag(1/L_k), rho = R_k/L_k: a real SPD "inverse-inductance
+//! Laplacian" of the bus graph, constant except when a load scale changes,
+//! factored once and solved per stage. This is the exact limit of the
+//! virtual-resistor model for r_N -> infinity without its 1e6 rad/s modes.
+//! RK4 conserves linear invariants, so KCL stays satisfied to round-off.
+//! Load scale s enters as Gamma = s/L0 at fixed rho = R0/L0, so s = 0 is
+//! an open load, not a division by zero.
+
+use super::integrate::{substeps, Rk4};
+use super::network::{y_rl, Network};
+use super::powerflow::OperatingPoint;
+use super::sparse::{Ldl, C64};
+use super::{Inputs, Outputs};
+use crate::fmu::ModelError;
+use serde::{Deserialize, Serialize};
+
+/// States per DG.
+pub const NX_DG: usize = 11;
+const DELTA: usize = 0;
+const PF: usize = 1;
+const QF: usize = 2;
+const PHI_D: usize = 3;
+const PHI_Q: usize = 4;
+const GAM_D: usize = 5;
+const GAM_Q: usize = 6;
+const IL_D: usize = 7;
+const IL_Q: usize = 8;
+const VO_D: usize = 9;
+const VO_Q: usize = 10;
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Dq {
+    /// DG blocks of NX_DG states, then (re, im) of every branch current:
+    /// DG feeders, lines, loads.
+    pub x: Vec<f64>,
+    m: Ldl,
+    m_scale: Option<Vec<f64>>,
+    rhs: Vec<C64>,
+    work: Vec<C64>,
+    v_src: Vec<C64>,
+    p_inst: Vec<f64>,
+    rk: Rk4,
+}
+
+fn rot(v: C64, theta: f64) -> C64 {
+    v * C64::from_polar(1.0, theta)
+}
+
+impl Dq {
+    pub fn from_operating_point(net: &Network, op: &OperatingPoint, scale: &[f64]) -> Dq {
+        let n = net.n_dg();
+        let inv = &net.inv;
+        let w = op.omega;
+        let mut x = vec![0.0; NX_DG * n + 2 * (n + net.line.len() + net.load.len())];
+        for i in 0..n {
+            let b = &mut x[NX_DG * i..NX_DG * (i + 1)];
+            let io = rot(op.flow.i_dg[i], -op.delta[i]);
+            let (vod, voq) = (op.e[i], 0.0);
+            let (ild, ilq) = (io.re - w * inv.cf * voq, io.im + w * inv.cf * vod);
+            let vid = vod + inv.rlf * ild - w * inv.lf * ilq;
+            let viq = voq + inv.rlf * ilq + w * inv.lf * ild;
+            let wn = inv.omega_nom;
+            b[DELTA] = op.delta[i];
+            b[PF] = op.p[i];
+            b[QF] = op.q[i];
+            b[PHI_D] = (ild - inv.f_ff * io.re + wn * inv.cf * voq) / inv.kiv;
+            b[PHI_Q] = (ilq - inv.f_ff * io.im - wn * inv.cf * vod) / inv.kiv;
+            b[GAM_D] = (vid + wn * inv.lf * ilq) / inv.kic;
+            b[GAM_Q] = (viq - wn * inv.lf * ild) / inv.kic;
+            b[IL_D] = ild;
+            b[IL_Q] = ilq;
+            b[VO_D] = vod;
+            b[VO_Q] = voq;
+        }
+        let v = &op.flow.v_bus;
+        let mut currents: Vec<C64> = op.flow.i_dg.clone();
+        currents.extend(net.line.iter().map(|l| y_rl(l.r, l.l, w) * (v[l.from] - v[l.to])));
+        currents.extend(net.load.iter().zip(scale).map(|(l, &s)| y_rl(l.r, l.l, w).scale(s) * v[l.bus]));
+        let off = NX_DG * n;
+        for (k, c) in currents.iter().enumerate() {
+            x[off + 2 * k] = c.re;
+            x[off + 2 * k + 1] = c.im;
+        }
+        Dq {
+            x,
+            m: net.analyse(),
+            m_scale: None,
+            rhs: vec![C64::ZERO; net.n_bus],
+            work: Vec::new(),
+            v_src: vec![C64::ZERO; n],
+            p_inst: vec![0.0; n],
+            rk: Rk4::default(),
+        }
+    }
+
+    fn factor_m(m: &mut Ldl, key: &mut Option<Vec<f64>>, net: &Network, scale: &[f64]) -> Result<(), ModelError> {
+        if key.as_deref() == Some(scale) && m.is_factored() {
+            return Ok(());
+        }
+        m.clear();
+        let re = |g: f64| C64::new(g, 0.0);
+        for d in &net.dg {
+            m.stamp(d.bus, d.bus, re(1.0 / d.l));
+        }
+        for l in &net.line {
+            let g = 1.0 / l.l;
+            m.stamp(l.from, l.from, re(g));
+            m.stamp(l.to, l.to, re(g));
+            m.stamp(l.from, l.to, re(-g));
+        }
+        for (l, &s) in net.load.iter().zip(scale) {
+            m.stamp(l.bus, l.bus, re(s / l.l));
+        }
+        m.factor().map_err(|b| ModelError::new(format!("plant: the bus inductance matrix is singular at bus {}", b + 1)))?;
+        *key = Some(scale.to_vec());
+        Ok(())
+    }
+
+    /// dx = f(x); leaves the bus voltages in `rhs` and the DG powers in `p_inst`.
+    #[allow(clippy::too_many_arguments)]
+    fn rhs(
+        m: &Ldl,
+        rhs: &mut [C64],
+        work: &mut Vec<C64>,
+        v_src: &mut [C64],
+        p_inst: &mut [f64],
+        net: &Network,
+        inp: &Inputs<'_>,
+        x: &[f64],
+        dx: &mut [f64],
+    ) {
+        let n = net.n_dg();
+        let inv = &net.inv;
+        let wn = inv.omega_nom;
+        let off = NX_DG * n;
+        let w_com = inp.omega_n[0] - net.dg[0].m_p * x[PF];
+        let cur = |k: usize| C64::new(x[off + 2 * k], x[off + 2 * k + 1]);
+        for (i, d) in net.dg.iter().enumerate() {
+            let b = &x[NX_DG * i..NX_DG * (i + 1)];
+            let db = &mut dx[NX_DG * i..NX_DG * (i + 1)];
+            let io = rot(cur(i), -b[DELTA]);
+            let (iod, ioq) = (io.re, io.im);
+            let (vod, voq) = (b[VO_D], b[VO_Q]);
+            let (ild, ilq) = (b[IL_D], b[IL_Q]);
+            let p = vod * iod + voq * ioq;
+            let q = voq * iod - vod * ioq;
+            let w = inp.omega_n[i] - d.m_p * b[PF];
+            let vod_ref = inp.v_n[i] - d.n_q * b[QF];
+            let voq_ref = 0.0;
+            let ild_ref = inv.f_ff * iod - wn * inv.cf * voq + inv.kpv * (vod_ref - vod) + inv.kiv * b[PHI_D];
+            let ilq_ref = inv.f_ff * ioq + wn * inv.cf * vod + inv.kpv * (voq_ref - voq) + inv.kiv * b[PHI_Q];
+            let vid = -wn * inv.lf * ilq + inv.kpc * (ild_ref - ild) + inv.kic * b[GAM_D];
+            let viq = wn * inv.lf * ild + inv.kpc * (ilq_ref - ilq) + inv.kic * b[GAM_Q];
+            db[DELTA] = w - w_com;
+            db[PF] = inv.omega_c * (p - b[PF]);
+            db[QF] = inv.omega_c * (q - b[QF]);
+            db[PHI_D] = vod_ref - vod;
+            db[PHI_Q] = voq_ref - voq;
+            db[GAM_D] = ild_ref - ild;
+            db[GAM_Q] = ilq_ref - ilq;
+            db[IL_D] = (-inv.rlf * ild + vid - vod) / inv.lf + w * ilq;
+            db[IL_Q] = (-inv.rlf * ilq + viq - voq) / inv.lf - w * ild;
+            db[VO_D] = w * voq + (ild - iod) / inv.cf;
+            db[VO_Q] = -w * vod + (ilq - ioq) / inv.cf;
+            v_src[i] = rot(C64::new(vod, voq), b[DELTA]);
+            p_inst[i] = p;
+        }
+        // Bus voltages from d/dt(KCL) = 0.
+        rhs.iter_mut().for_each(|v| *v = C64::ZERO);
+        let jw = C64::new(0.0, w_com);
+        for (i, d) in net.dg.iter().enumerate() {
+            let f = (C64::new(d.r / d.l, w_com)) * cur(i) - v_src[i].scale(1.0 / d.l);
+            rhs[d.bus] -= f;
+        }
+        let nl = net.line.len();
+        for (k, l) in net.line.iter().enumerate() {
+            let f = (C64::new(l.r / l.l, 0.0) + jw) * cur(n + k);
+            rhs[l.from] += f;
+            rhs[l.to] -= f;
+        }
+        for (k, l) in net.load.iter().enumerate() {
+            rhs[l.bus] += (C64::new(l.r / l.l, 0.0) + jw) * cur(n + nl + k);
+        }
+        m.solve(rhs, work);
+        let v = &*rhs;
+        let mut put = |k: usize, c: C64| {
+            dx[off + 2 * k] = c.re;
+            dx[off + 2 * k + 1] = c.im;
+        };
+        for (i, d) in net.dg.iter().enumerate() {
+            put(i, (v_src[i] - v[d.bus]).scale(1.0 / d.l) - C64::new(d.r / d.l, w_com) * cur(i));
+        }
+        for (k, l) in net.line.iter().enumerate() {
+            put(n + k, (v[l.from] - v[l.to]).scale(1.0 / l.l) - C64::new(l.r / l.l, w_com) * cur(n + k));
+        }
+        for ((k, l), &s) in net.load.iter().enumerate().zip(inp.scale) {
+            put(n + nl + k, v[l.bus].scale(s / l.l) - C64::new(l.r / l.l, w_com) * cur(n + nl + k));
+        }
+    }
+
+    pub fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: f64) -> Result<(), ModelError> {
+        Self::factor_m(&mut self.m, &mut self.m_scale, net, inp.scale)?;
+        let (m, rhs, work, v_src, p_inst) = (&self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst);
+        self.rk.advance(&mut self.x, h, substeps(h, h_max), |x, dx| {
+            Self::rhs(m, rhs, work, v_src, p_inst, net, inp, x, dx);
+            Ok(())
+        })
+    }
+
+    /// The derivative at the current state (for tests of the rest point).
+    pub fn derivative(&mut self, net: &Network, inp: &Inputs<'_>) -> Result<Vec<f64>, ModelError> {
+        Self::factor_m(&mut self.m, &mut self.m_scale, net, inp.scale)?;
+        let mut dx = vec![0.0; self.x.len()];
+        Self::rhs(&self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst, net, inp, &self.x, &mut dx);
+        Ok(dx)
+    }
+
+    pub fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
+        // Evaluating f at the state gives the algebraic bus voltages.
+        self.derivative(net, inp)?;
+        let n = net.n_dg();
+        let off = NX_DG * n;
+        let x = &self.x;
+        let cur = |k: usize| C64::new(x[off + 2 * k], x[off + 2 * k + 1]);
+        out.clear();
+        for (i, d) in net.dg.iter().enumerate() {
+            let b = &x[NX_DG * i..NX_DG * (i + 1)];
+            out.omega.push(inp.omega_n[i] - d.m_p * b[PF]);
+            out.p.push(b[PF]);
+            out.q.push(b[QF]);
+            out.p_inst.push(self.p_inst[i]);
+            out.v_dg.push(b[VO_D].hypot(b[VO_Q]));
+            out.delta.push(b[DELTA]);
+        }
+        let v = &self.rhs;
+        out.v_bus.extend(v.iter().map(|c| c.abs()));
+        let nl = net.line.len();
+        let mut loss = 0.0;
+        for (i, d) in net.dg.iter().enumerate() {
+            loss += d.r * cur(i).norm_sqr();
+        }
+        for (k, l) in net.line.iter().enumerate() {
+            loss += l.r * cur(n + k).norm_sqr();
+        }
+        out.p_loss = loss;
+        out.p_load = net.load.iter().enumerate().map(|(k, l)| (v[l.bus] * cur(n + nl + k).conj()).re).collect();
+        Ok(())
+    }
+}

@@ -1,0 +1,134 @@
+//! Synthetic systems of any size, built from the reference system's parts,
+//! for scaling tests and benchmarks.
+//!
+//! Network: n_dg + n_dg/4 buses on a random recursive tree (each new bus
+//! hangs off a uniformly chosen earlier one, so depth grows like ln n)
+//! plus one extra line per 16 buses to close meshes; line impedances are
+//! the reference's Z1..Z4. Each DG sits on its own bus with the reference's
+//! DG1/DG2 or DG3/DG4 data (droop, feeder) alternating in pairs; about four
+//! buses in five carry a reference load (7 kW/4 kvar or 10 kW/5 kvar), which
+//! keeps the load per DG close to the reference system's.
+//! Communication: the ring 1-2-...-n-1, DG1 the only leader, and an attack
+//! vector with one component per ring link k -> k+1 (the reference's
+//! mapping), with the paper's F and G magnitudes on a band.
+
+use crate::system::{AttackSpec, Communication, Dg, Impedance, Line, Load, System};
+
+/// xorshift64*: small, deterministic, good enough for test topologies.
+struct Rng(u64);
+
+impl Rng {
+    fn new(seed: u64) -> Rng {
+        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+    }
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    /// Uniform in 0..n (n > 0).
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+    fn chance(&mut self, num: u64, den: u64) -> bool {
+        self.next() % den < num
+    }
+}
+
+/// A valid system with `n_dg` DGs (at least 1) derived from the reference.
+pub fn generated_system(n_dg: usize, seed: u64) -> System {
+    let n = n_dg.max(1);
+    let reference = System::reference();
+    let mut rng = Rng::new(seed);
+    let n_bus = n + n / 4 + 1;
+    let line_types = [(1.2, 12e-3), (1.0, 10e-3)];
+    let mut lines = Vec::new();
+    let mut have = std::collections::BTreeSet::new();
+    for b in 1..n_bus {
+        let parent = rng.below(b);
+        let (r, l) = line_types[rng.below(2)];
+        have.insert((parent, b));
+        lines.push(Line { name: format!("Z{}", lines.len() + 1), from: parent + 1, to: b + 1, r, l });
+    }
+    for _ in 0..n_bus / 16 {
+        let (a, b) = (rng.below(n_bus), rng.below(n_bus));
+        let key = (a.min(b), a.max(b));
+        if a != b && have.insert(key) {
+            let (r, l) = line_types[rng.below(2)];
+            lines.push(Line { name: format!("Z{}", lines.len() + 1), from: a + 1, to: b + 1, r, l });
+        }
+    }
+    // Distinct buses for the DGs: a random permutation's first n.
+    let mut order: Vec<usize> = (0..n_bus).collect();
+    for i in (1..n_bus).rev() {
+        let j = rng.below(i + 1);
+        order.swap(i, j);
+    }
+    let dg: Vec<Dg> = (0..n)
+        .map(|i| {
+            let big = i % 4 < 2;
+            let (m_p, n_q, r, l) = if big { (2e-3, 1e-3, 0.5, 5e-3) } else { (3e-3, 1.5e-3, 0.8, 8e-3) };
+            Dg {
+                name: format!("DG{}", i + 1),
+                bus: order[i] + 1,
+                m_p,
+                n_q,
+                feeder: Impedance { name: format!("F{}", i + 1), r, l },
+            }
+        })
+        .collect();
+    let mut loads = Vec::new();
+    for b in 0..n_bus {
+        if rng.chance(4, 5) {
+            let (p, q) = if rng.chance(1, 2) { (7000.0, 4000.0) } else { (10000.0, 5000.0) };
+            loads.push(Load { name: format!("L{}", loads.len() + 1), bus: b + 1, p, q });
+        }
+    }
+    if loads.is_empty() {
+        loads.push(Load { name: "L1".into(), bus: 1, p: 7000.0, q: 4000.0 });
+    }
+    let mut edges: Vec<[usize; 2]> = (1..n).map(|i| [i, i + 1]).collect();
+    if n > 2 {
+        edges.push([n, 1]);
+    }
+    let mut pinning = vec![0.0; n];
+    pinning[0] = 1.0;
+    let links: Vec<[usize; 2]> = if n >= 2 { (1..=n).map(|k| [k, k % n + 1]).collect() } else { vec![] };
+    let m = links.len();
+    let diag = |a: f64, b: f64| -> Vec<Vec<f64>> {
+        (0..m).map(|k| (0..m).map(|c| if c == k { if k % 2 == 0 { a } else { b } } else { 0.0 }).collect()).collect()
+    };
+    let band = |vals: [f64; 4]| -> Vec<Vec<f64>> {
+        (0..m)
+            .map(|k| {
+                let mut row = vec![0.0; n];
+                for (o, v) in vals.iter().enumerate() {
+                    row[(k + o) % n] += v;
+                }
+                row
+            })
+            .collect()
+    };
+    let electrical = crate::system::Electrical {
+        buses: n_bus,
+        dg,
+        line: lines,
+        load: loads,
+        ..reference.electrical.clone()
+    };
+    System {
+        name: format!("generated-{n}dg-seed{seed}"),
+        omega_star: reference.omega_star,
+        electrical,
+        communication: Communication { edges, weights: None, pinning },
+        attack: AttackSpec {
+            links,
+            f_omega: diag(-5.0, -3.0),
+            g_omega: band([-0.001, -0.002, 0.003, 0.004]),
+            f_p: diag(-2.5, -3.0),
+            g_p: band([-0.035, -0.036, 0.037, 0.038]),
+        },
+        controller: reference.controller.clone(),
+    }
+}

@@ -1,0 +1,311 @@
+//! The electrical network of the plant: validation of `system.electrical`,
+//! the per-unit-free data both fidelities use, and the sparse solves.
+//!
+//! Topology: each DG's filter capacitor (its output voltage v_o) reaches its
+//! bus through the coupling inductor Lc (rLc) in series with its feeder;
+//! nothing else connects between them, so the two are one series R-L
+//! branch. Lines are series R-L between buses; loads are series R-L to
+//! ground. There is no shunt capacitance at the buses, so with the DG
+//! voltages known, the bus voltages follow from KCL alone.
+
+use super::sparse::{Ldl, C64};
+use crate::fmu::ModelError;
+use crate::system::{PowerConvention, System};
+use serde::{Deserialize, Serialize};
+
+/// Inner-loop and filter data of one averaged inverter (Pogaku et al. 2007).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Inverter {
+    pub lf: f64,
+    pub cf: f64,
+    pub rlf: f64,
+    pub omega_c: f64,
+    pub kpv: f64,
+    pub kiv: f64,
+    pub kpc: f64,
+    pub kic: f64,
+    pub f_ff: f64,
+    /// Nominal frequency used in the decoupling terms (omega*).
+    pub omega_nom: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct DgSite {
+    /// 0-based bus.
+    pub bus: usize,
+    /// Coupling inductor plus feeder, in series (ohm, H).
+    pub r: f64,
+    pub l: f64,
+    pub m_p: f64,
+    pub n_q: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct LineSite {
+    pub from: usize,
+    pub to: usize,
+    pub r: f64,
+    pub l: f64,
+}
+
+/// A constant-impedance load; at scale s its impedance is (r + j w l)/s.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct LoadSite {
+    pub bus: usize,
+    pub r: f64,
+    pub l: f64,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Network {
+    pub n_bus: usize,
+    pub dg: Vec<DgSite>,
+    pub line: Vec<LineSite>,
+    pub load: Vec<LoadSite>,
+    pub inv: Inverter,
+    pub omega_star: f64,
+    pub v_ref: f64,
+    pub convention: PowerConvention,
+}
+
+fn positive(what: String, v: f64) -> Result<f64, ModelError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(ModelError::new(format!("plant: {what} = {v} must be positive and finite")))
+    }
+}
+
+fn non_negative(what: String, v: f64) -> Result<f64, ModelError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(ModelError::new(format!("plant: {what} = {v} must be non-negative and finite")))
+    }
+}
+
+impl Network {
+    /// Validate `system.electrical` and derive the branch data.
+    pub fn from_system(system: &System) -> Result<Network, ModelError> {
+        let e = &system.electrical;
+        let nb = e.buses;
+        if nb == 0 {
+            return Err(ModelError::new("plant: electrical.buses = 0, the network has no bus"));
+        }
+        if e.dg.is_empty() {
+            return Err(ModelError::new("plant: the network has no DG"));
+        }
+        let bus_of = |what: String, b: usize| -> Result<usize, ModelError> {
+            if b == 0 || b > nb {
+                Err(ModelError::new(format!("plant: {what} is on bus {b}, which is not one of the buses 1..={nb}")))
+            } else {
+                Ok(b - 1)
+            }
+        };
+        let omega_star = positive("omega_star".into(), system.omega_star)?;
+        let inv = Inverter {
+            lf: positive("electrical.lf".into(), e.lf)?,
+            cf: positive("electrical.cf".into(), e.cf)?,
+            rlf: non_negative("electrical.rlf".into(), e.rlf)?,
+            omega_c: positive("electrical.omega_c".into(), e.omega_c)?,
+            kpv: non_negative("electrical.kpv".into(), e.kpv)?,
+            kiv: positive("electrical.kiv".into(), e.kiv)?,
+            kpc: non_negative("electrical.kpc".into(), e.kpc)?,
+            kic: positive("electrical.kic".into(), e.kic)?,
+            f_ff: non_negative("electrical.f_ff".into(), e.f_ff)?,
+            omega_nom: omega_star,
+        };
+        let lc = positive("electrical.lc".into(), e.lc)?;
+        let rlc = non_negative("electrical.rlc".into(), e.rlc)?;
+        let v_ref = positive("electrical.v_ref".into(), e.v_ref)?;
+        let v_ll = positive("electrical.v_rated_ll".into(), e.v_rated_ll)?;
+        let mut dg = Vec::with_capacity(e.dg.len());
+        for (i, d) in e.dg.iter().enumerate() {
+            let who = format!("DG{} ({})", i + 1, d.name);
+            let fname = if d.feeder.name.is_empty() { "feeder".to_string() } else { format!("feeder {}", d.feeder.name) };
+            dg.push(DgSite {
+                bus: bus_of(who.clone(), d.bus)?,
+                r: rlc + positive(format!("{who} {fname} resistance r"), d.feeder.r)?,
+                l: lc + positive(format!("{who} {fname} inductance l"), d.feeder.l)?,
+                m_p: positive(format!("{who} droop m_p"), d.m_p)?,
+                n_q: non_negative(format!("{who} droop n_q"), d.n_q)?,
+            });
+        }
+        let mut line = Vec::with_capacity(e.line.len());
+        for (k, l) in e.line.iter().enumerate() {
+            let who = format!("line {} ({})", k + 1, l.name);
+            let from = bus_of(format!("{who} end `from`"), l.from)?;
+            let to = bus_of(format!("{who} end `to`"), l.to)?;
+            if from == to {
+                return Err(ModelError::new(format!("plant: {who} connects bus {} to itself", l.from)));
+            }
+            line.push(LineSite {
+                from,
+                to,
+                r: positive(format!("{who} resistance r"), l.r)?,
+                l: positive(format!("{who} inductance l"), l.l)?,
+            });
+        }
+        let mut load = Vec::with_capacity(e.load.len());
+        for (k, l) in e.load.iter().enumerate() {
+            let who = format!("load {} ({})", k + 1, l.name);
+            let bus = bus_of(who.clone(), l.bus)?;
+            // A series R-L branch needs both parts: a load with q = 0 would
+            // be an algebraic branch the dq model cannot carry.
+            let p = positive(format!("{who} active power p (series R-L needs p > 0)"), l.p)?;
+            let q = positive(format!("{who} reactive power q (series R-L needs q > 0)"), l.q)?;
+            // Z = V_ll^2 / conj(S) for the three-phase rated power.
+            let z = v_ll * v_ll / (p * p + q * q);
+            load.push(LoadSite { bus, r: z * p, l: z * q / omega_star });
+        }
+        let net = Network { n_bus: nb, dg, line, load, inv, omega_star, v_ref, convention: e.power_convention };
+        net.check_connected()?;
+        Ok(net)
+    }
+
+    fn check_connected(&self) -> Result<(), ModelError> {
+        let mut root: Vec<usize> = (0..self.n_bus).collect();
+        fn find(root: &mut [usize], mut i: usize) -> usize {
+            while root[i] != i {
+                root[i] = root[root[i]];
+                i = root[i];
+            }
+            i
+        }
+        for l in &self.line {
+            let (a, b) = (find(&mut root, l.from), find(&mut root, l.to));
+            root[a] = b;
+        }
+        let r0 = find(&mut root, 0);
+        let cut: Vec<String> =
+            (0..self.n_bus).filter(|&b| find(&mut root, b) != r0).map(|b| (b + 1).to_string()).collect();
+        if !cut.is_empty() {
+            let shown: Vec<&str> = cut.iter().take(10).map(|s| s.as_str()).collect();
+            return Err(ModelError::new(format!(
+                "plant: the network is disconnected: bus(es) {}{} cannot be reached from bus 1 over the lines",
+                shown.join(", "),
+                if cut.len() > 10 { ", ..." } else { "" }
+            )));
+        }
+        Ok(())
+    }
+
+    pub fn n_dg(&self) -> usize {
+        self.dg.len()
+    }
+
+    /// The off-diagonal pattern of every bus matrix (admittance and inductance).
+    pub fn bus_pattern(&self) -> Vec<(usize, usize)> {
+        self.line.iter().map(|l| (l.from, l.to)).collect()
+    }
+
+    pub fn analyse(&self) -> Ldl {
+        Ldl::analyse(self.n_bus, &self.bus_pattern())
+    }
+}
+
+/// Admittance of a series R-L branch at frequency omega.
+pub fn y_rl(r: f64, l: f64, omega: f64) -> C64 {
+    C64::new(r, omega * l).inv()
+}
+
+/// The quasi-static network at one frequency: bus admittance matrix with
+/// the DGs' series branches to their (known) source voltages, factored.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PhasorNet {
+    ldl: Ldl,
+    /// (omega, load scales) of the current factorisation.
+    key: Option<(f64, Vec<f64>)>,
+    work: Vec<C64>,
+    rhs: Vec<C64>,
+}
+
+/// Network quantities at one instant (peak phasors in the common frame).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct PhasorFlow {
+    pub v_bus: Vec<C64>,
+    /// Current from each DG's capacitor into its feeder.
+    pub i_dg: Vec<C64>,
+}
+
+impl PhasorNet {
+    pub fn new(net: &Network) -> PhasorNet {
+        PhasorNet { ldl: net.analyse(), key: None, work: Vec::new(), rhs: vec![C64::ZERO; net.n_bus] }
+    }
+
+    fn refactor(&mut self, net: &Network, omega: f64, scale: &[f64]) -> Result<(), ModelError> {
+        if let Some((w, s)) = &self.key {
+            if *w == omega && s.as_slice() == scale && self.ldl.is_factored() {
+                return Ok(());
+            }
+        }
+        self.ldl.clear();
+        for d in &net.dg {
+            self.ldl.stamp(d.bus, d.bus, y_rl(d.r, d.l, omega));
+        }
+        for l in &net.line {
+            let y = y_rl(l.r, l.l, omega);
+            self.ldl.stamp(l.from, l.from, y);
+            self.ldl.stamp(l.to, l.to, y);
+            self.ldl.stamp(l.from, l.to, -y);
+        }
+        for (l, &s) in net.load.iter().zip(scale) {
+            self.ldl.stamp(l.bus, l.bus, y_rl(l.r, l.l, omega).scale(s));
+        }
+        self.ldl.factor().map_err(|b| {
+            ModelError::new(format!("plant: the network admittance is singular at bus {} (omega = {omega} rad/s)", b + 1))
+        })?;
+        self.key = Some((omega, scale.to_vec()));
+        Ok(())
+    }
+
+    /// Bus voltages and DG currents for DG source voltages `e` (common frame).
+    pub fn solve(
+        &mut self,
+        net: &Network,
+        omega: f64,
+        scale: &[f64],
+        e: &[C64],
+        out: &mut PhasorFlow,
+    ) -> Result<(), ModelError> {
+        self.refactor(net, omega, scale)?;
+        self.rhs.iter_mut().for_each(|v| *v = C64::ZERO);
+        let mut y_dg = Vec::with_capacity(net.n_dg());
+        for (d, &ei) in net.dg.iter().zip(e) {
+            let y = y_rl(d.r, d.l, omega);
+            self.rhs[d.bus] += y * ei;
+            y_dg.push(y);
+        }
+        self.ldl.solve(&mut self.rhs, &mut self.work);
+        out.v_bus.clear();
+        out.v_bus.extend_from_slice(&self.rhs);
+        out.i_dg.clear();
+        for ((d, &ei), y) in net.dg.iter().zip(e).zip(y_dg) {
+            out.i_dg.push(y * (ei - out.v_bus[d.bus]));
+        }
+        Ok(())
+    }
+}
+
+/// Losses (peak-dq convention, W) in the DG series branches and the lines,
+/// and the load powers, of a phasor flow.
+pub fn phasor_losses_and_loads(net: &Network, omega: f64, scale: &[f64], flow: &PhasorFlow) -> (f64, Vec<f64>) {
+    let mut loss = 0.0;
+    for (d, i) in net.dg.iter().zip(&flow.i_dg) {
+        loss += d.r * i.norm_sqr();
+    }
+    for l in &net.line {
+        let i = y_rl(l.r, l.l, omega) * (flow.v_bus[l.from] - flow.v_bus[l.to]);
+        loss += l.r * i.norm_sqr();
+    }
+    let loads = net
+        .load
+        .iter()
+        .zip(scale)
+        .map(|(l, &s)| {
+            let v = flow.v_bus[l.bus];
+            (v * (y_rl(l.r, l.l, omega).scale(s) * v).conj()).re
+        })
+        .collect();
+    (loss, loads)
+}

@@ -1,0 +1,96 @@
+//! Phasor fidelity: the network is quasi-static (solved from its admittance
+//! at the common frequency at every stage), the DGs keep their droop and
+//! power-measurement dynamics. Per DG:
+//!   delta_i' = omega_i - omega_com,      omega_i = omega_n_i - m_P_i P_f_i
+//!   P_f_i'   = omega_c (P_i - P_f_i),    Q_f_i' = omega_c (Q_i - Q_f_i)
+//!   E_i      = v_n_i - n_Q_i Q_f_i        (capacitor voltage magnitude)
+//! omega_com = omega_1 (Pogaku's common frame, DG1's), so a droop steady
+//! state at any common frequency is a rest point. The inner voltage loop is
+//! taken as ideal: the capacitor voltage is E_i at angle delta_i.
+
+use super::integrate::{substeps, Rk4};
+use super::network::{phasor_losses_and_loads, Network, PhasorFlow, PhasorNet};
+use super::powerflow::OperatingPoint;
+use super::sparse::C64;
+use super::{Inputs, Outputs};
+use crate::fmu::ModelError;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Phasor {
+    /// [delta_1..n, P_f_1..n, Q_f_1..n]
+    pub x: Vec<f64>,
+    pn: PhasorNet,
+    flow: PhasorFlow,
+    e_c: Vec<C64>,
+    rk: Rk4,
+}
+
+fn omega_com(net: &Network, inp: &Inputs<'_>, x: &[f64]) -> f64 {
+    let n = net.n_dg();
+    inp.omega_n[0] - net.dg[0].m_p * x[n]
+}
+
+impl Phasor {
+    pub fn from_operating_point(net: &Network, op: &OperatingPoint) -> Phasor {
+        let mut x = op.delta.clone();
+        x.extend_from_slice(&op.p);
+        x.extend_from_slice(&op.q);
+        Phasor { x, pn: PhasorNet::new(net), flow: PhasorFlow::default(), e_c: Vec::new(), rk: Rk4::default() }
+    }
+
+    /// Solve the network for state x; leaves the flow in `self.flow`.
+    fn network(
+        pn: &mut PhasorNet,
+        flow: &mut PhasorFlow,
+        e_c: &mut Vec<C64>,
+        net: &Network,
+        inp: &Inputs<'_>,
+        x: &[f64],
+    ) -> Result<f64, ModelError> {
+        let n = net.n_dg();
+        let w = omega_com(net, inp, x);
+        e_c.clear();
+        for (i, d) in net.dg.iter().enumerate() {
+            e_c.push(C64::from_polar(inp.v_n[i] - d.n_q * x[2 * n + i], x[i]));
+        }
+        pn.solve(net, w, inp.scale, e_c, flow)?;
+        Ok(w)
+    }
+
+    pub fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: f64) -> Result<(), ModelError> {
+        let n = net.n_dg();
+        let wc = net.inv.omega_c;
+        let (pn, flow, e_c) = (&mut self.pn, &mut self.flow, &mut self.e_c);
+        self.rk.advance(&mut self.x, h, substeps(h, h_max), |x, dx| {
+            let w = Self::network(pn, flow, e_c, net, inp, x)?;
+            for (i, d) in net.dg.iter().enumerate() {
+                let s = e_c[i] * flow.i_dg[i].conj();
+                dx[i] = inp.omega_n[i] - d.m_p * x[n + i] - w;
+                dx[n + i] = wc * (s.re - x[n + i]);
+                dx[2 * n + i] = wc * (s.im - x[2 * n + i]);
+            }
+            Ok(())
+        })
+    }
+
+    pub fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
+        let n = net.n_dg();
+        let x = &self.x;
+        let w = Self::network(&mut self.pn, &mut self.flow, &mut self.e_c, net, inp, x)?;
+        out.clear();
+        for (i, d) in net.dg.iter().enumerate() {
+            out.omega.push(inp.omega_n[i] - d.m_p * x[n + i]);
+            out.p.push(x[n + i]);
+            out.q.push(x[2 * n + i]);
+            out.p_inst.push((self.e_c[i] * self.flow.i_dg[i].conj()).re);
+            out.v_dg.push(self.e_c[i].abs());
+            out.delta.push(x[i]);
+        }
+        out.v_bus.extend(self.flow.v_bus.iter().map(|v| v.abs()));
+        let (loss, loads) = phasor_losses_and_loads(net, w, inp.scale, &self.flow);
+        out.p_loss = loss;
+        out.p_load = loads;
+        Ok(())
+    }
+}

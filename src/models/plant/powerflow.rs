@@ -1,0 +1,238 @@
+//! Droop power flow: the steady state the plant starts in.
+//!
+//! At a steady state of the droop-controlled network all DGs turn at one
+//! frequency omega, each DG's capacitor voltage is E_i at angle delta_i in
+//! the common frame (DG1's, so delta_1 = 0), and
+//!   omega = omega_n_i - m_P_i P_i      (P-f droop)
+//!   E_i   = v_n_i  - n_Q_i Q_i         (Q-V droop, v_oq = 0)
+//! with P_i, Q_i from the network solved at omega. Unknowns
+//! x = (delta_2..delta_n, E_1..E_n, s), where s is omega when the
+//! set-points omega_n are given, or the common value c = m_P_i P_i when the
+//! frequency is fixed at omega* and the set-points are what is sought
+//! (the secondary-controlled equilibrium; then omega_n_i = omega* + c).
+//!
+//! Newton's method with a finite-difference Jacobian (2n network solves)
+//! and a dense LU. The Jacobian is reused (chord steps) while the residual
+//! keeps falling fast, because for large n the O(n^3) LU dominates; this
+//! runs once per initialization.
+
+use super::network::{Network, PhasorFlow, PhasorNet};
+use super::sparse::C64;
+use crate::fmu::ModelError;
+use nalgebra::{DMatrix, DVector};
+
+#[derive(Debug, Clone, Copy)]
+pub enum Mode<'a> {
+    /// Given set-points omega_n: find omega.
+    Droop { omega_n: &'a [f64] },
+    /// Frequency fixed at omega, m_P P equal for all DGs: find c.
+    Secondary { omega: f64 },
+}
+
+#[derive(Debug, Clone)]
+pub struct OperatingPoint {
+    pub omega: f64,
+    /// Angle of each DG's capacitor voltage in DG1's frame (rad).
+    pub delta: Vec<f64>,
+    pub e: Vec<f64>,
+    pub p: Vec<f64>,
+    pub q: Vec<f64>,
+    /// The set-points that hold this point.
+    pub omega_n: Vec<f64>,
+    pub flow: PhasorFlow,
+}
+
+struct Problem<'a> {
+    net: &'a Network,
+    mode: Mode<'a>,
+    v_n: &'a [f64],
+    scale: &'a [f64],
+    pn: PhasorNet,
+    flow: PhasorFlow,
+    e_c: Vec<C64>,
+}
+
+impl Problem<'_> {
+    fn n(&self) -> usize {
+        self.net.n_dg()
+    }
+
+    fn omega(&self, x: &[f64]) -> f64 {
+        match self.mode {
+            Mode::Droop { .. } => x[2 * self.n() - 1],
+            Mode::Secondary { omega } => omega,
+        }
+    }
+
+    fn unpack(&self, x: &[f64], i: usize) -> (f64, f64) {
+        let n = self.n();
+        (if i == 0 { 0.0 } else { x[i - 1] }, x[n - 1 + i])
+    }
+
+    /// Residuals in W (droop rows) and V (voltage rows).
+    fn residual(&mut self, x: &[f64], r: &mut [f64]) -> Result<(), ModelError> {
+        let n = self.n();
+        let omega = self.omega(x);
+        self.e_c.clear();
+        for i in 0..n {
+            let (d, e) = self.unpack(x, i);
+            self.e_c.push(C64::from_polar(e, d));
+        }
+        self.pn.solve(self.net, omega, self.scale, &self.e_c, &mut self.flow)?;
+        let s = x[2 * n - 1];
+        for (i, dg) in self.net.dg.iter().enumerate() {
+            let sp = self.e_c[i] * self.flow.i_dg[i].conj();
+            let target = match self.mode {
+                Mode::Droop { omega_n } => (omega_n[i] - s) / dg.m_p,
+                Mode::Secondary { .. } => s / dg.m_p,
+            };
+            r[i] = sp.re - target;
+            r[n + i] = x[n - 1 + i] - self.v_n[i] + dg.n_q * sp.im;
+        }
+        Ok(())
+    }
+}
+
+fn norm_inf(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// Solve the droop power flow. `v_n` and `scale` are the voltage
+/// set-points and load scales; the DG data (m_P, n_Q) come from `net`.
+pub fn solve(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64]) -> Result<OperatingPoint, ModelError> {
+    let n = net.n_dg();
+    let dim = 2 * n;
+    let mut pb = Problem { net, mode, v_n, scale, pn: PhasorNet::new(net), flow: PhasorFlow::default(), e_c: Vec::new() };
+    // Flat start: all angles 0, E = v_n; then s from the total power drawn
+    // at the flat start, which the DGs share by their droop.
+    let mut x = vec![0.0; dim];
+    x[n - 1..n - 1 + n].copy_from_slice(v_n);
+    let inv_m: f64 = net.dg.iter().map(|d| 1.0 / d.m_p).sum();
+    let mut r = vec![0.0; dim];
+    x[dim - 1] = match mode {
+        Mode::Droop { .. } => net.omega_star,
+        Mode::Secondary { .. } => 0.0,
+    };
+    pb.residual(&x, &mut r)?;
+    let p_total: f64 = (0..n).map(|i| r[i] + match mode {
+        Mode::Droop { omega_n } => (omega_n[i] - x[dim - 1]) / net.dg[i].m_p,
+        Mode::Secondary { .. } => 0.0,
+    }).sum();
+    x[dim - 1] = match mode {
+        Mode::Droop { omega_n } => {
+            (net.dg.iter().zip(omega_n).map(|(d, w)| w / d.m_p).sum::<f64>() - p_total) / inv_m
+        }
+        Mode::Secondary { .. } => p_total / inv_m,
+    };
+    pb.residual(&x, &mut r)?;
+    let scaled = |r: &[f64]| -> f64 {
+        // Converged at 1 uW of droop mismatch (m_P*P to ~1e-9 rad/s) and
+        // 1 nV of voltage mismatch, far below anything a test resolves.
+        let p = norm_inf(&r[..n]) / 1e-6;
+        let v = norm_inf(&r[n..]) / 1e-9;
+        p.max(v)
+    };
+    let mut res = scaled(&r);
+    let mut lu = None;
+    let mut fresh = false;
+    let mut r_trial = vec![0.0; dim];
+    let mut x_trial = vec![0.0; dim];
+    for _iter in 0..60 {
+        if res < 1.0 {
+            break;
+        }
+        if lu.is_none() {
+            lu = Some(jacobian(&mut pb, &x, &r)?.lu());
+            fresh = true;
+        }
+        let rhs = DVector::from_column_slice(&r);
+        let dx = lu
+            .as_ref()
+            .and_then(|f| f.solve(&rhs))
+            .ok_or_else(|| ModelError::new("plant: the power-flow Jacobian is singular"))?;
+        let mut t = 1.0;
+        let mut accepted = false;
+        for _ in 0..12 {
+            for k in 0..dim {
+                x_trial[k] = x[k] - t * dx[k];
+            }
+            if pb.residual(&x_trial, &mut r_trial).is_ok() {
+                let res_trial = scaled(&r_trial);
+                if res_trial.is_finite() && res_trial < res {
+                    let fast = res_trial < 0.25 * res;
+                    x.copy_from_slice(&x_trial);
+                    r.copy_from_slice(&r_trial);
+                    res = res_trial;
+                    accepted = true;
+                    fresh = false;
+                    if !fast || t < 1.0 {
+                        lu = None;
+                    }
+                    break;
+                }
+            }
+            t *= 0.5;
+        }
+        if !accepted {
+            if !fresh {
+                // A stale Jacobian: rebuild it at x and try again.
+                lu = None;
+                continue;
+            }
+            break;
+        }
+    }
+    if res >= 1.0 {
+        return Err(ModelError::new(format!(
+            "plant: the droop power flow did not converge (mismatch {:.3e} W, {:.3e} V); \
+             the loads may exceed what the DGs can supply at these set-points",
+            norm_inf(&r[..n]),
+            norm_inf(&r[n..])
+        )));
+    }
+    pb.residual(&x, &mut r)?;
+    let omega = pb.omega(&x);
+    let mut op = OperatingPoint {
+        omega,
+        delta: Vec::with_capacity(n),
+        e: Vec::with_capacity(n),
+        p: Vec::with_capacity(n),
+        q: Vec::with_capacity(n),
+        omega_n: Vec::with_capacity(n),
+        flow: pb.flow.clone(),
+    };
+    for i in 0..n {
+        let (d, e) = pb.unpack(&x, i);
+        let s = pb.e_c[i] * pb.flow.i_dg[i].conj();
+        op.delta.push(d);
+        op.e.push(e);
+        op.p.push(s.re);
+        op.q.push(s.im);
+        op.omega_n.push(omega + net.dg[i].m_p * s.re);
+    }
+    Ok(op)
+}
+
+fn jacobian(pb: &mut Problem<'_>, x: &[f64], r0: &[f64]) -> Result<DMatrix<f64>, ModelError> {
+    let dim = x.len();
+    let n = pb.n();
+    let mut j = DMatrix::zeros(dim, dim);
+    let mut xp = x.to_vec();
+    let mut rp = vec![0.0; dim];
+    for k in 0..dim {
+        let h = if k < n - 1 {
+            1e-7
+        } else if k < 2 * n - 1 {
+            1e-6 * x[k].abs().max(1.0)
+        } else {
+            1e-6 * x[k].abs().max(1.0)
+        };
+        xp[k] = x[k] + h;
+        pb.residual(&xp, &mut rp)?;
+        xp[k] = x[k];
+        for row in 0..dim {
+            j[(row, k)] = (rp[row] - r0[row]) / h;
+        }
+    }
+    Ok(j)
+}

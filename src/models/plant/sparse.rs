@@ -1,0 +1,402 @@
+//! A small sparse LDL^T solver for complex symmetric (not Hermitian)
+//! matrices, enough for network admittance and inductance matrices.
+//!
+//! Why no pivoting: every matrix the plant factors is Y = G + jB with G
+//! symmetric positive definite (branch conductances of a connected network
+//! with at least one path to a source or ground), or a real SPD inductance
+//! Laplacian. A complex symmetric matrix whose real part is positive
+//! definite has an LDL^T factorisation without pivoting whose growth is
+//! bounded (Higham, "Factorizing complex symmetric matrices with positive
+//! definite real and imaginary parts", Math. Comp. 1998, for the related
+//! case; for Re(Y) > 0 every pivot has positive real part, so none is zero).
+//!
+//! Why minimum degree: distribution networks are trees or near-trees, for
+//! which eliminating leaves first gives no fill at all, so the factor has
+//! as many entries as the matrix and a solve costs O(buses).
+//! The structure is analysed once; refactoring after a frequency or load
+//! change is numeric only.
+
+use serde::{Deserialize, Serialize};
+use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+
+/// A complex number (peak phasor, admittance, ...).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct C64 {
+    pub re: f64,
+    pub im: f64,
+}
+
+impl C64 {
+    pub const ZERO: C64 = C64 { re: 0.0, im: 0.0 };
+    pub const fn new(re: f64, im: f64) -> C64 {
+        C64 { re, im }
+    }
+    pub fn from_polar(r: f64, theta: f64) -> C64 {
+        C64::new(r * theta.cos(), r * theta.sin())
+    }
+    pub fn conj(self) -> C64 {
+        C64::new(self.re, -self.im)
+    }
+    pub fn norm_sqr(self) -> f64 {
+        self.re * self.re + self.im * self.im
+    }
+    pub fn abs(self) -> f64 {
+        self.re.hypot(self.im)
+    }
+    pub fn inv(self) -> C64 {
+        let d = self.norm_sqr();
+        C64::new(self.re / d, -self.im / d)
+    }
+    pub fn scale(self, s: f64) -> C64 {
+        C64::new(self.re * s, self.im * s)
+    }
+    pub fn is_finite(self) -> bool {
+        self.re.is_finite() && self.im.is_finite()
+    }
+}
+
+impl Add for C64 {
+    type Output = C64;
+    fn add(self, o: C64) -> C64 {
+        C64::new(self.re + o.re, self.im + o.im)
+    }
+}
+impl Sub for C64 {
+    type Output = C64;
+    fn sub(self, o: C64) -> C64 {
+        C64::new(self.re - o.re, self.im - o.im)
+    }
+}
+impl Mul for C64 {
+    type Output = C64;
+    fn mul(self, o: C64) -> C64 {
+        C64::new(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
+    }
+}
+impl Div for C64 {
+    type Output = C64;
+    fn div(self, o: C64) -> C64 {
+        self * o.inv()
+    }
+}
+impl Neg for C64 {
+    type Output = C64;
+    fn neg(self) -> C64 {
+        C64::new(-self.re, -self.im)
+    }
+}
+impl AddAssign for C64 {
+    fn add_assign(&mut self, o: C64) {
+        self.re += o.re;
+        self.im += o.im;
+    }
+}
+impl SubAssign for C64 {
+    fn sub_assign(&mut self, o: C64) {
+        self.re -= o.re;
+        self.im -= o.im;
+    }
+}
+
+/// The pattern of a symmetric n x n matrix and its LDL^T factor in a
+/// fill-reducing order, with room for the numeric values.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Ldl {
+    n: usize,
+    /// perm[k] = original index eliminated k-th; inv[i] = position of i.
+    perm: Vec<usize>,
+    inv: Vec<usize>,
+    /// Upper triangle (row <= col) of the permuted matrix, by column:
+    /// column k holds rows a_row[a_ptr[k]..a_ptr[k+1]].
+    a_ptr: Vec<usize>,
+    a_row: Vec<usize>,
+    /// Where each stamp (original i, j) lands in `a_val`.
+    /// Sorted (i, j) with i <= j, and the index in `a_val` of that pair
+    /// (a sorted vector rather than a map so the state serializes to JSON).
+    entry_of: Vec<((usize, usize), usize)>,
+    a_val: Vec<C64>,
+    parent: Vec<usize>,
+    l_ptr: Vec<usize>,
+    l_row: Vec<usize>,
+    l_val: Vec<C64>,
+    d: Vec<C64>,
+    factored: bool,
+}
+
+const NONE: usize = usize::MAX;
+
+impl Ldl {
+    /// Analyse the pattern given by the off-diagonal pairs (i, j), i != j,
+    /// of an n x n symmetric matrix; every diagonal entry is assumed present.
+    pub fn analyse(n: usize, offdiag: &[(usize, usize)]) -> Ldl {
+        let perm = minimum_degree(n, offdiag);
+        let mut inv = vec![0; n];
+        for (k, &i) in perm.iter().enumerate() {
+            inv[i] = k;
+        }
+        let mut cols: Vec<Vec<usize>> = (0..n).map(|k| vec![k]).collect();
+        for &(i, j) in offdiag {
+            let (a, b) = (inv[i], inv[j]);
+            let (r, c) = if a < b { (a, b) } else { (b, a) };
+            cols[c].push(r);
+        }
+        let mut a_ptr = Vec::with_capacity(n + 1);
+        let mut a_row = Vec::new();
+        a_ptr.push(0);
+        for col in cols.iter_mut() {
+            col.sort_unstable();
+            col.dedup();
+            a_row.extend_from_slice(col);
+            a_ptr.push(a_row.len());
+        }
+        let mut entry_of = Vec::with_capacity(a_row.len());
+        for c in 0..n {
+            for p in a_ptr[c]..a_ptr[c + 1] {
+                let r = a_row[p];
+                let (i, j) = (perm[r], perm[c]);
+                entry_of.push(((i.min(j), i.max(j)), p));
+            }
+        }
+        entry_of.sort_unstable();
+        // Elimination tree and column counts (Davis' LDL symbolic).
+        let mut parent = vec![NONE; n];
+        let mut flag = vec![NONE; n];
+        let mut lnz = vec![0usize; n];
+        for k in 0..n {
+            flag[k] = k;
+            for p in a_ptr[k]..a_ptr[k + 1] {
+                let mut i = a_row[p];
+                if i < k {
+                    while flag[i] != k {
+                        if parent[i] == NONE {
+                            parent[i] = k;
+                        }
+                        lnz[i] += 1;
+                        flag[i] = k;
+                        i = parent[i];
+                    }
+                }
+            }
+        }
+        let mut l_ptr = vec![0; n + 1];
+        for k in 0..n {
+            l_ptr[k + 1] = l_ptr[k] + lnz[k];
+        }
+        let nnz_l = l_ptr[n];
+        Ldl {
+            n,
+            perm,
+            inv,
+            a_val: vec![C64::ZERO; a_row.len()],
+            a_ptr,
+            a_row,
+            entry_of,
+            parent,
+            l_ptr,
+            l_row: vec![0; nnz_l],
+            l_val: vec![C64::ZERO; nnz_l],
+            d: vec![C64::ZERO; n],
+            factored: false,
+        }
+    }
+
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Entries in the factor L (excluding the unit diagonal): the fill.
+    pub fn factor_nnz(&self) -> usize {
+        self.l_ptr[self.n]
+    }
+
+    pub fn clear(&mut self) {
+        self.a_val.iter_mut().for_each(|v| *v = C64::ZERO);
+        self.factored = false;
+    }
+
+    /// Add `v` to entry (i, j) and, for i != j, to (j, i). The pair must
+    /// have been declared to [`Ldl::analyse`].
+    pub fn stamp(&mut self, i: usize, j: usize, v: C64) {
+        let key = (i.min(j), i.max(j));
+        if let Ok(k) = self.entry_of.binary_search_by(|e| e.0.cmp(&key)) {
+            let p = self.entry_of[k].1;
+            self.a_val[p] += v;
+        } else {
+            // A pattern mismatch is a bug in the caller's assembly, caught by the tests.
+            debug_assert!(false, "entry ({i}, {j}) is not in the analysed pattern");
+        }
+        self.factored = false;
+    }
+
+    /// Numeric factorisation (Davis' up-looking LDL numeric). Fails when a
+    /// pivot vanishes (a floating network part).
+    pub fn factor(&mut self) -> Result<(), usize> {
+        let n = self.n;
+        let mut y = vec![C64::ZERO; n];
+        let mut flag = vec![NONE; n];
+        let mut pattern = vec![0usize; n];
+        let mut lnz = vec![0usize; n];
+        for k in 0..n {
+            let mut top = n;
+            flag[k] = k;
+            for p in self.a_ptr[k]..self.a_ptr[k + 1] {
+                let mut i = self.a_row[p];
+                y[i] += self.a_val[p];
+                let mut len = 0;
+                while flag[i] != k {
+                    pattern[len] = i;
+                    len += 1;
+                    flag[i] = k;
+                    i = self.parent[i];
+                }
+                while len > 0 {
+                    top -= 1;
+                    len -= 1;
+                    pattern[top] = pattern[len];
+                }
+            }
+            let mut dk = y[k];
+            y[k] = C64::ZERO;
+            for &i in &pattern[top..n] {
+                let yi = y[i];
+                y[i] = C64::ZERO;
+                let p2 = self.l_ptr[i] + lnz[i];
+                for p in self.l_ptr[i]..p2 {
+                    let r = self.l_row[p];
+                    y[r] -= self.l_val[p] * yi;
+                }
+                let l_ki = yi / self.d[i];
+                dk -= l_ki * yi;
+                self.l_row[p2] = k;
+                self.l_val[p2] = l_ki;
+                lnz[i] += 1;
+            }
+            if !(dk.norm_sqr() > 0.0) || !dk.is_finite() {
+                return Err(self.perm[k]);
+            }
+            self.d[k] = dk;
+        }
+        self.factored = true;
+        Ok(())
+    }
+
+    pub fn is_factored(&self) -> bool {
+        self.factored
+    }
+
+    /// Solve A x = b in place (b in original ordering); `work` has length n.
+    pub fn solve(&self, b: &mut [C64], work: &mut Vec<C64>) {
+        let n = self.n;
+        work.clear();
+        work.extend((0..n).map(|k| b[self.perm[k]]));
+        let x = work;
+        for j in 0..n {
+            let xj = x[j];
+            for p in self.l_ptr[j]..self.l_ptr[j + 1] {
+                let r = self.l_row[p];
+                x[r] -= self.l_val[p] * xj;
+            }
+        }
+        for j in 0..n {
+            x[j] = x[j] / self.d[j];
+        }
+        for j in (0..n).rev() {
+            let mut xj = x[j];
+            for p in self.l_ptr[j]..self.l_ptr[j + 1] {
+                xj -= self.l_val[p] * x[self.l_row[p]];
+            }
+            x[j] = xj;
+        }
+        for i in 0..n {
+            b[i] = x[self.inv[i]];
+        }
+    }
+}
+
+/// Minimum-degree elimination order on the graph of the pattern, with
+/// explicit fill edges. Build-time only; a bucket of degrees keeps it fast
+/// on the low-degree graphs of distribution networks.
+fn minimum_degree(n: usize, offdiag: &[(usize, usize)]) -> Vec<usize> {
+    use std::collections::BTreeSet;
+    let mut adj: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); n];
+    for &(i, j) in offdiag {
+        if i != j {
+            adj[i].insert(j);
+            adj[j].insert(i);
+        }
+    }
+    let mut queue: BTreeSet<(usize, usize)> = (0..n).map(|i| (adj[i].len(), i)).collect();
+    let mut order = Vec::with_capacity(n);
+    while let Some((_, v)) = queue.pop_first() {
+        order.push(v);
+        let nbrs: Vec<usize> = adj[v].iter().copied().collect();
+        for &a in &nbrs {
+            queue.remove(&(adj[a].len(), a));
+            adj[a].remove(&v);
+        }
+        for (x, &a) in nbrs.iter().enumerate() {
+            for &b in &nbrs[x + 1..] {
+                adj[a].insert(b);
+                adj[b].insert(a);
+            }
+        }
+        for &a in &nbrs {
+            queue.insert((adj[a].len(), a));
+        }
+        adj[v].clear();
+    }
+    order
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A random sparse complex symmetric matrix with positive definite real
+    /// part: the solve must reproduce a known solution.
+    #[test]
+    fn solves_complex_symmetric_mesh() {
+        let n = 30;
+        let mut edges = Vec::new();
+        for i in 1..n {
+            edges.push((i, (i * 7 + 3) % i));
+        }
+        edges.push((5, 17));
+        edges.push((9, 28));
+        let mut m = Ldl::analyse(n, &edges);
+        let mut dense = vec![vec![C64::ZERO; n]; n];
+        for (k, &(i, j)) in edges.iter().enumerate() {
+            let y = C64::new(1.0 + k as f64 * 0.1, -3.0 + 0.05 * k as f64);
+            for (a, b, v) in [(i, i, y), (j, j, y), (i, j, -y)] {
+                m.stamp(a, b, v);
+                dense[a][b] += v;
+                if a != b {
+                    dense[b][a] += v;
+                }
+            }
+        }
+        for i in 0..n {
+            let g = C64::new(0.01 * (i % 3) as f64 + 0.001, -0.02);
+            m.stamp(i, i, g);
+            dense[i][i] += g;
+        }
+        m.factor().unwrap();
+        let x_true: Vec<C64> = (0..n).map(|i| C64::new(i as f64, 1.0 - i as f64 * 0.5)).collect();
+        let mut b: Vec<C64> = (0..n)
+            .map(|i| (0..n).fold(C64::ZERO, |s, j| s + dense[i][j] * x_true[j]))
+            .collect();
+        let mut w = Vec::new();
+        m.solve(&mut b, &mut w);
+        for i in 0..n {
+            assert!((b[i] - x_true[i]).abs() < 1e-8, "{i}: {:?} vs {:?}", b[i], x_true[i]);
+        }
+    }
+
+    #[test]
+    fn trees_have_no_fill() {
+        let n = 200;
+        let edges: Vec<(usize, usize)> = (1..n).map(|i| (i, (i - 1) / 3)).collect();
+        let m = Ldl::analyse(n, &edges);
+        assert_eq!(m.factor_nnz(), n - 1);
+    }
+}
