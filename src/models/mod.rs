@@ -4,6 +4,7 @@
 //! system file, and a state struct implementing [`SimModel`](crate::fmu::SimModel).
 
 pub mod attack;
+pub mod controller;
 pub mod plant;
 
 use crate::fmu::{BuiltModel, ModelError};
@@ -49,7 +50,7 @@ impl Kind {
 pub fn build(kind: Kind, system: &System) -> Result<BuiltModel, ModelError> {
     match kind {
         Kind::Attack => attack::build(system),
-        Kind::Controller => Err(ModelError::new("the controller model is not built yet")),
+        Kind::Controller => controller::build(system),
         Kind::Plant => plant::build(system),
     }
 }
