@@ -21,7 +21,7 @@
 //! an open load, not a division by zero.
 
 use super::integrate::{substeps, Rk4};
-use super::network::{y_rl, Network};
+use super::network::{y_rl, Network, Stamps};
 use super::powerflow::OperatingPoint;
 use super::sparse::{Ldl, C64};
 use super::{Inputs, Outputs};
@@ -48,6 +48,7 @@ pub struct Dq {
     /// DG feeders, lines, loads.
     pub x: Vec<f64>,
     m: Ldl,
+    stamps: Stamps,
     m_scale: Option<Vec<f64>>,
     rhs: Vec<C64>,
     work: Vec<C64>,
@@ -61,7 +62,7 @@ fn rot(v: C64, theta: f64) -> C64 {
 }
 
 impl Dq {
-    pub fn from_operating_point(net: &Network, op: &OperatingPoint, scale: &[f64]) -> Dq {
+    pub fn from_operating_point(net: &Network, op: &OperatingPoint, scale: &[f64]) -> Result<Dq, ModelError> {
         let n = net.n_dg();
         let inv = &net.inv;
         let w = op.omega;
@@ -95,36 +96,38 @@ impl Dq {
             x[off + 2 * k] = c.re;
             x[off + 2 * k + 1] = c.im;
         }
-        Dq {
+        let m = net.analyse();
+        let stamps = Stamps::new(net, &m)?;
+        Ok(Dq {
             x,
-            m: net.analyse(),
+            m,
+            stamps,
             m_scale: None,
             rhs: vec![C64::ZERO; net.n_bus],
             work: Vec::new(),
             v_src: vec![C64::ZERO; n],
             p_inst: vec![0.0; n],
             rk: Rk4::default(),
-        }
+        })
     }
 
-    fn factor_m(m: &mut Ldl, key: &mut Option<Vec<f64>>, net: &Network, scale: &[f64]) -> Result<(), ModelError> {
+    fn factor_m(
+        m: &mut Ldl,
+        stamps: &Stamps,
+        key: &mut Option<Vec<f64>>,
+        net: &Network,
+        scale: &[f64],
+    ) -> Result<(), ModelError> {
         if key.as_deref() == Some(scale) && m.is_factored() {
             return Ok(());
         }
-        m.clear();
         let re = |g: f64| C64::new(g, 0.0);
-        for d in &net.dg {
-            m.stamp(d.bus, d.bus, re(1.0 / d.l));
-        }
-        for l in &net.line {
-            let g = 1.0 / l.l;
-            m.stamp(l.from, l.from, re(g));
-            m.stamp(l.to, l.to, re(g));
-            m.stamp(l.from, l.to, re(-g));
-        }
-        for (l, &s) in net.load.iter().zip(scale) {
-            m.stamp(l.bus, l.bus, re(s / l.l));
-        }
+        stamps.assemble(
+            m,
+            net.dg.iter().map(|d| re(1.0 / d.l)),
+            net.line.iter().map(|l| re(1.0 / l.l)),
+            net.load.iter().zip(scale).map(|(l, &s)| re(s / l.l)),
+        );
         m.factor().map_err(|b| ModelError::new(format!("plant: the bus inductance matrix is singular at bus {}", b + 1)))?;
         *key = Some(scale.to_vec());
         Ok(())
@@ -213,7 +216,7 @@ impl Dq {
     }
 
     pub fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: f64) -> Result<(), ModelError> {
-        Self::factor_m(&mut self.m, &mut self.m_scale, net, inp.scale)?;
+        Self::factor_m(&mut self.m, &self.stamps, &mut self.m_scale, net, inp.scale)?;
         let (m, rhs, work, v_src, p_inst) = (&self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst);
         self.rk.advance(&mut self.x, h, substeps(h, h_max), |x, dx| {
             Self::rhs(m, rhs, work, v_src, p_inst, net, inp, x, dx);
@@ -223,7 +226,7 @@ impl Dq {
 
     /// The derivative at the current state (for tests of the rest point).
     pub fn derivative(&mut self, net: &Network, inp: &Inputs<'_>) -> Result<Vec<f64>, ModelError> {
-        Self::factor_m(&mut self.m, &mut self.m_scale, net, inp.scale)?;
+        Self::factor_m(&mut self.m, &self.stamps, &mut self.m_scale, net, inp.scale)?;
         let mut dx = vec![0.0; self.x.len()];
         Self::rhs(&self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst, net, inp, &self.x, &mut dx);
         Ok(dx)

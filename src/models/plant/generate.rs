@@ -5,9 +5,10 @@
 //! hangs off a uniformly chosen earlier one, so depth grows like ln n)
 //! plus one extra line per 16 buses to close meshes; line impedances are
 //! the reference's Z1..Z4. Each DG sits on its own bus with the reference's
-//! DG1/DG2 or DG3/DG4 data (droop, feeder) alternating in pairs; about four
-//! buses in five carry a reference load (7 kW/4 kvar or 10 kW/5 kvar), which
-//! keeps the load per DG close to the reference system's.
+//! DG1/DG2 or DG3/DG4 data (droop, feeder) alternating in pairs, and one
+//! reference load at its bus (L2/L4's 10 kW for the DG1/DG2 kind, L1's
+//! 7 kW for the other): 8.5 kW per DG against the reference's 10.25 kW.
+//! The remaining n/4 + 1 buses are junctions without load.
 //! Communication: the ring 1-2-...-n-1, DG1 the only leader, and an attack
 //! vector with one component per ring link k -> k+1 (the reference's
 //! mapping), with the paper's F and G magnitudes on a band.
@@ -30,9 +31,6 @@ impl Rng {
     /// Uniform in 0..n (n > 0).
     fn below(&mut self, n: usize) -> usize {
         (self.next() % n as u64) as usize
-    }
-    fn chance(&mut self, num: u64, den: u64) -> bool {
-        self.next() % den < num
     }
 }
 
@@ -78,16 +76,20 @@ pub fn generated_system(n_dg: usize, seed: u64) -> System {
             }
         })
         .collect();
-    let mut loads = Vec::new();
-    for b in 0..n_bus {
-        if rng.chance(4, 5) {
-            let (p, q) = if rng.chance(1, 2) { (7000.0, 4000.0) } else { (10000.0, 5000.0) };
-            loads.push(Load { name: format!("L{}", loads.len() + 1), bus: b + 1, p, q });
-        }
-    }
-    if loads.is_empty() {
-        loads.push(Load { name: "L1".into(), bus: 1, p: 7000.0, q: 4000.0 });
-    }
+    // Each DG bus carries a reference load sized to the DG's droop share
+    // (10 kW/5 kvar for m_P = 2e-3, 7 kW/4 kvar for 3e-3: ratio 1.43 against
+    // 1/m_P's 1.5), so no subtree has to import much over one line. Loads
+    // placed independently of the DGs make random subtrees whose import
+    // exceeds a line's transfer limit (V^2/|Z| ~ 28 kW), and there the
+    // droop power flow has no solution.
+    let loads: Vec<Load> = dg
+        .iter()
+        .enumerate()
+        .map(|(i, d)| {
+            let (p, q) = if d.m_p < 2.5e-3 { (10000.0, 5000.0) } else { (7000.0, 4000.0) };
+            Load { name: format!("L{}", i + 1), bus: d.bus, p, q }
+        })
+        .collect();
     let mut edges: Vec<[usize; 2]> = (1..n).map(|i| [i, i + 1]).collect();
     if n > 2 {
         edges.push([n, 1]);

@@ -449,9 +449,9 @@ impl SimModel for Plant {
                 &self.scale,
             )?;
             self.state = Some(if fidelity == 1 {
-                Fidelity::Phasor(phasor::Phasor::from_operating_point(&net, &op))
+                Fidelity::Phasor(phasor::Phasor::from_operating_point(&net, &op)?)
             } else {
-                Fidelity::Dq(dq::Dq::from_operating_point(&net, &op, &self.scale))
+                Fidelity::Dq(dq::Dq::from_operating_point(&net, &op, &self.scale)?)
             });
             if (op.omega - net.omega_star).abs() > 1e-6 * net.omega_star {
                 log.info(&format!(

@@ -204,6 +204,54 @@ impl Network {
     }
 }
 
+/// Storage slots of every branch's entries in a bus matrix factor.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Stamps {
+    pub dg: Vec<usize>,
+    /// (from, from), (to, to), (from, to)
+    pub line: Vec<[usize; 3]>,
+    pub load: Vec<usize>,
+}
+
+impl Stamps {
+    pub fn new(net: &Network, ldl: &Ldl) -> Result<Stamps, ModelError> {
+        let slot = |i: usize, j: usize| {
+            ldl.slot(i, j).ok_or_else(|| ModelError::new(format!("plant: bus pair ({}, {}) missing from the matrix pattern", i + 1, j + 1)))
+        };
+        Ok(Stamps {
+            dg: net.dg.iter().map(|d| slot(d.bus, d.bus)).collect::<Result<_, _>>()?,
+            line: net
+                .line
+                .iter()
+                .map(|l| Ok([slot(l.from, l.from)?, slot(l.to, l.to)?, slot(l.from, l.to)?]))
+                .collect::<Result<_, ModelError>>()?,
+            load: net.load.iter().map(|l| slot(l.bus, l.bus)).collect::<Result<_, _>>()?,
+        })
+    }
+
+    /// Assemble sum over branches of y_k e e^T, given each branch's admittance.
+    pub fn assemble(
+        &self,
+        ldl: &mut Ldl,
+        dg: impl Iterator<Item = C64>,
+        line: impl Iterator<Item = C64>,
+        load: impl Iterator<Item = C64>,
+    ) {
+        ldl.clear();
+        for (&s, y) in self.dg.iter().zip(dg) {
+            ldl.add(s, y);
+        }
+        for (s, y) in self.line.iter().zip(line) {
+            ldl.add(s[0], y);
+            ldl.add(s[1], y);
+            ldl.add(s[2], -y);
+        }
+        for (&s, y) in self.load.iter().zip(load) {
+            ldl.add(s, y);
+        }
+    }
+}
+
 /// Admittance of a series R-L branch at frequency omega.
 pub fn y_rl(r: f64, l: f64, omega: f64) -> C64 {
     C64::new(r, omega * l).inv()
@@ -214,6 +262,7 @@ pub fn y_rl(r: f64, l: f64, omega: f64) -> C64 {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PhasorNet {
     ldl: Ldl,
+    stamps: Stamps,
     /// (omega, load scales) of the current factorisation.
     key: Option<(f64, Vec<f64>)>,
     work: Vec<C64>,
@@ -229,33 +278,35 @@ pub struct PhasorFlow {
 }
 
 impl PhasorNet {
-    pub fn new(net: &Network) -> PhasorNet {
-        PhasorNet { ldl: net.analyse(), key: None, work: Vec::new(), rhs: vec![C64::ZERO; net.n_bus] }
+    pub fn new(net: &Network) -> Result<PhasorNet, ModelError> {
+        let ldl = net.analyse();
+        let stamps = Stamps::new(net, &ldl)?;
+        Ok(PhasorNet { ldl, stamps, key: None, work: Vec::new(), rhs: vec![C64::ZERO; net.n_bus] })
     }
 
     fn refactor(&mut self, net: &Network, omega: f64, scale: &[f64]) -> Result<(), ModelError> {
-        if let Some((w, s)) = &self.key {
+        if let Some((w, s)) = &mut self.key {
             if *w == omega && s.as_slice() == scale && self.ldl.is_factored() {
                 return Ok(());
             }
         }
-        self.ldl.clear();
-        for d in &net.dg {
-            self.ldl.stamp(d.bus, d.bus, y_rl(d.r, d.l, omega));
-        }
-        for l in &net.line {
-            let y = y_rl(l.r, l.l, omega);
-            self.ldl.stamp(l.from, l.from, y);
-            self.ldl.stamp(l.to, l.to, y);
-            self.ldl.stamp(l.from, l.to, -y);
-        }
-        for (l, &s) in net.load.iter().zip(scale) {
-            self.ldl.stamp(l.bus, l.bus, y_rl(l.r, l.l, omega).scale(s));
-        }
+        self.stamps.assemble(
+            &mut self.ldl,
+            net.dg.iter().map(|d| y_rl(d.r, d.l, omega)),
+            net.line.iter().map(|l| y_rl(l.r, l.l, omega)),
+            net.load.iter().zip(scale).map(|(l, &s)| y_rl(l.r, l.l, omega).scale(s)),
+        );
         self.ldl.factor().map_err(|b| {
             ModelError::new(format!("plant: the network admittance is singular at bus {} (omega = {omega} rad/s)", b + 1))
         })?;
-        self.key = Some((omega, scale.to_vec()));
+        match &mut self.key {
+            Some((w, s)) => {
+                *w = omega;
+                s.clear();
+                s.extend_from_slice(scale);
+            }
+            None => self.key = Some((omega, scale.to_vec())),
+        }
         Ok(())
     }
 

@@ -32,11 +32,11 @@ fn omega_com(net: &Network, inp: &Inputs<'_>, x: &[f64]) -> f64 {
 }
 
 impl Phasor {
-    pub fn from_operating_point(net: &Network, op: &OperatingPoint) -> Phasor {
+    pub fn from_operating_point(net: &Network, op: &OperatingPoint) -> Result<Phasor, ModelError> {
         let mut x = op.delta.clone();
         x.extend_from_slice(&op.p);
         x.extend_from_slice(&op.q);
-        Phasor { x, pn: PhasorNet::new(net), flow: PhasorFlow::default(), e_c: Vec::new(), rk: Rk4::default() }
+        Ok(Phasor { x, pn: PhasorNet::new(net)?, flow: PhasorFlow::default(), e_c: Vec::new(), rk: Rk4::default() })
     }
 
     /// Solve the network for state x; leaves the flow in `self.flow`.

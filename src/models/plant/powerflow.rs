@@ -102,7 +102,7 @@ fn norm_inf(v: &[f64]) -> f64 {
 pub fn solve(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64]) -> Result<OperatingPoint, ModelError> {
     let n = net.n_dg();
     let dim = 2 * n;
-    let mut pb = Problem { net, mode, v_n, scale, pn: PhasorNet::new(net), flow: PhasorFlow::default(), e_c: Vec::new() };
+    let mut pb = Problem { net, mode, v_n, scale, pn: PhasorNet::new(net)?, flow: PhasorFlow::default(), e_c: Vec::new() };
     // Flat start: all angles 0, E = v_n; then s from the total power drawn
     // at the flat start, which the DGs share by their droop.
     let mut x = vec![0.0; dim];

@@ -121,6 +121,9 @@ pub struct Ldl {
     l_val: Vec<C64>,
     d: Vec<C64>,
     factored: bool,
+    /// Scratch of the numeric factorisation, kept to avoid allocating per call.
+    #[serde(skip)]
+    scratch: (Vec<C64>, Vec<usize>, Vec<usize>, Vec<usize>),
 }
 
 const NONE: usize = usize::MAX;
@@ -197,6 +200,7 @@ impl Ldl {
             l_val: vec![C64::ZERO; nnz_l],
             d: vec![C64::ZERO; n],
             factored: false,
+            scratch: Default::default(),
         }
     }
 
@@ -214,28 +218,56 @@ impl Ldl {
         self.factored = false;
     }
 
+    /// Where entry (i, j) (and (j, i)) is stored, if it is in the pattern.
+    /// Assembly looks slots up once and adds through [`Ldl::add`], because a
+    /// lookup per stamp would cost more than the factorisation.
+    pub fn slot(&self, i: usize, j: usize) -> Option<usize> {
+        let key = (i.min(j), i.max(j));
+        self.entry_of.binary_search_by(|e| e.0.cmp(&key)).ok().map(|k| self.entry_of[k].1)
+    }
+
+    /// Add `v` to the entry stored at `slot` (from [`Ldl::slot`]).
+    pub fn add(&mut self, slot: usize, v: C64) {
+        self.a_val[slot] += v;
+        self.factored = false;
+    }
+
     /// Add `v` to entry (i, j) and, for i != j, to (j, i). The pair must
     /// have been declared to [`Ldl::analyse`].
     pub fn stamp(&mut self, i: usize, j: usize, v: C64) {
-        let key = (i.min(j), i.max(j));
-        if let Ok(k) = self.entry_of.binary_search_by(|e| e.0.cmp(&key)) {
-            let p = self.entry_of[k].1;
-            self.a_val[p] += v;
+        if let Some(p) = self.slot(i, j) {
+            self.add(p, v);
         } else {
             // A pattern mismatch is a bug in the caller's assembly, caught by the tests.
             debug_assert!(false, "entry ({i}, {j}) is not in the analysed pattern");
         }
-        self.factored = false;
     }
 
     /// Numeric factorisation (Davis' up-looking LDL numeric). Fails when a
     /// pivot vanishes (a floating network part).
     pub fn factor(&mut self) -> Result<(), usize> {
         let n = self.n;
-        let mut y = vec![C64::ZERO; n];
-        let mut flag = vec![NONE; n];
-        let mut pattern = vec![0usize; n];
-        let mut lnz = vec![0usize; n];
+        let (mut y, mut flag, mut pattern, mut lnz) = std::mem::take(&mut self.scratch);
+        y.clear();
+        y.resize(n, C64::ZERO);
+        flag.clear();
+        flag.resize(n, NONE);
+        pattern.resize(n, 0);
+        lnz.clear();
+        lnz.resize(n, 0);
+        let result = self.factor_with(&mut y, &mut flag, &mut pattern, &mut lnz);
+        self.scratch = (y, flag, pattern, lnz);
+        result
+    }
+
+    fn factor_with(
+        &mut self,
+        y: &mut [C64],
+        flag: &mut [usize],
+        pattern: &mut [usize],
+        lnz: &mut [usize],
+    ) -> Result<(), usize> {
+        let n = self.n;
         for k in 0..n {
             let mut top = n;
             flag[k] = k;

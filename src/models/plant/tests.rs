@@ -374,3 +374,4 @@ fn built_model_metadata() {
     let wn = steady_state_setpoints(&System::reference()).unwrap();
     assert_eq!(b.table.by_name("dg[3].omega_n").unwrap().start, Some(wn[2]));
 }
+

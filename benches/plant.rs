@@ -1,0 +1,92 @@
+//! Speed of the plant model, driven through `SimModel` without the FMI
+//! layer: `cargo bench --bench plant`. Prints figures; asserts nothing.
+//!
+//! Each run starts at the secondary equilibrium and steps load 1 by +20 %
+//! at t = 0, so the frequency moves and the network is refactored at every
+//! stage (a run at rest would reuse one factorisation and flatter the model).
+
+use mgfmu::fmu::{SimModel, Values, VariableTable, VecLog};
+use mgfmu::models::plant::{generated_system, Plant};
+use mgfmu::system::System;
+use std::time::Instant;
+
+struct Row {
+    label: String,
+    n_dg: usize,
+    buses: usize,
+    fill: usize,
+    build_s: f64,
+    init_s: f64,
+    sim_s: f64,
+    wall_s: f64,
+    steps: usize,
+}
+
+fn run(label: &str, system: &System, fidelity: f64, sim_s: f64, h: f64) -> Row {
+    let t0 = Instant::now();
+    let (mut plant, table): (Plant, VariableTable) = Plant::new(system).expect("build");
+    let build_s = t0.elapsed().as_secs_f64();
+    let mut values: Values = table.start_values();
+    let vr = |name: &str| table.by_name(name).expect(name).vr;
+    values.set(vr("fidelity"), fidelity);
+    let mut log = VecLog::default();
+    let t1 = Instant::now();
+    plant.initialize(&mut values, 0.0, &mut log).expect("initialize");
+    let init_s = t1.elapsed().as_secs_f64();
+    values.set(vr("load[1].scale"), 1.2);
+    let steps = (sim_s / h).round() as usize;
+    let t2 = Instant::now();
+    let mut t = 0.0;
+    for _ in 0..steps {
+        plant.do_step(&mut values, t, h, &mut log).expect("step");
+        t += h;
+    }
+    let wall_s = t2.elapsed().as_secs_f64();
+    let net = plant.network();
+    Row {
+        label: label.to_string(),
+        n_dg: net.n_dg(),
+        buses: net.n_bus,
+        fill: net.analyse().factor_nnz(),
+        build_s,
+        init_s,
+        sim_s,
+        wall_s,
+        steps,
+    }
+}
+
+fn main() {
+    let reference = System::reference();
+    let h = 1e-3;
+    let mut rows = vec![
+        run("reference, phasor", &reference, 1.0, 20.0, h),
+        run("reference, averaged dq (substep 5e-5 s)", &reference, 2.0, 5.0, h),
+    ];
+    for (n, sim) in [(16, 10.0), (64, 5.0), (256, 2.0), (1024, 1.0)] {
+        rows.push(run(&format!("generated, phasor"), &generated_system(n, 1), 1.0, sim, h));
+    }
+    for (n, sim) in [(16, 1.0), (64, 0.5)] {
+        rows.push(run(&format!("generated, averaged dq"), &generated_system(n, 1), 2.0, sim, h));
+    }
+    println!("plant benchmark, macro step {h} s (release build, one core)");
+    println!(
+        "{:<42} {:>5} {:>6} {:>7} {:>9} {:>9} {:>8} {:>11} {:>12}",
+        "case", "DGs", "buses", "L nnz", "build s", "init s", "sim s", "us/step", "sim s/wall s"
+    );
+    for r in &rows {
+        println!(
+            "{:<42} {:>5} {:>6} {:>7} {:>9.4} {:>9.4} {:>8.1} {:>11.2} {:>12.1}",
+            r.label,
+            r.n_dg,
+            r.buses,
+            r.fill,
+            r.build_s,
+            r.init_s,
+            r.sim_s,
+            r.wall_s / r.steps as f64 * 1e6,
+            r.sim_s / r.wall_s
+        );
+    }
+    println!("build = variable table + steady_state_setpoints (power flow); init = power flow of the inputs + state.");
+}
