@@ -24,6 +24,7 @@
 pub mod export;
 pub mod fmu;
 pub mod import_log;
+pub mod master;
 pub mod models;
 pub mod package;
 pub mod system;

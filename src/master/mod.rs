@@ -1,0 +1,177 @@
+//! The co-simulation master: runs FMI 2.0 Co-Simulation FMUs (ours and
+//! other tools') coupled by an SSP 1.0 system structure. The seams follow
+//! libcosim's:
+//!
+//! * [`loader`]: FMUs through the `fmi` crate, with safe unpacking, a
+//!   `Send` slave that keeps its FMU alive, checked slice lengths.
+//! * [`ssp`] / [`system`]: the SSP file, and the system checked against the
+//!   FMUs before anything runs.
+//! * [`algorithm`]: fixed macro step, Gauss-Seidel or Jacobi.
+//! * [`scenario`]: timed events from TOML; the paper's four cases built in.
+//! * [`observer`]: the CSV, written and flushed row by row.
+//! * [`plot`], [`summary`]: the paper's figures and the comparison table.
+//! * [`reference`]: the reference system written as an `.ssp`.
+//!
+//! [`run`] ties them together for `mgfmu run` and `mgfmu demo`.
+
+pub mod algorithm;
+pub mod loader;
+pub mod log;
+pub mod observer;
+pub mod plot;
+pub mod reference;
+pub mod scenario;
+pub mod ssp;
+pub mod summary;
+pub mod system;
+
+use algorithm::{Algorithm, Failure, Hooks, InitialInputs, RunStats, Settings, Simulation, TimedSet};
+use observer::Recorder;
+use scenario::Scenario;
+use std::path::{Path, PathBuf};
+use system::CheckedSystem;
+
+/// Everything `mgfmu run` can be told. `None` means: from the scenario,
+/// else from the SSP's DefaultExperiment.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+    /// Seconds between CSV rows; default every macro step.
+    pub output_interval: Option<f64>,
+    pub algorithm: Algorithm,
+    pub initial_inputs: InitialInputs,
+    /// `--outputs` patterns; empty = every output.
+    pub outputs: Vec<String>,
+    /// Where results.csv goes; None = no CSV (in memory only).
+    pub csv: Option<PathBuf>,
+    pub fmu_logging: bool,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum MasterError {
+    #[error(transparent)]
+    System(#[from] system::SystemError),
+    #[error(transparent)]
+    Scenario(#[from] scenario::ScenarioError),
+    #[error("scenario `{scenario}`, event at t = {time} s setting `{target}`: {message}")]
+    Event { scenario: String, time: f64, target: String, message: String },
+    #[error("{0}")]
+    Settings(String),
+    #[error(transparent)]
+    Observer(#[from] observer::ObserverError),
+    #[error("{failure}")]
+    Failed { failure: Failure, csv: Option<PathBuf> },
+}
+
+/// A finished run.
+pub struct Outcome {
+    pub recorder: Recorder,
+    pub stats: RunStats,
+    pub settings: Settings,
+    pub system_name: String,
+}
+
+/// Resolve the scenario's events against the system: the variable exists,
+/// may be set at that time, and is not a connected input (the next data
+/// exchange would overwrite it).
+pub fn resolve_events(system: &CheckedSystem, scenario: &Scenario, start: f64) -> Result<Vec<TimedSet>, MasterError> {
+    let mut out = Vec::new();
+    for e in &scenario.events {
+        let err = |message: String| MasterError::Event { scenario: scenario.name.clone(), time: e.time, target: e.set.clone(), message };
+        let (ci, var_name) = system.split_target(&e.set).ok_or_else(|| {
+            let names: Vec<&str> = system.components.iter().map(|c| c.name.as_str()).collect();
+            err(format!("no component of that name (components: {})", names.join(", ")))
+        })?;
+        let comp = &system.components[ci];
+        let var = comp
+            .fmu
+            .variable(var_name)
+            .ok_or_else(|| err(format!("component `{}` has no variable `{var_name}`{}", comp.name, system::suggest(&comp.fmu, var_name))))?;
+        let at_start = e.time <= start;
+        if at_start && !var.settable_before_init {
+            return Err(err(format!("`{}` ({}, {}) cannot be set before initialization", var.name, var.causality, var.variability)));
+        }
+        if !at_start && !var.settable_during_run() {
+            return Err(err(format!(
+                "`{}` is a {} {} variable; only inputs and tunable parameters can change during a run (set it at t <= {start} instead)",
+                var.name, var.variability, var.causality
+            )));
+        }
+        if let Some(c) = system.connections.iter().find(|c| c.to_component == ci && c.to.vr == var.vr) {
+            return Err(err(format!("`{}` is fed by the connection {}; an event would be overwritten", var.name, c.def)));
+        }
+        let value = e.value.as_f64();
+        if var.var_type == loader::VarType::Boolean && !matches!(e.value, scenario::EventValue::Bool(_)) && value != 0.0 && value != 1.0 {
+            return Err(err(format!("`{}` is Boolean; the value must be true or false", var.name)));
+        }
+        if matches!(var.var_type, loader::VarType::Integer | loader::VarType::Enumeration) && value != value.trunc() {
+            return Err(err(format!("`{}` is an Integer; {value} is not", var.name)));
+        }
+        out.push(TimedSet { time: e.time, component: ci, var: var.clone(), value, label: e.set.clone() });
+    }
+    Ok(out)
+}
+
+/// Start, stop, step and output spacing: flags, then scenario, then SSP.
+pub fn settings(system: &CheckedSystem, scenario: &Scenario, opts: &RunOptions) -> Result<Settings, MasterError> {
+    let ex = &system.experiment;
+    let sx = &scenario.experiment;
+    let start = opts.start.or(sx.start).or(ex.start).unwrap_or(0.0);
+    let stop = opts
+        .stop
+        .or(sx.stop)
+        .or(ex.stop)
+        .ok_or_else(|| MasterError::Settings("no stop time: give --stop, or a DefaultExperiment stopTime in the SSP".into()))?;
+    let step = opts.step.or(sx.step).or(ex.step).ok_or_else(|| {
+        MasterError::Settings("no macro step: give --step, or the osp:FixedStepAlgorithm baseStepSize annotation in the SSP".into())
+    })?;
+    if !(step.is_finite() && step > 0.0) {
+        return Err(MasterError::Settings(format!("the macro step {step} must be positive")));
+    }
+    if !(stop > start) {
+        return Err(MasterError::Settings(format!("stop time {stop} s is not after start time {start} s")));
+    }
+    let output_every = match opts.output_interval.or(sx.output_interval) {
+        None => 1,
+        Some(dt) => {
+            let k = (dt / step).round();
+            if !(k >= 1.0) || ((k * step - dt).abs() > 1e-9 * dt.abs().max(step)) {
+                return Err(MasterError::Settings(format!("the output interval {dt} s is not a whole multiple of the step {step} s")));
+            }
+            k as usize
+        }
+    };
+    Ok(Settings {
+        start,
+        stop,
+        step,
+        algorithm: opts.algorithm,
+        initial_inputs: opts.initial_inputs,
+        output_every,
+        fmu_logging: opts.fmu_logging,
+    })
+}
+
+/// Load, check and run a system, writing rows as they complete.
+pub fn run(system_path: &Path, scenario: &Scenario, opts: &RunOptions, hooks: &mut dyn Hooks) -> Result<Outcome, MasterError> {
+    let system = system::load(system_path)?;
+    run_checked(&system, scenario, opts, hooks)
+}
+
+pub fn run_checked(system: &CheckedSystem, scenario: &Scenario, opts: &RunOptions, hooks: &mut dyn Hooks) -> Result<Outcome, MasterError> {
+    let settings = settings(system, scenario, opts)?;
+    let events = resolve_events(system, scenario, settings.start)?;
+    let columns = observer::select_columns(system, &opts.outputs)?;
+    let mut recorder = Recorder::new(columns.iter().map(|c| c.name.clone()).collect(), opts.csv.as_deref(), true)?;
+    let failed = |error: algorithm::RunError, at: f64, rows: usize| MasterError::Failed {
+        failure: Failure { error, stopped_at: at, rows },
+        csv: opts.csv.clone(),
+    };
+    let mut sim = Simulation::new(system, settings.clone(), events, &columns).map_err(|e| failed(e, settings.start, 0))?;
+    sim.initialize(&mut recorder, hooks).map_err(|e| failed(e, settings.start, recorder.rows()))?;
+    let stats = sim.run(&mut recorder, hooks).map_err(|failure| MasterError::Failed { failure, csv: opts.csv.clone() })?;
+    drop(sim);
+    Ok(Outcome { recorder, stats, settings, system_name: system.name.clone() })
+}

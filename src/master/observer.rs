@@ -1,0 +1,262 @@
+//! Results: which variables are recorded, and the CSV they go to.
+//!
+//! Columns are `time` and then `instance.variable`, the names FMPy's
+//! `simulate_ssp` gives its result fields (component name, a dot, the FMU
+//! variable name as in modelDescription.xml, e.g. `plant.dg[1].omega`).
+//! By default every output of every component is recorded; `--outputs`
+//! patterns select instead (`*` matches any run of characters, `?` one
+//! character, everything else, brackets included, is literal; a pattern
+//! without a dot matches the variable name in every component).
+//!
+//! Each row is written and flushed as soon as its communication point is
+//! complete, so a run that fails loses no completed row. Numbers are
+//! written in Rust's shortest round-trip form, so the CSV holds the FMUs'
+//! values exactly.
+
+use super::loader::VarInfo;
+use super::system::CheckedSystem;
+use fmi::fmi2::schema::Causality;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// One recorded column.
+#[derive(Debug, Clone)]
+pub struct Column {
+    pub component: usize,
+    pub var: VarInfo,
+    /// `instance.variable`.
+    pub name: String,
+}
+
+/// `*` and `?` wildcards; brackets are literal (FMI names are full of them).
+pub fn glob_match(pattern: &str, text: &str) -> bool {
+    let p: Vec<char> = pattern.chars().collect();
+    let t: Vec<char> = text.chars().collect();
+    let (mut pi, mut ti) = (0, 0);
+    let (mut star, mut mark) = (None, 0);
+    while ti < t.len() {
+        if pi < p.len() && (p[pi] == '?' || p[pi] == t[ti]) {
+            pi += 1;
+            ti += 1;
+        } else if pi < p.len() && p[pi] == '*' {
+            star = Some(pi);
+            mark = ti;
+            pi += 1;
+        } else if let Some(s) = star {
+            pi = s + 1;
+            mark += 1;
+            ti = mark;
+        } else {
+            return false;
+        }
+    }
+    while pi < p.len() && p[pi] == '*' {
+        pi += 1;
+    }
+    pi == p.len()
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ObserverError {
+    #[error("--outputs pattern `{0}` matches no variable")]
+    NoMatch(String),
+    #[error("cannot write {path}: {source}")]
+    Io { path: String, source: std::io::Error },
+}
+
+/// The columns to record: all outputs, or the variables matching any
+/// pattern (any causality, so parameters and locals can be recorded too).
+pub fn select_columns(system: &CheckedSystem, patterns: &[String]) -> Result<Vec<Column>, ObserverError> {
+    let mut cols = Vec::new();
+    let mut used = vec![false; patterns.len()];
+    for (ci, c) in system.components.iter().enumerate() {
+        for v in c.fmu.variables() {
+            if matches!(v.var_type, super::loader::VarType::String) {
+                continue;
+            }
+            let full = format!("{}.{}", c.name, v.name);
+            let take = if patterns.is_empty() {
+                v.causality == Causality::Output
+            } else {
+                let mut any = false;
+                for (k, p) in patterns.iter().enumerate() {
+                    let hit = if p.contains('.') { glob_match(p, &full) || glob_match(p, &v.name) } else { glob_match(p, &v.name) };
+                    if hit {
+                        used[k] = true;
+                        any = true;
+                    }
+                }
+                any
+            };
+            if take {
+                cols.push(Column { component: ci, var: v.clone(), name: full });
+            }
+        }
+    }
+    if let Some(k) = used.iter().position(|u| !u) {
+        return Err(ObserverError::NoMatch(patterns[k].clone()));
+    }
+    Ok(cols)
+}
+
+/// Rows in memory (for plots and the summary) and on disk.
+pub struct Recorder {
+    pub names: Vec<String>,
+    pub time: Vec<f64>,
+    /// One vector per column, aligned with `time`.
+    pub data: Vec<Vec<f64>>,
+    csv: Option<(PathBuf, std::io::BufWriter<std::fs::File>)>,
+    keep_in_memory: bool,
+}
+
+fn fmt_num(x: f64) -> String {
+    if x.is_finite() && x == x.trunc() && x.abs() < 1e15 {
+        format!("{}", x as i64)
+    } else {
+        format!("{x:?}")
+    }
+}
+
+impl Recorder {
+    pub fn new(names: Vec<String>, csv: Option<&Path>, keep_in_memory: bool) -> Result<Recorder, ObserverError> {
+        let csv = match csv {
+            None => None,
+            Some(path) => {
+                let io = |source| ObserverError::Io { path: path.display().to_string(), source };
+                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir).map_err(io)?;
+                }
+                let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+                let header: Vec<String> = std::iter::once("time".to_string()).chain(names.iter().map(|n| csv_field(n))).collect();
+                writeln!(w, "{}", header.join(",")).and_then(|_| w.flush()).map_err(io)?;
+                Some((path.to_path_buf(), w))
+            }
+        };
+        let n = names.len();
+        Ok(Recorder { names, time: Vec::new(), data: vec![Vec::new(); n], csv, keep_in_memory })
+    }
+
+    /// Append one row and flush it to disk.
+    pub fn push(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError> {
+        if let Some((path, w)) = &mut self.csv {
+            let mut line = format!("{t:?}");
+            for &v in values {
+                line.push(',');
+                line.push_str(&fmt_num(v));
+            }
+            line.push('\n');
+            w.write_all(line.as_bytes())
+                .and_then(|_| w.flush())
+                .map_err(|source| ObserverError::Io { path: path.display().to_string(), source })?;
+        }
+        if self.keep_in_memory {
+            self.time.push(t);
+            for (col, &v) in self.data.iter_mut().zip(values) {
+                col.push(v);
+            }
+        }
+        Ok(())
+    }
+
+    pub fn rows(&self) -> usize {
+        self.time.len()
+    }
+
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.names.iter().position(|n| n == name).map(|i| self.data[i].as_slice())
+    }
+
+    /// Columns whose names match a glob pattern, in column order.
+    pub fn matching(&self, pattern: &str) -> Vec<(&str, &[f64])> {
+        self.names
+            .iter()
+            .zip(&self.data)
+            .filter(|(n, _)| glob_match(pattern, n))
+            .map(|(n, d)| (n.as_str(), d.as_slice()))
+            .collect()
+    }
+}
+
+fn csv_field(s: &str) -> String {
+    // FMI names may contain commas (`rx[1,4].omega`): quote them (RFC 4180).
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Read a CSV written by [`Recorder`] (for `mgfmu plot` and tests).
+pub fn read_csv(path: &Path) -> Result<Recorder, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let header = lines.next().ok_or_else(|| format!("{} is empty", path.display()))?;
+    let fields = split_csv(header);
+    if fields.first().map(String::as_str) != Some("time") {
+        return Err(format!("{}: the first column is not `time`", path.display()));
+    }
+    let names: Vec<String> = fields[1..].to_vec();
+    let mut rec = Recorder::new(names, None, true).map_err(|e| e.to_string())?;
+    for (k, line) in lines.enumerate() {
+        let vals: Result<Vec<f64>, _> = line.split(',').map(|x| x.trim().parse::<f64>()).collect();
+        let vals = vals.map_err(|e| format!("{} line {}: {e}", path.display(), k + 2))?;
+        if vals.len() != rec.names.len() + 1 {
+            return Err(format!("{} line {}: {} fields, expected {}", path.display(), k + 2, vals.len(), rec.names.len() + 1));
+        }
+        rec.push(vals[0], &vals[1..]).map_err(|e| e.to_string())?;
+    }
+    Ok(rec)
+}
+
+fn split_csv(line: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                cur.push('"');
+                chars.next();
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => out.push(std::mem::take(&mut cur)),
+            (c, _) => cur.push(c),
+        }
+    }
+    out.push(cur);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn globs_treat_brackets_literally() {
+        assert!(glob_match("plant.dg[*].omega", "plant.dg[1].omega"));
+        assert!(glob_match("rx[1,4].*", "rx[1,4].omega"));
+        assert!(!glob_match("rx[1,4].*", "rx[1,2].omega"));
+        assert!(glob_match("*", "anything"));
+        assert!(glob_match("dg[?].P", "dg[3].P"));
+        assert!(!glob_match("dg[?].P", "dg[3].Q"));
+        assert!(glob_match("a*b*c", "aXXbYYc"));
+        assert!(!glob_match("a*b*c", "aXXbYY"));
+    }
+
+    #[test]
+    fn csv_round_trips_exactly_and_quotes_commas() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("r.csv");
+        let mut r = Recorder::new(vec!["a.rx[1,4].omega".into(), "a.y".into()], Some(&path), true).unwrap();
+        r.push(0.0, &[314.0, 0.1 + 0.2]).unwrap();
+        r.push(1e-3, &[-1.25e-12, 3.0]).unwrap();
+        // Flushed: readable before the recorder is dropped.
+        let back = read_csv(&path).unwrap();
+        assert_eq!(back.names, r.names);
+        assert_eq!(back.time, r.time);
+        assert_eq!(back.data, r.data);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.starts_with("time,\"a.rx[1,4].omega\",a.y\n"), "{text}");
+    }
+}

@@ -1,0 +1,178 @@
+//! Scenarios: timed events that set an input or a parameter of a component
+//! (a load step, the start of an attack, switching the auxiliary layer),
+//! plus optional experiment settings and the paper's figures to compare
+//! against. TOML, read with serde:
+//!
+//! ```toml
+//! name = "case3-load-steps"
+//! description = "..."
+//! [experiment]            # every field optional; flags override
+//! stop = 90.0
+//! step = 1e-3
+//! output_interval = 0.01  # seconds between CSV rows (default: every step)
+//! [[event]]
+//! time = 30.0             # s; events at or before the start time are start values
+//! set = "plant.load[2].scale"
+//! value = 1.5             # number or true/false
+//! note = "L2 +50 %"
+//! [[paper]]               # see summary.rs
+//! ...
+//! ```
+//!
+//! The paper's four case studies ship under `scenarios/` and are embedded,
+//! so `--scenario case2-aux` works from any folder.
+
+use super::summary::PaperCheck;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentOverride {
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+    pub output_interval: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum EventValue {
+    Bool(bool),
+    Int(i64),
+    Real(f64),
+}
+
+impl EventValue {
+    pub fn as_f64(&self) -> f64 {
+        match *self {
+            EventValue::Bool(b) => f64::from(u8::from(b)),
+            EventValue::Int(i) => i as f64,
+            EventValue::Real(x) => x,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Event {
+    pub time: f64,
+    /// `component.variable`, e.g. `plant.load[2].scale`.
+    pub set: String,
+    pub value: EventValue,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub note: String,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    #[serde(default)]
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    #[serde(default)]
+    pub experiment: ExperimentOverride,
+    #[serde(default, rename = "event")]
+    pub events: Vec<Event>,
+    #[serde(default, rename = "paper")]
+    pub paper: Vec<PaperCheck>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("cannot read scenario {path}: {source}")]
+    Read { path: String, source: std::io::Error },
+    #[error("scenario {path}: {message}")]
+    Parse { path: String, message: String },
+    #[error("no scenario file `{name}` and no built-in scenario of that name (built in: {known})")]
+    Unknown { name: String, known: String },
+}
+
+/// The paper's case studies, as shipped under `scenarios/`.
+pub const BUILT_IN: [(&str, &str); 4] = [
+    ("case1-no-aux", include_str!("../../scenarios/case1-no-aux.toml")),
+    ("case2-aux", include_str!("../../scenarios/case2-aux.toml")),
+    ("case3-load-steps", include_str!("../../scenarios/case3-load-steps.toml")),
+    ("case4-detection", include_str!("../../scenarios/case4-detection.toml")),
+];
+
+impl Scenario {
+    pub fn from_toml(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        let mut s: Scenario =
+            toml::from_str(text).map_err(|e| ScenarioError::Parse { path: origin.to_string(), message: e.to_string() })?;
+        for (k, e) in s.events.iter().enumerate() {
+            if !e.time.is_finite() {
+                return Err(ScenarioError::Parse { path: origin.into(), message: format!("event {} (`{}`): time {} is not finite", k + 1, e.set, e.time) });
+            }
+        }
+        // Stable: events at the same time keep their file order.
+        s.events.sort_by(|a, b| a.time.total_cmp(&b.time));
+        Ok(s)
+    }
+
+    pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read { path: path.display().to_string(), source })?;
+        let mut s = Self::from_toml(&text, &path.display().to_string())?;
+        if s.name.is_empty() {
+            s.name = path.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        }
+        Ok(s)
+    }
+
+    pub fn built_in(name: &str) -> Option<Scenario> {
+        BUILT_IN.iter().find(|(n, _)| *n == name).map(|(n, text)| {
+            // The embedded files are parsed by a unit test.
+            let mut s = Self::from_toml(text, &format!("scenarios/{n}.toml")).unwrap_or_default();
+            if s.name.is_empty() {
+                s.name = n.to_string();
+            }
+            s
+        })
+    }
+
+    /// A path to a TOML file if it exists, else a built-in name.
+    pub fn find(name_or_path: &str) -> Result<Scenario, ScenarioError> {
+        let p = Path::new(name_or_path);
+        if p.is_file() {
+            return Self::from_file(p);
+        }
+        let stem = name_or_path.strip_suffix(".toml").unwrap_or(name_or_path);
+        let stem = stem.rsplit('/').next().unwrap_or(stem);
+        Self::built_in(stem).ok_or_else(|| ScenarioError::Unknown {
+            name: name_or_path.to_string(),
+            known: BUILT_IN.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn built_in_scenarios_parse() {
+        for (name, text) in BUILT_IN {
+            let s = Scenario::from_toml(text, name).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert!(!s.events.is_empty(), "{name} has no events");
+            assert!(s.experiment.stop.is_some(), "{name} has no stop time");
+            assert!(!s.paper.is_empty(), "{name} states none of the paper's figures");
+        }
+    }
+
+    #[test]
+    fn events_sort_and_values_parse() {
+        let s = Scenario::from_toml(
+            "[[event]]\ntime = 2.0\nset = \"a.x\"\nvalue = true\n[[event]]\ntime = 1.0\nset = \"a.y\"\nvalue = 3\n[[event]]\ntime = 1.0\nset = \"a.z\"\nvalue = 0.5\n",
+            "t",
+        )
+        .unwrap();
+        let sets: Vec<&str> = s.events.iter().map(|e| e.set.as_str()).collect();
+        assert_eq!(sets, ["a.y", "a.z", "a.x"]);
+        assert_eq!(s.events[0].value, EventValue::Int(3));
+        assert_eq!(s.events[2].value.as_f64(), 1.0);
+        let e = Scenario::from_toml("[[event]]\ntime = 1.0\nset = \"a.x\"\nvalu = 1\n", "bad.toml").unwrap_err().to_string();
+        assert!(e.contains("bad.toml") && e.contains("valu"), "{e}");
+        assert!(Scenario::find("no-such-case").unwrap_err().to_string().contains("case2-aux"));
+    }
+}

@@ -1,0 +1,692 @@
+//! SSP 1.0 system structure: reading `SystemStructure.ssd` (from a `.ssp`
+//! zip or a folder) with quick-xml, and writing one.
+//!
+//! Supported: one flat system of FMU components; connectors with an
+//! optional type; connections between component connectors; parameter
+//! bindings on components and on the system, inline (`ssd:ParameterValues`
+//! holding an `ssv:ParameterSet`) or from an `.ssv` file in the package;
+//! `ssd:DefaultExperiment` start and stop time, and the macro step from the
+//! Open Simulation Platform annotation that libcosim reads
+//! (`com.opensimulationplatform` / `osp:FixedStepAlgorithm baseStepSize`).
+//! Anything else the master would silently get wrong (nested systems,
+//! connections to the system boundary, parameter mappings, signal
+//! dictionaries, transformations on connections) is rejected with an error
+//! that says where it is.
+
+use super::loader::{safe_entry_path, unpack_zip, VarType};
+use quick_xml::events::Event;
+use quick_xml::name::ResolveResult;
+use quick_xml::NsReader;
+use std::path::{Path, PathBuf};
+
+pub const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
+pub const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
+pub const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+pub const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+pub const OSP_ANNOTATION: &str = "com.opensimulationplatform";
+pub const SSD_FILE: &str = "SystemStructure.ssd";
+
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {message}")]
+pub struct SspError {
+    pub file: String,
+    pub message: String,
+}
+
+/// A parameter value as written in an `ssv:ParameterSet`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamValue {
+    Real(f64),
+    Integer(i64),
+    Boolean(bool),
+    String(String),
+}
+
+impl ParamValue {
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            ParamValue::Real(_) => "Real",
+            ParamValue::Integer(_) => "Integer",
+            ParamValue::Boolean(_) => "Boolean",
+            ParamValue::String(_) => "String",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameter {
+    /// Variable name inside the component (prefix already stripped).
+    pub name: String,
+    pub value: ParamValue,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Connector {
+    pub name: String,
+    /// input, output, inout, parameter, calculatedParameter.
+    pub kind: String,
+    pub var_type: Option<VarType>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComponentDef {
+    pub name: String,
+    /// The FMU, relative to the SSP root.
+    pub source: String,
+    pub connectors: Vec<Connector>,
+    pub parameters: Vec<Parameter>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConnectionDef {
+    pub start_element: String,
+    pub start_connector: String,
+    pub end_element: String,
+    pub end_connector: String,
+}
+
+impl std::fmt::Display for ConnectionDef {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{} -> {}.{}", self.start_element, self.start_connector, self.end_element, self.end_connector)
+    }
+}
+
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Experiment {
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+}
+
+/// The parsed system structure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ssd {
+    pub name: String,
+    pub system_name: String,
+    pub components: Vec<ComponentDef>,
+    pub connections: Vec<ConnectionDef>,
+    pub experiment: Experiment,
+}
+
+/// Where an SSP lives: a folder, or a `.ssp` unpacked into a temporary
+/// folder (removed on drop).
+pub struct SspPackage {
+    pub origin: PathBuf,
+    pub root: PathBuf,
+    _unpacked: Option<tempfile::TempDir>,
+    pub ssd: Ssd,
+}
+
+impl SspPackage {
+    /// Open a `.ssp` archive, a folder holding `SystemStructure.ssd`, or a
+    /// `.ssd` file directly (its folder is the root).
+    pub fn open(path: &Path) -> Result<SspPackage, SspError> {
+        let shown = path.display().to_string();
+        let err = |message: String| SspError { file: shown.clone(), message };
+        let (root, unpacked) = if path.is_dir() {
+            (path.to_path_buf(), None)
+        } else if path.is_file() && path.extension().is_some_and(|e| e == "ssd") {
+            (path.parent().map(Path::to_path_buf).unwrap_or_default(), None)
+        } else if path.is_file() {
+            let dir = tempfile::Builder::new()
+                .prefix("mgfmu-ssp-")
+                .tempdir()
+                .map_err(|e| err(format!("cannot create a temporary folder: {e}")))?;
+            unpack_zip(path, dir.path()).map_err(|e| err(e.to_string()))?;
+            (dir.path().to_path_buf(), Some(dir))
+        } else {
+            return Err(err("no such file or folder".into()));
+        };
+        let ssd_path = if path.is_file() && path.extension().is_some_and(|e| e == "ssd") {
+            path.to_path_buf()
+        } else {
+            root.join(SSD_FILE)
+        };
+        let text = std::fs::read_to_string(&ssd_path)
+            .map_err(|e| err(format!("cannot read {SSD_FILE}: {e}")))?;
+        let in_zip = unpacked.is_some();
+        let ssd = parse_ssd(&text, &format!("{shown}:{SSD_FILE}"), &|source: &str| {
+            read_package_file(&root, source, in_zip)
+        })?;
+        Ok(SspPackage { origin: path.to_path_buf(), root, _unpacked: unpacked, ssd })
+    }
+
+    /// The path of a component's FMU. Inside a `.ssp` the source must stay
+    /// inside the package; a folder system may point anywhere relative.
+    pub fn resolve(&self, source: &str) -> Result<PathBuf, String> {
+        resolve_source(&self.root, source, self._unpacked.is_some())
+    }
+}
+
+fn resolve_source(root: &Path, source: &str, in_zip: bool) -> Result<PathBuf, String> {
+    let rel = source.strip_prefix("./").unwrap_or(source);
+    if let Some(abs) = rel.strip_prefix("file://") {
+        if in_zip {
+            return Err(format!("source `{source}` points outside the .ssp package"));
+        }
+        return Ok(PathBuf::from(abs));
+    }
+    if rel.contains("://") {
+        return Err(format!("source `{source}`: only files in the package are supported"));
+    }
+    if in_zip {
+        let p = safe_entry_path(rel).map_err(|why| format!("source `{source}` {why}"))?;
+        Ok(root.join(p))
+    } else {
+        Ok(root.join(rel))
+    }
+}
+
+fn read_package_file(root: &Path, source: &str, in_zip: bool) -> Result<String, String> {
+    let path = resolve_source(root, source, in_zip)?;
+    std::fs::read_to_string(&path).map_err(|e| format!("cannot read `{source}`: {e}"))
+}
+
+// ---------------------------------------------------------------- parsing
+
+/// A minimal element tree with resolved namespaces.
+#[derive(Debug, Clone)]
+struct Node {
+    ns: String,
+    local: String,
+    attrs: Vec<(String, String)>,
+    children: Vec<Node>,
+    /// Byte offset of the start tag, for messages.
+    pos: u64,
+}
+
+impl Node {
+    fn attr(&self, name: &str) -> Option<&str> {
+        self.attrs.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
+    }
+    fn children<'a>(&'a self, ns: &'a str, local: &'a str) -> impl Iterator<Item = &'a Node> + 'a {
+        self.children.iter().filter(move |c| c.ns == ns && c.local == local)
+    }
+    fn child(&self, ns: &str, local: &str) -> Option<&Node> {
+        self.children.iter().find(|c| c.ns == ns && c.local == local)
+    }
+}
+
+fn line_of(text: &str, pos: u64) -> usize {
+    let end = (pos as usize).min(text.len());
+    text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+}
+
+fn parse_tree(text: &str, file: &str) -> Result<Node, SspError> {
+    let err = |message: String| SspError { file: file.to_string(), message };
+    let mut reader = NsReader::from_str(text);
+    let mut stack: Vec<Node> = Vec::new();
+    let mut root: Option<Node> = None;
+    loop {
+        let pos = reader.buffer_position();
+        let read = reader.read_resolved_event();
+        let (resolved, event) = match read {
+            Ok(x) => x,
+            Err(e) => {
+                let msg = e.to_string();
+                return Err(err(format!("line {}: malformed XML: {msg}", line_of(text, reader.error_position()))));
+            }
+        };
+        let ns = match &resolved {
+            ResolveResult::Bound(n) => <_ as AsRef<str>>::as_ref(&n).to_string(),
+            ResolveResult::Unbound => String::new(),
+            ResolveResult::Unknown(p) => {
+                return Err(err(format!("line {}: undeclared namespace prefix `{p}`", line_of(text, pos))))
+            }
+        };
+        match event {
+            Event::Start(ref e) | Event::Empty(ref e) => {
+                let mut attrs = Vec::new();
+                for a in e.attributes() {
+                    let a = a.map_err(|e| err(format!("line {}: bad attribute: {e}", line_of(text, pos))))?;
+                    let key = a.key;
+                    if key.as_namespace_binding().is_some() {
+                        continue;
+                    }
+                    let local = <_ as AsRef<str>>::as_ref(&key.local_name()).to_string();
+                    let value = a
+                        .normalized_value(quick_xml::XmlVersion::Implicit1_0)
+                        .map_err(|e| err(format!("line {}: attribute `{local}`: {e}", line_of(text, pos))))?
+                        .into_owned();
+                    attrs.push((local, value));
+                }
+                let node = Node {
+                    ns,
+                    local: <_ as AsRef<str>>::as_ref(&e.local_name()).to_string(),
+                    attrs,
+                    children: Vec::new(),
+                    pos,
+                };
+                if matches!(event, Event::Start(_)) {
+                    stack.push(node);
+                } else if let Some(parent) = stack.last_mut() {
+                    parent.children.push(node);
+                } else {
+                    root = Some(node);
+                }
+            }
+            Event::End(_) => {
+                let node = stack.pop().ok_or_else(|| err("unbalanced end tag".into()))?;
+                if let Some(parent) = stack.last_mut() {
+                    parent.children.push(node);
+                } else {
+                    root = Some(node);
+                }
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    root.ok_or_else(|| err("empty document".into()))
+}
+
+fn parse_f64(node: &Node, attr: &str, text: &str, file: &str) -> Result<Option<f64>, SspError> {
+    match node.attr(attr) {
+        None => Ok(None),
+        Some(v) => v.trim().parse::<f64>().map(Some).map_err(|_| SspError {
+            file: file.to_string(),
+            message: format!("line {}: {attr} = `{v}` is not a number", line_of(text, node.pos)),
+        }),
+    }
+}
+
+fn connector_type(node: &Node) -> Option<VarType> {
+    node.children.iter().filter(|c| c.ns == NS_SSC).find_map(|c| match c.local.as_str() {
+        "Real" => Some(VarType::Real),
+        "Integer" => Some(VarType::Integer),
+        "Boolean" => Some(VarType::Boolean),
+        "String" => Some(VarType::String),
+        "Enumeration" => Some(VarType::Enumeration),
+        _ => None,
+    })
+}
+
+fn parse_parameter_set(set: &Node, text: &str, file: &str) -> Result<Vec<Parameter>, SspError> {
+    let err = |node: &Node, message: String| SspError { file: file.to_string(), message: format!("line {}: {message}", line_of(text, node.pos)) };
+    let mut out = Vec::new();
+    for params in set.children(NS_SSV, "Parameters") {
+        for p in params.children(NS_SSV, "Parameter") {
+            let name = p.attr("name").ok_or_else(|| err(p, "ssv:Parameter without a name".into()))?.to_string();
+            let typed = p
+                .children
+                .iter()
+                .find(|c| c.ns == NS_SSV)
+                .ok_or_else(|| err(p, format!("parameter `{name}` has no value element")))?;
+            let raw = typed.attr("value").ok_or_else(|| err(typed, format!("parameter `{name}` has no value")))?;
+            let bad = |what: &str| err(typed, format!("parameter `{name}`: `{raw}` is not a valid {what}"));
+            let value = match typed.local.as_str() {
+                "Real" => ParamValue::Real(raw.trim().parse().map_err(|_| bad("Real"))?),
+                "Integer" | "Enumeration" => ParamValue::Integer(raw.trim().parse().map_err(|_| bad("Integer"))?),
+                "Boolean" => ParamValue::Boolean(match raw.trim() {
+                    "true" | "1" => true,
+                    "false" | "0" => false,
+                    _ => return Err(bad("Boolean")),
+                }),
+                "String" => ParamValue::String(raw.to_string()),
+                other => return Err(err(typed, format!("parameter `{name}`: unsupported value type ssv:{other}"))),
+            };
+            out.push(Parameter { name, value });
+        }
+    }
+    Ok(out)
+}
+
+/// The parameters of an element's `ssd:ParameterBindings`, prefixes stripped.
+fn parse_bindings(
+    element: &Node,
+    text: &str,
+    file: &str,
+    read: &dyn Fn(&str) -> Result<String, String>,
+) -> Result<Vec<Parameter>, SspError> {
+    let err = |node: &Node, message: String| SspError { file: file.to_string(), message: format!("line {}: {message}", line_of(text, node.pos)) };
+    let mut out = Vec::new();
+    let Some(bindings) = element.child(NS_SSD, "ParameterBindings") else { return Ok(out) };
+    for b in bindings.children(NS_SSD, "ParameterBinding") {
+        if b.child(NS_SSD, "ParameterMapping").is_some() {
+            return Err(err(b, "parameter mappings (ssd:ParameterMapping) are not supported".into()));
+        }
+        let mut params = Vec::new();
+        if let Some(source) = b.attr("source") {
+            let ssv_text = read(source).map_err(|m| err(b, m))?;
+            let ssv_file = format!("{file} -> {source}");
+            let root = parse_tree(&ssv_text, &ssv_file)?;
+            if !(root.ns == NS_SSV && root.local == "ParameterSet") {
+                return Err(err(b, format!("`{source}` is not an ssv:ParameterSet")));
+            }
+            params.extend(parse_parameter_set(&root, &ssv_text, &ssv_file)?);
+        }
+        if let Some(values) = b.child(NS_SSD, "ParameterValues") {
+            for set in values.children(NS_SSV, "ParameterSet") {
+                params.extend(parse_parameter_set(set, text, file)?);
+            }
+        }
+        let prefix = b.attr("prefix").unwrap_or("");
+        for p in params {
+            match p.name.strip_prefix(prefix) {
+                Some(rest) => out.push(Parameter { name: rest.to_string(), value: p.value }),
+                None => {
+                    return Err(err(b, format!("parameter `{}` does not start with the binding's prefix `{prefix}`", p.name)))
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn parse_connectors(element: &Node, text: &str, file: &str) -> Result<Vec<Connector>, SspError> {
+    let mut out = Vec::new();
+    if let Some(cs) = element.child(NS_SSD, "Connectors") {
+        for c in cs.children(NS_SSD, "Connector") {
+            let missing = |what: &str| SspError {
+                file: file.to_string(),
+                message: format!("line {}: ssd:Connector without {what}", line_of(text, c.pos)),
+            };
+            out.push(Connector {
+                name: c.attr("name").ok_or_else(|| missing("a name"))?.to_string(),
+                kind: c.attr("kind").ok_or_else(|| missing("a kind"))?.to_string(),
+                var_type: connector_type(c),
+            });
+        }
+    }
+    Ok(out)
+}
+
+fn parse_experiment(de: &Node, text: &str, file: &str) -> Result<Experiment, SspError> {
+    let mut ex = Experiment {
+        start: parse_f64(de, "startTime", text, file)?,
+        stop: parse_f64(de, "stopTime", text, file)?,
+        step: None,
+    };
+    for anns in de.children(NS_SSD, "Annotations") {
+        for ann in anns.children(NS_SSC, "Annotation") {
+            if ann.attr("type") != Some(OSP_ANNOTATION) {
+                continue;
+            }
+            for alg in ann.children(NS_OSP, "Algorithm") {
+                if let Some(fixed) = alg.child(NS_OSP, "FixedStepAlgorithm") {
+                    ex.step = parse_f64(fixed, "baseStepSize", text, file)?;
+                }
+            }
+        }
+    }
+    Ok(ex)
+}
+
+/// Parse the text of a `SystemStructure.ssd`. `read` reads other files of
+/// the package (referenced `.ssv` parameter sets).
+pub fn parse_ssd(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, String>) -> Result<Ssd, SspError> {
+    let root = parse_tree(text, file)?;
+    let at = |node: &Node, message: String| SspError { file: file.to_string(), message: format!("line {}: {message}", line_of(text, node.pos)) };
+    if !(root.ns == NS_SSD && root.local == "SystemStructureDescription") {
+        return Err(at(&root, format!(
+            "the root element is `{}` in namespace `{}`, not ssd:SystemStructureDescription ({NS_SSD})",
+            root.local, root.ns
+        )));
+    }
+    match root.attr("version") {
+        Some(v) if v.starts_with("1.") => {}
+        Some(v) => return Err(at(&root, format!("SSP version {v} is not supported (1.x is)"))),
+        None => return Err(at(&root, "the version attribute is missing".into())),
+    }
+    let name = root.attr("name").unwrap_or("").to_string();
+    let system = root.child(NS_SSD, "System").ok_or_else(|| at(&root, "no ssd:System element".into()))?;
+    if system.child(NS_SSD, "SignalDictionaries").is_some() {
+        return Err(at(system, "signal dictionaries are not supported".into()));
+    }
+    let system_name = system.attr("name").unwrap_or("").to_string();
+    let mut components = Vec::new();
+    if let Some(elements) = system.child(NS_SSD, "Elements") {
+        for e in &elements.children {
+            match (e.ns.as_str(), e.local.as_str()) {
+                (NS_SSD, "Component") => {
+                    let cname = e.attr("name").ok_or_else(|| at(e, "ssd:Component without a name".into()))?;
+                    let source = e.attr("source").ok_or_else(|| at(e, format!("component `{cname}` has no source")))?;
+                    if let Some(t) = e.attr("type") {
+                        if t != "application/x-fmu-sharedlibrary" {
+                            return Err(at(e, format!("component `{cname}` has type `{t}`; only FMUs are supported")));
+                        }
+                    }
+                    if components.iter().any(|c: &ComponentDef| c.name == cname) {
+                        return Err(at(e, format!("two components are named `{cname}`")));
+                    }
+                    components.push(ComponentDef {
+                        name: cname.to_string(),
+                        source: source.to_string(),
+                        connectors: parse_connectors(e, text, file)?,
+                        parameters: parse_bindings(e, text, file, read)?,
+                    });
+                }
+                (NS_SSD, "System") => return Err(at(e, "nested systems are not supported".into())),
+                (NS_SSD, other) => return Err(at(e, format!("ssd:{other} elements are not supported"))),
+                _ => {}
+            }
+        }
+    }
+    // System-level bindings name `component.variable`.
+    for p in parse_bindings(system, text, file, read)? {
+        let Some((cname, var)) = p.name.split_once('.') else {
+            return Err(at(system, format!("system parameter `{}` does not name a component (`component.variable`)", p.name)));
+        };
+        let Some(c) = components.iter_mut().find(|c| c.name == cname) else {
+            return Err(at(system, format!("system parameter `{}`: there is no component `{cname}`", p.name)));
+        };
+        // Higher levels take precedence (SSP 1.0): system after component.
+        c.parameters.push(Parameter { name: var.to_string(), value: p.value });
+    }
+    let mut connections = Vec::new();
+    if let Some(cs) = system.child(NS_SSD, "Connections") {
+        for c in cs.children(NS_SSD, "Connection") {
+            let get = |a: &str| c.attr(a).map(str::to_string);
+            let (se, sc, ee, ec) = (get("startElement"), get("startConnector"), get("endElement"), get("endConnector"));
+            let shown = format!(
+                "{}.{} -> {}.{}",
+                se.as_deref().unwrap_or("<system>"),
+                sc.as_deref().unwrap_or("?"),
+                ee.as_deref().unwrap_or("<system>"),
+                ec.as_deref().unwrap_or("?")
+            );
+            let (Some(sc), Some(ec)) = (sc, ec) else {
+                return Err(at(c, format!("connection {shown} lacks startConnector or endConnector")));
+            };
+            let (Some(se), Some(ee)) = (se, ee) else {
+                return Err(at(c, format!("connection {shown} connects to the system boundary, which is not supported")));
+            };
+            if c.children.iter().any(|t| t.ns == NS_SSC && t.local.ends_with("Transformation")) {
+                return Err(at(c, format!("connection {shown}: transformations are not supported")));
+            }
+            connections.push(ConnectionDef { start_element: se, start_connector: sc, end_element: ee, end_connector: ec });
+        }
+    }
+    let experiment = match root.child(NS_SSD, "DefaultExperiment") {
+        Some(de) => parse_experiment(de, text, file)?,
+        None => Experiment::default(),
+    };
+    Ok(Ssd { name, system_name, components, connections, experiment })
+}
+
+// ---------------------------------------------------------------- writing
+
+fn esc(s: &str) -> String {
+    quick_xml::escape::escape(s).into_owned()
+}
+
+fn type_element(t: VarType) -> &'static str {
+    match t {
+        VarType::Real => "<ssc:Real/>",
+        VarType::Integer => "<ssc:Integer/>",
+        VarType::Boolean => "<ssc:Boolean/>",
+        VarType::String => "<ssc:String/>",
+        VarType::Enumeration => "<ssc:Enumeration name=\"\"/>",
+    }
+}
+
+fn format_value(v: &ParamValue) -> (String, &'static str) {
+    match v {
+        ParamValue::Real(x) => (format!("{x:?}"), "Real"),
+        ParamValue::Integer(i) => (i.to_string(), "Integer"),
+        ParamValue::Boolean(b) => (b.to_string(), "Boolean"),
+        ParamValue::String(s) => (esc(s), "String"),
+    }
+}
+
+/// Write an SSP 1.0 `SystemStructure.ssd` (valid against the SSP 1.0 XSD).
+pub fn write_ssd(ssd: &Ssd) -> String {
+    let mut x = String::new();
+    x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    x.push_str(&format!(
+        "<ssd:SystemStructureDescription xmlns:ssc=\"{NS_SSC}\" xmlns:ssd=\"{NS_SSD}\" xmlns:ssv=\"{NS_SSV}\" \
+         xmlns:osp=\"{NS_OSP}\" version=\"1.0\" name=\"{}\" generationTool=\"mgfmu {}\">\n",
+        esc(&ssd.name),
+        env!("CARGO_PKG_VERSION")
+    ));
+    x.push_str(&format!("  <ssd:System name=\"{}\">\n", esc(&ssd.system_name)));
+    x.push_str("    <ssd:Elements>\n");
+    for c in &ssd.components {
+        x.push_str(&format!(
+            "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"{}\">\n",
+            esc(&c.name),
+            esc(&c.source)
+        ));
+        if !c.connectors.is_empty() {
+            x.push_str("        <ssd:Connectors>\n");
+            for k in &c.connectors {
+                match k.var_type {
+                    Some(t) => x.push_str(&format!(
+                        "          <ssd:Connector name=\"{}\" kind=\"{}\">{}</ssd:Connector>\n",
+                        esc(&k.name),
+                        esc(&k.kind),
+                        type_element(t)
+                    )),
+                    None => x.push_str(&format!("          <ssd:Connector name=\"{}\" kind=\"{}\"/>\n", esc(&k.name), esc(&k.kind))),
+                }
+            }
+            x.push_str("        </ssd:Connectors>\n");
+        }
+        if !c.parameters.is_empty() {
+            x.push_str("        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n");
+            x.push_str(&format!("              <ssv:ParameterSet version=\"1.0\" name=\"{}\">\n                <ssv:Parameters>\n", esc(&c.name)));
+            for p in &c.parameters {
+                let (v, t) = format_value(&p.value);
+                x.push_str(&format!(
+                    "                  <ssv:Parameter name=\"{}\"><ssv:{t} value=\"{v}\"/></ssv:Parameter>\n",
+                    esc(&p.name)
+                ));
+            }
+            x.push_str("                </ssv:Parameters>\n              </ssv:ParameterSet>\n");
+            x.push_str("            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n");
+        }
+        x.push_str("      </ssd:Component>\n");
+    }
+    x.push_str("    </ssd:Elements>\n");
+    if !ssd.connections.is_empty() {
+        x.push_str("    <ssd:Connections>\n");
+        for c in &ssd.connections {
+            x.push_str(&format!(
+                "      <ssd:Connection startElement=\"{}\" startConnector=\"{}\" endElement=\"{}\" endConnector=\"{}\"/>\n",
+                esc(&c.start_element),
+                esc(&c.start_connector),
+                esc(&c.end_element),
+                esc(&c.end_connector)
+            ));
+        }
+        x.push_str("    </ssd:Connections>\n");
+    }
+    x.push_str("  </ssd:System>\n");
+    let ex = &ssd.experiment;
+    if ex.start.is_some() || ex.stop.is_some() || ex.step.is_some() {
+        let mut attrs = String::new();
+        if let Some(s) = ex.start {
+            attrs.push_str(&format!(" startTime=\"{s:?}\""));
+        }
+        if let Some(s) = ex.stop {
+            attrs.push_str(&format!(" stopTime=\"{s:?}\""));
+        }
+        match ex.step {
+            Some(h) => x.push_str(&format!(
+                "  <ssd:DefaultExperiment{attrs}>\n    <ssd:Annotations>\n      <ssc:Annotation type=\"{OSP_ANNOTATION}\">\n        \
+                 <osp:Algorithm><osp:FixedStepAlgorithm baseStepSize=\"{h:?}\"/></osp:Algorithm>\n      </ssc:Annotation>\n    \
+                 </ssd:Annotations>\n  </ssd:DefaultExperiment>\n"
+            )),
+            None => x.push_str(&format!("  <ssd:DefaultExperiment{attrs}/>\n")),
+        }
+    }
+    x.push_str("</ssd:SystemStructureDescription>\n");
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn no_files(_: &str) -> Result<String, String> {
+        Err("no files".into())
+    }
+
+    fn sample() -> Ssd {
+        Ssd {
+            name: "demo".into(),
+            system_name: "root".into(),
+            components: vec![
+                ComponentDef {
+                    name: "a".into(),
+                    source: "resources/a.fmu".into(),
+                    connectors: vec![Connector { name: "y[1]".into(), kind: "output".into(), var_type: Some(VarType::Real) }],
+                    parameters: vec![
+                        Parameter { name: "k".into(), value: ParamValue::Real(0.1) },
+                        Parameter { name: "on".into(), value: ParamValue::Boolean(true) },
+                        Parameter { name: "n".into(), value: ParamValue::Integer(-3) },
+                    ],
+                },
+                ComponentDef {
+                    name: "b & c".into(),
+                    source: "resources/b.fmu".into(),
+                    connectors: vec![Connector { name: "u".into(), kind: "input".into(), var_type: None }],
+                    parameters: vec![],
+                },
+            ],
+            connections: vec![ConnectionDef {
+                start_element: "a".into(),
+                start_connector: "y[1]".into(),
+                end_element: "b & c".into(),
+                end_connector: "u".into(),
+            }],
+            experiment: Experiment { start: Some(0.0), stop: Some(2.5), step: Some(1e-3) },
+        }
+    }
+
+    #[test]
+    fn write_then_parse_round_trips() {
+        let s = sample();
+        let text = write_ssd(&s);
+        let back = parse_ssd(&text, "x.ssd", &no_files).unwrap();
+        assert_eq!(back, s);
+    }
+
+    #[test]
+    fn errors_say_where() {
+        let text = write_ssd(&sample()).replace("stopTime=\"2.5\"", "stopTime=\"soon\"");
+        let e = parse_ssd(&text, "x.ssd", &no_files).unwrap_err().to_string();
+        assert!(e.contains("x.ssd") && e.contains("stopTime = `soon`") && e.contains("line "), "{e}");
+
+        let text = write_ssd(&sample()).replace("<ssv:Real value=\"0.1\"/>", "<ssv:Real value=\"x\"/>");
+        let e = parse_ssd(&text, "x.ssd", &no_files).unwrap_err().to_string();
+        assert!(e.contains("parameter `k`") && e.contains("not a valid Real"), "{e}");
+
+        let text = write_ssd(&sample()).replace(" startElement=\"a\"", "");
+        let e = parse_ssd(&text, "x.ssd", &no_files).unwrap_err().to_string();
+        assert!(e.contains("<system>.y[1] -> b & c.u") && e.contains("system boundary"), "{e}");
+
+        let e = parse_ssd("<a><b></a>", "bad.ssd", &no_files).unwrap_err().to_string();
+        assert!(e.contains("bad.ssd") && e.contains("malformed"), "{e}");
+    }
+
+    #[test]
+    fn unsafe_sources_are_refused_inside_a_package() {
+        let root = Path::new("/tmp/root");
+        assert!(resolve_source(root, "../x.fmu", true).unwrap_err().contains(".."));
+        assert!(resolve_source(root, "/etc/x.fmu", true).is_err());
+        assert!(resolve_source(root, "file:///etc/x.fmu", true).is_err());
+        assert_eq!(resolve_source(root, "./resources/a.fmu", true).unwrap(), root.join("resources/a.fmu"));
+        assert_eq!(resolve_source(root, "../fmus/a.fmu", false).unwrap(), root.join("../fmus/a.fmu"));
+    }
+}
