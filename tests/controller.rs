@@ -350,11 +350,7 @@ fn frequency_steady_state_matches_closed_form_and_stays_within_eps_w() {
             let ez = max_abs_diff(&z, &z_cf);
             let dev = norm(&w.iter().map(|w| w - ws).collect::<Vec<_>>());
             let bnd = controller::bounds(&system, bb, norm(&d_cf), 0.0).unwrap();
-            println!(
-                "{beta:4} {aux:5} {ew:12.3e} {ez:18.3e} {dev:14.6} {:9.4} {:8.5}",
-                bnd.eps_omega,
-                norm(&d_cf)
-            );
+            println!("{beta:4} {aux:5} {ew:12.3e} {ez:18.3e} {dev:14.6} {:9.4} {:8.5}", bnd.eps_omega, norm(&d_cf));
             assert!(ew < 1e-6, "beta {beta} aux {aux}: omega differs from the closed form by {ew}");
             assert!(ez < 1e-6, "beta {beta} aux {aux}: z differs from the closed form by {ez}");
             assert!(dev <= bnd.eps_omega, "beta {beta} aux {aux}: ||e_w|| = {dev} > eps_w = {}", bnd.eps_omega);
@@ -480,7 +476,10 @@ fn record(lp: &mut Loop, t_end: f64, h: f64, from: f64) -> Record {
         .links
         .iter()
         .map(|&(i, j)| {
-            (lp.ctl.vr(&format!("rx[{},{}].r_omega", i + 1, j + 1)), lp.ctl.vr(&format!("rx[{},{}].r_mP_P", i + 1, j + 1)))
+            (
+                lp.ctl.vr(&format!("rx[{},{}].r_omega", i + 1, j + 1)),
+                lp.ctl.vr(&format!("rx[{},{}].r_mP_P", i + 1, j + 1)),
+            )
         })
         .collect();
     let alarms = lp.vr_alarm.clone();
@@ -508,7 +507,8 @@ fn no_attack_no_alarm_with_load_steps() {
         let mut lp = droop_loop(&system, lag, 4.0, 8.0);
         let rec = record(&mut lp, 12.0, h, 0.0);
         println!(
-            "no attack, load steps at 4 s and 8 s, h = {h} s, lag {lag}: alarms {:?}, max |r_omega| = {:.4} rad/s, max |r_mP_P| = {:.4} rad/s",
+            "no attack, load steps at 4 s and 8 s, h = {h} s, lag {lag}: alarms {:?}, \
+             max |r_omega| = {:.4} rad/s, max |r_mP_P| = {:.4} rad/s",
             rec.rises, rec.max_r_omega, rec.max_r_x
         );
         assert!(rec.rises.is_empty(), "false alarm: {:?}", rec.rises);
@@ -524,7 +524,9 @@ fn no_attack_no_alarm_with_load_steps() {
     lp.ctl.set("detection.lag_steps", 0.0);
     let rec = record(&mut lp, 12.0, 1e-2, 0.0);
     println!("lag_steps = 0 under Jacobi, h = 10 ms: alarms at {:?}", rec.rises);
-    assert!(!rec.rises.is_empty() && rec.rises.iter().all(|&(_, t)| (4.0..4.2).contains(&t) || (8.0..8.2).contains(&t)));
+    assert!(
+        !rec.rises.is_empty() && rec.rises.iter().all(|&(_, t)| (4.0..4.2).contains(&t) || (8.0..8.2).contains(&t))
+    );
 }
 
 #[test]

@@ -105,15 +105,13 @@ fn nearest(rx: f64, now: f64, past: &VecDeque<f64>, lag: usize) -> f64 {
 }
 
 impl Detector {
-    /// Test the values held over [t, t + h): `rx_*` what Sigma delivered,
-    /// `hat_*` the Pi estimates at t. Returns the alarm change at t + h.
+    /// Test the values held over [t, t + h): (what Sigma delivered, the Pi
+    /// estimate at t) for omega and for m_P P. Returns the alarm change at t + h.
     pub fn step(
         &mut self,
         set: &Settings,
-        rx_omega: f64,
-        hat_omega: f64,
-        rx_x: f64,
-        hat_x: f64,
+        (rx_omega, hat_omega): (f64, f64),
+        (rx_x, hat_x): (f64, f64),
         t: f64,
         h: f64,
     ) -> Option<Event> {
@@ -179,13 +177,15 @@ mod tests {
         for k in 0..50 {
             let w = |k: usize| 314.0 + 0.5 * k as f64;
             let rx = if k == 0 { w(0) } else { w(k - 1) };
-            assert_eq!(d.step(&set, rx, w(k), 0.0, 0.0, k as f64 * h, h), None);
+            assert_eq!(d.step(&set, (rx, w(k)), (0.0, 0.0), k as f64 * h, h), None);
             assert!(d.s_omega < 1e-12);
         }
         // Without the lag allowance the same ramp alarms after the dwell.
         let set0 = Settings { lag_steps: 0, ..set };
         let mut d0 = Detector::default();
-        let ev: Vec<_> = (1..10).map(|k| d0.step(&set0, 314.0 + 0.5 * (k - 1) as f64, 314.0 + 0.5 * k as f64, 0.0, 0.0, 0.0, h)).collect();
+        let ev: Vec<_> = (1..10)
+            .map(|k| d0.step(&set0, (314.0 + 0.5 * (k - 1) as f64, 314.0 + 0.5 * k as f64), (0.0, 0.0), 0.0, h))
+            .collect();
         assert_eq!(ev[2], Some(Event::Rose), "{ev:?}");
         // A corruption: rises on the third step, first time kept, falls after
         // three clean steps, rises again without moving t_alarm.
@@ -194,7 +194,7 @@ mod tests {
             let t = k as f64 * h;
             let corrupt = (5..10).contains(&k) || k >= 15;
             let rx = if corrupt { 312.0 } else { 314.0 };
-            evs.push((k, d.step(&set, rx, 314.0, 0.0, 0.0, t, h)));
+            evs.push((k, d.step(&set, (rx, 314.0), (0.0, 0.0), t, h)));
         }
         let rises: Vec<_> = evs.iter().filter(|e| e.1 == Some(Event::Rose)).map(|e| e.0).collect();
         let falls: Vec<_> = evs.iter().filter(|e| e.1 == Some(Event::Fell)).map(|e| e.0).collect();
@@ -203,7 +203,7 @@ mod tests {
         assert!((d.t_alarm - 8e-3).abs() < 1e-12, "{}", d.t_alarm);
         // Power statistic alone raises the link's alarm too.
         let mut dp = Detector::default();
-        let ev: Vec<_> = (0..3).map(|k| dp.step(&set, 314.0, 314.0, 13.0, 13.5, k as f64 * h, h)).collect();
+        let ev: Vec<_> = (0..3).map(|k| dp.step(&set, (314.0, 314.0), (13.0, 13.5), k as f64 * h, h)).collect();
         assert_eq!(ev[2], Some(Event::Rose));
     }
 }

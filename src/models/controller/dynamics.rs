@@ -260,7 +260,11 @@ mod tests {
         }
         let ratios: Vec<f64> = errs.windows(2).map(|w| w[0] / w[1]).collect();
         let fmt = |v: &[f64], p: usize| v.iter().map(|e| format!("{e:.p$e}")).collect::<Vec<_>>().join(", ");
-        println!("RK4 step halving, h = {h} s, 8..128 sub-steps: max errors [{}], ratios [{}]", fmt(&errs, 3), fmt(&ratios, 3));
+        println!(
+            "RK4 step halving, h = {h} s, 8..128 sub-steps: max errors [{}], ratios [{}]",
+            fmt(&errs, 3),
+            fmt(&ratios, 3)
+        );
         for r in &ratios {
             assert!((14.0..18.5).contains(r), "ratio {r} is not ~16 (order 4): {ratios:?}");
         }

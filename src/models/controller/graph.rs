@@ -43,11 +43,7 @@ impl Graph {
         }
         if let Some(w) = &c.weights {
             if w.len() != c.edges.len() {
-                return Err(err(format!(
-                    "communication.weights has {} entries for {} edges",
-                    w.len(),
-                    c.edges.len()
-                )));
+                return Err(err(format!("communication.weights has {} entries for {} edges", w.len(), c.edges.len())));
             }
         }
         let mut edges: Vec<Edge> = Vec::with_capacity(c.edges.len());
@@ -67,7 +63,8 @@ impl Graph {
             let (a, b) = (i.min(j) - 1, i.max(j) - 1);
             if let Some(first) = edges.iter().position(|e| e.a == a && e.b == b) {
                 return Err(err(format!(
-                    "communication.edges[{k}] = [{i}, {j}] duplicates communication.edges[{first}] (edges are undirected)"
+                    "communication.edges[{k}] = [{i}, {j}] duplicates communication.edges[{first}] \
+                     (edges are undirected)"
                 )));
             }
             edges.push(Edge { a, b, weight });
@@ -207,11 +204,8 @@ mod tests {
     fn reference_ring_laplacian() {
         let g = Graph::from_system(&System::reference()).unwrap();
         let l = g.laplacian(&[true; 4]);
-        let expect = DMatrix::from_row_slice(
-            4,
-            4,
-            &[2., -1., 0., -1., -1., 2., -1., 0., 0., -1., 2., -1., -1., 0., -1., 2.],
-        );
+        let expect =
+            DMatrix::from_row_slice(4, 4, &[2., -1., 0., -1., -1., 2., -1., 0., 0., -1., 2., -1., -1., 0., -1., 2.]);
         assert_eq!(l, expect, "the paper's Laplacian of Section VI");
         assert_eq!(g.edge_index(3, 0), Some(3));
         assert_eq!(g.edge_index(0, 2), None);

@@ -20,7 +20,8 @@
 //!   drifted while uncoupled). Detection is disabled then: it needs the Pi
 //!   signals, and a Pi layer kept only as a detector is a different design
 //!   the paper does not study. Alarms read false, `omega_hat`, `mP_P_hat`
-//!   and the residuals read 0; `t_alarm` keeps any earlier first alarm.
+//!   and the residuals read 0; `t_alarm` keeps any earlier first alarm, and
+//!   edges already isolated stay out while `isolate` is true.
 //! * **Isolation** removes the undirected edge {i, j} from Sigma *and* Pi
 //!   for both nodes, although only the direction j -> i alarmed: the paper
 //!   removes the edge (1,4), and its stability argument (K = Phi (x) A
@@ -153,6 +154,20 @@ pub struct Controller {
     detectors: Vec<Detector>,
 }
 
+/// The inputs of one communication point.
+struct Measured {
+    omega: Vec<f64>,
+    x: Vec<f64>,
+    rx_omega: Vec<f64>,
+    rx_x: Vec<f64>,
+}
+
+impl Measured {
+    fn inputs(&self) -> Inputs<'_> {
+        Inputs { omega: &self.omega, x: &self.x, rx_omega: &self.rx_omega, rx_x: &self.rx_x }
+    }
+}
+
 fn cfg_err(msg: String) -> ModelError {
     ModelError::new(format!("controller configuration: {msg}"))
 }
@@ -189,66 +204,162 @@ pub fn build(system: &System) -> Result<BuiltModel, ModelError> {
 
     let mut t = VariableTable::new();
     let mut add = |spec: VarSpec| t.add(spec).map_err(table_err);
+    let real = |name: &str, unit: &str, description: String| VarSpec::real(name, description).unit(unit);
+    let flag = |b: bool| if b { 1.0 } else { 0.0 };
     let d = detection::DEFAULT;
-    let beta = add(VarSpec::real("beta", "gain beta > 0 of the coupling between Sigma and the auxiliary layer Pi (paper eqs. (u_w), (u_P)); also divides in the Pi estimates (1)").parameter(c.beta).unit("1").min(0.0))?;
-    let omega_star = add(VarSpec::real("omega_star", "frequency reference omega* fed to the leaders (rad/s)").parameter(system.omega_star).unit("rad/s"))?;
-    let c_omega = add(VarSpec::real("c_omega", "rate gain of the frequency controller u_omega, 1 reproduces the paper (1/s); 0 switches frequency control off").parameter(c.c_omega).unit("1/s").min(0.0))?;
-    let c_p = add(VarSpec::real("c_P", "rate gain of the power-sharing controller u_P, 1 reproduces the paper (1/s); 0 switches power sharing off").parameter(c.c_p).unit("1/s").min(0.0))?;
-    let aux_layer = add(VarSpec::boolean("aux_layer", "auxiliary layer Pi present: true uses every beta term and runs detection; false is the paper's case 1 (no Pi: beta terms dropped, z and zeta held, detection off). Tunable").tunable(if c.aux_layer { 1.0 } else { 0.0 }))?;
-    let isolate = add(VarSpec::boolean("isolate", "isolate alarmed links: the edge leaves Sigma and Pi (both directions) if the rest stays connected with a path to a leader; latched while true, false restores every edge. Tunable").tunable(0.0))?;
-    let seed = add(VarSpec::integer("seed", "seed of the splitmix64 draw of dg[i].z0, dg[i].zeta0 (uniform in [-1,1) rad/s); a changed seed redraws those still at their start values").parameter(c.seed as f64))?;
-    let threshold_omega = add(VarSpec::real("detection.threshold_omega", "alarm threshold on the frequency residual statistic min_m |rx[i,j].omega(t) - omega_hat(t - m h)|, m <= lag_steps (rad/s)").parameter(d.threshold_omega).unit("rad/s").min(0.0))?;
-    let threshold_mp_p = add(VarSpec::real("detection.threshold_mP_P", "alarm threshold on the same statistic for m_P*P (rad/s)").parameter(d.threshold_mp_p).unit("rad/s").min(0.0))?;
-    let dwell = add(VarSpec::real("detection.dwell", "time a statistic must stay above its threshold before the alarm rises, and below before it falls (s)").parameter(d.dwell).unit("s").min(0.0))?;
-    let lag_steps = add(VarSpec::integer("detection.lag_steps", "communication points of lag tolerated between what Sigma delivers and the Pi values (1: Jacobi master, 0: exact)").parameter(d.lag_steps as f64).min(0.0).max(64.0))?;
-    let mut g = Vec::new();
-    let mut z0v = Vec::new();
-    let mut zeta0v = Vec::new();
-    let mut omega_n0v = Vec::new();
+    let beta = add(real(
+        "beta",
+        "1",
+        "gain beta > 0 of the coupling between Sigma and the auxiliary layer Pi (paper eqs. (u_w), (u_P)); \
+         also divides in the Pi estimates (1)"
+            .into(),
+    )
+    .parameter(c.beta)
+    .min(0.0))?;
+    let omega_star = add(real("omega_star", "rad/s", "frequency reference omega* fed to the leaders (rad/s)".into())
+        .parameter(system.omega_star))?;
+    let c_omega = add(real(
+        "c_omega",
+        "1/s",
+        "rate gain of the frequency controller u_omega, 1 reproduces the paper; 0 switches frequency control off (1/s)"
+            .into(),
+    )
+    .parameter(c.c_omega)
+    .min(0.0))?;
+    let c_p = add(real(
+        "c_P",
+        "1/s",
+        "rate gain of the power-sharing controller u_P, 1 reproduces the paper; 0 switches power sharing off (1/s)"
+            .into(),
+    )
+    .parameter(c.c_p)
+    .min(0.0))?;
+    let aux_layer = add(VarSpec::boolean(
+        "aux_layer",
+        "auxiliary layer Pi present: true uses every beta term and runs detection; false is the paper's case 1 \
+         (no Pi: beta terms dropped, z and zeta held, detection off). Tunable",
+    )
+    .tunable(flag(c.aux_layer)))?;
+    let isolate = add(VarSpec::boolean(
+        "isolate",
+        "isolate alarmed links: the edge leaves Sigma and Pi (both directions) if the rest stays connected with a \
+         path to a leader; latched while true, false restores every edge. Tunable",
+    )
+    .tunable(0.0))?;
+    let seed = add(VarSpec::integer(
+        "seed",
+        "seed of the splitmix64 draw of dg[i].z0, dg[i].zeta0 (uniform in [-1,1) rad/s); a changed seed redraws \
+         those still at their start values",
+    )
+    .parameter(c.seed as f64))?;
+    let threshold_omega = add(real(
+        "detection.threshold_omega",
+        "rad/s",
+        "alarm threshold on the frequency residual statistic min over m <= lag_steps of \
+         |rx[i,j].omega(t) - omega_hat(t - m h)| (rad/s)"
+            .into(),
+    )
+    .parameter(d.threshold_omega)
+    .min(0.0))?;
+    let threshold_mp_p = add(real(
+        "detection.threshold_mP_P",
+        "rad/s",
+        "alarm threshold on the same statistic for m_P*P (rad/s)".into(),
+    )
+    .parameter(d.threshold_mp_p)
+    .min(0.0))?;
+    let dwell = add(real(
+        "detection.dwell",
+        "s",
+        "time a statistic must stay above its threshold before the alarm rises, and below before it falls (s)".into(),
+    )
+    .parameter(d.dwell)
+    .min(0.0))?;
+    let lag_steps = add(VarSpec::integer(
+        "detection.lag_steps",
+        "communication points of lag tolerated between what Sigma delivers and the Pi values \
+         (1: Jacobi master, 0: exact coupling)",
+    )
+    .parameter(d.lag_steps as f64)
+    .min(0.0)
+    .max(64.0))?;
+    let (mut g, mut z0v, mut zeta0v, mut omega_n0v) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for i in 0..n {
         let k = i + 1;
-        g.push(add(VarSpec::real(format!("dg[{k}].g"), format!("pinning gain g_{k} of DG{k} (1); > 0 makes DG{k} a leader that receives omega_star")).parameter(system.communication.pinning[i]).unit("1").min(0.0))?);
-        z0v.push(add(VarSpec::real(format!("dg[{k}].z0"), format!("initial frequency auxiliary state z_{k}(0) (rad/s)")).parameter(z0[i]).unit("rad/s"))?);
-        zeta0v.push(add(VarSpec::real(format!("dg[{k}].zeta0"), format!("initial power auxiliary state zeta_{k}(0) (rad/s)")).parameter(zeta0[i]).unit("rad/s"))?);
-        omega_n0v.push(add(VarSpec::real(format!("dg[{k}].omega_n0"), format!("initial droop set-point omega_n_{k}(0) (rad/s)")).parameter(omega_n0[i]).unit("rad/s"))?);
+        let pin = format!("pinning gain g_{k} of DG{k}; > 0 makes DG{k} a leader that receives omega_star (1)");
+        g.push(add(real(&format!("dg[{k}].g"), "1", pin).parameter(system.communication.pinning[i]).min(0.0))?);
+        let z = format!("initial frequency auxiliary state z_{k}(0) (rad/s)");
+        z0v.push(add(real(&format!("dg[{k}].z0"), "rad/s", z).parameter(z0[i]))?);
+        let zeta = format!("initial power auxiliary state zeta_{k}(0) (rad/s)");
+        zeta0v.push(add(real(&format!("dg[{k}].zeta0"), "rad/s", zeta).parameter(zeta0[i]))?);
+        let wn = format!("initial droop set-point omega_n_{k}(0) (rad/s)");
+        omega_n0v.push(add(real(&format!("dg[{k}].omega_n0"), "rad/s", wn).parameter(omega_n0[i]))?);
     }
-    let mut omega = Vec::new();
-    let mut mp_p = Vec::new();
+    let (mut omega, mut mp_p) = (Vec::new(), Vec::new());
     for i in 0..n {
         let k = i + 1;
-        omega.push(add(VarSpec::real(format!("dg[{k}].omega"), format!("measured frequency omega_{k} of DG{k}, the true local value; also what Pi carries to the neighbours (rad/s)")).input(system.omega_star).unit("rad/s"))?);
-        mp_p.push(add(VarSpec::real(format!("dg[{k}].mP_P"), format!("m_P,{k}*P_{k} of DG{k} from its measured active power, the true local value; also what Pi carries (rad/s)")).input(0.0).unit("rad/s"))?);
+        let w = format!(
+            "measured frequency omega_{k} of DG{k}, the true local value; also what Pi carries to the \
+             neighbours (rad/s)"
+        );
+        omega.push(add(real(&format!("dg[{k}].omega"), "rad/s", w).input(system.omega_star))?);
+        let x = format!(
+            "m_P,{k}*P_{k} of DG{k} from its measured active power, the true local value; also what Pi carries (rad/s)"
+        );
+        mp_p.push(add(real(&format!("dg[{k}].mP_P"), "rad/s", x).input(0.0))?);
     }
-    let mut omega_n = Vec::new();
-    let mut u_omega = Vec::new();
-    let mut u_p = Vec::new();
-    let mut zv = Vec::new();
-    let mut zetav = Vec::new();
+    let (mut omega_n, mut u_omega, mut u_p, mut zv, mut zetav) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for i in 0..n {
         let k = i + 1;
-        omega_n.push(add(VarSpec::real(format!("dg[{k}].omega_n"), format!("nominal-frequency set-point omega_n_{k} = omega_n_{k}(0) + integral(u_omega_{k} + u_P_{k}) to the primary droop omega = omega_n - m_P P (rad/s)")).output().unit("rad/s"))?);
-        u_omega.push(add(VarSpec::real(format!("dg[{k}].u_omega"), format!("frequency control u_omega_{k} (rad/s2)")).output().unit("rad/s2"))?);
-        u_p.push(add(VarSpec::real(format!("dg[{k}].u_P"), format!("power-sharing control u_P_{k} (rad/s2)")).output().unit("rad/s2"))?);
-        zv.push(add(VarSpec::real(format!("dg[{k}].z"), format!("frequency auxiliary state z_{k} of Pi (rad/s)")).output().unit("rad/s"))?);
-        zetav.push(add(VarSpec::real(format!("dg[{k}].zeta"), format!("power auxiliary state zeta_{k} of Pi (rad/s)")).output().unit("rad/s"))?);
+        let wn = format!(
+            "nominal-frequency set-point omega_n_{k} = omega_n_{k}(0) + integral(u_omega_{k} + u_P_{k}) to the \
+             primary droop omega = omega_n - m_P P (rad/s)"
+        );
+        omega_n.push(add(real(&format!("dg[{k}].omega_n"), "rad/s", wn).output())?);
+        let uw = format!("frequency control u_omega_{k} (rad/s2)");
+        u_omega.push(add(real(&format!("dg[{k}].u_omega"), "rad/s2", uw).output())?);
+        let up = format!("power-sharing control u_P_{k} (rad/s2)");
+        u_p.push(add(real(&format!("dg[{k}].u_P"), "rad/s2", up).output())?);
+        let z = format!("frequency auxiliary state z_{k} of Pi (rad/s)");
+        zv.push(add(real(&format!("dg[{k}].z"), "rad/s", z).output())?);
+        let zeta = format!("power auxiliary state zeta_{k} of Pi (rad/s)");
+        zetav.push(add(real(&format!("dg[{k}].zeta"), "rad/s", zeta).output())?);
     }
     let mut link = Vec::new();
     for &(i, j) in &links {
         let (a, b) = (i + 1, j + 1);
         let name = |s: &str| format!("rx[{a},{b}].{s}");
+        let rx = |what: &str| format!("{what} of DG{b} as DG{a} received it over Sigma, possibly corrupted (rad/s)");
+        let w_hat = format!(
+            "DG{a}'s Pi estimate of omega_{b}, (1/beta)(zbar/beta - wbar) with zbar = beta z_{b}, \
+             wbar = z_{b} - beta omega_{b}; 0 with aux_layer off (rad/s)"
+        );
+        let r_w = format!(
+            "frequency residual rx[{a},{b}].omega - omega_hat (the corruption, plus any coupling lag); \
+             0 with aux_layer off (rad/s)"
+        );
+        let x_hat = format!(
+            "DG{a}'s Pi estimate of m_P,{b} P_{b}, (1/beta)(xbar - zbar/beta) with zbar = beta zeta_{b}, \
+             xbar = zeta_{b} + beta m_P,{b} P_{b}; 0 with aux_layer off (rad/s)"
+        );
+        let r_x = format!("power residual rx[{a},{b}].mP_P - mP_P_hat; 0 with aux_layer off (rad/s)");
+        let alarm =
+            format!("attack alarm on link {b}->{a}: a residual statistic above its threshold for detection.dwell");
+        let t_alarm = format!("time the alarm of link {b}->{a} first rose, -1 before (s)");
+        let isolated = format!("edge {{{a},{b}}} removed from Sigma and Pi (either direction alarmed)");
         link.push(LinkVars {
-            rx_omega: add(VarSpec::real(name("omega"), format!("frequency of DG{b} as DG{a} received it over Sigma, possibly corrupted (rad/s)")).input(system.omega_star).unit("rad/s"))?,
-            rx_mp_p: add(VarSpec::real(name("mP_P"), format!("m_P*P of DG{b} as DG{a} received it over Sigma, possibly corrupted (rad/s)")).input(0.0).unit("rad/s"))?,
-            omega_hat: add(VarSpec::real(name("omega_hat"), format!("DG{a}'s Pi estimate of omega_{b}, (1/beta)(zbar/beta - wbar) with zbar = beta z_{b}, wbar = z_{b} - beta omega_{b}; 0 with aux_layer off (rad/s)")).output().unit("rad/s"))?,
-            r_omega: add(VarSpec::real(name("r_omega"), format!("frequency residual rx[{a},{b}].omega - omega_hat (the corruption, plus any coupling lag); 0 with aux_layer off (rad/s)")).output().unit("rad/s"))?,
-            mp_p_hat: add(VarSpec::real(name("mP_P_hat"), format!("DG{a}'s Pi estimate of m_P,{b} P_{b}, (1/beta)(xbar - zbar/beta) with zbar = beta zeta_{b}, xbar = zeta_{b} + beta m_P,{b} P_{b}; 0 with aux_layer off (rad/s)")).output().unit("rad/s"))?,
-            r_mp_p: add(VarSpec::real(name("r_mP_P"), format!("power residual rx[{a},{b}].mP_P - mP_P_hat; 0 with aux_layer off (rad/s)")).output().unit("rad/s"))?,
-            alarm: add(VarSpec::boolean(name("alarm"), format!("attack alarm on link {b}->{a}: a residual statistic above its threshold for detection.dwell")).output())?,
-            t_alarm: add(VarSpec::real(name("t_alarm"), format!("time the alarm of link {b}->{a} first rose, -1 before (s)")).output().discrete().unit("s"))?,
-            isolated: add(VarSpec::boolean(name("isolated"), format!("edge {{{a},{b}}} removed from Sigma and Pi (either direction alarmed)")).output())?,
+            rx_omega: add(real(&name("omega"), "rad/s", rx("frequency")).input(system.omega_star))?,
+            rx_mp_p: add(real(&name("mP_P"), "rad/s", rx("m_P*P")).input(0.0))?,
+            omega_hat: add(real(&name("omega_hat"), "rad/s", w_hat).output())?,
+            r_omega: add(real(&name("r_omega"), "rad/s", r_w).output())?,
+            mp_p_hat: add(real(&name("mP_P_hat"), "rad/s", x_hat).output())?,
+            r_mp_p: add(real(&name("r_mP_P"), "rad/s", r_x).output())?,
+            alarm: add(VarSpec::boolean(name("alarm"), alarm).output())?,
+            t_alarm: add(real(&name("t_alarm"), "s", t_alarm).output().discrete())?,
+            isolated: add(VarSpec::boolean(name("isolated"), isolated).output())?,
         });
     }
-    drop(add);
     let vars = Vars {
         beta,
         omega_star,
@@ -344,7 +455,7 @@ impl Controller {
     }
 
     /// Read the inputs, rejecting non-finite values with the variable's name.
-    fn read_inputs(&self, values: &Values) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>), ModelError> {
+    fn read_inputs(&self, values: &Values) -> Result<Measured, ModelError> {
         let v = &self.vars;
         let get = |vr: Vr, what: &dyn Fn() -> String| {
             let x = values.get(vr);
@@ -366,7 +477,7 @@ impl Controller {
             rx_omega.push(get(lv.rx_omega, &|| format!("{}.omega", self.link_name(l)))?);
             rx_x.push(get(lv.rx_mp_p, &|| format!("{}.mP_P", self.link_name(l)))?);
         }
-        Ok((omega, x, rx_omega, rx_x))
+        Ok(Measured { omega, x, rx_omega, rx_x })
     }
 
     /// Read and check the fixed parameters into the run state.
@@ -407,7 +518,8 @@ impl Controller {
         let (dz, dzeta) = if redraw { draw_initial_aux(seed as u64, n) } else { (Vec::new(), Vec::new()) };
         if redraw {
             log.info(&format!(
-                "controller: seed = {seed} differs from the export seed {}; dg[i].z0 / dg[i].zeta0 left at their start values are redrawn",
+                "controller: seed = {seed} differs from the export seed {}; dg[i].z0 / dg[i].zeta0 left at their \
+                 start values are redrawn",
                 self.export_seed
             ));
         }
@@ -436,9 +548,10 @@ impl Controller {
         Ok(())
     }
 
-    fn write_outputs(&self, values: &mut Values, omega: &[f64], x: &[f64], rx_omega: &[f64], rx_x: &[f64]) {
+    fn write_outputs(&self, values: &mut Values, m: &Measured) {
         let n = self.n();
-        let inp = Inputs { omega, x, rx_omega, rx_x };
+        let inp = m.inputs();
+        let Inputs { omega, x, rx_omega, rx_x } = inp;
         let law = Law { nb: &self.nb, pinning: &self.pinning, gains: self.gains };
         let mut u_omega = vec![0.0; n];
         let mut u_p = vec![0.0; n];
@@ -471,7 +584,8 @@ impl Controller {
     }
 
     /// Detection over [t, t + h) on the inputs held there.
-    fn detect(&mut self, omega: &[f64], x: &[f64], rx_omega: &[f64], rx_x: &[f64], t: f64, h: f64, log: &mut dyn Log) {
+    fn detect(&mut self, m: &Measured, t: f64, h: f64, log: &mut dyn Log) {
+        let Inputs { omega, x, rx_omega, rx_x } = m.inputs();
         if !self.gains.aux {
             self.detectors.iter_mut().for_each(Detector::disable);
             return;
@@ -484,12 +598,13 @@ impl Controller {
             let x_hat = detection::mp_p_hat(beta, self.y[n + j], x[j]);
             let set = self.settings;
             let det = &mut self.detectors[l];
-            match det.step(&set, rx_omega[l], w_hat, rx_x[l], x_hat, t, h) {
+            match det.step(&set, (rx_omega[l], w_hat), (rx_x[l], x_hat), t, h) {
                 Some(Event::Rose) => {
                     let (so, sx) = (det.s_omega, det.s_x);
                     let (i, j) = self.links[l];
                     log.warning(&format!(
-                        "{}: attack alarm on link {}->{} at t = {} s (residual statistics {so:.4} rad/s on omega, {sx:.4} rad/s on mP_P)",
+                        "{}: attack alarm on link {}->{} at t = {} s (residual statistics {so:.4} rad/s on omega, \
+                         {sx:.4} rad/s on mP_P)",
                         self.link_name(l),
                         j + 1,
                         i + 1,
@@ -528,7 +643,8 @@ impl Controller {
                     self.active[k] = false;
                     changed = true;
                     log.warning(&format!(
-                        "{}: edge {{{},{}}} isolated at t = {t} s (removed from Sigma and Pi in both directions); the remaining graph is connected and every DG reaches a leader",
+                        "{}: edge {{{},{}}} isolated at t = {t} s (removed from Sigma and Pi in both directions); \
+                         the remaining graph is connected and every DG reaches a leader",
                         self.link_name(l),
                         i + 1,
                         j + 1,
@@ -560,8 +676,8 @@ impl SimModel for Controller {
         self.refused.iter_mut().for_each(|r| *r = false);
         self.detectors.iter_mut().for_each(|d| *d = Detector::default());
         self.rebuild_neighbours();
-        let (omega, x, rx_omega, rx_x) = self.read_inputs(values)?;
-        self.write_outputs(values, &omega, &x, &rx_omega, &rx_x);
+        let m = self.read_inputs(values)?;
+        self.write_outputs(values, &m);
         Ok(())
     }
 
@@ -574,15 +690,15 @@ impl SimModel for Controller {
             log.info(&format!("controller: auxiliary layer switched {} at t = {t} s", if aux { "on" } else { "off" }));
             self.gains.aux = aux;
         }
-        let (omega, x, rx_omega, rx_x) = self.read_inputs(values)?;
+        let m = self.read_inputs(values)?;
         let isolate = values.bool(self.vars.isolate);
         if !isolate {
             self.restore_all(t, log);
         }
         // Alarms rise at t + h (the dwell ends with this step), so an edge
         // they isolate leaves the graph from t + h on: after the integration.
-        self.detect(&omega, &x, &rx_omega, &rx_x, t, h, log);
-        let inp = Inputs { omega: &omega, x: &x, rx_omega: &rx_omega, rx_x: &rx_x };
+        self.detect(&m, t, h, log);
+        let inp = m.inputs();
         let law = Law { nb: &self.nb, pinning: &self.pinning, gains: self.gains };
         let n_sub = law.substeps(h);
         let mut y = std::mem::take(&mut self.y);
@@ -591,7 +707,7 @@ impl SimModel for Controller {
         if isolate {
             self.isolate_alarmed(t + h, log);
         }
-        self.write_outputs(values, &omega, &x, &rx_omega, &rx_x);
+        self.write_outputs(values, &m);
         Ok(())
     }
 }
