@@ -153,18 +153,19 @@ impl AttackModel {
 }
 
 impl Layer {
-    /// Read the tunable parameters into the scratch buffers.
-    fn read(&mut self, values: &Values) -> Result<(), ModelError> {
+    /// Read the tunable parameters into the scratch buffers; `full` checks
+    /// those of unused stages too.
+    fn read(&mut self, values: &Values, full: bool) -> Result<(), ModelError> {
         let s = &mut self.scratch;
         s.sender_p.clear();
         for (p, slot) in self.ports.sender.iter().zip(&self.sender) {
-            s.sender_p.push(p.tunable(values, slot.fixed())?);
+            s.sender_p.push(p.tunable(values, slot.fixed(), full)?);
         }
         s.link_p.clear();
         for (p, slot) in self.ports.link.iter().zip(&self.link) {
-            s.link_p.push(p.tunable(values, slot.fixed())?);
+            s.link_p.push(p.tunable(values, slot.fixed(), full)?);
         }
-        self.ports.lti.read(values, &mut s.lti_p)?;
+        self.ports.lti.read(values, &mut s.lti_p, full)?;
         s.x.clear();
         s.x.extend(self.ports.tx.iter().map(|&vr| values.get(vr)));
         Ok(())
@@ -220,7 +221,7 @@ impl SimModel for AttackModel {
             for (p, slot) in layer.ports.link.iter().zip(layer.link.iter_mut()) {
                 *slot = Slot::new(p.fixed(values)?);
             }
-            layer.read(values)?;
+            layer.read(values, true)?;
             for (p, (slot, tp)) in layer.ports.sender.iter().zip(layer.sender.iter().zip(&layer.scratch.sender_p)) {
                 p.check_start(slot.fixed(), tp, t0)?;
             }
@@ -239,15 +240,26 @@ impl SimModel for AttackModel {
         // Everything that can fail comes first, so a failed step leaves the
         // state as it was (a master may then retry from there).
         for layer in &mut self.layers {
-            layer.read(values)?;
+            layer.read(values, false)?;
         }
-        let mut next = [self.layers[0].lti.clone(), self.layers[1].lti.clone()];
-        for (lti, layer) in next.iter_mut().zip(&self.layers) {
-            lti.step(&layer.scratch.lti_p, &layer.scratch.x, t, h)?;
+        // Only a running LTI attack can fail (diverge); advance those on
+        // copies, so a failure in the second leaves the first untouched.
+        let running = |l: &Layer| l.scratch.lti_p.in_force(tau) && l.scratch.lti_p.on.iter().any(|&o| o);
+        if self.layers.iter().any(running) {
+            let mut next = [self.layers[0].lti.clone(), self.layers[1].lti.clone()];
+            for (lti, layer) in next.iter_mut().zip(&self.layers) {
+                lti.step(&layer.scratch.lti_p, &layer.scratch.x, t, h)?;
+            }
+            for (layer, lti) in self.layers.iter_mut().zip(next) {
+                layer.lti = lti;
+            }
+        } else {
+            for layer in &mut self.layers {
+                layer.lti.step(&layer.scratch.lti_p, &layer.scratch.x, t, h)?;
+            }
         }
-        for (layer, lti) in self.layers.iter_mut().zip(next) {
+        for layer in &mut self.layers {
             layer.commit(&self.links, t, tau);
-            layer.lti = lti;
             layer.write(&self.links, &self.lti_link, tau, values);
         }
         Ok(())

@@ -419,11 +419,16 @@ impl SlotPorts {
         Ok(Fixed { delay, t_rec, window, seed: seed as u64 })
     }
 
-    /// The tunable parameters, checked against the fixed ones.
-    pub fn tunable(&self, values: &Values, fixed: &Fixed) -> Result<Tunable, ModelError> {
+    /// The tunable parameters, checked against the fixed ones. Unless
+    /// `full`, a stage without attack (kind 0) has only its kind read: the
+    /// rest is unused, and it is checked when the kind is switched.
+    pub fn tunable(&self, values: &Values, fixed: &Fixed, full: bool) -> Result<Tunable, ModelError> {
         let code = values.get(self.kind);
         let kind = AttackKind::from_code(code)
             .ok_or_else(|| bad(&self.name("kind"), code, &format!("is not an attack kind ({})", AttackKind::legend())))?;
+        if kind == AttackKind::None && !full {
+            return Ok(Tunable::NONE);
+        }
         let p = Tunable {
             kind,
             t_start: self.real(values, self.t_start, "t_start")?,
@@ -478,20 +483,24 @@ impl SlotPorts {
 }
 
 impl LtiPorts {
-    /// Read and check the parameters into `p` (reusing its buffers).
-    pub fn read(&self, values: &Values, p: &mut LtiParams) -> Result<(), ModelError> {
+    /// Read and check the parameters into `p` (reusing its buffers). Unless
+    /// `full`, d0, F and G are only read while some component is on.
+    pub fn read(&self, values: &Values, p: &mut LtiParams, full: bool) -> Result<(), ModelError> {
         let pre = &self.prefix;
         p.t_start = finite(values, self.t_start, || format!("{pre}.t_start"))?;
         p.t_stop = finite(values, self.t_stop, || format!("{pre}.t_stop"))?;
         if p.t_stop < p.t_start {
             return Err(bad(&format!("{pre}.t_stop"), p.t_stop, &format!("is before {pre}.t_start = {}", p.t_start)));
         }
+        p.on.clear();
+        p.on.extend(self.on.iter().map(|&vr| values.bool(vr)));
+        if !full && !p.on.iter().any(|&o| o) {
+            return Ok(());
+        }
         p.d0.clear();
         for (k, &vr) in self.d0.iter().enumerate() {
             p.d0.push(finite(values, vr, || format!("{pre}.d0[{}]", k + 1))?);
         }
-        p.on.clear();
-        p.on.extend(self.on.iter().map(|&vr| values.bool(vr)));
         p.f.clear();
         for (idx, &vr) in self.f.iter().enumerate() {
             p.f.push(finite(values, vr, || format!("{pre}.F[{},{}]", idx / self.m + 1, idx % self.m + 1))?);

@@ -72,6 +72,18 @@ pub struct Tunable {
 }
 
 impl Tunable {
+    /// A stage without attack.
+    pub const NONE: Tunable = Tunable {
+        kind: AttackKind::None,
+        t_start: 0.0,
+        t_stop: 0.0,
+        magnitude: 0.0,
+        rate: 0.0,
+        frequency: 0.0,
+        phase: 0.0,
+        period: 0.0,
+    };
+
     /// Is the attack in force at time `t` (t_start <= t < t_stop)?
     pub fn in_force(&self, t: f64) -> bool {
         self.kind != AttackKind::None && reached(t, self.t_start) && !reached(t, self.t_stop)

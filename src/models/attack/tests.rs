@@ -601,7 +601,9 @@ fn init_error(setup: &[(&str, f64)]) -> String {
 
 #[test]
 fn invalid_parameters_are_rejected_with_the_variable_name() {
-    let cases: Vec<(Vec<(&str, f64)>, &str, &str)> = vec![
+    // (parameters set, the variable the message must name, why).
+    type Case = (Vec<(&'static str, f64)>, &'static str, &'static str);
+    let cases: Vec<Case> = vec![
         (vec![("link[1,2].omega.kind", 9.0)], "`link[1,2].omega.kind` = 9", "not an attack kind"),
         (vec![("sender[3].mP_P.kind", 1.5)], "`sender[3].mP_P.kind`", "not an attack kind"),
         (vec![("link[2,1].mP_P.delay", -0.1)], "`link[2,1].mP_P.delay` = -0.1", "negative"),
@@ -650,6 +652,13 @@ fn a_bad_tunable_mid_run_fails_the_step_and_leaves_the_state_alone() {
     let e = bad.step(0.01).unwrap_err().to_string();
     assert!(e.contains("`link[2,3].mP_P.kind` = 12"), "{e}");
     bad.set("link[2,3].mP_P.kind", 0.0);
+    // An unused stage's other parameters are checked when it is switched on.
+    let mut off = bad.clone();
+    off.set("link[2,3].mP_P.t_stop", -1.0);
+    off.step(0.01).unwrap();
+    off.set("link[2,3].mP_P.kind", 1.0);
+    let e = off.step(0.01).unwrap_err().to_string();
+    assert!(e.contains("`link[2,3].mP_P.t_stop` = -1 is before link[2,3].mP_P.t_start = 0"), "{e}");
     for k in 10..20 {
         good.set_inputs(k);
         good.step(0.01).unwrap();
