@@ -222,11 +222,11 @@ impl SimModel for AttackModel {
                 *slot = Slot::new(p.fixed(values)?);
             }
             layer.read(values, true)?;
-            for (p, (slot, tp)) in layer.ports.sender.iter().zip(layer.sender.iter().zip(&layer.scratch.sender_p)) {
-                p.check_start(slot.fixed(), tp, t0)?;
+            for (p, slot) in layer.ports.sender.iter().zip(&layer.sender) {
+                p.check_start(slot.fixed(), t0)?;
             }
-            for (p, (slot, tp)) in layer.ports.link.iter().zip(layer.link.iter().zip(&layer.scratch.link_p)) {
-                p.check_start(slot.fixed(), tp, t0)?;
+            for (p, slot) in layer.ports.link.iter().zip(&layer.link) {
+                p.check_start(slot.fixed(), t0)?;
             }
             layer.commit(&self.links, t0, t0);
             layer.lti.reset(&layer.scratch.lti_p, t0);

@@ -470,8 +470,10 @@ impl SlotPorts {
     }
 
     /// Checks that need the start time, done once at initialization.
-    pub fn check_start(&self, fixed: &Fixed, p: &Tunable, t0: f64) -> Result<(), ModelError> {
-        if p.kind == AttackKind::Replay && before(fixed.t_rec, t0) {
+    pub fn check_start(&self, fixed: &Fixed, t0: f64) -> Result<(), ModelError> {
+        // The window is recorded whenever it is set (a scenario may switch to
+        // replay mid-run), so it must lie inside the simulation.
+        if fixed.window > 0.0 && before(fixed.t_rec, t0) {
             return Err(bad(
                 &self.name("t_rec"),
                 fixed.t_rec,

@@ -619,7 +619,7 @@ fn invalid_parameters_are_rejected_with_the_variable_name() {
             "recording window",
         ),
         (
-            vec![("link[3,4].mP_P.kind", 5.0), ("link[3,4].mP_P.window", 1.0), ("link[3,4].mP_P.t_rec", -1.0)],
+            vec![("link[3,4].mP_P.window", 1.0), ("link[3,4].mP_P.t_rec", -1.0)],
             "`link[3,4].mP_P.t_rec` = -1",
             "start time",
         ),
