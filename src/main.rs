@@ -41,6 +41,60 @@ enum Command {
         #[arg(long = "kind", value_parser = parse_kind)]
         kinds: Vec<Kind>,
     },
+    /// Run an SSP system (a .ssp, or a folder with SystemStructure.ssd) with
+    /// the Rust master; results.csv, the paper's figures and a summary go to --out.
+    Run {
+        /// The system: `.ssp`, a folder holding SystemStructure.ssd, or a `.ssd`.
+        system: PathBuf,
+        /// A scenario TOML file, or a built-in name (case1-no-aux, case2-aux,
+        /// case3-load-steps, case4-detection).
+        #[arg(long)]
+        scenario: Option<String>,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Start time (s); default: scenario, then the SSP's DefaultExperiment.
+        #[arg(long)]
+        start: Option<f64>,
+        /// Stop time (s); default: scenario, then the SSP's DefaultExperiment.
+        #[arg(long)]
+        stop: Option<f64>,
+        /// Macro step (s); default: scenario, then the SSP's osp:FixedStepAlgorithm.
+        #[arg(long)]
+        step: Option<f64>,
+        /// Co-simulation algorithm.
+        #[arg(long, default_value = "gauss-seidel", value_parser = mgfmu::master::cli::parse_algorithm)]
+        algorithm: mgfmu::master::algorithm::Algorithm,
+        /// `outputs`: exchange outputs to inputs in initialization mode;
+        /// `zero`: connected inputs are 0.0 for the first step (FMPy's simulate_ssp).
+        #[arg(long, default_value = "outputs", value_parser = mgfmu::master::cli::parse_initial_inputs)]
+        initial_inputs: mgfmu::master::algorithm::InitialInputs,
+        /// Seconds between CSV rows (a multiple of the step); default: every step.
+        #[arg(long)]
+        output_interval: Option<f64>,
+        /// Record these variables (globs over `instance.variable`) instead of every output.
+        #[arg(long, num_args = 1..)]
+        outputs: Vec<String>,
+        /// No progress bar and no FMU info messages (warnings and errors still show).
+        #[arg(long)]
+        quiet: bool,
+        /// Do not draw the figures.
+        #[arg(long)]
+        no_plots: bool,
+    },
+    /// Export the reference FMUs and SSP, run the paper's four case studies
+    /// into DIR/<case>/ (results.csv, figures, summary) and print the summary table.
+    Demo {
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// The FMU shared library (default: libmgfmu.so beside this program).
+        #[arg(long)]
+        lib: Option<PathBuf>,
+        /// Stop every case early (s), for a quick look.
+        #[arg(long)]
+        stop: Option<f64>,
+        #[arg(long)]
+        quiet: bool,
+    },
 }
 
 fn parse_kind(s: &str) -> Result<Kind, String> {
@@ -68,12 +122,36 @@ fn main() -> Result<()> {
             let system = load_system(system.as_deref())?;
             let library = package::find_library(lib.as_deref())?;
             let start = Instant::now();
-            let written = package::export(&system, &kinds_or_all(kinds), &library, &out)?;
+            let kinds = kinds_or_all(kinds);
+            let written = package::export(&system, &kinds, &library, &out)?;
             for path in &written {
                 let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
                 println!("wrote {} ({:.1} kB)", path.display(), size as f64 / 1e3);
             }
+            if let Some(ssp) = mgfmu::master::cli::write_reference_ssp_if_complete(&system, &kinds, &out)? {
+                println!("wrote {} (the system as SSP 1.0)", ssp.display());
+            }
             println!("exported {} FMU(s) of system `{}` in {:.2} s", written.len(), system.name, start.elapsed().as_secs_f64());
+        }
+        Command::Run { system, scenario, out, start, stop, step, algorithm, initial_inputs, output_interval, outputs, quiet, no_plots } => {
+            use mgfmu::master::{cli, scenario::Scenario, RunOptions};
+            let scenario = match &scenario {
+                Some(s) => Scenario::find(s)?,
+                None => Scenario::default(),
+            };
+            let opts = RunOptions { start, stop, step, output_interval, algorithm, initial_inputs, outputs, csv: None, fmu_logging: true };
+            let report = cli::run_into(&system, &scenario, opts, &out, !no_plots, quiet).map_err(|e| anyhow::anyhow!(cli::explain(&e)))?;
+            if let Some((_, text)) = &report.summary {
+                println!("{text}");
+            } else if !quiet {
+                print!("{}", cli::run_stats_line(&report.outcome));
+            }
+            if !quiet {
+                println!("wrote {} ({} rows) and {} figure file(s) in {}", report.csv.display(), report.outcome.stats.rows, report.figures.len(), out.display());
+            }
+        }
+        Command::Demo { out, lib, stop, quiet } => {
+            mgfmu::master::cli::demo(&out, lib.as_deref(), quiet, stop)?;
         }
         Command::Xml { system, out, kinds } => {
             let system = load_system(system.as_deref())?;

@@ -15,6 +15,7 @@
 //! [`run`] ties them together for `mgfmu run` and `mgfmu demo`.
 
 pub mod algorithm;
+pub mod cli;
 pub mod loader;
 pub mod log;
 pub mod observer;
