@@ -95,6 +95,41 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Check FMI 2.0 co-simulation FMUs (any tool's). Exit code: the number
+    /// of errors over all files, capped at 255 (warnings do not count).
+    Check {
+        /// The .fmu files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Machine-readable report (JSON) on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Stop time of the run (default: DefaultExperiment stopTime).
+        #[arg(long)]
+        stop: Option<f64>,
+        /// Communication step size (default: DefaultExperiment stepSize).
+        #[arg(long)]
+        step: Option<f64>,
+        /// Seconds each probe of the binary may take before it counts as hung.
+        #[arg(long, default_value_t = 60.0)]
+        timeout: f64,
+        /// Shared library to load (RTLD_GLOBAL) before the FMU binary, e.g.
+        /// libpython for pythonfmu FMUs; repeatable.
+        #[arg(long)]
+        preload: Vec<PathBuf>,
+    },
+    /// Internal: one probe of `mgfmu check`, run in a child process.
+    #[command(name = "__check-probe", hide = true)]
+    CheckProbe {
+        probe: String,
+        dir: PathBuf,
+        #[arg(long)]
+        stop: Option<f64>,
+        #[arg(long)]
+        step: Option<f64>,
+        #[arg(long)]
+        preload: Vec<PathBuf>,
+    },
 }
 
 fn parse_kind(s: &str) -> Result<Kind, String> {
@@ -161,6 +196,17 @@ fn main() -> Result<()> {
                 std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
                 println!("wrote {}", path.display());
             }
+        }
+        Command::Check { files, json, stop, step, timeout, preload } => {
+            let options = mgfmu::check::Options {
+                run: mgfmu::check::RunSettings { stop, step, preload },
+                timeout: std::time::Duration::from_secs_f64(timeout.max(0.1)),
+                ..Default::default()
+            };
+            std::process::exit(mgfmu::check::cli(&files, json, &options));
+        }
+        Command::CheckProbe { probe, dir, stop, step, preload } => {
+            std::process::exit(mgfmu::check::probe::child_main(&probe, &dir, mgfmu::check::RunSettings { stop, step, preload }));
         }
     }
     Ok(())
