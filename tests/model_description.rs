@@ -35,16 +35,19 @@ fn xml_parses_back_with_fmi_schema() {
         assert_eq!(md.num_variables(), built.table.len(), "{kind:?}");
         let cs = md.co_simulation.as_ref().expect("CoSimulation element");
         assert_eq!(cs.model_identifier, kind.model_identifier());
-        for v in built.table.iter() {
-            let parsed = md.get_model_variable_by_vr(v.vr.0).unwrap_or_else(|| panic!("{}", v.name));
-            assert_eq!(parsed.name, v.name);
+        let parsed: Vec<_> = md.get_model_variables().collect();
+        for (v, p) in built.table.iter().zip(&parsed) {
+            assert_eq!((p.name.as_str(), p.value_reference), (v.name.as_str(), v.vr.0));
         }
-        let outputs = md.outputs().unwrap();
+        let outputs = &md.model_structure.outputs.unknowns;
         let n_out = built.table.iter().filter(|v| v.causality == Causality::Output).count();
         assert_eq!(outputs.len(), n_out, "{kind:?}: every output and only outputs in ModelStructure");
-        for (var, _) in &outputs {
+        for unknown in outputs {
+            let var = parsed[unknown.index as usize - 1];
             assert_eq!(built.table.by_name(&var.name).unwrap().causality, Causality::Output);
         }
+        let n_initial = built.table.iter().filter(|v| xml::is_initial_unknown(v)).count();
+        assert_eq!(md.model_structure.initial_unknowns.unknowns.len(), n_initial);
         // Every variable has a description; every Real that has a physical unit declares it.
         for v in built.table.iter() {
             assert!(!v.description.trim().is_empty(), "{kind:?}: `{}` has no description", v.name);
