@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="mgfmu controller (reference)" guid="{9c5ce9f7-8c3d-a3d2-de4e-b42f973cf62f}" description="Cyber-resilient distributed secondary control of 4 DGs: leader-follower frequency control and leaderless power sharing over the control layer Sigma with the hidden auxiliary layer Pi, per-link attack detection and optional link isolation" version="0.1.0" generationTool="mgfmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="mgfmu controller (reference)" guid="{2ee50717-3412-c856-3f0b-24db99b9d1bb}" description="Cyber-resilient distributed secondary control of 4 DGs: leader-follower frequency control and leaderless power sharing over the control layer Sigma with the hidden auxiliary layer Pi, per-link attack detection and optional link isolation" version="0.1.0" generationTool="mgfmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="mgfmu_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1"/>
@@ -69,7 +69,7 @@
       <Real unit="rad/s" start="-0.1114705983472839"/>
     </ScalarVariable>
     <ScalarVariable name="dg[1].omega_n0" valueReference="14" description="initial droop set-point omega_n_1(0) (rad/s)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="314.0"/>
+      <Real unit="rad/s" start="327.44181906312684"/>
     </ScalarVariable>
     <ScalarVariable name="dg[2].g" valueReference="15" description="pinning gain g_2 of DG2; &gt; 0 makes DG2 a leader that receives omega_star (1)" causality="parameter" variability="fixed">
       <Real unit="1" start="0.0" min="0.0"/>
@@ -81,7 +81,7 @@
       <Real unit="rad/s" start="0.525788783823522"/>
     </ScalarVariable>
     <ScalarVariable name="dg[2].omega_n0" valueReference="18" description="initial droop set-point omega_n_2(0) (rad/s)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="314.0"/>
+      <Real unit="rad/s" start="327.44181906312684"/>
     </ScalarVariable>
     <ScalarVariable name="dg[3].g" valueReference="19" description="pinning gain g_3 of DG3; &gt; 0 makes DG3 a leader that receives omega_star (1)" causality="parameter" variability="fixed">
       <Real unit="1" start="0.0" min="0.0"/>
@@ -93,7 +93,7 @@
       <Real unit="rad/s" start="0.754697373528346"/>
     </ScalarVariable>
     <ScalarVariable name="dg[3].omega_n0" valueReference="22" description="initial droop set-point omega_n_3(0) (rad/s)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="314.0"/>
+      <Real unit="rad/s" start="327.4418190624448"/>
     </ScalarVariable>
     <ScalarVariable name="dg[4].g" valueReference="23" description="pinning gain g_4 of DG4; &gt; 0 makes DG4 a leader that receives omega_star (1)" causality="parameter" variability="fixed">
       <Real unit="1" start="0.0" min="0.0"/>
@@ -105,7 +105,7 @@
       <Real unit="rad/s" start="0.04613435970196278"/>
     </ScalarVariable>
     <ScalarVariable name="dg[4].omega_n0" valueReference="26" description="initial droop set-point omega_n_4(0) (rad/s)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="314.0"/>
+      <Real unit="rad/s" start="327.4418190624448"/>
     </ScalarVariable>
     <ScalarVariable name="dg[1].omega" valueReference="27" description="measured frequency omega_1 of DG1, the true local value; also what Pi carries to the neighbours (rad/s)" causality="input" variability="continuous">
       <Real unit="rad/s" start="314.0"/>

@@ -385,7 +385,7 @@ fn power_steady_state_matches_closed_form_and_stays_within_eps_p() {
             system.controller.c_omega = 0.0;
             let ctl = Ctl::new(&system);
             let zeta0: Vec<f64> = (0..n).map(|i| ctl.get(&format!("dg[{}].zeta0", i + 1))).collect();
-            let omega_n0 = vec![base.omega_star; n];
+            let omega_n0: Vec<f64> = (0..n).map(|i| ctl.get(&format!("dg[{}].omega_n0", i + 1))).collect();
             let plant = Plant::IdealPower { x0: x0.clone(), omega_n0 };
             let mut lp = Loop::new(&system, ctl, plant, 1);
             lp.node_attack = Some(NodeAttack {
@@ -721,7 +721,7 @@ fn variables_info_and_reproducible_start_values() {
     let want = z0(&c7);
     assert_eq!((z[0], z[1], z[2], z[3]), (want[0], want[1], 0.25, want[3]));
     // At rest (omega = omega*, equal m_P P, no attack) only z drives u_omega.
-    assert_eq!(c1.get("dg[1].omega_n"), system.omega_star);
+    assert_eq!(c1.get("dg[1].omega_n"), controller::default_omega_n0(&system)[0]);
     assert_eq!(c1.get("rx[1,2].t_alarm"), -1.0);
 }
 

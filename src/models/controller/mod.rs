@@ -64,11 +64,13 @@ use graph::{validate_pinning, Graph};
 use serde::{Deserialize, Serialize};
 
 /// Start values of `dg[i].omega_n0`, the set-points the secondary control
-/// starts from (rad/s). omega* for now; the lead may switch this to the
-/// plant's droop steady state (`crate::models::plant::steady_state_setpoints`)
-/// so that a co-simulation starts at rest.
+/// starts from (rad/s): the plant's secondary-controlled steady state
+/// (all omega_i = omega*, power shared in proportion to m_P), so the
+/// reference co-simulation starts at rest. A system whose network has no
+/// such operating point falls back to omega* (the controller may drive
+/// another tool's plant).
 pub fn default_omega_n0(system: &System) -> Vec<f64> {
-    vec![system.omega_star; system.n_dg()]
+    crate::models::plant::steady_state_setpoints(system).unwrap_or_else(|_| vec![system.omega_star; system.n_dg()])
 }
 
 fn splitmix64(state: &mut u64) -> u64 {
