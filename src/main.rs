@@ -32,6 +32,21 @@ enum Command {
         #[arg(long)]
         lib: Option<PathBuf>,
     },
+    /// Spectral quantities of the communication graph and the steady-state
+    /// bounds eps_w, eps_P of the paper's Theorems 1 and 2.
+    Bounds {
+        #[arg(long)]
+        system: Option<PathBuf>,
+        /// Coupling gain beta between Sigma and the auxiliary layer Pi.
+        #[arg(long)]
+        beta: f64,
+        /// Bound D_w on ||d_omega|| (rad/s).
+        #[arg(long = "d-omega")]
+        d_omega: f64,
+        /// Bound D_P on ||d_P|| (rad/s, droop-scaled power).
+        #[arg(long = "d-p")]
+        d_p: f64,
+    },
     /// Write the generated modelDescription.xml of each model into a folder.
     Xml {
         #[arg(long)]
@@ -151,8 +166,20 @@ fn kinds_or_all(kinds: Vec<Kind>) -> Vec<Kind> {
     }
 }
 
-fn main() -> Result<()> {
-    match Cli::parse().command {
+/// Errors are printed as a cause chain, without a backtrace even when
+/// RUST_BACKTRACE is set: they are the user's input problems, not bugs.
+fn main() -> std::process::ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
         Command::Export { system, out, kinds, lib } => {
             let system = load_system(system.as_deref())?;
             let library = package::find_library(lib.as_deref())?;
@@ -187,6 +214,10 @@ fn main() -> Result<()> {
         }
         Command::Demo { out, lib, stop, quiet } => {
             mgfmu::master::cli::demo(&out, lib.as_deref(), quiet, stop)?;
+        }
+        Command::Bounds { system, beta, d_omega, d_p } => {
+            let system = load_system(system.as_deref())?;
+            println!("{}", mgfmu::models::controller::bounds(&system, beta, d_omega, d_p)?);
         }
         Command::Xml { system, out, kinds } => {
             let system = load_system(system.as_deref())?;
