@@ -1,0 +1,290 @@
+//! The Rust master end to end, through FMUs exported in the test: SSP
+//! checks with clear errors, Gauss-Seidel against Jacobi, a failing FMU
+//! mid-run (no completed row lost), the reference system and the paper's
+//! detection case.
+
+mod common;
+
+use mgfmu::master::algorithm::{Algorithm, NoHooks};
+use mgfmu::master::observer::read_csv;
+use mgfmu::master::scenario::Scenario;
+use mgfmu::master::ssp::{self, ConnectionDef, Connector, ParamValue, Parameter, Ssd};
+use mgfmu::master::{reference, MasterError, RunOptions};
+use mgfmu::models::Kind;
+use mgfmu::system::System;
+use std::path::{Path, PathBuf};
+
+/// The three FMUs and the reference SSP in a temp folder.
+struct Exported {
+    dir: tempfile::TempDir,
+    ssp: PathBuf,
+}
+
+fn export_reference() -> Exported {
+    let (dir, _) = common::export(&Kind::ALL);
+    let ssp = reference::write_ssp(&System::reference(), dir.path()).expect("write reference.ssp");
+    Exported { dir, ssp }
+}
+
+/// A folder system: `SystemStructure.ssd` beside `resources/` holding the FMUs.
+fn folder_system(exported: &Exported, ssd: &Ssd) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("resources")).unwrap();
+    for kind in Kind::ALL {
+        let f = reference::fmu_file(kind);
+        std::fs::copy(exported.dir.path().join(&f), dir.path().join("resources").join(&f)).unwrap();
+    }
+    std::fs::write(dir.path().join(ssp::SSD_FILE), ssp::write_ssd(ssd)).unwrap();
+    dir
+}
+
+fn reference_ssd() -> Ssd {
+    reference::reference_ssd(&System::reference(), 1.0).unwrap()
+}
+
+fn load_err(exported: &Exported, ssd: &Ssd) -> String {
+    let dir = folder_system(exported, ssd);
+    match mgfmu::master::system::load(dir.path()) {
+        Ok(_) => panic!("the broken system loaded"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn find_conn<'a>(ssd: &'a mut Ssd, end: &str) -> &'a mut ConnectionDef {
+    ssd.connections.iter_mut().find(|c| c.end_connector == end && c.end_element == "plant").unwrap()
+}
+
+#[test]
+fn broken_systems_get_errors_that_name_the_culprit() {
+    let ex = export_reference();
+
+    // The reference system itself is fine.
+    let dir = folder_system(&ex, &reference_ssd());
+    let sys = mgfmu::master::system::load(dir.path()).expect("reference system");
+    assert_eq!(sys.components.len(), 3);
+    assert_eq!(sys.connections.len(), 4 * 2 * 2 + 8 * 2 + 4);
+    let order: Vec<&str> = sys.connection_order().iter().map(|&i| sys.components[i].name.as_str()).collect();
+    assert_eq!(order, ["plant", "attack", "controller"]);
+
+    // A missing FMU.
+    let mut s = reference_ssd();
+    s.components[1].source = "resources/no_such_attack.fmu".into();
+    let e = load_err(&ex, &s);
+    assert!(e.contains("component `attack`") && e.contains("no_such_attack.fmu") && e.contains("does not exist"), "{e}");
+
+    // A wrong connector name in a connection (declared nowhere, not in the FMU).
+    let mut s = reference_ssd();
+    s.connections[0].end_connector = "tx[1].omegaa".into();
+    let e = load_err(&ex, &s);
+    assert!(e.contains("connection plant.dg[1].omega -> attack.tx[1].omegaa"), "{e}");
+    assert!(e.contains("has no connector `tx[1].omegaa`") && e.contains("did you mean `tx[1].omega`"), "{e}");
+
+    // A connector the FMU does not have.
+    let mut s = reference_ssd();
+    s.components[0].connectors.push(Connector { name: "dg[9].omega".into(), kind: "output".into(), var_type: None });
+    let e = load_err(&ex, &s);
+    assert!(e.contains("component `plant`, connector `dg[9].omega`") && e.contains("no variable"), "{e}");
+
+    // A type mismatch: a Boolean alarm into a Real set-point.
+    let mut s = reference_ssd();
+    let c = find_conn(&mut s, "dg[1].omega_n");
+    c.start_connector = "rx[1,2].alarm".into();
+    let e = load_err(&ex, &s);
+    assert!(e.contains("connection controller.rx[1,2].alarm -> plant.dg[1].omega_n"), "{e}");
+    assert!(e.contains("type mismatch") && e.contains("Boolean") && e.contains("Real"), "{e}");
+
+    // Input to input.
+    let mut s = reference_ssd();
+    let c = find_conn(&mut s, "dg[1].omega_n");
+    c.start_element = "attack".into();
+    c.start_connector = "tx[1].omega".into();
+    let e = load_err(&ex, &s);
+    assert!(e.contains("attack.tx[1].omega -> plant.dg[1].omega_n") && e.contains("not an output"), "{e}");
+
+    // An unknown component.
+    let mut s = reference_ssd();
+    s.connections[0].start_element = "plnat".into();
+    let e = load_err(&ex, &s);
+    assert!(e.contains("there is no component `plnat`"), "{e}");
+
+    // A connector whose kind does not match the causality.
+    let mut s = reference_ssd();
+    s.components[0].connectors.iter_mut().find(|k| k.name == "dg[1].omega_n").unwrap().kind = "output".into();
+    let e = load_err(&ex, &s);
+    assert!(e.contains("connector `dg[1].omega_n`") && e.contains("causality `input`"), "{e}");
+
+    // A parameter binding on an output.
+    let mut s = reference_ssd();
+    s.components[0].parameters.push(Parameter { name: "dg[1].P".into(), value: ParamValue::Real(1.0) });
+    let e = load_err(&ex, &s);
+    assert!(e.contains("parameter binding `dg[1].P`") && e.contains("cannot be set before initialization"), "{e}");
+}
+
+#[test]
+fn unsafe_ssp_archives_are_refused_without_writing_outside() {
+    let dir = tempfile::tempdir().unwrap();
+    let marker = format!("mgfmu-evil-{}.txt", std::process::id());
+    for name in [format!("../{marker}"), format!("/tmp/{marker}"), format!("resources/../../{marker}")] {
+        let path = dir.path().join("evil.ssp");
+        let entries = vec![(ssp::SSD_FILE.to_string(), b"<x/>".to_vec()), (name.clone(), b"gotcha".to_vec())];
+        mgfmu::package::write_zip(&path, &entries).unwrap();
+        let e = match mgfmu::master::system::load(&path) {
+            Ok(_) => panic!("loaded"),
+            Err(e) => e.to_string(),
+        };
+        assert!(e.contains("refusing to unpack"), "{name}: {e}");
+        assert!(!std::env::temp_dir().join(&marker).exists(), "{name} was written outside the unpack folder");
+    }
+}
+
+fn run(ssp: &Path, scenario: &Scenario, opts: &RunOptions) -> Result<mgfmu::master::Outcome, MasterError> {
+    mgfmu::master::run(ssp, scenario, opts, &mut NoHooks)
+}
+
+#[test]
+fn reference_system_runs_and_writes_every_output() {
+    let ex = export_reference();
+    let csv = ex.dir.path().join("out/results.csv");
+    let opts = RunOptions { stop: Some(0.5), csv: Some(csv.clone()), ..Default::default() };
+    let out = run(&ex.ssp, &Scenario::default(), &opts).expect("run");
+    assert_eq!(out.settings.step, 1e-3, "the step comes from the SSP's osp annotation");
+    assert_eq!(out.stats.steps, 500);
+    let back = read_csv(&csv).unwrap();
+    assert_eq!(back.rows(), 501);
+    assert_eq!(back.time[0], 0.0);
+    assert_eq!(*back.time.last().unwrap(), 0.5);
+    assert_eq!(back.data, out.recorder.data, "the CSV holds the values exactly");
+    for name in ["plant.dg[1].omega", "attack.rx[1,4].omega", "controller.rx[1,4].omega_hat", "controller.dg[4].omega_n"] {
+        let col = back.column(name).unwrap_or_else(|| panic!("no column {name}"));
+        assert!(col.iter().all(|v| v.is_finite()), "{name}");
+    }
+    // No attack: what DG1 receives from DG4 is DG4's frequency, exactly (Gauss-Seidel:
+    // the attack steps after the plant, with its outputs at t + h).
+    let rx = back.column("attack.rx[1,4].omega").unwrap();
+    let w4 = back.column("plant.dg[4].omega").unwrap();
+    assert_eq!(rx, w4);
+
+    // --outputs selects; a pattern that matches nothing is an error.
+    let opts = RunOptions { stop: Some(0.1), outputs: vec!["plant.dg[*].omega".into(), "rx[1,4].omega_hat".into()], ..Default::default() };
+    let out = run(&ex.ssp, &Scenario::default(), &opts).unwrap();
+    assert_eq!(out.recorder.names.len(), 5, "{:?}", out.recorder.names);
+    let opts = RunOptions { stop: Some(0.1), outputs: vec!["plant.nothing*".into()], ..Default::default() };
+    let e = run(&ex.ssp, &Scenario::default(), &opts).err().unwrap().to_string();
+    assert!(e.contains("`plant.nothing*` matches no variable"), "{e}");
+}
+
+/// Two attack FMUs in a chain: a1 (its LTI attack on rx[2,1] on) feeds a2
+/// (no attack, so rx[2,1] = tx[1]). Gauss-Seidel hands a2 the output of
+/// a1 at t + h, Jacobi the one at t: a2's output equals a1's at the same
+/// row, or one row later.
+#[test]
+fn gauss_seidel_and_jacobi_differ_by_exactly_one_step_on_a_chain() {
+    let (dir, fmus) = common::export(&[Kind::Attack]);
+    let source = fmus[0].file_name().unwrap().to_string_lossy().into_owned();
+    let params = |on: bool| {
+        vec![
+            Parameter { name: "lti.omega.on[1]".into(), value: ParamValue::Boolean(on) },
+            Parameter { name: "lti.omega.t_start".into(), value: ParamValue::Real(0.05) },
+            Parameter { name: "lti.omega.d0[1]".into(), value: ParamValue::Real(4.5) },
+        ]
+    };
+    let conn = |name: &str, kind: &str| Connector { name: name.into(), kind: kind.into(), var_type: None };
+    let ssd = Ssd {
+        name: "chain".into(),
+        system_name: "chain".into(),
+        components: vec![
+            ssp::ComponentDef { name: "a1".into(), source: source.clone(), connectors: vec![conn("rx[2,1].omega", "output")], parameters: params(true) },
+            ssp::ComponentDef {
+                name: "a2".into(),
+                source,
+                connectors: vec![conn("tx[1].omega", "input"), conn("rx[2,1].omega", "output")],
+                parameters: params(false),
+            },
+        ],
+        connections: vec![ConnectionDef {
+            start_element: "a1".into(),
+            start_connector: "rx[2,1].omega".into(),
+            end_element: "a2".into(),
+            end_connector: "tx[1].omega".into(),
+        }],
+        experiment: ssp::Experiment { start: Some(0.0), stop: Some(0.5), step: Some(0.01) },
+    };
+    std::fs::write(dir.path().join(ssp::SSD_FILE), ssp::write_ssd(&ssd)).unwrap();
+    let opts = |algorithm| RunOptions { algorithm, outputs: vec!["rx[2,1].omega".into()], ..Default::default() };
+    let gs = run(dir.path(), &Scenario::default(), &opts(Algorithm::GaussSeidel)).unwrap().recorder;
+    let ja = run(dir.path(), &Scenario::default(), &opts(Algorithm::Jacobi)).unwrap().recorder;
+    let (a1_gs, a2_gs) = (gs.column("a1.rx[2,1].omega").unwrap(), gs.column("a2.rx[2,1].omega").unwrap());
+    let (a1_ja, a2_ja) = (ja.column("a1.rx[2,1].omega").unwrap(), ja.column("a2.rx[2,1].omega").unwrap());
+    assert_eq!(a1_gs, a1_ja, "a1 has no inputs: both algorithms give the same");
+    // The attack really moves the signal, so the comparison means something.
+    let spread = a1_gs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - a1_gs.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(spread > 1.0, "a1's attack did not act (spread {spread})");
+    assert_eq!(a2_gs, a1_gs, "Gauss-Seidel: a2 sees a1 at t + h");
+    assert_eq!(a2_ja[0], a1_ja[0], "both: the inputs are exchanged in initialization mode");
+    assert_eq!(&a2_ja[1..], &a1_ja[..a1_ja.len() - 1], "Jacobi: a2 sees a1 at t");
+}
+
+#[test]
+fn a_failing_fmu_stops_the_run_naming_instance_call_and_time_and_keeps_the_rows() {
+    let ex = export_reference();
+    let csv = ex.dir.path().join("fail/results.csv");
+    // load[2].scale has min = 0: the plant refuses -1 with fmi2Error.
+    let scenario = Scenario::from_toml("[[event]]\ntime = 0.25\nset = \"plant.load[2].scale\"\nvalue = -1.0\n", "fail.toml").unwrap();
+    let opts = RunOptions { stop: Some(1.0), csv: Some(csv.clone()), ..Default::default() };
+    let e = match run(&ex.ssp, &scenario, &opts) {
+        Ok(_) => panic!("the run went through"),
+        Err(e) => e,
+    };
+    let msg = mgfmu::master::cli::explain(&e);
+    assert!(msg.contains("plant: fmi2SetReal at t = 0.25 s returned fmi2Error"), "{msg}");
+    assert!(msg.contains("load[2].scale") || msg.contains("below"), "the FMU's own message is shown: {msg}");
+    assert!(msg.contains("251 completed rows") && msg.contains("results.csv"), "{msg}");
+    let back = read_csv(&csv).unwrap();
+    assert_eq!(back.rows(), 251);
+    assert_eq!(*back.time.last().unwrap(), 0.25);
+    assert!(back.data.iter().all(|c| c.iter().all(|v| v.is_finite())));
+}
+
+#[test]
+fn scenario_events_are_checked_before_the_run() {
+    let ex = export_reference();
+    let opts = RunOptions { stop: Some(0.1), ..Default::default() };
+    let cases = [
+        ("time = 0.05\nset = \"plant.load[9].scale\"\nvalue = 1.0", "has no variable `load[9].scale`"),
+        ("time = 0.05\nset = \"plnt.load[2].scale\"\nvalue = 1.0", "no component of that name"),
+        ("time = 0.05\nset = \"plant.dg[1].omega_n\"\nvalue = 300.0", "fed by the connection controller.dg[1].omega_n -> plant.dg[1].omega_n"),
+        ("time = 0.05\nset = \"plant.dg[1].P\"\nvalue = 1.0", "only inputs and tunable parameters"),
+    ];
+    for (event, expected) in cases {
+        let s = Scenario::from_toml(&format!("[[event]]\n{event}\n"), "s.toml").unwrap();
+        let e = run(&ex.ssp, &s, &opts).err().expect("accepted").to_string();
+        assert!(e.contains(expected) && e.contains("t = 0.05 s"), "{event}: {e}");
+    }
+}
+
+fn case(ex: &Exported, name: &str, edit: impl Fn(&mut Scenario)) -> mgfmu::master::Outcome {
+    let mut s = Scenario::built_in(name).unwrap();
+    edit(&mut s);
+    let opts = RunOptions { outputs: vec!["controller.rx[*].alarm".into(), "controller.rx[*].isolated".into(), "plant.dg[*].omega".into()], ..Default::default() };
+    run(&ex.ssp, &s, &opts).unwrap_or_else(|e| panic!("{name}: {}", mgfmu::master::cli::explain(&e)))
+}
+
+fn alarmed(rec: &mgfmu::master::observer::Recorder) -> Vec<String> {
+    rec.matching("controller.rx[*].alarm").into_iter().filter(|(_, d)| d.iter().any(|&v| v > 0.5)).map(|(n, _)| n.to_string()).collect()
+}
+
+/// The paper's detection case (Section VI-B): only link 4->1 attacked, so
+/// only rx[1,4] alarms, from t = 10 s; with no attack and the same load
+/// steps, nothing alarms.
+#[test]
+fn case4_only_rx14_alarms_and_load_steps_alone_raise_none() {
+    let ex = export_reference();
+    let out = case(&ex, "case4-detection", |_| {});
+    assert_eq!(alarmed(&out.recorder), ["controller.rx[1,4].alarm"]);
+    let alarm = out.recorder.column("controller.rx[1,4].alarm").unwrap();
+    let first = out.recorder.time[alarm.iter().position(|&v| v > 0.5).unwrap()];
+    assert!((10.0..10.5).contains(&first), "alarm at {first} s");
+
+    let out = case(&ex, "case4-detection", |s| s.events.retain(|e| !e.set.starts_with("attack.")));
+    assert_eq!(alarmed(&out.recorder), Vec::<String>::new(), "load steps alone must not alarm");
+}
