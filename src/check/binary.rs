@@ -397,3 +397,30 @@ fn check_log_records(records: &[LogRecord], env: usize, out: &mut Out) {
         out.warning("FMI2 2.1.5", "logger callback", format!("instanceName {:?} is not the name the instance was created with", r.instance));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn memory_callbacks_count_leaks_and_foreign_frees() {
+        // SAFETY: the callbacks are plain calloc/free wrappers.
+        unsafe {
+            let a = counting_allocate(4, 8);
+            let b = counting_allocate(1, 16);
+            assert!(!a.is_null() && !b.is_null());
+            counting_free(a);
+            counting_free(std::ptr::null_mut());
+            let mut on_stack = 0u8;
+            counting_free(&mut on_stack as *mut u8 as *mut c_void);
+            assert_eq!(memory_counts(), (2, 1, 1));
+            counting_free(b);
+            assert_eq!(memory_counts(), (2, 0, 1));
+        }
+    }
+
+    #[test]
+    fn resource_uris_are_percent_encoded() {
+        assert_eq!(file_uri(Path::new("/tmp/a b/resources")), "file:///tmp/a%20b/resources");
+    }
+}

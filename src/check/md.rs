@@ -351,9 +351,25 @@ struct Open {
     type_elements: usize,
 }
 
-fn line_of(text: &str, pos: usize) -> usize {
-    let pos = pos.min(text.len());
-    text.as_bytes()[..pos].iter().filter(|&&b| b == b'\n').count() + 1
+/// Line numbers for byte offsets that mostly move forward (counting from
+/// the start for each event would make parsing quadratic).
+struct Lines<'t> {
+    text: &'t str,
+    pos: usize,
+    line: usize,
+}
+
+impl Lines<'_> {
+    fn at(&mut self, pos: usize) -> usize {
+        let pos = pos.min(self.text.len());
+        if pos < self.pos {
+            self.pos = 0;
+            self.line = 1;
+        }
+        self.line += self.text.as_bytes()[self.pos..pos].iter().filter(|&&b| b == b'\n').count();
+        self.pos = pos;
+        self.line
+    }
 }
 
 /// Parser state besides the model description itself.
@@ -379,18 +395,19 @@ pub fn parse(bytes: &[u8], report: &mut Report) -> ModelDescription {
     // Inside a Tool annotation (or an unknown element) any content is allowed.
     let mut skip_depth = 0usize;
     let mut seen_root = false;
+    let mut lines = Lines { text, pos: 0, line: 1 };
     loop {
         let before = reader.buffer_position() as usize;
         let event = match reader.read_event() {
             Ok(e) => e,
             Err(e) => {
-                let line = line_of(text, reader.error_position() as usize);
+                let line = lines.at(reader.error_position() as usize);
                 p.report.error("FMI2 2.2", format!("modelDescription.xml line {line}"), format!("not well-formed XML: {e}"));
                 return p.md;
             }
         };
         let rest = &text[before.min(text.len())..];
-        let line = line_of(text, before + (rest.len() - rest.trim_start().len()));
+        let line = lines.at(before + (rest.len() - rest.trim_start().len()));
         if skip_depth > 0 {
             match event {
                 Event::Start(_) => skip_depth += 1,

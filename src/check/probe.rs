@@ -21,11 +21,20 @@ pub const COMMAND: &str = "__check-probe";
 /// The writer a probe reports through (JSON lines on stdout).
 pub struct Out {
     sink: Box<dyn Write>,
+    once: std::collections::HashSet<(String, String)>,
 }
 
 impl Out {
     pub fn stdout() -> Out {
-        Out { sink: Box::new(std::io::stdout()) }
+        Out { sink: Box::new(std::io::stdout()), once: Default::default() }
+    }
+
+    /// A finding reported at most once per (rule, location) in this probe:
+    /// a variable that cannot be read fails at every read.
+    pub fn finding_once(&mut self, severity: Severity, rule: &str, location: String, message: String) {
+        if self.once.insert((rule.to_string(), location.clone())) {
+            self.finding(severity, rule, location, message)
+        }
     }
 
     fn line(&mut self, value: serde_json::Value) {
@@ -239,4 +248,56 @@ pub fn binary_path(md: &ModelDescription, root: &Path) -> Option<PathBuf> {
     let id = md.co_simulation.as_ref()?.model_identifier.as_deref()?;
     let p = root.join("binaries").join(super::archive::PLATFORM).join(format!("{id}.so"));
     p.is_file().then_some(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::os::unix::fs::PermissionsExt;
+
+    /// A stand-in probe executable: a shell script that behaves like a
+    /// crashing, hanging or well-behaved FMU probe.
+    fn script(dir: &Path, name: &str, body: &str) -> PathBuf {
+        let p = dir.join(name);
+        std::fs::write(&p, format!("#!/bin/sh\n{body}\n")).unwrap();
+        std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o755)).unwrap();
+        p
+    }
+
+    fn run(exe: &Path, timeout: Duration) -> Report {
+        let mut r = Report::new("t.fmu");
+        run_child(exe, "run", Path::new("/nonexistent"), &RunSettings::default(), timeout, &mut r);
+        r
+    }
+
+    #[test]
+    fn a_crash_is_reported_with_where_it_happened() {
+        let dir = tempfile::tempdir().unwrap();
+        let exe = script(dir.path(), "crash", r#"echo '{"at":"fmi2DoStep"}'; kill -SEGV $$"#);
+        let r = run(&exe, Duration::from_secs(10));
+        assert_eq!(r.errors(), 1, "{}", r.text());
+        let m = &r.findings[0].message;
+        assert!(m.contains("signal 11") && m.contains("during: fmi2DoStep"), "{m}");
+    }
+
+    #[test]
+    fn a_hang_is_killed_and_reported() {
+        let dir = tempfile::tempdir().unwrap();
+        let exe = script(dir.path(), "hang", r#"echo '{"at":"fmi2ExitInitializationMode"}'; exec sleep 30"#);
+        let start = Instant::now();
+        let r = run(&exe, Duration::from_millis(300));
+        assert!(start.elapsed() < Duration::from_secs(5));
+        assert!(r.findings[0].message.contains("did not finish") && r.findings[0].message.contains("fmi2ExitInitializationMode"), "{}", r.text());
+    }
+
+    #[test]
+    fn findings_of_a_finished_probe_are_merged() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = r#"{"finding":{"severity":"warning","rule":"FMI2 4.2.4","where":"x","message":"m"}}"#;
+        let exe = script(dir.path(), "ok", &format!("echo '{f}'; echo '{{\"check\":\"c\"}}'; echo '{{\"done\":true}}'"));
+        let r = run(&exe, Duration::from_secs(10));
+        assert_eq!((r.errors(), r.warnings()), (0, 1), "{}", r.text());
+        assert_eq!(r.findings[0].location, "x (probe run)");
+        assert_eq!(r.checks, vec!["c"]);
+    }
 }

@@ -6,6 +6,7 @@
 use super::binary::{check_memory, status_name, succeeded, Fmu, OK};
 use super::md::{BaseType, ModelDescription, ScalarVar};
 use super::probe::{Out, RunSettings};
+use super::report::Severity;
 use fmi_sys::fmi2::*;
 use std::ffi::{c_char, CStr};
 use std::path::Path;
@@ -191,13 +192,13 @@ fn read_all(fmu: &Fmu, md: &ModelDescription, c: fmi2Component, when: &str, out:
             Ok(x) => {
                 if let Value::Real(r) = x {
                     if !r.is_finite() {
-                        out.warning("FMI2 2.1.7", v.location(), format!("is {r} {when}"));
+                        out.finding_once(Severity::Warning, "FMI2 2.1.7", v.location(), format!("is {r} {when}"));
                     }
                 }
                 values.push(Some(x));
             }
             Err(e) => {
-                out.error("FMI2 2.1.7", v.location(), format!("cannot be read {when}: {e}{}", fmu.recent_log()));
+                out.finding_once(Severity::Error, "FMI2 2.1.7", v.location(), format!("cannot be read {when}: {e}{}", fmu.recent_log()));
                 values.push(None);
             }
         }
