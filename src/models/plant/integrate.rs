@@ -18,6 +18,12 @@ pub struct Rk4 {
     tmp: Vec<f64>,
 }
 
+/// The most substeps one communication step may take (tens of seconds of
+/// wall time on the reference system): a longer step is refused instead of
+/// holding the master's thread for ever (h = 1e300 s would otherwise mean
+/// usize::MAX substeps).
+pub const MAX_SUBSTEPS: usize = 100_000_000;
+
 /// Number of equal substeps of at most `h_max` that cover `h`.
 pub fn substeps(h: f64, h_max: f64) -> usize {
     // The small slack keeps h = 2*h_max from becoming three substeps.
@@ -30,6 +36,12 @@ impl Rk4 {
     where
         F: FnMut(&[f64], &mut [f64]) -> Result<(), ModelError>,
     {
+        if n_sub > MAX_SUBSTEPS {
+            return Err(ModelError::new(format!(
+                "plant: a step of h = {h:?} s needs {n_sub} RK4 substeps, more than {MAX_SUBSTEPS}: \
+                 take shorter communication steps"
+            )));
+        }
         let n = x.len();
         for k in self.k.iter_mut() {
             k.resize(n, 0.0);
