@@ -170,67 +170,67 @@ struct Case {
     needle: String,
 }
 
-fn broken_cases(attack: &Fmu) -> Vec<Case> {
-    let xml = attack.xml();
+fn broken_cases(original: &Fmu) -> Vec<Case> {
+    let xml = original.xml();
     let names = variable_names(&xml);
     let id = common::xml_attr(&xml, "modelIdentifier");
     let so_name = format!("binaries/linux64/{id}.so");
-    let so = attack.entries.iter().find(|(n, _)| *n == so_name).expect("binary").1.clone();
+    let so = original.entries.iter().find(|(n, _)| *n == so_name).expect("binary").1.clone();
     let first_output_index = xml.split("<ScalarVariable ").skip(1).position(|v| v.contains("causality=\"output\"")).expect("an output") + 1;
     let first_output = names[first_output_index - 1].clone();
     let outputs_block = &xml[xml.find("<Outputs>").expect("Outputs")..];
     let first_unknown = format!("<Unknown index=\"{first_output_index}\"/>");
     assert!(outputs_block.starts_with(&format!("<Outputs>\n      {first_unknown}")), "Outputs starts with the first output");
     let with_binary = |bytes: Vec<u8>| Fmu {
-        entries: attack.entries.iter().map(|(n, d)| (n.clone(), if *n == so_name { bytes.clone() } else { d.clone() })).collect(),
+        entries: original.entries.iter().map(|(n, d)| (n.clone(), if *n == so_name { bytes.clone() } else { d.clone() })).collect(),
     };
     let mut cases = Vec::new();
     let mut add = |name, fmu, rule, needle: String| cases.push(Case { name, fmu, rule, needle });
 
     let guid = common::xml_attr(&xml, "guid");
-    add("GUID in the XML differs from the binary's", attack.with_xml(replace_first(&xml, &guid, "{11111111-2222-3333-4444-555555555555}")), "FMI2 2.1.5", "failed with the modelDescription.xml guid".into());
-    add("Outputs missing an output", attack.with_xml(replace_first(&xml, &format!("<Outputs>\n      {first_unknown}"), "<Outputs>")), "FMI2 2.2.8", format!("<Outputs> does not list the output(s) {first_output}"));
+    add("GUID in the XML differs from the binary's", original.with_xml(replace_first(&xml, &guid, "{11111111-2222-3333-4444-555555555555}")), "FMI2 2.1.5", "failed with the modelDescription.xml guid".into());
+    add("Outputs missing an output", original.with_xml(replace_first(&xml, &format!("<Outputs>\n      {first_unknown}"), "<Outputs>")), "FMI2 2.2.8", format!("<Outputs> does not list the output(s) {first_output}"));
     let (with_local, local_index) = append_variable(&xml, "causality=\"local\" variability=\"continuous\" initial=\"exact\"", "<Real start=\"0.0\"/>");
-    add("an Outputs index pointing at a local", attack.with_xml(replace_first(&with_local, &format!("<Outputs>\n      {first_unknown}"), &format!("<Outputs>\n      <Unknown index=\"{local_index}\"/>"))), "FMI2 2.2.8", format!("index {local_index} points at \"extra_var\", whose causality is local"));
-    add("InitialUnknowns missing", attack.with_xml(cut(&xml, "<InitialUnknowns>", "</InitialUnknowns>")), "FMI2 2.2.8", "<InitialUnknowns> is missing".into());
-    add("a parameter with initial=\"calculated\"", attack.with_xml(replace_first(&xml, "causality=\"parameter\"", "causality=\"parameter\" initial=\"calculated\"")), "FMI2 2.2.7", "initial=\"calculated\" is not allowed for causality=\"parameter\"".into());
+    add("an Outputs index pointing at a local", original.with_xml(replace_first(&with_local, &format!("<Outputs>\n      {first_unknown}"), &format!("<Outputs>\n      <Unknown index=\"{local_index}\"/>"))), "FMI2 2.2.8", format!("index {local_index} points at \"extra_var\", whose causality is local"));
+    add("InitialUnknowns missing", original.with_xml(cut(&xml, "<InitialUnknowns>", "</InitialUnknowns>")), "FMI2 2.2.8", "<InitialUnknowns> is missing".into());
+    add("a parameter with initial=\"calculated\"", original.with_xml(replace_first(&xml, "causality=\"parameter\"", "causality=\"parameter\" initial=\"calculated\"")), "FMI2 2.2.7", "initial=\"calculated\" is not allowed for causality=\"parameter\"".into());
     let output_tag = format!("name=\"{first_output}\"");
     let exact = {
         let at = xml.find(&output_tag).expect("output");
         let c = xml[at..].find("causality=\"output\"").expect("causality") + at;
         format!("{}causality=\"output\" initial=\"exact\"{}", &xml[..c], &xml[c + "causality=\"output\"".len()..])
     };
-    add("an exact output without start", attack.with_xml(exact), "FMI2 2.2.7", "a start value is required (causality=\"output\", initial=\"exact\")".into());
+    add("an exact output without start", original.with_xml(exact), "FMI2 2.2.7", "a start value is required (causality=\"output\", initial=\"exact\")".into());
     let with_start = {
         let at = xml.find(&output_tag).expect("output");
         let r = xml[at..].find("<Real").expect("Real") + at + "<Real".len();
         format!("{} start=\"1.5\"{}", &xml[..r], &xml[r..])
     };
-    add("a calculated variable with a start", attack.with_xml(with_start), "FMI2 2.2.7", "start=\"1.5\" is not allowed (causality=\"output\", initial=\"calculated\" (default))".into());
+    add("a calculated variable with a start", original.with_xml(with_start), "FMI2 2.2.7", "start=\"1.5\" is not allowed (causality=\"output\", initial=\"calculated\" (default))".into());
     let (continuous_parameter, _) = append_variable(&xml, "causality=\"parameter\" variability=\"continuous\"", "<Real start=\"0.0\"/>");
-    add("a local continuous variable declared as parameter", attack.with_xml(continuous_parameter), "FMI2 2.2.7", "causality=\"parameter\" with variability=\"continuous\" is not allowed".into());
-    add("a duplicate name", attack.with_xml(replace_first(&xml, &format!("name=\"{}\"", names[1]), &format!("name=\"{}\"", names[0]))), "FMI2 2.2.7", "the name is not unique".into());
-    add("an unknown capability attribute", attack.with_xml(replace_first(&xml, "<CoSimulation ", "<CoSimulation canTimeTravel=\"true\" ")), "FMI2 2.2 (fmi2ModelDescription.xsd)", "unknown attribute canTimeTravel".into());
-    add("no ModelStructure", attack.with_xml(cut(&xml, "<ModelStructure>", "</ModelStructure>")), "FMI2 2.2.8", "required element <ModelStructure> is missing".into());
+    add("a local continuous variable declared as parameter", original.with_xml(continuous_parameter), "FMI2 2.2.7", "causality=\"parameter\" with variability=\"continuous\" is not allowed".into());
+    add("a duplicate name", original.with_xml(replace_first(&xml, &format!("name=\"{}\"", names[1]), &format!("name=\"{}\"", names[0]))), "FMI2 2.2.7", "the name is not unique".into());
+    add("an unknown capability attribute", original.with_xml(replace_first(&xml, "<CoSimulation ", "<CoSimulation canTimeTravel=\"true\" ")), "FMI2 2.2 (fmi2ModelDescription.xsd)", "unknown attribute canTimeTravel".into());
+    add("no ModelStructure", original.with_xml(cut(&xml, "<ModelStructure>", "</ModelStructure>")), "FMI2 2.2.8", "required element <ModelStructure> is missing".into());
     add("a binary named differently from the modelIdentifier", Fmu {
-        entries: attack.entries.iter().map(|(n, d)| (if *n == so_name { "binaries/linux64/renamed.so".into() } else { n.clone() }, d.clone())).collect(),
+        entries: original.entries.iter().map(|(n, d)| (if *n == so_name { "binaries/linux64/renamed.so".into() } else { n.clone() }, d.clone())).collect(),
     }, "FMI2 2.3", "the binary must be named after the modelIdentifier".into());
     add("a missing fmi2GetTypesPlatform", with_binary(without_symbol(&so, "fmi2GetTypesPlatform")), "FMI2 2.1", "fmi2GetTypesPlatform is not exported".into());
     add("a missing fmi2GetDirectionalDerivative", with_binary(without_symbol(&so, "fmi2GetDirectionalDerivative")), "FMI2 2.1", "fmi2GetDirectionalDerivative is not exported".into());
-    let mut backslash = Fmu { entries: attack.entries.clone() };
+    let mut backslash = Fmu { entries: original.entries.clone() };
     backslash.entries.push(("documentation\\notes.txt".into(), b"written on Windows".to_vec()));
     add("a backslash entry name", backslash, "FMI2 2.3", "contains a backslash".into());
-    add("a wrong fmiVersion", attack.with_xml(replace_first(&xml, "fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"")), "FMI2 2.2.1", "fmiVersion=\"1.0\"".into());
+    add("a wrong fmiVersion", original.with_xml(replace_first(&xml, "fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"")), "FMI2 2.2.1", "fmiVersion=\"1.0\"".into());
     cases
 }
 
-#[test]
-fn every_broken_copy_is_flagged() {
-    let (dir, fmus) = common::export(&[Kind::Attack]);
-    let attack = Fmu::read(&fmus[0]);
-    let args = short_run(&attack.xml());
+/// Check every broken copy of the FMU of `kind`; all must be flagged.
+fn broken_copies_of(kind: Kind) {
+    let (dir, fmus) = common::export(&[kind]);
+    let original = Fmu::read(&fmus[0]);
+    let args = short_run(&original.xml());
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let cases = broken_cases(&attack);
+    let cases = broken_cases(&original);
     assert_eq!(cases.len(), 16);
     let paths: Vec<PathBuf> = cases.iter().enumerate().map(|(i, c)| c.fmu.write(&dir.path().join(format!("broken{i}.fmu")))).collect();
     // Side by side in a few threads: each check mostly waits on its probes.
@@ -243,16 +243,31 @@ fn every_broken_copy_is_flagged() {
     });
     let mut missed = Vec::new();
     for (case, (code, json)) in cases.iter().zip(&results) {
+        eprintln!("{} {} (exit {code}):\n{}", kind.name(), case.name, show(json));
         let hit = findings(json)
             .iter()
             .any(|(sev, rule, w, m)| sev == "error" && rule == case.rule && (m.contains(&case.needle) || w.contains(&case.needle)));
-        eprintln!("{} (exit {code}):\n{}", case.name, show(json));
         let errors = json["errors"].as_u64().unwrap_or(0) as i32;
         if !hit || *code == 0 || *code != errors.min(255) {
             missed.push(format!("{} (expected error [{}] `{}`, exit {code}):\n{}", case.name, case.rule, case.needle, show(json)));
         }
     }
-    assert!(missed.is_empty(), "not flagged as expected:\n{}", missed.join("\n"));
+    assert!(missed.is_empty(), "{} FMU: not flagged as expected:\n{}", kind.name(), missed.join("\n"));
+}
+
+#[test]
+fn every_broken_copy_of_the_attack_fmu_is_flagged() {
+    broken_copies_of(Kind::Attack);
+}
+
+#[test]
+fn every_broken_copy_of_the_controller_fmu_is_flagged() {
+    broken_copies_of(Kind::Controller);
+}
+
+#[test]
+fn every_broken_copy_of_the_plant_fmu_is_flagged() {
+    broken_copies_of(Kind::Plant);
 }
 
 const ADDER: &str = r#"

@@ -180,6 +180,8 @@ pub struct Fmu {
     pub resources: CString,
     pub env: Box<LogEnv>,
     pub callbacks: Box<fmi2CallbackFunctions>,
+    /// Messages already taken from `env` (by [`Fmu::recent_log`]).
+    seen: std::cell::RefCell<Vec<LogRecord>>,
 }
 
 /// `file://` URI of a folder (FMI 2.0 section 2.1.5), percent-encoded.
@@ -214,7 +216,15 @@ impl Fmu {
         callbacks.allocateMemory = Some(counting_allocate);
         callbacks.freeMemory = Some(counting_free);
         let resources = CString::new(file_uri(&root.join("resources"))).map_err(|e| e.to_string())?;
-        Ok(Fmu { lib, path: binary.to_path_buf(), guid: md.guid().unwrap_or_default().to_string(), resources, env, callbacks })
+        Ok(Fmu {
+            lib,
+            path: binary.to_path_buf(),
+            guid: md.guid().unwrap_or_default().to_string(),
+            resources,
+            env,
+            callbacks,
+            seen: Default::default(),
+        })
     }
 
     /// fmi2Instantiate for co-simulation; NULL on failure.
@@ -237,15 +247,23 @@ impl Fmu {
         }
     }
 
-    /// The last few log messages, for a finding's text.
+    /// The last few messages logged since the previous call, for a finding's text.
     pub fn recent_log(&self) -> String {
         let records = self.env.take();
         let tail: Vec<String> = records.iter().rev().take(3).rev().map(|r| r.message.clone()).collect();
+        self.seen.borrow_mut().extend(records);
         if tail.is_empty() {
             String::new()
         } else {
             format!("; the FMU logged: {}", tail.join(" | "))
         }
+    }
+
+    /// Every message received so far.
+    pub fn all_log(&self) -> Vec<LogRecord> {
+        let mut all = std::mem::take(&mut *self.seen.borrow_mut());
+        all.extend(self.env.take());
+        all
     }
 }
 
@@ -351,7 +369,6 @@ pub fn probe(md: &ModelDescription, binary: &Path, root: &Path, preloaded: bool,
             format!("failed with the modelDescription.xml guid {:?} (does the XML belong to this binary?){}", fmu.guid, fmu.recent_log()),
         ),
     }
-    let logged_before = fmu.env.take();
     out.at("fmi2Instantiate with a wrong guid");
     let wrong = "{00000000-0000-0000-0000-000000000000}";
     match fmu.instantiate("check", wrong, true) {
@@ -361,8 +378,6 @@ pub fn probe(md: &ModelDescription, binary: &Path, root: &Path, preloaded: bool,
         }
         None => {}
     }
-    let mut records: Vec<LogRecord> = logged_before;
-    records.extend(fmu.env.take());
     if !md.co_simulation.as_ref().is_some_and(|k| k.flag("canBeInstantiatedOnlyOncePerProcess")) {
         out.at("two instances at once");
         let a = fmu.instantiate("first", &fmu.guid, false);
@@ -373,9 +388,8 @@ pub fn probe(md: &ModelDescription, binary: &Path, root: &Path, preloaded: bool,
         for c in [a, b].into_iter().flatten() {
             fmu.free(c);
         }
-        records.extend(fmu.env.take());
     }
-    check_log_records(&records, fmu.env.env_ptr(), out);
+    check_log_records(&fmu.all_log(), fmu.env.env_ptr(), out);
     check_memory(md, out);
 }
 

@@ -471,6 +471,14 @@ pub fn parse(bytes: &[u8], report: &mut Report) -> ModelDescription {
                 }
             }
             Event::CData(_) => p.report.error(RULE_SCHEMA, format!("line {line}"), "unexpected CDATA content"),
+            Event::Decl(d) => {
+                if let Some(Ok(enc)) = d.encoding() {
+                    let enc = enc.to_string();
+                    if !enc.eq_ignore_ascii_case("utf-8") {
+                        p.report.error("FMI2 2.2", "modelDescription.xml", format!("encoding=\"{enc}\"; the model description must be UTF-8"));
+                    }
+                }
+            }
             Event::Eof => break,
             _ => {}
         }
@@ -1225,6 +1233,10 @@ mod tests {
         expect(&GOOD.replace("<DefaultExperiment", "<DefaultExperiment foo=\"1\""), RULE_SCHEMA, "foo");
         expect(&GOOD.replace("<DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"0.1\"/>", "").replace("<TypeDefinitions>", "<DefaultExperiment/><TypeDefinitions>"), RULE_SCHEMA, "out of order");
         expect(&GOOD.replace("</ModelVariables>", "</ModelVariables"), "FMI2 2.2", "well-formed");
+        expect(&GOOD.replace("encoding=\"UTF-8\"", "encoding=\"ISO-8859-1\""), "FMI2 2.2", "must be UTF-8");
+        expect(&GOOD.replace("<Real start=\"1\" unit", "<Real start=\"x1\" unit"), RULE_SCHEMA, "not a valid Real");
+        expect(&GOOD.replace("canHandleVariableCommunicationStepSize=\"true\"", "canHandleVariableCommunicationStepSize=\"yes\""), RULE_SCHEMA, "not a boolean");
+        expect(&GOOD.replace("causality=\"input\"><Real start=\"1\"", "causality=\"input\" initial=\"exact\"><Real start=\"1\""), "FMI2 2.2.7", "initial must not be given");
     }
 
     #[test]

@@ -260,6 +260,17 @@ pub fn run_probe(md: &ModelDescription, binary: &Path, root: &Path, settings: &R
                 ];
                 if again.iter().any(|s| s.is_some_and(|s| !succeeded(s))) {
                     out.error("FMI2 2.1.6", "run: fmi2Reset", format!("after fmi2Reset the FMU cannot be initialized again{}", fmu.recent_log()));
+                } else if md.co_simulation.as_ref().is_some_and(|k| k.flag("canHandleVariableCommunicationStepSize")) && n >= 2 {
+                    // Declared variable steps: a half step, then a full one.
+                    out.at("fmi2DoStep with half the step size");
+                    let half = Timing { step: t.step / 2.0, ..t };
+                    if let Some(s) = call!(fmu, fmi2DoStep(c, t.start, half.step, 1)).filter(|s| !succeeded(*s)) {
+                        out.error("FMI2 4.3.1", "<CoSimulation> canHandleVariableCommunicationStepSize", format!("declared true, but a step of {} after one of {} returned {}{}", half.step, t.step, status_name(s), fmu.recent_log()));
+                    } else if let Some(s) = call!(fmu, fmi2DoStep(c, t.start + half.step, t.step, 1)).filter(|s| !succeeded(*s)) {
+                        out.error("FMI2 4.3.1", "<CoSimulation> canHandleVariableCommunicationStepSize", format!("declared true, but a step of {} after one of {} returned {}{}", t.step, half.step, status_name(s), fmu.recent_log()));
+                    } else {
+                        out.checked("variable communication step size");
+                    }
                 } else {
                     step(&fmu, md, c, t.start, 1.min(n), t, "run after fmi2Reset", out);
                 }
