@@ -17,8 +17,8 @@
 //! nothing before its first step; [`InitialInputs::Zero`] reproduces that,
 //! so the two masters can be compared exactly.
 //!
-//! Time is `start + k*h` (no accumulated round-off); the last step ends at
-//! `stop` exactly. Scenario events fire at the first communication point at
+//! Communication points are `start + k*h` (no accumulated round-off) and
+//! every step is exactly `h`, except a last step shortened to end at `stop`. Scenario events fire at the first communication point at
 //! or after their time (within h*1e-6), before that step's inputs are set.
 
 use super::log::FmuMessage;
@@ -440,8 +440,11 @@ impl<'a> Simulation<'a> {
         for k in 0..n {
             let t = start + k as f64 * h;
             let t_next = if k + 1 == n { stop } else { start + (k + 1) as f64 * h };
+            // Every step is exactly h (t_next - t can be an ulp off), except
+            // a last step shortened to end at stop.
+            let h_k = if (t_next - t - h).abs() <= 1e-9 * h { h } else { t_next - t };
             self.time = t;
-            let result = self.step_once(t, t_next - t).map_err(RunError::from).and_then(|_| {
+            let result = self.step_once(t, h_k).map_err(RunError::from).and_then(|_| {
                 if (k + 1) % every == 0 || k + 1 == n {
                     self.observe()?;
                     recorder.push(t_next, &self.row)?;

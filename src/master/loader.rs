@@ -1,7 +1,7 @@
 //! Loading FMI 2.0 Co-Simulation FMUs through the `fmi` crate (rust-fmi).
 //!
-//! rust-fmi parses the model description, loads the shared library and
-//! wraps the fmi2 calls. What it lacks is filled in here, once, so the rest
+//! rust-fmi parses the model description and loads the shared library
+//! (its function table). What it lacks is filled in here, once, so the rest
 //! of the master never works around it:
 //!
 //! * **Unpacking.** `fmi::import::from_path` extracts with the zip crate's
@@ -12,21 +12,32 @@
 //! * **Lifetime.** An instance reads its `resources/` and runs code from the
 //!   unpacked library for as long as it lives; [`Slave`] holds an
 //!   `Arc<Fmu>`, so the unpacked FMU outlives every instance made from it.
+//! * **Logging.** rust-fmi's instance always gives the FMU its own C logger,
+//!   whose Rust side runs `strlen` on the category and instance pointers:
+//!   an FMU that logs with a NULL category (pythonfmu does, on an exception
+//!   in do_step) crashes the master, and all instances share one global
+//!   `log` sink. [`Slave`] therefore instantiates through the FMU's function
+//!   table itself, with the crate's importer callbacks (`import_log`): a
+//!   NULL-safe shim and a per-instance componentEnvironment.
 //! * **Send.** rust-fmi's instance holds raw pointers and is not `Send`;
 //!   [`Slave`] is, see the safety note on the impl.
 //! * **Slice lengths.** rust-fmi `assert!`s (panics) on a length mismatch
 //!   for some calls and does not check others (`get_integer`,
 //!   `get_boolean`); every accessor here checks and returns an error.
+//! * **Missing functions.** rust-fmi panics when a function the binary does
+//!   not export is called; instantiation checks the ones the master uses.
 //! * **Errors.** Every failing call becomes an [`FmuCallError`] that names the
 //!   instance, the call, the simulation time and the FMU's last log message.
 
-use super::log::{self as mlog, FmuMessage};
-use fmi::fmi2::instance::{CoSimulation, Common, Instance};
+use super::log::FmuMessage;
+use crate::import_log::{LogEnv, LogRecord};
+use fmi::fmi2::binding;
+use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::schema::{Causality, Fmi2ModelDescription, ScalarVariableElement, Variability};
-use fmi::fmi2::{import::Fmi2Import, Fmi2Error};
-use fmi::traits::{FmiImport, FmiInstance};
-use fmi::CS;
+use fmi::traits::FmiImport;
 use std::collections::HashMap;
+use std::ffi::CString;
+use std::mem::ManuallyDrop;
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
@@ -283,34 +294,103 @@ impl Fmu {
 
     /// Instantiate a co-simulation slave.
     pub fn instantiate(self: &Arc<Fmu>, instance_name: &str, logging_on: bool) -> Result<Slave, LoadError> {
-        mlog::install();
-        let result = self.import.instantiate_cs(instance_name, false, logging_on);
-        let messages = mlog::take_thread_messages();
-        match result {
-            Ok(instance) => {
-                Ok(Slave {
-                    instance,
-                    fmu: Arc::clone(self),
-                    name: instance_name.to_string(),
-                    time: 0.0,
-                    failed: false,
-                    messages,
-                })
-            }
-            Err(e) => Err(LoadError::Instantiate {
-                instance: instance_name.to_string(),
-                path: self.path.display().to_string(),
-                message: e.to_string(),
-                detail: detail_text(&messages.iter().map(|m| m.message.clone()).collect::<Vec<_>>()),
-            }),
+        let inst_err = |message: String, detail: String| LoadError::Instantiate {
+            instance: instance_name.to_string(),
+            path: self.path.display().to_string(),
+            message,
+            detail,
+        };
+        let md = self.import.model_description();
+        let cs = md.co_simulation.as_ref().ok_or_else(|| LoadError::NotCoSimulation { path: self.path.display().to_string() })?;
+        let binding = self.import.binding(&cs.model_identifier).map_err(|e| inst_err(e.to_string(), String::new()))?;
+        let missing: Vec<&str> = [
+            ("fmi2Instantiate", binding.fmi2Instantiate.is_ok()),
+            ("fmi2FreeInstance", binding.fmi2FreeInstance.is_ok()),
+            ("fmi2SetupExperiment", binding.fmi2SetupExperiment.is_ok()),
+            ("fmi2EnterInitializationMode", binding.fmi2EnterInitializationMode.is_ok()),
+            ("fmi2ExitInitializationMode", binding.fmi2ExitInitializationMode.is_ok()),
+            ("fmi2Terminate", binding.fmi2Terminate.is_ok()),
+            ("fmi2DoStep", binding.fmi2DoStep.is_ok()),
+            ("fmi2GetReal", binding.fmi2GetReal.is_ok()),
+            ("fmi2SetReal", binding.fmi2SetReal.is_ok()),
+            ("fmi2GetInteger", binding.fmi2GetInteger.is_ok()),
+            ("fmi2SetInteger", binding.fmi2SetInteger.is_ok()),
+            ("fmi2GetBoolean", binding.fmi2GetBoolean.is_ok()),
+            ("fmi2SetBoolean", binding.fmi2SetBoolean.is_ok()),
+        ]
+        .into_iter()
+        .filter(|(_, ok)| !ok)
+        .map(|(n, _)| n)
+        .collect();
+        if !missing.is_empty() {
+            return Err(inst_err(format!("the binary does not export {}", missing.join(", ")), String::new()));
         }
+        let c = |s: &str, what: &str| CString::new(s).map_err(|_| inst_err(format!("the {what} contains a NUL byte"), String::new()));
+        let name_c = c(instance_name, "instance name")?;
+        let guid_c = c(&md.guid, "GUID")?;
+        let resources_c = c(&self.import.canonical_resource_path_string(), "resource location")?;
+        let log = LogEnv::new(None);
+        let callbacks = Box::new(log.callbacks());
+        // SAFETY: the strings and the callback struct outlive the call; the
+        // callback struct and `log` (its componentEnvironment) are kept in
+        // the Slave for as long as the instance lives, as FMI 2.0 requires.
+        let component = unsafe {
+            binding.fmi2Instantiate(
+                name_c.as_ptr(),
+                binding::fmi2Type_fmi2CoSimulation,
+                guid_c.as_ptr(),
+                resources_c.as_ptr(),
+                &*callbacks as *const binding::fmi2CallbackFunctions,
+                0,
+                i32::from(logging_on),
+            )
+        };
+        let messages: Vec<FmuMessage> = log.take().into_iter().map(|r| message(instance_name, r)).collect();
+        if component.is_null() {
+            return Err(inst_err(
+                "fmi2Instantiate returned NULL".into(),
+                detail_text(&messages.iter().map(|m| m.message.clone()).collect::<Vec<_>>()),
+            ));
+        }
+        Ok(Slave {
+            binding: ManuallyDrop::new(binding),
+            component,
+            _callbacks: ManuallyDrop::new(callbacks),
+            log: ManuallyDrop::new(log),
+            fmu: Arc::clone(self),
+            name: instance_name.to_string(),
+            time: 0.0,
+            failed: false,
+            fatal: false,
+            messages,
+        })
     }
 }
 
-/// One FMU instance. Field order matters: `instance` is dropped (and
-/// `fmi2FreeInstance` called) before `fmu` may remove the unpacked folder.
+fn message(instance: &str, r: LogRecord) -> FmuMessage {
+    let level = match r.status {
+        0 => ::log::Level::Info,
+        1 | 2 => ::log::Level::Warn,
+        _ => ::log::Level::Error,
+    };
+    // The FMU names itself in the record; an FMU that passes NULL or
+    // another name is still shown under the instance the master made.
+    let _ = r.instance;
+    FmuMessage { instance: instance.to_string(), level, message: r.message }
+}
+
+/// One FMU instance, driven through the FMU's own fmi2 functions (loaded by
+/// rust-fmi). Its callbacks are the crate's importer logger
+/// ([`crate::import_log`]): a C shim that formats the variadic message
+/// safely (NULL strings included) and hands it back with this instance's
+/// componentEnvironment, so messages never mix between instances or runs.
+/// Drop frees the instance before the callbacks, the log and the FMU (and
+/// its unpacked folder) go.
 pub struct Slave {
-    instance: Instance<CS>,
+    binding: ManuallyDrop<binding::Fmi2Binding>,
+    component: binding::fmi2Component,
+    _callbacks: ManuallyDrop<Box<binding::fmi2CallbackFunctions>>,
+    log: ManuallyDrop<Box<LogEnv>>,
     fmu: Arc<Fmu>,
     name: String,
     /// The time of the last communication point, for error messages.
@@ -318,24 +398,49 @@ pub struct Slave {
     /// After fmi2Error/fmi2Fatal only fmi2FreeInstance (and, for Error,
     /// fmi2Reset) is allowed; the master must not call fmi2Terminate then.
     failed: bool,
+    /// After fmi2Fatal no function of the FMU may be called at all.
+    fatal: bool,
     /// Messages the FMU logged, until the master takes them.
     messages: Vec<FmuMessage>,
 }
 
+impl Drop for Slave {
+    fn drop(&mut self) {
+        if self.fatal {
+            // FMI 2.0 (2.1.3, fmi2Fatal): "it is not possible to call any
+            // other function for any of the FMU instances". The instance,
+            // its callbacks and its library are leaked, not freed/unloaded.
+            return;
+        }
+        // SAFETY: `component` came from fmi2Instantiate of this binding and
+        // is freed exactly once (fmi2FreeInstance is allowed in every state
+        // but after fmi2Fatal); only then do the callbacks, the log and the
+        // library go, each exactly once.
+        unsafe {
+            self.binding.fmi2FreeInstance(self.component);
+            ManuallyDrop::drop(&mut self._callbacks);
+            ManuallyDrop::drop(&mut self.log);
+            ManuallyDrop::drop(&mut self.binding);
+        }
+    }
+}
+
 // SAFETY: an FMI 2.0 instance may be used from any thread as long as calls
 // on it are not concurrent (FMI 2.0 leaves threading to the environment and
-// only forbids simultaneous calls on one instance). `Slave` hands out no
-// shared references to the instance that could be used concurrently: every
-// call takes `&mut self`. The function table (libloading) and the
-// model-description data are immutable and `Send`.
+// only forbids simultaneous calls on one instance). Every call on `Slave`
+// takes `&mut self`, so no two threads can call into the instance at once;
+// the function table and the log environment (a Mutex) are thread-safe.
 unsafe impl Send for Slave {}
 
-fn status_name(e: &Fmi2Error) -> String {
-    match e {
-        Fmi2Error::Discard => "fmi2Discard".into(),
-        Fmi2Error::Error => "fmi2Error".into(),
-        Fmi2Error::Fatal => "fmi2Fatal".into(),
-        other => other.to_string(),
+fn status_name(status: binding::fmi2Status) -> &'static str {
+    match status {
+        binding::fmi2Status_fmi2OK => "fmi2OK",
+        binding::fmi2Status_fmi2Warning => "fmi2Warning",
+        binding::fmi2Status_fmi2Discard => "fmi2Discard",
+        binding::fmi2Status_fmi2Error => "fmi2Error",
+        binding::fmi2Status_fmi2Fatal => "fmi2Fatal",
+        binding::fmi2Status_fmi2Pending => "fmi2Pending (asynchronous steps are not supported)",
+        _ => "an invalid fmi2Status",
     }
 }
 
@@ -356,38 +461,36 @@ impl Slave {
         self.failed
     }
 
-    fn error(&self, call: &str, status: String, messages: &[FmuMessage]) -> FmuCallError {
-        FmuCallError {
-            instance: self.name.clone(),
-            call: call.to_string(),
-            time: self.time,
-            status,
-            detail: messages.iter().filter(|m| m.level <= ::log::Level::Warn).map(|m| m.message.clone()).collect(),
-        }
-    }
-
-    /// Run one fmi2 call: collect the messages it logged, forward them to the
-    /// user, and turn a failing status into an [`FmuCallError`].
-    fn call<T>(&mut self, call: &str, f: impl FnOnce(&mut Instance<CS>) -> Result<T, Fmi2Error>) -> Result<T, FmuCallError> {
-        let _ = mlog::take_thread_messages();
-        let result = f(&mut self.instance);
-        let messages = mlog::take_thread_messages();
-        let out = match result {
-            Ok(v) => Ok(v),
-            Err(e) => {
-                if matches!(e, Fmi2Error::Error | Fmi2Error::Fatal) {
-                    self.failed = true;
-                }
-                Err(self.error(call, status_name(&e), &messages))
-            }
-        };
-        self.messages.extend(messages);
-        out
-    }
-
     /// The messages the FMU logged since the last call of this.
     pub fn take_messages(&mut self) -> Vec<FmuMessage> {
         std::mem::take(&mut self.messages)
+    }
+
+    /// Run one fmi2 call: collect the messages it logged and turn a failing
+    /// status into an [`FmuCallError`] that carries them.
+    fn call(&mut self, call: &str, f: impl FnOnce(&binding::Fmi2Binding, binding::fmi2Component) -> binding::fmi2Status) -> Result<(), FmuCallError> {
+        let status = f(&self.binding, self.component);
+        let messages: Vec<FmuMessage> = self.log.take().into_iter().map(|r| message(&self.name, r)).collect();
+        let ok = matches!(status, binding::fmi2Status_fmi2OK | binding::fmi2Status_fmi2Warning);
+        let out = if ok {
+            Ok(())
+        } else {
+            if matches!(status, binding::fmi2Status_fmi2Error | binding::fmi2Status_fmi2Fatal) {
+                self.failed = true;
+            }
+            if status == binding::fmi2Status_fmi2Fatal {
+                self.fatal = true;
+            }
+            Err(FmuCallError {
+                instance: self.name.clone(),
+                call: call.to_string(),
+                time: self.time,
+                status: status_name(status).into(),
+                detail: messages.iter().filter(|m| m.level <= ::log::Level::Warn).map(|m| m.message.clone()).collect(),
+            })
+        };
+        self.messages.extend(messages);
+        out
     }
 
     fn check_lengths(&self, call: &str, vrs: usize, values: usize) -> Result<(), FmuCallError> {
@@ -404,28 +507,32 @@ impl Slave {
         }
     }
 
+    // SAFETY (all calls below): `c` is this slave's live component; slices
+    // are passed with their own lengths, checked equal first.
+
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), FmuCallError> {
         self.time = start;
-        self.call("fmi2SetupExperiment", |i| i.setup_experiment(None, start, stop)).map(|_| ())
+        let (defined, stop) = (i32::from(stop.is_some()), stop.unwrap_or(0.0));
+        self.call("fmi2SetupExperiment", |b, c| unsafe { b.fmi2SetupExperiment(c, 0, 0.0, start, defined, stop) })
     }
 
     pub fn enter_initialization_mode(&mut self) -> Result<(), FmuCallError> {
-        self.call("fmi2EnterInitializationMode", |i| Common::enter_initialization_mode(i)).map(|_| ())
+        self.call("fmi2EnterInitializationMode", |b, c| unsafe { b.fmi2EnterInitializationMode(c) })
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), FmuCallError> {
-        self.call("fmi2ExitInitializationMode", |i| Common::exit_initialization_mode(i)).map(|_| ())
+        self.call("fmi2ExitInitializationMode", |b, c| unsafe { b.fmi2ExitInitializationMode(c) })
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmuCallError> {
         self.time = t;
-        self.call("fmi2DoStep", |i| i.do_step(t, h, true)).map(|_| ())?;
+        self.call("fmi2DoStep", |b, c| unsafe { b.fmi2DoStep(c, t, h, 1) })?;
         self.time = t + h;
         Ok(())
     }
 
     pub fn terminate(&mut self) -> Result<(), FmuCallError> {
-        self.call("fmi2Terminate", |i| Common::terminate(i)).map(|_| ())
+        self.call("fmi2Terminate", |b, c| unsafe { b.fmi2Terminate(c) })
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), FmuCallError> {
@@ -433,7 +540,7 @@ impl Slave {
         if vrs.is_empty() {
             return Ok(());
         }
-        self.call("fmi2GetReal", |i| i.get_real(vrs, out)).map(|_| ())
+        self.call("fmi2GetReal", |b, c| unsafe { b.fmi2GetReal(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) })
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmuCallError> {
@@ -441,7 +548,7 @@ impl Slave {
         if vrs.is_empty() {
             return Ok(());
         }
-        self.call("fmi2SetReal", |i| i.set_real(vrs, values)).map(|_| ())
+        self.call("fmi2SetReal", |b, c| unsafe { b.fmi2SetReal(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), FmuCallError> {
@@ -449,7 +556,7 @@ impl Slave {
         if vrs.is_empty() {
             return Ok(());
         }
-        self.call("fmi2GetInteger", |i| i.get_integer(vrs, out)).map(|_| ())
+        self.call("fmi2GetInteger", |b, c| unsafe { b.fmi2GetInteger(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) })
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), FmuCallError> {
@@ -457,7 +564,7 @@ impl Slave {
         if vrs.is_empty() {
             return Ok(());
         }
-        self.call("fmi2SetInteger", |i| i.set_integer(vrs, values)).map(|_| ())
+        self.call("fmi2SetInteger", |b, c| unsafe { b.fmi2SetInteger(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), FmuCallError> {
@@ -465,7 +572,7 @@ impl Slave {
         if vrs.is_empty() {
             return Ok(());
         }
-        self.call("fmi2GetBoolean", |i| i.get_boolean(vrs, out)).map(|_| ())
+        self.call("fmi2GetBoolean", |b, c| unsafe { b.fmi2GetBoolean(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) })
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), FmuCallError> {
@@ -473,7 +580,7 @@ impl Slave {
         if vrs.is_empty() {
             return Ok(());
         }
-        self.call("fmi2SetBoolean", |i| i.set_boolean(vrs, values)).map(|_| ())
+        self.call("fmi2SetBoolean", |b, c| unsafe { b.fmi2SetBoolean(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
     }
 
     /// Set one variable of any numeric type from an f64 (Booleans: 0/1,
@@ -482,7 +589,7 @@ impl Slave {
         match var.var_type {
             VarType::Real => self.set_real(&[var.vr], &[value]),
             VarType::Integer | VarType::Enumeration => self.set_integer(&[var.vr], &[value as i32]),
-            VarType::Boolean => self.set_boolean(&[var.vr], &[(value != 0.0) as i32]),
+            VarType::Boolean => self.set_boolean(&[var.vr], &[i32::from(value != 0.0)]),
             VarType::String => Err(FmuCallError {
                 instance: self.name.clone(),
                 call: "fmi2SetString".into(),
@@ -491,10 +598,5 @@ impl Slave {
                 detail: vec![format!("`{}` is a String; the master sets numbers only", var.name)],
             }),
         }
-    }
-
-    /// The FMI version string the library reports.
-    pub fn version(&self) -> String {
-        FmiInstance::get_version(&self.instance).to_string()
     }
 }
