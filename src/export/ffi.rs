@@ -13,52 +13,76 @@
 #![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)]
 
-use super::instance::{Instance, State, Status};
+use super::instance::{Call, Instance, State, Status};
 use super::logger::{Category, Logger};
 use crate::fmu::VarType;
 use fmi_sys::fmi2::*;
-use std::collections::HashMap;
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock, RwLock};
 
 type Shared = Arc<Mutex<Instance>>;
 
+/// Live instances in slots; a handle encodes (slot, generation), so a
+/// freed handle never reaches the instance that later reuses its slot.
 struct Registry {
-    next: usize,
-    live: HashMap<usize, Shared>,
+    slots: Vec<(u32, Option<Shared>)>,
+    free: Vec<usize>,
 }
 
-fn registry() -> &'static Mutex<Registry> {
-    static REG: OnceLock<Mutex<Registry>> = OnceLock::new();
-    REG.get_or_init(|| Mutex::new(Registry { next: 1, live: HashMap::new() }))
+fn registry() -> &'static RwLock<Registry> {
+    static REG: OnceLock<RwLock<Registry>> = OnceLock::new();
+    REG.get_or_init(|| RwLock::new(Registry { slots: Vec::new(), free: Vec::new() }))
 }
 
-/// Handles are counters dressed as pointers: never reused, never NULL.
-fn handle_to_key(c: fmi2Component) -> usize {
-    c as usize
+/// Handles are never NULL and never small (so a master that passes an
+/// integer by mistake does not hit slot 0): 0x1000 + 16 * (generation << 24 | slot).
+const HANDLE_BASE: usize = 0x1000;
+const SLOT_BITS: usize = 24;
+
+fn decode(c: fmi2Component) -> Option<(usize, u32)> {
+    let k = (c as usize).checked_sub(HANDLE_BASE)?;
+    if k % 16 != 0 {
+        return None;
+    }
+    let k = k / 16;
+    Some((k & ((1 << SLOT_BITS) - 1), (k >> SLOT_BITS) as u32))
 }
 
-fn key_to_handle(key: usize) -> fmi2Component {
-    key as fmi2Component
-}
-
-fn register(instance: Instance) -> fmi2Component {
-    let mut reg = registry().lock().unwrap_or_else(|p| p.into_inner());
-    let key = 0x1000 + reg.next * 16;
-    reg.next += 1;
-    reg.live.insert(key, Arc::new(Mutex::new(instance)));
-    key_to_handle(key)
+fn register(instance: Instance) -> Option<fmi2Component> {
+    let mut reg = registry().write().unwrap_or_else(|p| p.into_inner());
+    let slot = match reg.free.pop() {
+        Some(s) => s,
+        None if reg.slots.len() < (1 << SLOT_BITS) => {
+            reg.slots.push((0, None));
+            reg.slots.len() - 1
+        }
+        None => return None,
+    };
+    let entry = &mut reg.slots[slot];
+    entry.0 = entry.0.wrapping_add(1) & 0xff_ffff;
+    entry.1 = Some(Arc::new(Mutex::new(instance)));
+    Some((HANDLE_BASE + 16 * (((entry.0 as usize) << SLOT_BITS) | slot)) as fmi2Component)
 }
 
 fn lookup(c: fmi2Component) -> Option<Shared> {
-    let reg = registry().lock().unwrap_or_else(|p| p.into_inner());
-    reg.live.get(&handle_to_key(c)).cloned()
+    let (slot, generation) = decode(c)?;
+    let reg = registry().read().unwrap_or_else(|p| p.into_inner());
+    match reg.slots.get(slot) {
+        Some((g, Some(shared))) if *g == generation => Some(Arc::clone(shared)),
+        _ => None,
+    }
 }
 
 fn unregister(c: fmi2Component) -> Option<Shared> {
-    let mut reg = registry().lock().unwrap_or_else(|p| p.into_inner());
-    reg.live.remove(&handle_to_key(c))
+    let (slot, generation) = decode(c)?;
+    let mut reg = registry().write().unwrap_or_else(|p| p.into_inner());
+    let shared = match reg.slots.get_mut(slot) {
+        Some((g, entry)) if *g == generation => entry.take(),
+        _ => None,
+    }?;
+    reg.free.push(slot);
+    Some(shared)
 }
 
 fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
@@ -70,7 +94,7 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 
 /// Run one fmi2 call on a live instance: unknown handles get fmi2Error,
 /// calls are traced under `logCalls`, panics become fmi2Fatal.
-fn with_instance(c: fmi2Component, function: &str, f: impl FnOnce(&mut Instance) -> Status) -> fmi2Status {
+fn with_instance(c: fmi2Component, function: Call, f: impl FnOnce(&mut Instance) -> Status) -> fmi2Status {
     let Some(shared) = lookup(c) else {
         // No instance means no logger to tell; the status says it.
         return Status::Error as fmi2Status;
@@ -121,7 +145,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-fn null_argument(inst: &mut Instance, function: &str, what: &str) -> Status {
+fn null_argument(inst: &mut Instance, function: Call, what: &str) -> Status {
     inst.error(function, format!("{what} is NULL"))
 }
 
@@ -145,7 +169,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetDebugLogging";
+    const F: Call = Call::SetDebugLogging;
     with_instance(c, F, |inst| {
         if let Err(s) = inst.check_state(F) {
             return s;
@@ -202,10 +226,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
             fail("fmuResourceLocation is NULL: the model is configured from the FMU's resources/".into());
             return None;
         };
-        match super::instantiate(&name, guid, location, logger) {
-            Ok(instance) => Some(register(instance)),
-            Err(_) => None,
-        }
+        // An error is already logged by instantiate.
+        let instance = super::instantiate(&name, guid, location, logger).ok()?;
+        register(instance)
     }));
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
@@ -226,7 +249,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stopTimeDefined: fmi2Boolean,
     stopTime: fmi2Real,
 ) -> fmi2Status {
-    with_instance(c, "fmi2SetupExperiment", |inst| {
+    with_instance(c, Call::SetupExperiment, |inst| {
         inst.setup_experiment(
             (toleranceDefined != 0).then_some(tolerance),
             startTime,
@@ -237,22 +260,22 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    with_instance(c, "fmi2EnterInitializationMode", |inst| inst.enter_initialization_mode())
+    with_instance(c, Call::EnterInitializationMode, |inst| inst.enter_initialization_mode())
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    with_instance(c, "fmi2ExitInitializationMode", |inst| inst.exit_initialization_mode())
+    with_instance(c, Call::ExitInitializationMode, |inst| inst.exit_initialization_mode())
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    with_instance(c, "fmi2Terminate", |inst| inst.terminate())
+    with_instance(c, Call::Terminate, |inst| inst.terminate())
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    with_instance(c, "fmi2Reset", |inst| inst.reset())
+    with_instance(c, Call::Reset, |inst| inst.reset())
 }
 
 // ---------------------------------------------------------------------------
@@ -260,7 +283,7 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 
 unsafe fn get_values<T>(
     c: fmi2Component,
-    function: &str,
+    function: Call,
     ty: VarType,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -270,20 +293,13 @@ unsafe fn get_values<T>(
     with_instance(c, function, |inst| {
         let Some(vrs) = slice(vr, nvr) else { return null_argument(inst, function, "vr") };
         let Some(out) = slice_mut(value, nvr) else { return null_argument(inst, function, "value") };
-        let mut buf = vec![0.0; nvr];
-        let s = inst.get(function, ty, vrs, &mut buf);
-        if s == Status::Ok {
-            for (o, &v) in out.iter_mut().zip(&buf) {
-                *o = convert(v);
-            }
-        }
-        s
+        inst.get(function, ty, vrs, out, &convert)
     })
 }
 
 unsafe fn set_values<T: Copy>(
     c: fmi2Component,
-    function: &str,
+    function: Call,
     ty: VarType,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -293,8 +309,7 @@ unsafe fn set_values<T: Copy>(
     with_instance(c, function, |inst| {
         let Some(vrs) = slice(vr, nvr) else { return null_argument(inst, function, "vr") };
         let Some(vals) = slice(value, nvr) else { return null_argument(inst, function, "value") };
-        let buf: Vec<f64> = vals.iter().map(|&v| convert(v)).collect();
-        inst.set(function, ty, vrs, &buf)
+        inst.set(function, ty, vrs, vals, &convert)
     })
 }
 
@@ -305,7 +320,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    get_values(c, "fmi2GetReal", VarType::Real, vr, nvr, value, |v| v)
+    get_values(c, Call::GetReal, VarType::Real, vr, nvr, value, |v| v)
 }
 
 #[no_mangle]
@@ -315,7 +330,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    get_values(c, "fmi2GetInteger", VarType::Integer, vr, nvr, value, |v| v as fmi2Integer)
+    get_values(c, Call::GetInteger, VarType::Integer, vr, nvr, value, |v| v as fmi2Integer)
 }
 
 #[no_mangle]
@@ -325,11 +340,11 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    get_values(c, "fmi2GetBoolean", VarType::Boolean, vr, nvr, value, |v| (v != 0.0) as fmi2Boolean)
+    get_values(c, Call::GetBoolean, VarType::Boolean, vr, nvr, value, |v| (v != 0.0) as fmi2Boolean)
 }
 
 /// These FMUs declare no String variables: any value reference is unknown.
-fn no_strings(inst: &mut Instance, function: &str, vrs: &[fmi2ValueReference]) -> Status {
+fn no_strings(inst: &mut Instance, function: Call, vrs: &[fmi2ValueReference]) -> Status {
     if let Err(s) = inst.check_state(function) {
         return s;
     }
@@ -346,7 +361,7 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetString";
+    const F: Call = Call::GetString;
     with_instance(c, F, |inst| {
         let Some(vrs) = slice(vr, nvr) else { return null_argument(inst, F, "vr") };
         if value.is_null() && nvr > 0 {
@@ -363,7 +378,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    set_values(c, "fmi2SetReal", VarType::Real, vr, nvr, value, |v| v)
+    set_values(c, Call::SetReal, VarType::Real, vr, nvr, value, |v| v)
 }
 
 #[no_mangle]
@@ -373,7 +388,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    set_values(c, "fmi2SetInteger", VarType::Integer, vr, nvr, value, |v| v as f64)
+    set_values(c, Call::SetInteger, VarType::Integer, vr, nvr, value, |v| v as f64)
 }
 
 #[no_mangle]
@@ -383,7 +398,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    set_values(c, "fmi2SetBoolean", VarType::Boolean, vr, nvr, value, |v| if v != 0 { 1.0 } else { 0.0 })
+    set_values(c, Call::SetBoolean, VarType::Boolean, vr, nvr, value, |v| if v != 0 { 1.0 } else { 0.0 })
 }
 
 #[no_mangle]
@@ -393,7 +408,7 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetString";
+    const F: Call = Call::SetString;
     with_instance(c, F, |inst| {
         let Some(vrs) = slice(vr, nvr) else { return null_argument(inst, F, "vr") };
         if value.is_null() && nvr > 0 {
@@ -412,7 +427,7 @@ fn state_key(s: fmi2FMUstate) -> usize {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2GetFMUstate";
+    const F: Call = Call::GetFMUstate;
     with_instance(c, F, |inst| {
         if FMUstate.is_null() {
             return null_argument(inst, F, "FMUstate");
@@ -433,12 +448,12 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    with_instance(c, "fmi2SetFMUstate", |inst| inst.set_state(state_key(FMUstate)))
+    with_instance(c, Call::SetFMUstate, |inst| inst.set_state(state_key(FMUstate)))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2FreeFMUstate";
+    const F: Call = Call::FreeFMUstate;
     with_instance(c, F, |inst| {
         if FMUstate.is_null() {
             return null_argument(inst, F, "FMUstate");
@@ -461,7 +476,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializedFMUstateSize";
+    const F: Call = Call::SerializedFMUstateSize;
     with_instance(c, F, |inst| {
         if size.is_null() {
             return null_argument(inst, F, "size");
@@ -483,7 +498,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializeFMUstate";
+    const F: Call = Call::SerializeFMUstate;
     with_instance(c, F, |inst| {
         let bytes = match inst.serialize_state(state_key(FMUstate)) {
             Ok(b) => b,
@@ -507,7 +522,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2DeSerializeFMUstate";
+    const F: Call = Call::DeSerializeFMUstate;
     with_instance(c, F, |inst| {
         if FMUstate.is_null() {
             return null_argument(inst, F, "FMUstate");
@@ -528,7 +543,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 // ---------------------------------------------------------------------------
 // Declared unsupported by the modelDescription's capability flags
 
-fn unsupported(c: fmi2Component, function: &str, why: &str) -> fmi2Status {
+fn unsupported(c: fmi2Component, function: Call, why: &str) -> fmi2Status {
     with_instance(c, function, |inst| {
         if let Err(s) = inst.check_state(function) {
             return s;
@@ -547,7 +562,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     _dvKnown: *const fmi2Real,
     _dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    unsupported(c, "fmi2GetDirectionalDerivative", "not provided (providesDirectionalDerivative=\"false\")")
+    unsupported(c, Call::GetDirectionalDerivative, "not provided (providesDirectionalDerivative=\"false\")")
 }
 
 #[no_mangle]
@@ -558,7 +573,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _order: *const fmi2Integer,
     _value: *const fmi2Real,
 ) -> fmi2Status {
-    unsupported(c, "fmi2SetRealInputDerivatives", "inputs are held constant (canInterpolateInputs=\"false\")")
+    unsupported(c, Call::SetRealInputDerivatives, "inputs are held constant (canInterpolateInputs=\"false\")")
 }
 
 #[no_mangle]
@@ -569,7 +584,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _order: *const fmi2Integer,
     _value: *mut fmi2Real,
 ) -> fmi2Status {
-    unsupported(c, "fmi2GetRealOutputDerivatives", "no output derivatives (maxOutputDerivativeOrder=\"0\")")
+    unsupported(c, Call::GetRealOutputDerivatives, "no output derivatives (maxOutputDerivativeOrder=\"0\")")
 }
 
 #[no_mangle]
@@ -579,19 +594,19 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    with_instance(c, "fmi2DoStep", |inst| inst.do_step(currentCommunicationPoint, communicationStepSize))
+    with_instance(c, Call::DoStep, |inst| inst.do_step(currentCommunicationPoint, communicationStepSize))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     // Allowed only while an asynchronous step is pending, which never happens here.
-    with_instance(c, "fmi2CancelStep", |inst| match inst.check_state("fmi2CancelStep") {
+    with_instance(c, Call::CancelStep, |inst| match inst.check_state(Call::CancelStep) {
         Err(s) => s,
         Ok(()) => Status::Ok,
     })
 }
 
-fn status_query<T>(c: fmi2Component, function: &str, value: *mut T, answer: impl FnOnce(&Instance) -> Option<T>) -> fmi2Status {
+fn status_query<T>(c: fmi2Component, function: Call, value: *mut T, answer: impl FnOnce(&Instance) -> Option<T>) -> fmi2Status {
     with_instance(c, function, |inst| {
         if let Err(s) = inst.check_state(function) {
             return s;
@@ -613,12 +628,12 @@ fn status_query<T>(c: fmi2Component, function: &str, value: *mut T, answer: impl
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, _s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
-    status_query(c, "fmi2GetStatus", value, |_| None)
+    status_query(c, Call::GetStatus, value, |_| None)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-    status_query(c, "fmi2GetRealStatus", value, |inst| {
+    status_query(c, Call::GetRealStatus, value, |inst| {
         (s == fmi2StatusKind_fmi2LastSuccessfulTime).then(|| inst.time())
     })
 }
@@ -629,7 +644,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     _s: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    status_query(c, "fmi2GetIntegerStatus", value, |_| None)
+    status_query(c, Call::GetIntegerStatus, value, |_| None)
 }
 
 #[no_mangle]
@@ -639,7 +654,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     // The slave never asks to end the simulation early.
-    status_query(c, "fmi2GetBooleanStatus", value, |_| (s == fmi2StatusKind_fmi2Terminated).then_some(0))
+    status_query(c, Call::GetBooleanStatus, value, |_| (s == fmi2StatusKind_fmi2Terminated).then_some(0))
 }
 
 #[no_mangle]
@@ -648,7 +663,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     _s: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    status_query(c, "fmi2GetStringStatus", value, |_| None)
+    status_query(c, Call::GetStringStatus, value, |_| None)
 }
 
 // ---------------------------------------------------------------------------
@@ -656,23 +671,23 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 
 const ME_ONLY: &str = "is a Model Exchange function; this FMU implements Co-Simulation only";
 
-fn model_exchange(c: fmi2Component, function: &str) -> fmi2Status {
+fn model_exchange(c: fmi2Component, function: Call) -> fmi2Status {
     with_instance(c, function, |inst| inst.error(function, ME_ONLY))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
-    model_exchange(c, "fmi2EnterEventMode")
+    model_exchange(c, Call::EnterEventMode)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, _eventInfo: *mut fmi2EventInfo) -> fmi2Status {
-    model_exchange(c, "fmi2NewDiscreteStates")
+    model_exchange(c, Call::NewDiscreteStates)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-    model_exchange(c, "fmi2EnterContinuousTimeMode")
+    model_exchange(c, Call::EnterContinuousTimeMode)
 }
 
 #[no_mangle]
@@ -682,22 +697,22 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     _enterEventMode: *mut fmi2Boolean,
     _terminateSimulation: *mut fmi2Boolean,
 ) -> fmi2Status {
-    model_exchange(c, "fmi2CompletedIntegratorStep")
+    model_exchange(c, Call::CompletedIntegratorStep)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, _time: fmi2Real) -> fmi2Status {
-    model_exchange(c, "fmi2SetTime")
+    model_exchange(c, Call::SetTime)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, _x: *const fmi2Real, _nx: usize) -> fmi2Status {
-    model_exchange(c, "fmi2SetContinuousStates")
+    model_exchange(c, Call::SetContinuousStates)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, _derivatives: *mut fmi2Real, _nx: usize) -> fmi2Status {
-    model_exchange(c, "fmi2GetDerivatives")
+    model_exchange(c, Call::GetDerivatives)
 }
 
 #[no_mangle]
@@ -706,12 +721,12 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(
     _eventIndicators: *mut fmi2Real,
     _ni: usize,
 ) -> fmi2Status {
-    model_exchange(c, "fmi2GetEventIndicators")
+    model_exchange(c, Call::GetEventIndicators)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, _x: *mut fmi2Real, _nx: usize) -> fmi2Status {
-    model_exchange(c, "fmi2GetContinuousStates")
+    model_exchange(c, Call::GetContinuousStates)
 }
 
 #[no_mangle]
@@ -720,7 +735,7 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     _x_nominal: *mut fmi2Real,
     _nx: usize,
 ) -> fmi2Status {
-    model_exchange(c, "fmi2GetNominalsOfContinuousStates")
+    model_exchange(c, Call::GetNominalsOfContinuousStates)
 }
 
 // ---------------------------------------------------------------------------
