@@ -151,6 +151,7 @@ fn our_fmus_pass_with_zero_findings() {
     });
     for (f, (code, json)) in results {
         assert!(findings(&json).is_empty(), "{}:\n{}", f.display(), show(&json));
+        assert_eq!(json["reports"][0]["skipped"], serde_json::json!([]), "{}: nothing may be skipped", f.display());
         assert_eq!(code, 0, "{}", f.display());
         let checks: Vec<&str> = json["reports"][0]["checks"].as_array().unwrap().iter().filter_map(|c| c.as_str()).collect();
         for group in ["archive", "model description", "exported functions", "instantiation", "logger", "initialization", "reset", "FMU state get/set", "FMU state serialization"] {

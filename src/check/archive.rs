@@ -173,7 +173,7 @@ pub fn check_binaries(unpacked: &Unpacked, md: &ModelDescription, report: &mut R
     for (element, kind) in [("CoSimulation", &md.co_simulation), ("ModelExchange", &md.model_exchange)] {
         let Some(id) = kind.as_ref().and_then(|k| k.model_identifier.as_deref()) else { continue };
         let entry = format!("binaries/{PLATFORM}/{id}.so");
-        if unpacked.entries.iter().any(|e| *e == entry) {
+        if unpacked.entries.contains(&entry) {
             if element == "CoSimulation" {
                 co_sim = Some(unpacked.root().join(&entry));
             }

@@ -371,12 +371,9 @@ pub fn probe(md: &ModelDescription, binary: &Path, root: &Path, preloaded: bool,
     }
     out.at("fmi2Instantiate with a wrong guid");
     let wrong = "{00000000-0000-0000-0000-000000000000}";
-    match fmu.instantiate("check", wrong, true) {
-        Some(c) => {
-            out.warning("FMI2 2.1.5", "fmi2Instantiate", format!("accepted the wrong guid {wrong}: the FMU does not check fmuGUID against its model"));
-            fmu.free(c);
-        }
-        None => {}
+    if let Some(c) = fmu.instantiate("check", wrong, true) {
+        out.warning("FMI2 2.1.5", "fmi2Instantiate", format!("accepted the wrong guid {wrong}: the FMU does not check fmuGUID against its model"));
+        fmu.free(c);
     }
     if !md.co_simulation.as_ref().is_some_and(|k| k.flag("canBeInstantiatedOnlyOncePerProcess")) {
         out.at("two instances at once");

@@ -464,11 +464,9 @@ pub fn parse(bytes: &[u8], report: &mut Report) -> ModelDescription {
                 }
             }
             Event::End(_) => p.close(),
-            Event::Text(t) => {
-                if !AsRef::<str>::as_ref(&t).chars().all(char::is_whitespace) {
-                    let at = p.stack.last().map_or("document".to_string(), |o| format!("<{}>", o.name));
-                    p.report.error(RULE_SCHEMA, format!("{at} (line {line})"), "unexpected text content");
-                }
+            Event::Text(t) if !AsRef::<str>::as_ref(&t).chars().all(char::is_whitespace) => {
+                let at = p.stack.last().map_or("document".to_string(), |o| format!("<{}>", o.name));
+                p.report.error(RULE_SCHEMA, format!("{at} (line {line})"), "unexpected text content");
             }
             Event::CData(_) => p.report.error(RULE_SCHEMA, format!("line {line}"), "unexpected CDATA content"),
             Event::Decl(d) => {

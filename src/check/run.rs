@@ -147,6 +147,7 @@ fn start(fmu: &Fmu, md: &ModelDescription, t: Timing, name: &str, out: &mut Out)
 
 /// Step from `from` for `n` steps (the last shortened to `stop` when the
 /// FMU handles variable steps); returns the time reached.
+#[allow(clippy::too_many_arguments)]
 fn step(fmu: &Fmu, md: &ModelDescription, c: fmi2Component, from: f64, n: u64, t: Timing, name: &str, out: &mut Out) -> Option<f64> {
     let variable = md.co_simulation.as_ref().is_some_and(|k| k.flag("canHandleVariableCommunicationStepSize"));
     let mut time = from;
