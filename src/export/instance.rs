@@ -523,6 +523,14 @@ impl Instance {
             Ok(m) => m,
             Err(ModelError(msg)) => return Err(self.error(Call::GetFMUstate, msg)),
         };
+        // JSON has no NaN: serde writes a non-finite number (a model spoilt
+        // by a failed step) as null, which cannot be loaded back. Refuse
+        // such a state here rather than hand out one fmi2SetFMUstate refuses.
+        let mut probe = self.pristine.clone_box();
+        if let Err(ModelError(msg)) = probe.load(model.clone()) {
+            let msg = format!("the model state cannot be saved (it holds a non-finite number?): {msg}");
+            return Err(self.error(Call::GetFMUstate, msg));
+        }
         let saved = SavedState {
             format: STATE_FORMAT.into(),
             guid: self.guid.clone(),
@@ -603,7 +611,12 @@ impl Instance {
         let Some(saved) = self.states.get(&id) else {
             return Err(self.error(F, "unknown FMUstate"));
         };
-        serde_json::to_vec(saved.as_ref()).map_err(|e| self.error(F, format!("cannot serialize: {e}")))
+        let bytes = serde_json::to_vec(saved.as_ref()).map_err(|e| self.error(F, format!("cannot serialize: {e}")))?;
+        // A non-finite value (NaN outputs in the Error state) becomes null.
+        if let Err(e) = serde_json::from_slice::<SavedState>(&bytes) {
+            return Err(self.error(F, format!("cannot serialize: the state holds a non-finite value, which JSON cannot keep ({e})")));
+        }
+        Ok(bytes)
     }
 
     pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<usize, Status> {
