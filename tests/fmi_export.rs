@@ -1,82 +1,21 @@
-//! The FMI 2.0 export layer through its C interface, on the exported attack
-//! FMU: instantiation checks, the state machine, hostile arguments, FMU
-//! states, threads, and the shared library's symbol table.
+//! The FMI 2.0 export layer through its C interface, on the exported FMUs:
+//! instantiation checks, the state machine (every function in every state,
+//! for each of the three FMUs), hostile arguments, FMU states, threads, and
+//! the shared library's symbol table. The fixture is tests/common/fmi.rs;
+//! random call sequences are in tests/fmi_fuzz.rs.
 
 mod common;
 
+use common::fmi::*;
 use fmi_sys::fmi2::*;
 use mgfmu::export::ffi::*;
-use mgfmu::import_log::{LogEnv, LogRecord};
+use mgfmu::fmu::{Causality, VarType};
+use mgfmu::import_log::LogEnv;
 use mgfmu::models::Kind;
-use std::ffi::CString;
-use std::path::PathBuf;
 use std::ptr::{null, null_mut};
 
-const OK: fmi2Status = fmi2Status_fmi2OK;
-const ERROR: fmi2Status = fmi2Status_fmi2Error;
-const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
-
-struct Unpacked {
-    _dir: tempfile::TempDir,
-    root: PathBuf,
-    xml: String,
-    guid: String,
-}
-
-impl Unpacked {
-    fn resource_uri(&self) -> String {
-        format!("file://{}/resources", self.root.display())
-    }
-    fn vr(&self, name: &str) -> u32 {
-        common::value_reference(&self.xml, name)
-    }
-}
-
-fn attack_fmu() -> Unpacked {
-    let (dir, fmus) = common::export(&[Kind::Attack]);
-    let root = common::unpack(&fmus[0], &dir.path().join("unpacked"));
-    let xml = std::fs::read_to_string(root.join("modelDescription.xml")).unwrap();
-    let guid = common::xml_attr(&xml, "guid");
-    Unpacked { _dir: dir, root, xml, guid }
-}
-
-fn cstr(s: &str) -> CString {
-    CString::new(s).unwrap()
-}
-
-/// Instantiate with a capturing logger; the LogEnv must outlive the instance.
-fn instantiate(_fmu: &Unpacked, env: &LogEnv, guid: &str, location: &str) -> fmi2Component {
-    let callbacks = env.callbacks();
-    let (name, guid, location) = (cstr("attack1"), cstr(guid), cstr(location));
-    unsafe {
-        fmi2Instantiate(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), location.as_ptr(), &callbacks, 0, 0)
-    }
-}
-
-fn ready(fmu: &Unpacked, env: &LogEnv) -> fmi2Component {
-    let c = instantiate(fmu, env, &fmu.guid, &fmu.resource_uri());
-    assert!(!c.is_null(), "instantiate failed: {:?}", env.take());
-    c
-}
-
-fn initialized(fmu: &Unpacked, env: &LogEnv) -> fmi2Component {
-    let c = ready(fmu, env);
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(fmi2EnterInitializationMode(c), OK);
-        assert_eq!(fmi2ExitInitializationMode(c), OK);
-    }
-    c
-}
-
-fn errors(records: &[LogRecord]) -> Vec<&str> {
-    records.iter().filter(|r| r.status == ERROR as i32).map(|r| r.message.as_str()).collect()
-}
-
-fn get_real(c: fmi2Component, vr: u32) -> f64 {
-    let mut v = f64::NAN;
-    assert_eq!(unsafe { fmi2GetReal(c, &vr, 1, &mut v) }, OK);
-    v
+fn attack_fmu() -> Fmu {
+    Fmu::export(Kind::Attack)
 }
 
 #[test]
@@ -138,61 +77,162 @@ fn get_types_platform_and_version() {
     }
 }
 
+/// All Real values of an instance (in a state where they can be read).
+fn all_reals(fmu: &Fmu, c: fmi2Component) -> Vec<f64> {
+    let vrs = fmu.vars_of(VarType::Real);
+    let mut v = vec![f64::NAN; vrs.len()];
+    assert_eq!(unsafe { fmi2GetReal(c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) }, OK);
+    v
+}
+
+/// Hostile arguments on each FMU: each is refused with fmi2Error and
+/// exactly one log line, and leaves the instance as it was: a twin that
+/// never saw them steps on to bit-identical values.
 #[test]
 fn hostile_arguments_get_error_and_a_log_line_and_leave_the_instance_intact() {
-    let fmu = attack_fmu();
-    let env = LogEnv::new(None);
-    let c = initialized(&fmu, &env);
-    let tx = fmu.vr("tx[1].omega");
-    let rx = fmu.vr("rx[2,1].omega");
-    unsafe {
-        assert_eq!(fmi2SetReal(c, &tx, 1, &313.5), OK);
-        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 1), OK);
-        assert_eq!(get_real(c, rx), 313.5);
-        let cases: Vec<(&str, Box<dyn Fn() -> fmi2Status>)> = vec![
-            ("NaN input", Box::new(|| fmi2SetReal(c, &tx, 1, &f64::NAN))),
-            ("infinite input", Box::new(|| fmi2SetReal(c, &tx, 1, &f64::INFINITY))),
-            ("unknown vr", Box::new(|| fmi2SetReal(c, &999_999, 1, &1.0))),
-            ("unknown vr get", Box::new(|| {
-                let mut v = 0.0;
-                fmi2GetReal(c, &999_999, 1, &mut v)
-            })),
-            ("NULL vr", Box::new(|| fmi2SetReal(c, null(), 1, &1.0))),
-            ("NULL value", Box::new(|| fmi2GetReal(c, &tx, 1, null_mut()))),
-            ("type mismatch", Box::new(|| fmi2SetInteger(c, &tx, 1, &1))),
-            ("set an output", Box::new(|| fmi2SetReal(c, &rx, 1, &1.0))),
-            ("negative step", Box::new(|| fmi2DoStep(c, 1e-3, -1e-3, 1))),
-            ("zero step", Box::new(|| fmi2DoStep(c, 1e-3, 0.0, 1))),
-            ("NaN step", Box::new(|| fmi2DoStep(c, 1e-3, f64::NAN, 1))),
-            ("wrong communication point", Box::new(|| fmi2DoStep(c, 0.5, 1e-3, 1))),
-            ("string vr", Box::new(|| {
-                let mut s: fmi2String = null();
-                fmi2GetString(c, &tx, 1, &mut s)
-            })),
-            ("NULL FMU state", Box::new(|| fmi2SetFMUstate(c, 12345 as fmi2FMUstate))),
-            ("unknown category", Box::new(|| {
-                let cat = cstr("noSuchCategory");
-                let cats = [cat.as_ptr()];
-                fmi2SetDebugLogging(c, 1, 1, cats.as_ptr())
-            })),
-        ];
-        for (what, call) in &cases {
-            assert_eq!(call(), ERROR, "{what}");
-            let log = env.take();
-            assert_eq!(errors(&log).len(), 1, "{what}: exactly one error line, got {log:?}");
+    for fmu in Fmu::all() {
+        let kind = fmu.kind.name();
+        let env = LogEnv::new(None);
+        let twin_env = LogEnv::new(None);
+        let c = initialized(&fmu, &env);
+        let twin = initialized(&fmu, &twin_env);
+        let (input, value) = fmu.real_input();
+        let output = fmu.first(Causality::Output, VarType::Real);
+        let parameter = fmu.table.iter().find(|v| v.causality == Causality::Parameter && !v.settable_in_step()).map(|v| v.vr.0);
+        let unknown = fmu.table.len() as u32;
+        unsafe {
+            for x in [c, twin] {
+                assert_eq!(fmi2SetReal(x, &input, 1, &value), OK);
+                assert_eq!(fmi2DoStep(x, 0.0, 1e-3, 1), OK);
+            }
+            let mut cases: Vec<(&str, Box<dyn Fn() -> fmi2Status>)> = vec![
+                ("NaN input", Box::new(|| fmi2SetReal(c, &input, 1, &f64::NAN))),
+                ("infinite input", Box::new(|| fmi2SetReal(c, &input, 1, &f64::INFINITY))),
+                ("-infinite input", Box::new(|| fmi2SetReal(c, &input, 1, &f64::NEG_INFINITY))),
+                ("unknown vr", Box::new(|| fmi2SetReal(c, &unknown, 1, &1.0))),
+                ("vr u32::MAX", Box::new(|| fmi2SetReal(c, &u32::MAX, 1, &1.0))),
+                ("unknown vr get", Box::new(|| {
+                    let mut v = 0.0;
+                    fmi2GetReal(c, &unknown, 1, &mut v)
+                })),
+                ("NULL vr", Box::new(|| fmi2SetReal(c, null(), 1, &1.0))),
+                ("NULL value", Box::new(|| fmi2GetReal(c, &input, 1, null_mut()))),
+                ("NULL value set", Box::new(|| fmi2SetReal(c, &input, 1, null()))),
+                ("NULL vr get integer", Box::new(|| {
+                    let mut v = 0;
+                    fmi2GetInteger(c, null(), 1, &mut v)
+                })),
+                ("type mismatch", Box::new(|| fmi2SetInteger(c, &input, 1, &1))),
+                ("type mismatch get", Box::new(|| {
+                    let mut v = 0;
+                    fmi2GetBoolean(c, &input, 1, &mut v)
+                })),
+                ("set an output", Box::new(|| fmi2SetReal(c, &output, 1, &1.0))),
+                ("negative step", Box::new(|| fmi2DoStep(c, 1e-3, -1e-3, 1))),
+                ("zero step", Box::new(|| fmi2DoStep(c, 1e-3, 0.0, 1))),
+                ("-0 step", Box::new(|| fmi2DoStep(c, 1e-3, -0.0, 1))),
+                ("NaN step", Box::new(|| fmi2DoStep(c, 1e-3, f64::NAN, 1))),
+                ("infinite step", Box::new(|| fmi2DoStep(c, 1e-3, f64::INFINITY, 1))),
+                ("communication point ahead", Box::new(|| fmi2DoStep(c, 0.5, 1e-3, 1))),
+                ("communication point behind", Box::new(|| fmi2DoStep(c, 0.0, 1e-3, 1))),
+                ("NaN communication point", Box::new(|| fmi2DoStep(c, f64::NAN, 1e-3, 1))),
+                ("infinite communication point", Box::new(|| fmi2DoStep(c, f64::INFINITY, 1e-3, 1))),
+                ("string vr", Box::new(|| {
+                    let mut s: fmi2String = null();
+                    fmi2GetString(c, &input, 1, &mut s)
+                })),
+                ("unknown FMU state", Box::new(|| fmi2SetFMUstate(c, 12345 as fmi2FMUstate))),
+                ("NULL FMU state", Box::new(|| fmi2SetFMUstate(c, null_mut()))),
+                ("NULL FMU state pointer", Box::new(|| fmi2GetFMUstate(c, null_mut()))),
+                ("NULL size pointer", Box::new(|| fmi2SerializedFMUstateSize(c, null_mut(), null_mut()))),
+                ("garbage serialized state", Box::new(|| {
+                    let junk = [b'{' as fmi2Byte, 1, 2];
+                    let mut s: fmi2FMUstate = null_mut();
+                    fmi2DeSerializeFMUstate(c, junk.as_ptr(), junk.len(), &mut s)
+                })),
+                ("NULL serialized state", Box::new(|| {
+                    let mut s: fmi2FMUstate = null_mut();
+                    fmi2DeSerializeFMUstate(c, null(), 10, &mut s)
+                })),
+                ("NULL status value", Box::new(|| fmi2GetRealStatus(c, fmi2StatusKind_fmi2LastSuccessfulTime, null_mut()))),
+                ("unknown category", Box::new(|| {
+                    let cat = cstr("noSuchCategory");
+                    let cats = [cat.as_ptr()];
+                    fmi2SetDebugLogging(c, 1, 1, cats.as_ptr())
+                })),
+                ("NULL category", Box::new(|| {
+                    let cats = [null()];
+                    fmi2SetDebugLogging(c, 1, 1, cats.as_ptr())
+                })),
+                ("NULL categories", Box::new(|| fmi2SetDebugLogging(c, 1, 3, null()))),
+            ];
+            if let Some(p) = parameter {
+                cases.push(("set a fixed parameter after initialization", Box::new(move || fmi2SetReal(c, &p, 1, &1.0))));
+            }
+            if let Some(v) = fmu.table.iter().find(|v| v.min.is_some() && v.settable_in_step()) {
+                let (vr, below) = (v.vr.0, v.min.unwrap() - 1.0);
+                cases.push(match v.ty {
+                    VarType::Integer => ("below min", Box::new(move || fmi2SetInteger(c, &vr, 1, &(below as i32)))),
+                    _ => ("below min", Box::new(move || fmi2SetReal(c, &vr, 1, &below))),
+                });
+            }
+            let before = all_reals(&fmu, c);
+            for (what, call) in &cases {
+                assert_eq!(call(), ERROR, "{kind}: {what}");
+                let log = env.take();
+                assert_eq!(errors(&log).len(), 1, "{kind}: {what}: exactly one error line, got {log:?}");
+                assert!(bit_identical(&all_reals(&fmu, c), &before), "{kind}: {what} changed a value");
+            }
+            // A mixed set with one bad value changes nothing.
+            let vrs = [input, input];
+            assert_eq!(fmi2SetReal(c, vrs.as_ptr(), 2, [value * 1.01, f64::NAN].as_ptr()), ERROR);
+            env.take();
+            for x in [c, twin] {
+                assert_eq!(fmi2DoStep(x, 1e-3, 1e-3, 1), OK, "{kind}: still steppable");
+            }
+            assert!(bit_identical(&all_reals(&fmu, c), &all_reals(&fmu, twin)), "{kind}: the rejected calls left a trace");
+            // A stale or foreign handle is refused without touching memory.
+            assert_eq!(fmi2DoStep(0xdead_beef as fmi2Component, 0.0, 1e-3, 1), ERROR);
+            assert_eq!(fmi2DoStep(null_mut(), 0.0, 1e-3, 1), ERROR);
+            fmi2FreeInstance(c);
+            assert_eq!(fmi2DoStep(c, 2e-3, 1e-3, 1), ERROR, "freed handle");
+            let mut v = 0.0;
+            assert_eq!(fmi2GetReal(c, &output, 1, &mut v), ERROR, "freed handle");
+            fmi2FreeInstance(c); // double free is harmless
+            fmi2FreeInstance(null_mut());
+            fmi2FreeInstance(twin);
         }
-        // A mixed set with one bad value changes nothing.
-        let vrs = [tx, fmu.vr("tx[2].omega")];
-        assert_eq!(fmi2SetReal(c, vrs.as_ptr(), 2, [1.0, f64::NAN].as_ptr()), ERROR);
-        env.take();
-        assert_eq!(fmi2DoStep(c, 1e-3, 1e-3, 1), OK, "still steppable");
-        assert_eq!(get_real(c, rx), 313.5, "the rejected values did not reach the model");
-        // A stale or foreign handle is refused without touching memory.
-        assert_eq!(fmi2DoStep(0xdead_beef as fmi2Component, 0.0, 1e-3, 1), ERROR);
-        assert_eq!(fmi2DoStep(null_mut(), 0.0, 1e-3, 1), ERROR);
-        fmi2FreeInstance(c);
-        assert_eq!(fmi2DoStep(c, 2e-3, 1e-3, 1), ERROR, "freed handle");
-        fmi2FreeInstance(c); // double free is harmless
+    }
+}
+
+/// Steps far outside any sensible size: each FMU answers in bounded time,
+/// with fmi2OK and finite outputs, or fmi2Error and one line saying why.
+#[test]
+fn huge_and_tiny_steps_end_in_a_defined_status() {
+    for fmu in Fmu::all() {
+        let kind = fmu.kind.name();
+        for h in [1e300, f64::MAX, 1e30, f64::MIN_POSITIVE, 5e-324, 1e-300] {
+            let env = LogEnv::new(None);
+            let c = initialized(&fmu, &env);
+            let start = std::time::Instant::now();
+            let s = unsafe { fmi2DoStep(c, 0.0, h, 1) };
+            let took = start.elapsed();
+            let log = env.take();
+            assert!(took.as_secs_f64() < 5.0, "{kind}: h = {h:e} took {took:?}");
+            match s {
+                OK => {
+                    assert!(errors(&log).is_empty(), "{kind}: {log:?}");
+                    assert!(all_reals(&fmu, c).iter().all(|v| v.is_finite()), "{kind}: h = {h:e}: fmi2OK with a non-finite value");
+                    assert_eq!(last_time(c), Some(h), "{kind}: time advanced by h");
+                }
+                ERROR => {
+                    assert_eq!(errors(&log).len(), 1, "{kind}: h = {h:e}: {log:?}");
+                    assert_eq!(last_time(c), None, "{kind}: Error state: no step status");
+                }
+                other => panic!("{kind}: h = {h:e}: status {other}, log {log:?}"),
+            }
+            unsafe { fmi2FreeInstance(c) };
+        }
     }
 }
 
@@ -230,73 +270,47 @@ fn stop_time_is_enforced() {
     }
 }
 
-/// The states a synchronous slave reaches through the C interface.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum St {
-    Instantiated,
-    Init,
-    Step,
-    Terminated,
-}
+type Call = Box<dyn Fn(fmi2Component) -> fmi2Status>;
 
-fn reach(fmu: &Unpacked, env: &LogEnv, st: St) -> fmi2Component {
-    let c = ready(fmu, env);
-    unsafe {
-        if st != St::Instantiated {
-            assert_eq!(fmi2EnterInitializationMode(c), OK);
-        }
-        if matches!(st, St::Step | St::Terminated) {
-            assert_eq!(fmi2ExitInitializationMode(c), OK);
-        }
-        if st == St::Terminated {
-            assert_eq!(fmi2Terminate(c), OK);
-        }
-    }
-    env.take();
-    c
-}
-
-/// Every fmi2 function in every reachable state, against the FMI 2.0
-/// section 4.2.4 calling-sequence table written out here independently of
-/// the library's own table. `I N S T` = Instantiated, Initialization Mode,
-/// Step Complete, Terminated; the letter means "allowed".
-#[test]
-fn every_function_in_every_state() {
-    let fmu = attack_fmu();
-    let tx = fmu.vr("tx[1].omega");
-    let rx = fmu.vr("rx[2,1].omega");
-    type Call = Box<dyn Fn(fmi2Component) -> fmi2Status>;
-    // (function, allowed states, status when allowed, the call)
-    let table: Vec<(&str, &str, fmi2Status, Call)> = vec![
-        ("fmi2SetDebugLogging", "INST", OK, Box::new(|c| unsafe { fmi2SetDebugLogging(c, 1, 0, null()) })),
+/// The FMI 2.0 section 4.2.4 calling-sequence table for co-simulation,
+/// written out here independently of the library's own table (and checked
+/// against the Modelica Association's Reference FMUs' state masks):
+/// (function, the states it is allowed in, its status there, the call).
+/// `I N S T E` = Instantiated, Initialization Mode, Step Complete,
+/// Terminated, Error; the letter means "allowed".
+fn calling_sequence_table(fmu: &Fmu) -> Vec<(&'static str, &'static str, fmi2Status, Call)> {
+    let (input, value) = fmu.real_input();
+    let output = fmu.first(Causality::Output, VarType::Real);
+    vec![
+        ("fmi2SetDebugLogging", "INSTE", OK, Box::new(|c| unsafe { fmi2SetDebugLogging(c, 1, 0, null()) })),
         ("fmi2SetupExperiment", "I", OK, Box::new(|c| unsafe { fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) })),
         ("fmi2EnterInitializationMode", "I", OK, Box::new(|c| unsafe { fmi2EnterInitializationMode(c) })),
         ("fmi2ExitInitializationMode", "N", OK, Box::new(|c| unsafe { fmi2ExitInitializationMode(c) })),
         ("fmi2Terminate", "S", OK, Box::new(|c| unsafe { fmi2Terminate(c) })),
-        ("fmi2Reset", "INST", OK, Box::new(|c| unsafe { fmi2Reset(c) })),
-        ("fmi2GetReal", "NST", OK, Box::new(move |c| unsafe {
+        ("fmi2Reset", "INSTE", OK, Box::new(|c| unsafe { fmi2Reset(c) })),
+        ("fmi2GetReal", "NSTE", OK, Box::new(move |c| unsafe {
             let mut v = 0.0;
-            fmi2GetReal(c, &rx, 1, &mut v)
+            fmi2GetReal(c, &output, 1, &mut v)
         })),
-        ("fmi2GetInteger", "NST", OK, Box::new(|c| unsafe { fmi2GetInteger(c, null(), 0, null_mut()) })),
-        ("fmi2GetBoolean", "NST", OK, Box::new(|c| unsafe { fmi2GetBoolean(c, null(), 0, null_mut()) })),
-        ("fmi2GetString", "NST", OK, Box::new(|c| unsafe { fmi2GetString(c, null(), 0, null_mut()) })),
-        ("fmi2SetReal", "INS", OK, Box::new(move |c| unsafe { fmi2SetReal(c, &tx, 1, &314.0) })),
+        ("fmi2GetInteger", "NSTE", OK, Box::new(|c| unsafe { fmi2GetInteger(c, null(), 0, null_mut()) })),
+        ("fmi2GetBoolean", "NSTE", OK, Box::new(|c| unsafe { fmi2GetBoolean(c, null(), 0, null_mut()) })),
+        ("fmi2GetString", "NSTE", OK, Box::new(|c| unsafe { fmi2GetString(c, null(), 0, null_mut()) })),
+        ("fmi2SetReal", "INS", OK, Box::new(move |c| unsafe { fmi2SetReal(c, &input, 1, &value) })),
         ("fmi2SetInteger", "INS", OK, Box::new(|c| unsafe { fmi2SetInteger(c, null(), 0, null()) })),
         ("fmi2SetBoolean", "INS", OK, Box::new(|c| unsafe { fmi2SetBoolean(c, null(), 0, null()) })),
         ("fmi2SetString", "INS", OK, Box::new(|c| unsafe { fmi2SetString(c, null(), 0, null()) })),
-        ("fmi2GetFMUstate", "INST", OK, Box::new(|c| unsafe {
+        ("fmi2GetFMUstate", "INSTE", OK, Box::new(|c| unsafe {
             let mut s: fmi2FMUstate = null_mut();
             fmi2GetFMUstate(c, &mut s)
         })),
-        ("fmi2SetFMUstate+Free", "INST", OK, Box::new(|c| unsafe {
+        ("fmi2SetFMUstate+Free", "INSTE", OK, Box::new(|c| unsafe {
             let mut s: fmi2FMUstate = null_mut();
             let a = fmi2GetFMUstate(c, &mut s);
             let b = fmi2SetFMUstate(c, s);
             let d = fmi2FreeFMUstate(c, &mut s);
             a.max(b).max(d)
         })),
-        ("fmi2SerializeFMUstate", "INST", OK, Box::new(|c| unsafe {
+        ("fmi2SerializeFMUstate", "INSTE", OK, Box::new(|c| unsafe {
             let mut s: fmi2FMUstate = null_mut();
             let mut size = 0usize;
             let a = fmi2GetFMUstate(c, &mut s);
@@ -307,12 +321,14 @@ fn every_function_in_every_state() {
             let e = fmi2DeSerializeFMUstate(c, buf.as_ptr(), size, &mut s2);
             a.max(b).max(d).max(e)
         })),
+        // Declared unsupported by the capability flags: refused in every state.
         ("fmi2GetDirectionalDerivative", "", OK, Box::new(|c| unsafe {
             fmi2GetDirectionalDerivative(c, null(), 0, null(), 0, null(), null_mut())
         })),
         ("fmi2SetRealInputDerivatives", "", OK, Box::new(|c| unsafe { fmi2SetRealInputDerivatives(c, null(), 0, null(), null()) })),
         ("fmi2GetRealOutputDerivatives", "", OK, Box::new(|c| unsafe { fmi2GetRealOutputDerivatives(c, null(), 0, null(), null_mut()) })),
         ("fmi2DoStep", "S", OK, Box::new(|c| unsafe { fmi2DoStep(c, 0.0, 1e-3, 1) })),
+        // Only while an asynchronous step is pending, which never happens.
         ("fmi2CancelStep", "", OK, Box::new(|c| unsafe { fmi2CancelStep(c) })),
         ("fmi2GetStatus", "ST", DISCARD, Box::new(|c| unsafe {
             let mut v = 0;
@@ -345,28 +361,110 @@ fn every_function_in_every_state() {
         ("fmi2GetEventIndicators", "", OK, Box::new(|c| unsafe { fmi2GetEventIndicators(c, null_mut(), 0) })),
         ("fmi2GetContinuousStates", "", OK, Box::new(|c| unsafe { fmi2GetContinuousStates(c, null_mut(), 0) })),
         ("fmi2GetNominalsOfContinuousStates", "", OK, Box::new(|c| unsafe { fmi2GetNominalsOfContinuousStates(c, null_mut(), 0) })),
-    ];
-    let env = LogEnv::new(None);
+    ]
+}
+
+/// Every fmi2 function that takes an instance, in every state a
+/// synchronous slave reaches (Error through a step the model refuses), for
+/// each of our FMUs: allowed calls succeed without an error line, refused
+/// ones answer fmi2Error with exactly one line that names the function, and
+/// a refused call leaves the instance in its state.
+#[test]
+fn every_function_in_every_state_of_every_fmu() {
     let mut checked = 0;
-    for (name, allowed, ok_status, call) in &table {
-        for (letter, st) in [('I', St::Instantiated), ('N', St::Init), ('S', St::Step), ('T', St::Terminated)] {
-            let c = reach(&fmu, &env, st);
-            let status = call(c);
-            let log = env.take();
-            if allowed.contains(letter) {
-                assert_eq!(status, *ok_status, "{name} in {st:?} should be accepted; log {log:?}");
-                assert!(errors(&log).is_empty(), "{name} in {st:?}: {log:?}");
-            } else {
-                assert_eq!(status, ERROR, "{name} in {st:?} must be refused");
-                let errs = errors(&log);
-                assert_eq!(errs.len(), 1, "{name} in {st:?}: one log line saying why, got {log:?}");
-                assert!(errs[0].starts_with(name.split('+').next().unwrap()), "{name}: {}", errs[0]);
+    for fmu in Fmu::all() {
+        let kind = fmu.kind.name();
+        let table = calling_sequence_table(&fmu);
+        let env = LogEnv::new(None);
+        for (name, allowed, ok_status, call) in &table {
+            for st in St::ALL {
+                let c = reach(&fmu, &env, st).unwrap_or_else(|| panic!("{kind} cannot reach {st:?}"));
+                let status = call(c);
+                let log = env.take();
+                // The controller reaches Error through an overflow that left
+                // NaN in its state, which has no saved form (JSON has no
+                // NaN): the FMU-state functions are allowed there but refuse,
+                // with a line saying so, instead of handing out a state
+                // that fmi2SetFMUstate could not load.
+                let spoilt = st == St::Error && fmu.kind == Kind::Controller && name.contains("FMUstate");
+                if spoilt {
+                    assert_eq!(status, ERROR, "{kind}: {name} in {st:?}");
+                    let errs = errors(&log);
+                    // (the compound rows go on with the NULL state: more lines)
+                    assert!(!errs.is_empty() && errs[0].contains("cannot be saved"), "{kind}: {name}: {log:?}");
+                } else if allowed.contains(st.letter()) {
+                    assert_eq!(status, *ok_status, "{kind}: {name} in {st:?} should be accepted; log {log:?}");
+                    assert!(errors(&log).is_empty(), "{kind}: {name} in {st:?}: {log:?}");
+                } else {
+                    assert_eq!(status, ERROR, "{kind}: {name} in {st:?} must be refused");
+                    let errs = errors(&log);
+                    assert_eq!(errs.len(), 1, "{kind}: {name} in {st:?}: one log line saying why, got {log:?}");
+                    assert!(errs[0].starts_with(name.split('+').next().unwrap()), "{kind}: {name}: {}", errs[0]);
+                    assert_state_is(&fmu, &env, c, st, &format!("after a refused {name}"));
+                }
+                unsafe { fmi2FreeInstance(c) };
+                checked += 1;
             }
-            unsafe { fmi2FreeInstance(c) };
-            checked += 1;
         }
     }
-    assert_eq!(checked, table.len() * 4);
+    // 44 functions, less the 4 without an instance (GetTypesPlatform,
+    // GetVersion, Instantiate, FreeInstance: tested elsewhere), with
+    // Set+FreeFMUstate in one row and the three serialization calls in one.
+    assert_eq!(checked, 3 * (44 - 4 - 1 - 2) * St::ALL.len());
+}
+
+/// Probe which state an instance is in, through calls whose verdicts tell
+/// the states apart: DoStep only in Step Complete, ExitInitializationMode
+/// only in Initialization Mode, SetupExperiment only in Instantiated,
+/// Terminate in Step Complete, GetRealStatus in Step Complete and
+/// Terminated. A throw-away FMU state keeps the probe from changing it.
+fn assert_state_is(fmu: &Fmu, env: &LogEnv, c: fmi2Component, st: St, when: &str) {
+    let kind = fmu.kind.name();
+    unsafe {
+        let mut saved: fmi2FMUstate = null_mut();
+        if fmi2GetFMUstate(c, &mut saved) != OK {
+            // Only a spoilt model in Error cannot be saved; there every
+            // probe is refused, and an accepted one proves another state.
+            assert_eq!(st, St::Error, "{kind} {when}: GetFMUstate refused: {:?}", env.take());
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), ERROR, "{kind} {when}");
+            assert_eq!(fmi2ExitInitializationMode(c), ERROR, "{kind} {when}");
+            assert_eq!(fmi2Terminate(c), ERROR, "{kind} {when}");
+            assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 1), ERROR, "{kind} {when}");
+            assert_eq!(last_time(c), None, "{kind} {when}");
+            env.take();
+            return;
+        }
+        let mut t = 0.0;
+        let probe = |call: &dyn Fn() -> fmi2Status| {
+            let accepted = call() == OK;
+            assert_eq!(fmi2SetFMUstate(c, saved), OK, "{kind} {when}: {:?}", env.take());
+            accepted
+        };
+        let verdicts = [
+            probe(&|| fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)),
+            probe(&|| fmi2ExitInitializationMode(c)),
+            probe(&|| {
+                let mut time = 0.0;
+                fmi2GetRealStatus(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut time)
+            }),
+        ];
+        let terminated = probe(&|| fmi2Terminate(c));
+        if verdicts[2] {
+            t = last_time(c).expect("time");
+        }
+        let steps = probe(&|| fmi2DoStep(c, t, 1e-3, 1));
+        assert_eq!(fmi2FreeFMUstate(c, &mut saved), OK);
+        let found = match (verdicts, terminated, steps) {
+            ([true, false, false], false, false) => St::Instantiated,
+            ([false, true, false], false, false) => St::Init,
+            ([false, false, true], true, true) => St::Step,
+            ([false, false, true], false, false) => St::Terminated,
+            ([false, false, false], false, false) => St::Error,
+            other => panic!("{kind} {when}: verdicts {other:?} fit no state"),
+        };
+        assert_eq!(found, st, "{kind} {when}");
+    }
+    env.take();
 }
 
 #[test]
@@ -434,45 +532,86 @@ fn debug_logging_categories_filter_messages() {
     }
 }
 
-/// Drive an instance through a deterministic input sequence and return
-/// every output after every step.
-fn trajectory(fmu: &Unpacked, steps: usize) -> Vec<f64> {
+/// Drive an instance through a deterministic input sequence (every Real
+/// input near its start value, perturbed by a signal that depends on
+/// `seed`) and return every Real output after every step.
+fn trajectory(fmu: &Fmu, seed: u32, steps: usize) -> Vec<f64> {
     let env = LogEnv::new(None);
     let c = initialized(fmu, &env);
-    let inputs: Vec<u32> = (1..=4).map(|j| fmu.vr(&format!("tx[{j}].omega"))).collect();
-    let outputs: Vec<u32> = ["rx[1,2].omega", "rx[1,4].omega", "rx[2,1].omega", "rx[4,3].omega"]
-        .iter()
-        .map(|n| fmu.vr(n))
-        .collect();
-    let mut result = Vec::new();
+    let real = |causality| -> Vec<(u32, f64)> {
+        fmu.table
+            .iter()
+            .filter(|v| v.causality == causality && v.ty == VarType::Real)
+            .map(|v| (v.vr.0, v.start.unwrap_or(0.0)))
+            .collect()
+    };
+    let inputs = real(Causality::Input);
+    let outputs: Vec<u32> = real(Causality::Output).into_iter().map(|(vr, _)| vr).collect();
+    let vrs: Vec<u32> = inputs.iter().map(|&(vr, _)| vr).collect();
+    let mut result = Vec::with_capacity(steps * outputs.len());
     let h = 1e-3;
+    let mut u = vec![0.0; inputs.len()];
+    let mut y = vec![0.0; outputs.len()];
     for k in 0..steps {
         let t = k as f64 * h;
-        let u: Vec<f64> = (0..4).map(|j| 314.0 + (t * (j as f64 + 1.0)).sin()).collect();
-        let mut y = vec![0.0; outputs.len()];
+        for (j, (x, &(_, start))) in u.iter_mut().zip(&inputs).enumerate() {
+            let wiggle = 1e-3 * (t * (j as f64 + 1.0) + seed as f64).sin();
+            *x = start * (1.0 + wiggle) + wiggle;
+        }
         unsafe {
-            assert_eq!(fmi2SetReal(c, inputs.as_ptr(), 4, u.as_ptr()), OK);
-            assert_eq!(fmi2DoStep(c, t, h, 1), OK);
+            assert_eq!(fmi2SetReal(c, vrs.as_ptr(), vrs.len(), u.as_ptr()), OK, "{:?}", env.take());
+            assert_eq!(fmi2DoStep(c, t, h, 1), OK, "{:?}", env.take());
             assert_eq!(fmi2GetReal(c, outputs.as_ptr(), outputs.len(), y.as_mut_ptr()), OK);
         }
-        result.extend(y);
+        result.extend_from_slice(&y);
     }
     unsafe { fmi2FreeInstance(c) };
     result
 }
 
+fn bit_identical(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+/// Eight instances of the three FMUs, each with its own inputs, stepped on
+/// eight threads at once, give bit for bit what they give one after the
+/// other: instances share no mutable state (the registry only hands out
+/// handles), and the models' arithmetic does not depend on the thread.
 #[test]
-fn two_instances_on_two_threads_match_one_after_the_other() {
-    let fmu = attack_fmu();
-    let sequential = (trajectory(&fmu, 2000), trajectory(&fmu, 2000));
-    let (a, b) = std::thread::scope(|s| {
-        let a = s.spawn(|| trajectory(&fmu, 2000));
-        let b = s.spawn(|| trajectory(&fmu, 2000));
-        (a.join().unwrap(), b.join().unwrap())
+fn eight_instances_on_eight_threads_match_one_after_the_other() {
+    let fmus = Fmu::all();
+    let mix = [Kind::Attack, Kind::Controller, Kind::Plant, Kind::Controller, Kind::Plant, Kind::Attack, Kind::Controller, Kind::Plant];
+    let runs: Vec<(&Fmu, u32)> = mix
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| (fmus.iter().find(|f| f.kind == k).unwrap(), i as u32))
+        .collect();
+    const STEPS: usize = 1000;
+    let sequential: Vec<Vec<f64>> = runs.iter().map(|&(fmu, seed)| trajectory(fmu, seed, STEPS)).collect();
+    let barrier = std::sync::Barrier::new(runs.len());
+    let parallel: Vec<Vec<f64>> = std::thread::scope(|s| {
+        let handles: Vec<_> = runs
+            .iter()
+            .map(|&(fmu, seed)| {
+                let barrier = &barrier;
+                s.spawn(move || {
+                    // All eight start together, so their steps interleave.
+                    barrier.wait();
+                    trajectory(fmu, seed, STEPS)
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().expect("no panic")).collect()
     });
-    assert!(a.iter().zip(&sequential.0).all(|(x, y)| x.to_bits() == y.to_bits()));
-    assert!(b.iter().zip(&sequential.1).all(|(x, y)| x.to_bits() == y.to_bits()));
-    assert_eq!(a.len(), 8000);
+    for (i, ((fmu, seed), (p, q))) in runs.iter().zip(parallel.iter().zip(&sequential)).enumerate() {
+        assert!(!q.is_empty() && q.iter().all(|v| v.is_finite()), "run {i}");
+        assert!(bit_identical(p, q), "run {i} ({} seed {seed}) differs between threaded and sequential", fmu.kind.name());
+    }
+    // The seeds matter: two runs of one FMU with different inputs differ,
+    // so agreement above is not agreement of constant outputs.
+    assert!(!bit_identical(&sequential[1], &sequential[3]), "controller runs with different inputs");
+    assert!(!bit_identical(&sequential[2], &sequential[4]), "plant runs with different inputs");
+    assert!(!bit_identical(&sequential[0], &sequential[5]), "attack runs with different inputs");
 }
 
 #[test]

@@ -2,6 +2,8 @@
 //! read their XML, find Python with fmpy.
 #![allow(dead_code)]
 
+pub mod fmi;
+
 use mgfmu::models::Kind;
 use mgfmu::system::System;
 use std::path::{Path, PathBuf};
