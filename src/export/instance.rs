@@ -441,9 +441,11 @@ impl Instance {
             return s;
         }
         let table = Arc::clone(&self.table);
+        let mut parameter = false;
         for (&vr, &x) in vrs.iter().zip(vals) {
             let x = convert(x);
             let v = &table.vars_slice()[vr as usize];
+            parameter |= v.causality == Causality::Parameter;
             let settable = match self.state {
                 Instantiated => v.settable_before_init(),
                 InitializationMode => v.settable_in_init(),
@@ -470,6 +472,9 @@ impl Instance {
         }
         for (&vr, &x) in vrs.iter().zip(vals) {
             self.values.0[vr as usize] = convert(x);
+        }
+        if parameter {
+            self.model.parameters_changed();
         }
         if self.state == InitializationMode {
             self.init_dirty = true;

@@ -58,6 +58,13 @@ pub trait SimModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Advance from `t` to `t + h` (h > 0) with the inputs in `values`
     /// held constant, and update the outputs.
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+
+    /// The export layer calls this after an fmi2Set* call wrote a parameter
+    /// (fixed or tunable; not after inputs), in any state. A model that
+    /// caches its validated parameters between steps drops the cache here
+    /// and reads them again at its next step; one that reads everything
+    /// every step ignores it. Inputs change every step and are always read.
+    fn parameters_changed(&mut self) {}
 }
 
 /// Object-safe view of a [`SimModel`] used by the export layer, so one
@@ -65,6 +72,7 @@ pub trait SimModel: Clone + Send + Serialize + DeserializeOwned + 'static {
 pub trait Model: Send {
     fn initialize(&mut self, values: &mut Values, t_start: f64, log: &mut dyn Log) -> Result<(), ModelError>;
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+    fn parameters_changed(&mut self);
     fn clone_box(&self) -> Box<dyn Model>;
     fn save(&self) -> Result<serde_json::Value, ModelError>;
     fn load(&mut self, state: serde_json::Value) -> Result<(), ModelError>;
@@ -76,6 +84,9 @@ impl<T: SimModel> Model for T {
     }
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         SimModel::do_step(self, values, t, h, log)
+    }
+    fn parameters_changed(&mut self) {
+        SimModel::parameters_changed(self)
     }
     fn clone_box(&self) -> Box<dyn Model> {
         Box::new(self.clone())

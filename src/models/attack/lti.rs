@@ -17,6 +17,7 @@ use super::time::reached;
 use crate::fmu::ModelError;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// The LTI attack's parameters (all tunable), read at every step.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -56,9 +57,10 @@ pub struct Lti {
     /// Which components were in force at the last output time.
     on: Vec<bool>,
     /// Cache of the last regular step's transition; it is a pure function
-    /// of its key, so it need not be saved with the FMU state.
+    /// of its key, so it need not be saved with the FMU state. Shared, so
+    /// the copy a step works on (see `AttackModel::do_step`) is cheap.
     #[serde(skip)]
-    cache: Option<Transition>,
+    cache: Option<Arc<Transition>>,
 }
 
 impl Lti {
@@ -103,23 +105,50 @@ impl Lti {
             }
             self.on[k] = p.on[k];
         }
-        let active: Vec<usize> = (0..self.m).filter(|&k| self.on[k]).collect();
-        let dt = tau - t_on;
-        if active.is_empty() || dt <= 0.0 {
+        // A running attack advances by exactly h: (t + h) - t is not always
+        // h in floating point, and the transition cache is keyed on it (a
+        // miss costs a matrix exponential).
+        let dt = if t_on == t { h } else { tau - t_on };
+        if !self.on.iter().any(|&o| o) || dt <= 0.0 {
             return Ok(());
         }
         let m = self.m;
-        let f: Vec<f64> = active.iter().flat_map(|&k| active.iter().map(move |&l| p.f[k * m + l])).collect();
-        let hit = self.cache.as_ref().is_some_and(|c| c.h == dt && c.active == active && c.f == f);
-        let tr = if hit {
-            self.cache.take().expect("cache hit")
-        } else {
-            transition(active.clone(), f, dt)?
+        let hit = self.cache.as_ref().is_some_and(|c| {
+            c.h == dt
+                && c.active.iter().copied().eq((0..m).filter(|&k| self.on[k]))
+                && c.active.iter().flat_map(|&k| c.active.iter().map(move |&l| p.f[k * m + l])).eq(c.f.iter().copied())
+        });
+        let tr = match &self.cache {
+            Some(c) if hit => Arc::clone(c),
+            _ => {
+                let active: Vec<usize> = (0..m).filter(|&k| self.on[k]).collect();
+                let f: Vec<f64> = active.iter().flat_map(|&k| active.iter().map(move |&l| p.f[k * m + l])).collect();
+                Arc::new(transition(active, f, dt)?)
+            }
         };
+        let active = &tr.active;
         let r = active.len();
-        let gx = DMatrix::from_fn(r, 1, |a, _| (0..self.n).map(|j| p.g[active[a] * self.n + j] * x[j]).sum());
-        let d = DMatrix::from_fn(r, 1, |a, _| self.d[active[a]]);
-        let next = &tr.phi * d + &tr.gamma * gx;
+        // d(t+h) = phi d + gamma (G x), without temporaries: r is small.
+        let mut buf = [0.0f64; 32];
+        let mut buf_vec;
+        let buf: &mut [f64] = if 2 * r <= buf.len() {
+            &mut buf[..2 * r]
+        } else {
+            buf_vec = vec![0.0; 2 * r];
+            &mut buf_vec
+        };
+        let (gx, next) = buf.split_at_mut(r);
+        for (g, &k) in gx.iter_mut().zip(active) {
+            *g = (0..self.n).map(|j| p.g[k * self.n + j] * x[j]).sum();
+        }
+        for (a, out) in next.iter_mut().enumerate() {
+            let (mut pd, mut gg) = (0.0, 0.0);
+            for (b, &kb) in active.iter().enumerate() {
+                pd += tr.phi[(a, b)] * self.d[kb];
+                gg += tr.gamma[(a, b)] * gx[b];
+            }
+            *out = pd + gg;
+        }
         for (a, &k) in active.iter().enumerate() {
             if !next[a].is_finite() {
                 return Err(ModelError::new(format!(

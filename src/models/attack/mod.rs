@@ -94,6 +94,14 @@ pub struct AttackModel {
     /// For each LTI component, the index of its link in `links`.
     lti_link: Vec<usize>,
     layers: [Layer; 2],
+    /// The scratch buffers hold the validated tunable parameters of the
+    /// values as they are now: set by a full read, dropped by
+    /// [`SimModel::parameters_changed`] (the export layer calls it when a
+    /// parameter is set) and by deserialization. While it holds, a step
+    /// reads only the inputs: re-reading and re-checking some 200
+    /// unchanged parameters was most of a pass-through step.
+    #[serde(skip)]
+    params_cached: bool,
 }
 
 /// Build the attack model for a system.
@@ -142,7 +150,7 @@ impl AttackModel {
             let link = ports.link.iter().map(|p| p.fixed(&values).map(Slot::new)).collect::<Result<_, _>>()?;
             Ok(Layer { ports, sender, link, lti: Lti::new(m, n), scratch: Scratch::default() })
         };
-        let model = AttackModel { links, lti_link, layers: [layer(omega)?, layer(mpp)?] };
+        let model = AttackModel { links, lti_link, layers: [layer(omega)?, layer(mpp)?], params_cached: false };
         Ok((model, table))
     }
 
@@ -156,6 +164,12 @@ impl Layer {
     /// Read the tunable parameters into the scratch buffers; `full` checks
     /// those of unused stages too.
     fn read(&mut self, values: &Values, full: bool) -> Result<(), ModelError> {
+        self.read_params(values, full)?;
+        self.read_inputs(values);
+        Ok(())
+    }
+
+    fn read_params(&mut self, values: &Values, full: bool) -> Result<(), ModelError> {
         let s = &mut self.scratch;
         s.sender_p.clear();
         for (p, slot) in self.ports.sender.iter().zip(&self.sender) {
@@ -165,10 +179,13 @@ impl Layer {
         for (p, slot) in self.ports.link.iter().zip(&self.link) {
             s.link_p.push(p.tunable(values, slot.fixed(), full)?);
         }
-        self.ports.lti.read(values, &mut s.lti_p, full)?;
+        self.ports.lti.read(values, &mut s.lti_p, full)
+    }
+
+    fn read_inputs(&mut self, values: &Values) {
+        let s = &mut self.scratch;
         s.x.clear();
         s.x.extend(self.ports.tx.iter().map(|&vr| values.get(vr)));
-        Ok(())
     }
 
     /// Feed the inputs at communication point `t` to every slot and
@@ -232,15 +249,27 @@ impl SimModel for AttackModel {
             layer.lti.reset(&layer.scratch.lti_p, t0);
             layer.write(&self.links, &self.lti_link, t0, values);
         }
+        self.params_cached = true;
         Ok(())
+    }
+
+    fn parameters_changed(&mut self) {
+        self.params_cached = false;
     }
 
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         let tau = t + h;
         // Everything that can fail comes first, so a failed step leaves the
         // state as it was (a master may then retry from there).
-        for layer in &mut self.layers {
-            layer.read(values, false)?;
+        if self.params_cached {
+            for layer in &mut self.layers {
+                layer.read_inputs(values);
+            }
+        } else {
+            for layer in &mut self.layers {
+                layer.read(values, false)?;
+            }
+            self.params_cached = true;
         }
         // Only a running LTI attack can fail (diverge); advance those on
         // copies, so a failure in the second leaves the first untouched.

@@ -33,6 +33,9 @@ impl Run {
     fn set(&mut self, name: &str, v: f64) -> &mut Self {
         let vr = self.vr(name);
         self.values.set(vr, v);
+        // What the export layer does after every fmi2Set* of a parameter
+        // (harmless after an input).
+        SimModel::parameters_changed(&mut self.model);
         self
     }
 
