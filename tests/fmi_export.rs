@@ -683,3 +683,27 @@ fn reset_returns_to_start_values() {
         fmi2FreeInstance(c);
     }
 }
+
+/// A handle stays dead after its slot is reused, also when the registry
+/// gave its tables back in between (no instance live).
+#[test]
+fn a_freed_handle_never_reaches_a_later_instance() {
+    let fmu = attack_fmu();
+    let env = LogEnv::new(None);
+    let mut dead = Vec::new();
+    for _ in 0..20 {
+        let c = initialized(&fmu, &env);
+        unsafe { fmi2FreeInstance(c) };
+        dead.push(c);
+    }
+    let live = initialized(&fmu, &env);
+    unsafe {
+        for &c in &dead {
+            assert_ne!(c, live);
+            assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 1), ERROR);
+        }
+        assert!(env.take().is_empty(), "dead handles have no logger");
+        assert_eq!(fmi2DoStep(live, 0.0, 1e-3, 1), OK);
+        fmi2FreeInstance(live);
+    }
+}

@@ -19,6 +19,7 @@ use crate::fmu::VarType;
 use fmi_sys::fmi2::*;
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex, OnceLock, RwLock};
 
 type Shared = Arc<Mutex<Instance>>;
@@ -49,6 +50,13 @@ fn decode(c: fmi2Component) -> Option<(usize, u32)> {
     Some((k & ((1 << SLOT_BITS) - 1), (k >> SLOT_BITS) as u32))
 }
 
+/// Generations come from one counter, not one per slot, so the slot table
+/// can be handed back to the allocator when the last instance is freed
+/// without a stale handle ever matching a later instance. Memory that a
+/// static holds when the importer dlcloses the library is lost for good
+/// (valgrind: 96 bytes per load of the FMU).
+static GENERATION: AtomicU32 = AtomicU32::new(0);
+
 fn register(instance: Instance) -> Option<fmi2Component> {
     let mut reg = registry().write().unwrap_or_else(|p| p.into_inner());
     let slot = match reg.free.pop() {
@@ -60,7 +68,7 @@ fn register(instance: Instance) -> Option<fmi2Component> {
         None => return None,
     };
     let entry = &mut reg.slots[slot];
-    entry.0 = entry.0.wrapping_add(1) & 0xff_ffff;
+    entry.0 = GENERATION.fetch_add(1, Ordering::Relaxed).wrapping_add(1) & 0xff_ffff;
     entry.1 = Some(Arc::new(Mutex::new(instance)));
     Some((HANDLE_BASE + 16 * (((entry.0 as usize) << SLOT_BITS) | slot)) as fmi2Component)
 }
@@ -82,6 +90,11 @@ fn unregister(c: fmi2Component) -> Option<Shared> {
         _ => None,
     }?;
     reg.free.push(slot);
+    if reg.free.len() == reg.slots.len() {
+        // Nothing live (every slot is free): release the tables.
+        reg.slots = Vec::new();
+        reg.free = Vec::new();
+    }
     Some(shared)
 }
 
