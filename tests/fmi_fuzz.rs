@@ -13,8 +13,9 @@
 //!   (a panic crossing `extern "C"` aborts this test binary);
 //! * fmi2Error comes with at least one error line, and a call the state
 //!   does not allow with exactly one that names the function; fmi2OK with
-//!   none; fmi2Discard only from the status queries (a kind of status the
-//!   FMU does not have: the standard asks for no message there);
+//!   none; fmi2Discard only from the status queries, for a status kind a
+//!   synchronous slave does not have (they log nothing: FMI 2.0 section
+//!   2.1.3 would like a line when debug logging is on);
 //! * a call from a bad handle logs nothing (there is no logger) and answers
 //!   fmi2Error;
 //! * parameters and inputs change only through accepted sets, fmi2Reset
@@ -27,8 +28,11 @@
 //! CI runs a few dozen sequences per FMU. Many more, with a summary:
 //!
 //! ```text
-//! FUZZ_CASES=20000 cargo test --release --test fmi_fuzz -- --ignored --nocapture
+//! FUZZ_CASES=20000 cargo test --test fmi_fuzz -- --ignored --nocapture
 //! ```
+//!
+//! (`FUZZ_CI_CASES` changes the CI run's count.) proptest stops at the
+//! first failure and prints the shrunk sequence.
 
 mod common;
 
@@ -396,7 +400,7 @@ fn real_value(v: Option<&Variable>, pick: &ValPick) -> f64 {
 
 fn int_value(v: Option<&Variable>, pick: &ValPick) -> i32 {
     match *pick {
-        ValPick::Near(x) => v.and_then(|v| v.start).unwrap_or(0.0) as i32 + (x * 40.0) as i32,
+        ValPick::Near(x) => (v.and_then(|v| v.start).unwrap_or(0.0) as i32).saturating_add((x * 40.0) as i32),
         ValPick::Special(i) => INT_SPECIALS[i % INT_SPECIALS.len()],
         ValPick::Bits(b) => b as i32,
     }
