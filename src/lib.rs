@@ -21,6 +21,7 @@
 //! * [`package`]: zips the shared library, the XML and the resources into
 //!   `.fmu` archives (`mgfmu export`).
 
+pub mod archive;
 pub mod check;
 pub mod export;
 pub mod fmu;

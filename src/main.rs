@@ -196,13 +196,25 @@ fn run(cli: Cli) -> Result<()> {
             println!("exported {} FMU(s) of system `{}` in {:.2} s", written.len(), system.name, start.elapsed().as_secs_f64());
         }
         Command::Run { system, scenario, out, start, stop, step, algorithm, initial_inputs, output_interval, outputs, quiet, no_plots } => {
-            use mgfmu::master::{cli, scenario::Scenario, RunOptions};
+            use mgfmu::master::{cli, guard, scenario::Scenario, RunOptions};
+            // FMUs may crash the process: run in a guarded child (src/master/guard.rs).
+            if guard::should_supervise() {
+                std::process::exit(guard::supervise());
+            }
+            guard::install_child_handlers();
             let scenario = match &scenario {
                 Some(s) => Scenario::find(s)?,
                 None => Scenario::default(),
             };
             let opts = RunOptions { start, stop, step, output_interval, algorithm, initial_inputs, outputs, csv: None, fmu_logging: true };
-            let report = cli::run_into(&system, &scenario, opts, &out, !no_plots, quiet).map_err(|e| anyhow::anyhow!(cli::explain(&e)))?;
+            let report = match cli::run_into(&system, &scenario, opts, &out, !no_plots, quiet) {
+                Ok(r) => r,
+                Err(e) if guard::interrupted().is_some() => {
+                    eprintln!("error: {}", cli::explain(&e));
+                    std::process::exit(guard::EXIT_INTERRUPTED);
+                }
+                Err(e) => return Err(anyhow::anyhow!(cli::explain(&e))),
+            };
             if let Some((_, text)) = &report.summary {
                 println!("{text}");
             } else if !quiet {

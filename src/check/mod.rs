@@ -50,6 +50,11 @@ pub fn check_fmu(path: &Path, options: &Options) -> Report {
     let mut report = Report::new(path.display().to_string());
     let Some(unpacked) = archive::unpack(path, &mut report) else { return report };
     let Some(bytes) = unpacked.model_description.as_deref() else { return report };
+    if let Err(why) = crate::archive::refuse_dtd(bytes) {
+        report.error("FMI2 2.2", "modelDescription.xml", why);
+        report.skip("model description, binary and run checks: the XML declares a DTD");
+        return report;
+    }
     let md = md::parse(bytes, &mut report);
     report.checked("model description");
     md::check(&md, &mut report);

@@ -122,6 +122,9 @@ pub enum RunError {
     Output(#[from] ObserverError),
     #[error("{0}")]
     Setup(String),
+    /// SIGINT or SIGTERM (see [`super::guard`]); the step in progress was completed.
+    #[error("{0}")]
+    Interrupted(super::guard::Interruption),
 }
 
 /// A run that stopped early: the error, and how far it got.
@@ -460,6 +463,24 @@ impl<'a> Simulation<'a> {
             self.stats.steps = k + 1;
             self.time = t_next;
             hooks.progress(t_next);
+            if let Some(why) = super::guard::interrupted() {
+                // The last completed step goes on disk even between output rows.
+                let recorded = (k + 1) % every == 0 || k + 1 == n;
+                let flushed = if recorded {
+                    Ok(())
+                } else {
+                    self.observe().map_err(RunError::from).and_then(|_| recorder.push(t_next, &self.row).map_err(RunError::from))
+                };
+                self.drain_messages(hooks);
+                self.stats.wall = wall.elapsed();
+                if let Err(error) = flushed {
+                    return Err(Failure { error, stopped_at: t_next, rows: self.stats.rows });
+                }
+                if !recorded {
+                    self.stats.rows += 1;
+                }
+                return Err(Failure { error: RunError::Interrupted(why), stopped_at: t_next, rows: self.stats.rows });
+            }
         }
         for s in &mut self.slaves {
             if !s.has_failed() {

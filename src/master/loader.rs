@@ -5,10 +5,13 @@
 //! of the master never works around it:
 //!
 //! * **Unpacking.** `fmi::import::from_path` extracts with the zip crate's
-//!   own rules; we extract ourselves into a fresh temporary folder, refuse
-//!   entries that are absolute or climb out with `..`, and hand the folder to
+//!   own rules; we extract with the checker's unpacker ([`crate::archive`])
+//!   into a fresh temporary folder (refusing unsafe names, symbolic links,
+//!   and archives beyond the size limits), refuse a modelDescription.xml
+//!   with a DTD (entity bombs), one that is not FMI 2.0, and an FMU without a
+//!   loadable `binaries/linux64/<modelIdentifier>.so`, and hand the folder to
 //!   rust-fmi. The folder is removed when the last [`Slave`] of the FMU is
-//!   dropped.
+//!   dropped (or at once on any error).
 //! * **Lifetime.** An instance reads its `resources/` and runs code from the
 //!   unpacked library for as long as it lives; [`Slave`] holds an
 //!   `Arc<Fmu>`, so the unpacked FMU outlives every instance made from it.
@@ -38,8 +41,8 @@ use fmi::traits::FmiImport;
 use std::collections::HashMap;
 use std::ffi::CString;
 use std::mem::ManuallyDrop;
-use std::io::Read;
-use std::path::{Component, Path, PathBuf};
+pub use crate::archive::Limits;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// Errors while opening an FMU archive.
@@ -48,7 +51,11 @@ pub enum LoadError {
     #[error("cannot read FMU {path}: {message}")]
     Read { path: String, message: String },
     #[error("FMU {path}: archive entry `{entry}` {why}; refusing to unpack it")]
-    UnsafeEntry { path: String, entry: String, why: &'static str },
+    UnsafeEntry { path: String, entry: String, why: String },
+    #[error("FMU {path}: {message}; refusing to unpack it")]
+    Archive { path: String, message: String },
+    #[error("FMU {path}: {message}")]
+    Binary { path: String, message: String },
     #[error("FMU {path}: {message}")]
     Description { path: String, message: String },
     #[error("FMU {path} has no co-simulation interface (FMI 2.0 CS is required)")]
@@ -143,64 +150,71 @@ impl std::fmt::Debug for Fmu {
 }
 
 /// Is this zip entry name safe to unpack below a folder? Returns the
-/// relative path, or why not.
+/// relative path, or why not ([`crate::archive::bad_name`]).
 pub fn safe_entry_path(name: &str) -> Result<PathBuf, &'static str> {
-    if name.contains('\0') {
-        return Err("contains a NUL byte");
-    }
-    if name.starts_with('/') || name.starts_with('\\') || name.contains(':') {
-        return Err("is an absolute path");
-    }
-    let mut out = PathBuf::new();
-    // Zip names use '/', but a hostile archive may use '\' too.
-    for part in name.split(['/', '\\']) {
-        match part {
-            "" | "." => {}
-            ".." => return Err("climbs out of the unpack folder with `..`"),
-            p => out.push(p),
-        }
-    }
-    for c in out.components() {
-        if !matches!(c, Component::Normal(_)) {
-            return Err("is not a plain relative path");
-        }
-    }
-    Ok(out)
+    crate::archive::safe_relative_path(name)
 }
 
-/// Unpack a zip archive into `dir`, refusing unsafe entry names and
-/// symbolic links (a link could point outside `dir`).
+/// Unpack a zip archive into `dir` with the default limits.
 pub fn unpack_zip(archive_path: &Path, dir: &Path) -> Result<(), LoadError> {
+    unpack_zip_with(archive_path, dir, &Limits::from_env())
+}
+
+/// Unpack a zip archive into `dir` with the shared unpacker
+/// ([`crate::archive`]): unsafe names, symbolic links and archives beyond
+/// the size limits are refused at the first offending entry.
+pub fn unpack_zip_with(archive_path: &Path, dir: &Path, limits: &Limits) -> Result<(), LoadError> {
     let path = archive_path.display().to_string();
-    let read_err = |message: String| LoadError::Read { path: path.clone(), message };
-    let file = std::fs::File::open(archive_path).map_err(|e| read_err(e.to_string()))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| read_err(format!("not a zip archive: {e}")))?;
-    for i in 0..zip.len() {
-        let mut entry = zip.by_index(i).map_err(|e| read_err(e.to_string()))?;
-        let name = entry.name().to_string();
-        let rel = safe_entry_path(&name).map_err(|why| LoadError::UnsafeEntry { path: path.clone(), entry: name.clone(), why })?;
-        if entry.is_symlink() {
-            return Err(LoadError::UnsafeEntry { path: path.clone(), entry: name, why: "is a symbolic link" });
-        }
-        let target = dir.join(&rel);
-        if entry.is_dir() {
-            std::fs::create_dir_all(&target).map_err(|e| read_err(format!("{}: {e}", target.display())))?;
-            continue;
-        }
-        if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent).map_err(|e| read_err(format!("{}: {e}", parent.display())))?;
-        }
-        let mut bytes = Vec::with_capacity(entry.size() as usize);
-        entry.read_to_end(&mut bytes).map_err(|e| read_err(format!("{name}: {e}")))?;
-        std::fs::write(&target, &bytes).map_err(|e| read_err(format!("{}: {e}", target.display())))?;
-        #[cfg(unix)]
-        if let Some(mode) = entry.unix_mode() {
-            use std::os::unix::fs::PermissionsExt;
-            // Keep the executable bits, nothing else (no setuid from an archive).
-            let _ = std::fs::set_permissions(&target, std::fs::Permissions::from_mode(mode & 0o755));
-        }
+    let listing = crate::archive::unpack(archive_path, dir, limits, crate::archive::Policy::StopAtFirstError)
+        .map_err(|e| LoadError::Read { path: path.clone(), message: e.to_string() })?;
+    match listing.first_error() {
+        None => Ok(()),
+        Some(issue) => Err(match &issue.entry {
+            Some(entry) => LoadError::UnsafeEntry { path, entry: entry.clone(), why: issue.message.clone() },
+            None => LoadError::Archive { path, message: issue.message.clone() },
+        }),
     }
-    Ok(())
+}
+
+/// The binary rust-fmi will load: `binaries/linux64/<id>.so`, present and
+/// a shared object for this machine, or a message saying what is there.
+fn check_binary(root: &Path, model_identifier: &str) -> Result<(), String> {
+    let platform = crate::archive::PLATFORM;
+    let rel = format!("binaries/{platform}/{model_identifier}.so");
+    let path = root.join(&rel);
+    if !path.is_file() {
+        let mut found: Vec<String> = Vec::new();
+        if let Ok(dirs) = std::fs::read_dir(root.join("binaries")) {
+            for d in dirs.flatten() {
+                let sub = d.file_name().to_string_lossy().into_owned();
+                let files: Vec<String> = std::fs::read_dir(d.path())
+                    .map(|fs| fs.flatten().map(|f| f.file_name().to_string_lossy().into_owned()).collect())
+                    .unwrap_or_default();
+                found.push(format!("binaries/{sub}/{{{}}}", files.join(", ")));
+            }
+        }
+        found.sort();
+        let held = if found.is_empty() { "the FMU has no binaries/ folder".to_string() } else { format!("it holds {}", found.join(" ")) };
+        return Err(format!("no binary for this platform: {rel} is missing ({held})"));
+    }
+    let problems = crate::archive::elf_problems(&path);
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{rel} cannot be loaded here: {}", problems.join("; ")))
+    }
+}
+
+/// The fmiVersion attribute of the root element, read without parsing.
+fn fmi_version_attr(xml: &str) -> Option<String> {
+    let root = xml.find("<fmiModelDescription")?;
+    let tag_end = xml[root..].find('>')? + root;
+    let tag = &xml[root..tag_end];
+    let at = tag.find("fmiVersion")?;
+    let rest = tag[at + "fmiVersion".len()..].trim_start().strip_prefix('=')?.trim_start();
+    let quote = rest.chars().next()?;
+    let rest = &rest[1..];
+    Some(rest[..rest.find(quote)?].to_string())
 }
 
 fn var_info(md: &Fmi2ModelDescription) -> Vec<VarInfo> {
@@ -238,8 +252,13 @@ fn var_info(md: &Fmi2ModelDescription) -> Vec<VarInfo> {
 }
 
 impl Fmu {
-    /// Unpack and parse an FMU.
+    /// Unpack and parse an FMU (default archive limits, [`Limits::from_env`]).
     pub fn open(path: &Path) -> Result<Arc<Fmu>, LoadError> {
+        Self::open_with(path, &Limits::from_env())
+    }
+
+    /// Unpack and parse an FMU with the given archive limits.
+    pub fn open_with(path: &Path, limits: &Limits) -> Result<Arc<Fmu>, LoadError> {
         let shown = path.display().to_string();
         if !path.is_file() {
             return Err(LoadError::Read { path: shown, message: "no such file".into() });
@@ -248,12 +267,24 @@ impl Fmu {
             .prefix("mgfmu-fmu-")
             .tempdir()
             .map_err(|e| LoadError::Read { path: shown.clone(), message: format!("cannot create a temporary folder: {e}") })?;
-        unpack_zip(path, dir.path())?;
+        unpack_zip_with(path, dir.path(), limits)?;
         let xml_path = dir.path().join("modelDescription.xml");
         let xml = std::fs::read_to_string(&xml_path).map_err(|e| LoadError::Description {
             path: shown.clone(),
             message: format!("no readable modelDescription.xml: {e}"),
         })?;
+        crate::archive::refuse_dtd(xml.as_bytes())
+            .map_err(|m| LoadError::Description { path: shown.clone(), message: format!("modelDescription.xml {m}") })?;
+        // fmi-schema reads any fmiVersion into FMI 2.0 structures (or fails
+        // with a parser message); say what the version is before that.
+        if let Some(v) = fmi_version_attr(&xml) {
+            if !v.starts_with("2.") {
+                return Err(LoadError::Description {
+                    path: shown,
+                    message: format!("fmiVersion=\"{v}\": this is not an FMI 2.0 FMU (the master runs FMI 2.0 co-simulation FMUs)"),
+                });
+            }
+        }
         let import = Fmi2Import::new(dir, &xml)
             .map_err(|e| LoadError::Description { path: shown.clone(), message: format!("modelDescription.xml: {e}") })?;
         let md = import.model_description();
@@ -263,9 +294,10 @@ impl Fmu {
                 message: format!("fmiVersion {} is not FMI 2.0", md.fmi_version),
             });
         }
-        if md.co_simulation.is_none() {
+        let Some(cs) = md.co_simulation.as_ref() else {
             return Err(LoadError::NotCoSimulation { path: shown });
-        }
+        };
+        check_binary(import.archive_path(), &cs.model_identifier).map_err(|message| LoadError::Binary { path: shown.clone(), message })?;
         let variables = var_info(md);
         let by_name = variables.iter().enumerate().map(|(i, v)| (v.name.clone(), i)).collect();
         Ok(Arc::new(Fmu { path: path.to_path_buf(), import, variables, by_name }))
@@ -331,6 +363,8 @@ impl Fmu {
         let resources_c = c(&self.import.canonical_resource_path_string(), "resource location")?;
         let log = LogEnv::new(None);
         let callbacks = Box::new(log.callbacks());
+        let guard_idx = super::guard::register_instance(instance_name);
+        super::guard::note_call(guard_idx, "fmi2Instantiate", 0.0);
         // SAFETY: the strings and the callback struct outlive the call; the
         // callback struct and `log` (its componentEnvironment) are kept in
         // the Slave for as long as the instance lives, as FMI 2.0 requires.
@@ -345,6 +379,7 @@ impl Fmu {
                 i32::from(logging_on),
             )
         };
+        super::guard::note_return();
         let messages: Vec<FmuMessage> = log.take().into_iter().map(|r| message(instance_name, r)).collect();
         if component.is_null() {
             return Err(inst_err(
@@ -359,6 +394,7 @@ impl Fmu {
             log: ManuallyDrop::new(log),
             fmu: Arc::clone(self),
             name: instance_name.to_string(),
+            guard_idx,
             time: 0.0,
             failed: false,
             fatal: false,
@@ -393,6 +429,8 @@ pub struct Slave {
     log: ManuallyDrop<Box<LogEnv>>,
     fmu: Arc<Fmu>,
     name: String,
+    /// This instance in the process guard's flight recorder.
+    guard_idx: usize,
     /// The time of the last communication point, for error messages.
     time: f64,
     /// After fmi2Error/fmi2Fatal only fmi2FreeInstance (and, for Error,
@@ -416,6 +454,7 @@ impl Drop for Slave {
         // is freed exactly once (fmi2FreeInstance is allowed in every state
         // but after fmi2Fatal); only then do the callbacks, the log and the
         // library go, each exactly once.
+        super::guard::note_call(self.guard_idx, "fmi2FreeInstance", self.time);
         unsafe {
             self.binding.fmi2FreeInstance(self.component);
             ManuallyDrop::drop(&mut self._callbacks);
@@ -469,7 +508,9 @@ impl Slave {
     /// Run one fmi2 call: collect the messages it logged and turn a failing
     /// status into an [`FmuCallError`] that carries them.
     fn call(&mut self, call: &str, f: impl FnOnce(&binding::Fmi2Binding, binding::fmi2Component) -> binding::fmi2Status) -> Result<(), FmuCallError> {
+        super::guard::note_call(self.guard_idx, call, self.time);
         let status = f(&self.binding, self.component);
+        super::guard::note_return();
         let messages: Vec<FmuMessage> = self.log.take().into_iter().map(|r| message(&self.name, r)).collect();
         let ok = matches!(status, binding::fmi2Status_fmi2OK | binding::fmi2Status_fmi2Warning);
         let out = if ok {

@@ -12,10 +12,15 @@
 //! * [`plot`], [`summary`]: the paper's figures and the comparison table.
 //! * [`reference`]: the reference system written as an `.ssp`.
 //!
+//! * [`guard`]: `mgfmu run` in a child process; crashes, Ctrl-C and
+//!   SIGTERM are reported with the instance, call and time, the rows up to
+//!   the last completed step kept and the temporary files removed.
+//!
 //! [`run`] ties them together for `mgfmu run` and `mgfmu demo`.
 
 pub mod algorithm;
 pub mod cli;
+pub mod guard;
 pub mod loader;
 pub mod log;
 pub mod observer;
@@ -165,6 +170,9 @@ pub fn run_checked(system: &CheckedSystem, scenario: &Scenario, opts: &RunOption
     let settings = settings(system, scenario, opts)?;
     let events = resolve_events(system, scenario, settings.start)?;
     let columns = observer::select_columns(system, &opts.outputs)?;
+    if let Some(csv) = &opts.csv {
+        guard::record_csv(csv);
+    }
     let mut recorder = Recorder::new(columns.iter().map(|c| c.name.clone()).collect(), opts.csv.as_deref(), true)?;
     let failed = |error: algorithm::RunError, at: f64, rows: usize| MasterError::Failed {
         failure: Failure { error, stopped_at: at, rows },

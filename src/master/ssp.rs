@@ -13,7 +13,7 @@
 //! dictionaries, transformations on connections) is rejected with an error
 //! that says where it is.
 
-use super::loader::{safe_entry_path, unpack_zip, VarType};
+use super::loader::{safe_entry_path, unpack_zip_with, Limits, VarType};
 use quick_xml::events::Event;
 use quick_xml::name::ResolveResult;
 use quick_xml::NsReader;
@@ -115,12 +115,20 @@ pub struct SspPackage {
     pub root: PathBuf,
     _unpacked: Option<tempfile::TempDir>,
     pub ssd: Ssd,
+    /// The archive limits for the `.ssp` and the FMUs it names.
+    pub limits: Limits,
 }
 
 impl SspPackage {
     /// Open a `.ssp` archive, a folder holding `SystemStructure.ssd`, or a
     /// `.ssd` file directly (its folder is the root).
     pub fn open(path: &Path) -> Result<SspPackage, SspError> {
+        Self::open_with(path, &Limits::from_env())
+    }
+
+    /// [`SspPackage::open`] with the given archive limits (also used for
+    /// the FMUs).
+    pub fn open_with(path: &Path, limits: &Limits) -> Result<SspPackage, SspError> {
         let shown = path.display().to_string();
         let err = |message: String| SspError { file: shown.clone(), message };
         let (root, unpacked) = if path.is_dir() {
@@ -132,7 +140,7 @@ impl SspPackage {
                 .prefix("mgfmu-ssp-")
                 .tempdir()
                 .map_err(|e| err(format!("cannot create a temporary folder: {e}")))?;
-            unpack_zip(path, dir.path()).map_err(|e| err(e.to_string()))?;
+            unpack_zip_with(path, dir.path(), limits).map_err(|e| err(e.to_string()))?;
             (dir.path().to_path_buf(), Some(dir))
         } else {
             return Err(err("no such file or folder".into()));
@@ -148,7 +156,7 @@ impl SspPackage {
         let ssd = parse_ssd(&text, &format!("{shown}:{SSD_FILE}"), &|source: &str| {
             read_package_file(&root, source, in_zip)
         })?;
-        Ok(SspPackage { origin: path.to_path_buf(), root, _unpacked: unpacked, ssd })
+        Ok(SspPackage { origin: path.to_path_buf(), root, _unpacked: unpacked, ssd, limits: *limits })
     }
 
     /// The path of a component's FMU. Inside a `.ssp` the source must stay
@@ -214,6 +222,7 @@ fn line_of(text: &str, pos: u64) -> usize {
 
 fn parse_tree(text: &str, file: &str) -> Result<Node, SspError> {
     let err = |message: String| SspError { file: file.to_string(), message };
+    crate::archive::refuse_dtd(text.as_bytes()).map_err(err)?;
     let mut reader = NsReader::from_str(text);
     let mut stack: Vec<Node> = Vec::new();
     let mut root: Option<Node> = None;

@@ -113,7 +113,12 @@ fn value_fits(value: &ParamValue, t: VarType) -> bool {
 
 /// Open an SSP (`.ssp`, folder or `.ssd`), open its FMUs and check it.
 pub fn load(path: &Path) -> Result<CheckedSystem, SystemError> {
-    let package = SspPackage::open(path)?;
+    load_with(path, &super::loader::Limits::from_env())
+}
+
+/// [`load`] with the given archive limits for the `.ssp` and its FMUs.
+pub fn load_with(path: &Path, limits: &super::loader::Limits) -> Result<CheckedSystem, SystemError> {
+    let package = SspPackage::open_with(path, limits)?;
     check(package)
 }
 
@@ -126,7 +131,7 @@ pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
         if !path.is_file() {
             return Err(cerr(format!("the FMU {} does not exist", path.display())));
         }
-        let fmu = Fmu::open(&path).map_err(|e| cerr(e.to_string()))?;
+        let fmu = Fmu::open_with(&path, &package.limits).map_err(|e| cerr(e.to_string()))?;
         for k in &c.connectors {
             let kerr = |message: String| SystemError::Connector { component: c.name.clone(), connector: k.name.clone(), message };
             let v = fmu.variable(&k.name).ok_or_else(|| {

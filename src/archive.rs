@@ -1,0 +1,375 @@
+//! Zip archives made by others (`.fmu`, `.ssp`): one unpacker for the
+//! master and the checker, so both refuse the same things.
+//!
+//! * **Names**: no backslash, absolute path, `..` component, control
+//!   character, empty or non-UTF-8 name ([`bad_name`]); such entries are
+//!   never written.
+//! * **Links**: symbolic-link entries are refused (one could point outside
+//!   the folder, and a later entry could be written through it). Hard links
+//!   do not exist in zip.
+//! * **Size** ([`Limits`]): at most so many entries, bytes per entry and
+//!   bytes in all, counted while inflating (a header's size may lie) and
+//!   streamed to disk, so a zip bomb costs at most the limit in disk and a
+//!   small buffer in memory.
+//! * **XML**: [`refuse_dtd`] refuses a document type declaration in the XML
+//!   files the tools read; FMI and SSP files have none, and internal entities
+//!   are how an entity bomb ("billion laughs") works.
+//!
+//! The folder itself is the caller's (a `tempfile::TempDir`, removed on drop).
+
+use std::io::Read;
+use std::path::{Component, Path, PathBuf};
+
+/// The platform folder whose binaries this build can load.
+pub const PLATFORM: &str = "linux64";
+
+/// Caps on what an archive may unpack to. Generous for real FMUs, which
+/// are rarely above 100 MB.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Limits {
+    pub max_entries: usize,
+    pub max_entry_bytes: u64,
+    pub max_total_bytes: u64,
+}
+
+pub const MAX_ENTRIES: usize = 20_000;
+pub const MAX_ENTRY_BYTES: u64 = 1 << 30;
+pub const MAX_TOTAL_BYTES: u64 = 2 << 30;
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits { max_entries: MAX_ENTRIES, max_entry_bytes: MAX_ENTRY_BYTES, max_total_bytes: MAX_TOTAL_BYTES }
+    }
+}
+
+/// Environment variables that lower (or raise) the limits, in bytes.
+pub const MAX_TOTAL_ENV: &str = "MGFMU_MAX_UNPACK_BYTES";
+pub const MAX_ENTRY_ENV: &str = "MGFMU_MAX_ENTRY_BYTES";
+
+impl Limits {
+    /// The defaults, with `MGFMU_MAX_UNPACK_BYTES` / `MGFMU_MAX_ENTRY_BYTES`
+    /// applied when set to a number (a machine with little disk, a test).
+    pub fn from_env() -> Limits {
+        let get = |k: &str| std::env::var(k).ok().and_then(|v| v.trim().parse::<u64>().ok());
+        let mut l = Limits::default();
+        if let Some(v) = get(MAX_TOTAL_ENV) {
+            l.max_total_bytes = v;
+            l.max_entry_bytes = l.max_entry_bytes.min(v);
+        }
+        if let Some(v) = get(MAX_ENTRY_ENV) {
+            l.max_entry_bytes = v;
+        }
+        l
+    }
+}
+
+/// A compression ratio beyond this on an entry above 1 MiB is a warning.
+pub const SUSPICIOUS_RATIO: u64 = 1000;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Severity {
+    Error,
+    Warning,
+}
+
+/// Something wrong with the archive or one of its entries.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Issue {
+    pub severity: Severity,
+    /// The entry name as stored (lossy UTF-8), or None for the archive as a whole.
+    pub entry: Option<String>,
+    pub message: String,
+}
+
+impl std::fmt::Display for Issue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.entry {
+            Some(e) => write!(f, "archive entry \"{}\" {}", e.escape_debug(), self.message),
+            None => write!(f, "{}", self.message),
+        }
+    }
+}
+
+/// What the caller wants on an error: stop there (the master: a bad
+/// archive is not run), or report every entry (the checker).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Policy {
+    StopAtFirstError,
+    ReportAll,
+}
+
+/// What was unpacked.
+#[derive(Debug, Clone, Default)]
+pub struct Listing {
+    /// Every entry name as stored (lossy UTF-8, directories included).
+    pub entries: Vec<String>,
+    pub issues: Vec<Issue>,
+    /// Bytes written.
+    pub total_bytes: u64,
+}
+
+impl Listing {
+    pub fn first_error(&self) -> Option<&Issue> {
+        self.issues.iter().find(|i| i.severity == Severity::Error)
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    #[error("cannot open: {0}")]
+    Open(String),
+    #[error("not a readable zip archive: {0}")]
+    NotZip(String),
+}
+
+/// Why an entry name is unsafe or non-portable, if it is.
+pub fn bad_name(raw: &[u8]) -> Option<&'static str> {
+    let Ok(name) = std::str::from_utf8(raw) else {
+        return Some("is not UTF-8");
+    };
+    if name.contains('\\') {
+        return Some("contains a backslash (the separator in an FMU is '/')");
+    }
+    if name.starts_with('/') || name.as_bytes().get(1) == Some(&b':') {
+        return Some("is an absolute path");
+    }
+    if name.split('/').any(|c| c == "..") {
+        return Some("contains a `..` component");
+    }
+    if name.chars().any(|c| c.is_control()) {
+        return Some("contains a control character");
+    }
+    if name.is_empty() {
+        return Some("is empty");
+    }
+    None
+}
+
+/// The relative path of a safe name, or why it is not safe.
+pub fn safe_relative_path(name: &str) -> Result<PathBuf, &'static str> {
+    if let Some(why) = bad_name(name.as_bytes()) {
+        return Err(why);
+    }
+    let mut out = PathBuf::new();
+    for part in name.split('/') {
+        if !(part.is_empty() || part == ".") {
+            out.push(part);
+        }
+    }
+    if out.components().any(|c| !matches!(c, Component::Normal(_))) || out.as_os_str().is_empty() {
+        return Err("is not a plain relative path");
+    }
+    Ok(out)
+}
+
+/// Unpack `archive` into `dir` (which must exist and should be fresh).
+/// Entries with an issue of severity Error are not written.
+pub fn unpack(archive: &Path, dir: &Path, limits: &Limits, policy: Policy) -> Result<Listing, OpenError> {
+    let file = std::fs::File::open(archive).map_err(|e| OpenError::Open(e.to_string()))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| OpenError::NotZip(e.to_string()))?;
+    let mut out = Listing::default();
+    let stop = policy == Policy::StopAtFirstError;
+    macro_rules! error {
+        ($entry:expr, $($msg:tt)*) => {{
+            out.issues.push(Issue { severity: Severity::Error, entry: $entry, message: format!($($msg)*) });
+            if stop {
+                return Ok(out);
+            }
+        }};
+    }
+    if zip.len() > limits.max_entries {
+        error!(None, "{} entries (more than {}); not unpacked", zip.len(), limits.max_entries);
+        return Ok(out);
+    }
+    for i in 0..zip.len() {
+        let mut entry = match zip.by_index(i) {
+            Ok(e) => e,
+            Err(e) => {
+                error!(Some(format!("#{i}")), "cannot be read: {e}");
+                continue;
+            }
+        };
+        let raw = entry.name_raw().to_vec();
+        let name = String::from_utf8_lossy(&raw).into_owned();
+        out.entries.push(name.clone());
+        let at = Some(name.clone());
+        if let Some(why) = bad_name(&raw) {
+            error!(at, "the name {why}");
+            continue;
+        }
+        let Ok(rel) = safe_relative_path(&name) else {
+            error!(at, "the name is not a plain relative path");
+            continue;
+        };
+        if entry.encrypted() {
+            error!(at, "is encrypted");
+            continue;
+        }
+        if !matches!(entry.compression(), zip::CompressionMethod::Stored | zip::CompressionMethod::Deflated) {
+            error!(at.clone(), "compression method {:?}: only store and deflate are portable", entry.compression());
+        }
+        if entry.is_symlink() {
+            error!(at, "is a symbolic link");
+            continue;
+        }
+        let target = dir.join(&rel);
+        if entry.is_dir() {
+            if let Err(e) = std::fs::create_dir_all(&target) {
+                error!(at, "cannot be created as a folder: {e}");
+            }
+            continue;
+        }
+        let declared = entry.size();
+        if declared > limits.max_entry_bytes {
+            error!(at, "declares {declared} bytes unpacked (limit {}); not unpacked", limits.max_entry_bytes);
+            continue;
+        }
+        if declared > 1 << 20 && declared / entry.compressed_size().max(1) > SUSPICIOUS_RATIO {
+            out.issues.push(Issue {
+                severity: Severity::Warning,
+                entry: at.clone(),
+                message: format!("compression ratio above {SUSPICIOUS_RATIO}:1 ({declared} bytes)"),
+            });
+        }
+        if let Some(parent) = target.parent() {
+            if let Err(e) = std::fs::create_dir_all(parent) {
+                error!(at, "cannot be written: {}: {e}", parent.display());
+                continue;
+            }
+        }
+        // Streamed with a cap of one byte past the limit: the header's size may lie.
+        let limit = limits.max_entry_bytes.min(limits.max_total_bytes.saturating_sub(out.total_bytes));
+        let written = std::fs::File::create(&target)
+            .and_then(|mut f| std::io::copy(&mut (&mut entry).take(limit + 1), &mut f));
+        match written {
+            Err(e) => {
+                let _ = std::fs::remove_file(&target);
+                error!(at, "cannot be unpacked: {e}");
+                continue;
+            }
+            Ok(n) if n > limit => {
+                let _ = std::fs::remove_file(&target);
+                let which = if limit < limits.max_entry_bytes { "the archive's total" } else { "the per-entry" };
+                out.issues.push(Issue {
+                    severity: Severity::Error,
+                    entry: at,
+                    message: format!(
+                        "unpacks to more than the size limit ({which} limit, {} bytes per entry, {} in all; zip bomb?); stopped",
+                        limits.max_entry_bytes, limits.max_total_bytes
+                    ),
+                });
+                return Ok(out);
+            }
+            Ok(n) => out.total_bytes += n,
+        }
+        #[cfg(unix)]
+        if let Some(mode) = entry.unix_mode() {
+            use std::os::unix::fs::PermissionsExt;
+            // The executable bits, nothing else (no setuid from an archive).
+            let _ = std::fs::set_permissions(&target, std::fs::Permissions::from_mode((mode & 0o755) | 0o600));
+        }
+    }
+    Ok(out)
+}
+
+/// Refuse an XML document with a document type declaration. FMI 2.0 and
+/// SSP 1.0 files never have one; a DTD is where entity declarations live,
+/// and nested entities are how an entity bomb expands to gigabytes.
+pub fn refuse_dtd(xml: &[u8]) -> Result<(), String> {
+    for needle in [&b"<!DOCTYPE"[..], &b"<!ENTITY"[..]] {
+        if let Some(p) = xml.windows(needle.len()).position(|w| w.eq_ignore_ascii_case(needle)) {
+            let line = xml[..p].iter().filter(|&&b| b == b'\n').count() + 1;
+            return Err(format!(
+                "line {line}: a document type declaration ({}) is not allowed: FMI and SSP files have none, and \
+                 entity declarations are how an XML entity bomb works",
+                String::from_utf8_lossy(needle)
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Why a binary is not a 64-bit ELF shared object for this machine
+/// (empty: it is one).
+pub fn elf_problems(path: &Path) -> Vec<String> {
+    let mut head = [0u8; 20];
+    let ok = std::fs::File::open(path).and_then(|mut f| f.read_exact(&mut head)).is_ok();
+    if !ok || &head[..4] != b"\x7fELF" {
+        let what = if ok && &head[..2] == b"MZ" { " (it is a Windows PE file)" } else if ok && head[..4] == [0xcf, 0xfa, 0xed, 0xfe] { " (it is a macOS Mach-O file)" } else { "" };
+        return vec![format!("not an ELF file{what}")];
+    }
+    if head[4] != 2 {
+        return vec!["not a 64-bit ELF file (linux64 holds 64-bit binaries)".into()];
+    }
+    let le = head[5] == 1;
+    let u16_at = |i: usize| if le { u16::from_le_bytes([head[i], head[i + 1]]) } else { u16::from_be_bytes([head[i], head[i + 1]]) };
+    let mut out = Vec::new();
+    if u16_at(16) != 3 {
+        out.push(format!("ELF type {} is not a shared object (ET_DYN)", u16_at(16)));
+    }
+    let host: u16 = if cfg!(target_arch = "x86_64") {
+        62
+    } else if cfg!(target_arch = "aarch64") {
+        183
+    } else {
+        0
+    };
+    if host != 0 && u16_at(18) != host {
+        out.push(format!("ELF machine {} is not this machine's ({host})", u16_at(18)));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn entry_names() {
+        assert_eq!(bad_name(b"binaries/linux64/a.so"), None);
+        assert!(bad_name(b"resources\\a.txt").unwrap().contains("backslash"));
+        assert!(bad_name(b"/etc/passwd").unwrap().contains("absolute"));
+        assert!(bad_name(b"C:/x").unwrap().contains("absolute"));
+        assert!(bad_name(b"resources/../../x").unwrap().contains(".."));
+        assert!(bad_name(b"\xff").is_some());
+        assert_eq!(safe_relative_path("./resources//a.fmu").unwrap(), PathBuf::from("resources/a.fmu"));
+        assert!(safe_relative_path("./").is_err());
+    }
+
+    /// A zip whose headers say 1000 bytes for an entry that inflates to
+    /// 64 MiB: either the reader stops at the declared size and the CRC
+    /// check fails, or the streaming cap stops it; never 64 MiB on disk.
+    #[test]
+    fn a_lying_header_does_not_get_past_the_cap() {
+        let dir = tempfile::tempdir().unwrap();
+        let zip_path = dir.path().join("lie.zip");
+        {
+            use std::io::Write;
+            let mut z = zip::ZipWriter::new(std::fs::File::create(&zip_path).unwrap());
+            z.start_file("a/bomb.bin", zip::write::SimpleFileOptions::default()).unwrap();
+            z.write_all(&vec![0u8; 64 << 20]).unwrap();
+            z.finish().unwrap();
+        }
+        let mut b = std::fs::read(&zip_path).unwrap();
+        let find = |b: &[u8], sig: &[u8]| b.windows(4).position(|w| w == sig).unwrap();
+        let (l, c) = (find(&b, b"PK\x03\x04"), find(&b, b"PK\x01\x02"));
+        b[l + 22..l + 26].copy_from_slice(&1000u32.to_le_bytes());
+        b[c + 24..c + 28].copy_from_slice(&1000u32.to_le_bytes());
+        std::fs::write(&zip_path, &b).unwrap();
+        let out = dir.path().join("out");
+        std::fs::create_dir(&out).unwrap();
+        let limits = Limits { max_entries: 10, max_entry_bytes: 8 << 20, max_total_bytes: 8 << 20 };
+        let listing = unpack(&zip_path, &out, &limits, Policy::StopAtFirstError).unwrap();
+        let written = std::fs::metadata(out.join("a/bomb.bin")).map(|m| m.len()).unwrap_or(0);
+        eprintln!("{:?} written {written}", listing.issues);
+        assert!(written <= 8 << 20, "{written} bytes written");
+        assert!(listing.first_error().is_some(), "the lie went unnoticed: {:?}", listing.issues);
+    }
+
+    #[test]
+    fn dtds_are_refused_with_their_line() {
+        assert!(refuse_dtd(b"<?xml version=\"1.0\"?>\n<a/>").is_ok());
+        let e = refuse_dtd(b"<?xml version=\"1.0\"?>\n<!DOCTYPE a [<!ENTITY x \"y\">]>\n<a>&x;</a>").unwrap_err();
+        assert!(e.starts_with("line 2:") && e.contains("entity bomb"), "{e}");
+    }
+}

@@ -1,0 +1,503 @@
+//! The process guard of `mgfmu run`: FMUs the master did not build may
+//! abort or crash the process inside any fmi2 call, and a user may press
+//! Ctrl-C. Neither may lose what was computed or leave files behind.
+//!
+//! * **Child process.** `mgfmu run` (the parent) re-executes itself with
+//!   the same arguments in a child that does the run (`MGFMU_GUARD_CHILD`),
+//!   with `TMPDIR` pointing into a folder the parent owns. Whatever kills
+//!   the child, the parent removes that folder (the unpacked FMUs) and
+//!   reports. `MGFMU_NO_GUARD=1` runs in one process.
+//! * **Flight recorder.** Before every fmi2 call the loader notes (instance,
+//!   call, time) in three atomics ([`note_call`]). In the child, a handler
+//!   for SIGABRT, SIGSEGV, SIGBUS, SIGFPE and SIGILL writes them (numbers
+//!   only, with `write(2)`: async-signal-safe) to a record file the parent
+//!   reads, then re-raises the signal. Instance names go into the record
+//!   when instances are made ([`register_instance`]).
+//! * **Ctrl-C / SIGTERM.** The first one takes a snapshot of the recorder
+//!   and sets a flag; the run stops after the step in progress
+//!   ([`interrupted`]), the rows up to it are on disk (each row is flushed as
+//!   it completes), the temporary folders are removed by the normal drops,
+//!   and the exit code is 130. A second one (an FMU that never returns)
+//!   writes the record and exits at once; the parent then reports and cleans.
+//!   The parent forwards SIGINT/SIGTERM to the child, so `kill -INT` on
+//!   either works; a terminal's Ctrl-C reaches both, so signals less than
+//!   0.3 s apart count once.
+//!
+//! Linux only (the master loads `binaries/linux64`); the few libc functions
+//! are declared here rather than adding a crate.
+
+use std::ffi::c_int;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicI32, AtomicU64, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+pub const CHILD_ENV: &str = "MGFMU_GUARD_CHILD";
+pub const RECORD_ENV: &str = "MGFMU_GUARD_RECORD";
+pub const NO_GUARD_ENV: &str = "MGFMU_NO_GUARD";
+/// Exit code of an interrupted run (128 + SIGINT, as shells report it).
+pub const EXIT_INTERRUPTED: i32 = 130;
+
+/// The fmi2 calls the master makes, by index in the record.
+pub const CALLS: [&str; 14] = [
+    "fmi2Instantiate",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2DoStep",
+    "fmi2Terminate",
+    "fmi2GetReal",
+    "fmi2SetReal",
+    "fmi2GetInteger",
+    "fmi2SetInteger",
+    "fmi2GetBoolean",
+    "fmi2SetBoolean",
+    "fmi2FreeInstance",
+    "(another call)",
+];
+
+const SIGINT: c_int = 2;
+const SIGILL: c_int = 4;
+const SIGABRT: c_int = 6;
+const SIGBUS: c_int = 7;
+const SIGFPE: c_int = 8;
+const SIGSEGV: c_int = 11;
+const SIGTERM: c_int = 15;
+const SIG_DFL: usize = 0;
+
+extern "C" {
+    fn signal(signum: c_int, handler: usize) -> usize;
+    fn raise(sig: c_int) -> c_int;
+    fn write(fd: c_int, buf: *const u8, count: usize) -> isize;
+    fn kill(pid: i32, sig: c_int) -> c_int;
+    fn _exit(status: c_int) -> !;
+    fn clock_gettime(clock: c_int, ts: *mut Timespec) -> c_int;
+}
+
+#[repr(C)]
+struct Timespec {
+    tv_sec: i64,
+    tv_nsec: i64,
+}
+
+const CLOCK_MONOTONIC: c_int = 1;
+
+/// Milliseconds on the monotonic clock (async-signal-safe).
+fn now_ms() -> u64 {
+    let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime(2) fills the struct; it is async-signal-safe.
+    unsafe {
+        clock_gettime(CLOCK_MONOTONIC, &mut ts);
+    }
+    ts.tv_sec as u64 * 1000 + ts.tv_nsec as u64 / 1_000_000
+}
+
+/// A terminal's Ctrl-C reaches the parent and the child, and the parent
+/// forwards its copy: signals closer together than this count once.
+const SAME_INTERRUPT_MS: u64 = 300;
+static FIRST_INTERRUPT_MS: AtomicU64 = AtomicU64::new(0);
+
+const NONE: usize = usize::MAX;
+static INSTANCE: AtomicUsize = AtomicUsize::new(NONE);
+static CALL: AtomicUsize = AtomicUsize::new(NONE);
+static IN_CALL: AtomicBool = AtomicBool::new(false);
+static SNAP_IN_CALL: AtomicBool = AtomicBool::new(false);
+static TIME: AtomicU64 = AtomicU64::new(0);
+static INTERRUPTS: AtomicUsize = AtomicUsize::new(0);
+static SNAP_INSTANCE: AtomicUsize = AtomicUsize::new(NONE);
+static SNAP_CALL: AtomicUsize = AtomicUsize::new(NONE);
+static SNAP_TIME: AtomicU64 = AtomicU64::new(0);
+static SNAP_SIGNAL: AtomicI32 = AtomicI32::new(0);
+static RECORD_FD: AtomicI32 = AtomicI32::new(-1);
+static CHILD_PID: AtomicI32 = AtomicI32::new(0);
+static HANDLERS_ON: AtomicBool = AtomicBool::new(false);
+static NAMES: Mutex<Vec<String>> = Mutex::new(Vec::new());
+/// The record file, kept open for the handler's fd.
+static RECORD_FILE: Mutex<Option<std::fs::File>> = Mutex::new(None);
+
+/// A new instance's index for [`note_call`]; written to the record.
+pub fn register_instance(name: &str) -> usize {
+    let mut names = NAMES.lock().unwrap_or_else(|p| p.into_inner());
+    names.push(name.to_string());
+    let idx = names.len() - 1;
+    record_line(&format!("instance {idx} {name}"));
+    idx
+}
+
+/// Before an fmi2 call: which instance, which call, at which time.
+#[inline]
+pub fn note_call(instance: usize, call: &str, time: f64) {
+    let c = CALLS.iter().position(|&k| k == call).unwrap_or(CALLS.len() - 1);
+    INSTANCE.store(instance, Ordering::Relaxed);
+    CALL.store(c, Ordering::Relaxed);
+    TIME.store(time.to_bits(), Ordering::Relaxed);
+    IN_CALL.store(true, Ordering::Relaxed);
+}
+
+/// After the call returned.
+#[inline]
+pub fn note_return() {
+    IN_CALL.store(false, Ordering::Relaxed);
+}
+
+/// Where the run was when the signal came.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Interruption {
+    pub signal: &'static str,
+    pub instance: Option<String>,
+    /// The call in progress, or the last one made.
+    pub call: Option<&'static str>,
+    /// Was `call` in progress (false: it had returned)?
+    pub in_call: bool,
+    pub time: f64,
+}
+
+impl std::fmt::Display for Interruption {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "interrupted by {}", self.signal)?;
+        match (&self.instance, self.call) {
+            (Some(i), Some(c)) if self.in_call => write!(f, " during {i}: {c} at t = {} s", self.time),
+            (Some(i), Some(c)) => write!(f, " between fmi2 calls, after {i}: {c} at t = {} s", self.time),
+            _ => write!(f, " before any fmi2 call"),
+        }
+    }
+}
+
+fn name_of(idx: usize) -> Option<String> {
+    NAMES.lock().unwrap_or_else(|p| p.into_inner()).get(idx).cloned()
+}
+
+/// Some(..) once SIGINT or SIGTERM arrived (with the guard's handlers on).
+pub fn interrupted() -> Option<Interruption> {
+    if INTERRUPTS.load(Ordering::SeqCst) == 0 {
+        return None;
+    }
+    let call = SNAP_CALL.load(Ordering::SeqCst);
+    Some(Interruption {
+        signal: if SNAP_SIGNAL.load(Ordering::SeqCst) == SIGTERM { "SIGTERM" } else { "SIGINT (Ctrl-C)" },
+        instance: name_of(SNAP_INSTANCE.load(Ordering::SeqCst)),
+        call: CALLS.get(call).copied(),
+        in_call: SNAP_IN_CALL.load(Ordering::SeqCst),
+        time: f64::from_bits(SNAP_TIME.load(Ordering::SeqCst)),
+    })
+}
+
+fn record_line(line: &str) {
+    if let Some(f) = RECORD_FILE.lock().unwrap_or_else(|p| p.into_inner()).as_mut() {
+        let _ = writeln!(f, "{line}");
+        let _ = f.flush();
+    }
+}
+
+/// Note where the CSV goes, for the parent's report.
+pub fn record_csv(path: &Path) {
+    record_line(&format!("csv {}", path.display()));
+}
+
+/// Async-signal-safe line "<tag> <sig> <instance> <call> <in call 0/1> <time bits hex>".
+fn write_record(tag: &[u8], sig: c_int) {
+    let fd = RECORD_FD.load(Ordering::SeqCst);
+    if fd < 0 {
+        return;
+    }
+    let mut buf = [0u8; 160];
+    let mut n = 0;
+    let mut put = |bytes: &[u8], n: &mut usize| {
+        for &b in bytes {
+            if *n < buf.len() {
+                buf[*n] = b;
+                *n += 1;
+            }
+        }
+    };
+    fn digits(mut v: u64, radix: u64, out: &mut [u8; 24]) -> usize {
+        let mut tmp = [0u8; 24];
+        let mut k = 0;
+        loop {
+            let d = (v % radix) as u8;
+            tmp[k] = if d < 10 { b'0' + d } else { b'a' + d - 10 };
+            k += 1;
+            v /= radix;
+            if v == 0 {
+                break;
+            }
+        }
+        for i in 0..k {
+            out[i] = tmp[k - 1 - i];
+        }
+        k
+    }
+    let mut d = [0u8; 24];
+    put(tag, &mut n);
+    for (v, radix) in [
+        (sig as u64, 10),
+        (INSTANCE.load(Ordering::Relaxed) as u64, 10),
+        (CALL.load(Ordering::Relaxed) as u64, 10),
+        (u64::from(IN_CALL.load(Ordering::Relaxed)), 10),
+        (TIME.load(Ordering::Relaxed), 16),
+    ] {
+        put(b" ", &mut n);
+        let k = digits(v, radix, &mut d);
+        put(&d[..k], &mut n);
+    }
+    put(b"\n", &mut n);
+    // SAFETY: write(2) on an fd we opened, from a stack buffer.
+    unsafe {
+        write(fd, buf.as_ptr(), n);
+    }
+}
+
+extern "C" fn on_crash(sig: c_int) {
+    write_record(b"crash", sig);
+    // SAFETY: restore the default action and re-raise, so the parent sees
+    // the real signal (returning would re-run a faulting instruction).
+    unsafe {
+        signal(sig, SIG_DFL);
+        raise(sig);
+    }
+}
+
+extern "C" fn on_interrupt(sig: c_int) {
+    let now = now_ms();
+    if INTERRUPTS.load(Ordering::SeqCst) > 0 && now.saturating_sub(FIRST_INTERRUPT_MS.load(Ordering::SeqCst)) < SAME_INTERRUPT_MS {
+        return;
+    }
+    if INTERRUPTS.fetch_add(1, Ordering::SeqCst) == 0 {
+        FIRST_INTERRUPT_MS.store(now, Ordering::SeqCst);
+        SNAP_INSTANCE.store(INSTANCE.load(Ordering::Relaxed), Ordering::SeqCst);
+        SNAP_CALL.store(CALL.load(Ordering::Relaxed), Ordering::SeqCst);
+        SNAP_IN_CALL.store(IN_CALL.load(Ordering::Relaxed), Ordering::SeqCst);
+        SNAP_TIME.store(TIME.load(Ordering::Relaxed), Ordering::SeqCst);
+        SNAP_SIGNAL.store(sig, Ordering::SeqCst);
+        return;
+    }
+    // A second one: the FMU has not returned from its call; give up now.
+    write_record(b"interrupt", sig);
+    // SAFETY: _exit(2) is async-signal-safe.
+    unsafe { _exit(EXIT_INTERRUPTED) }
+}
+
+/// In the child (or an unguarded run): open the record, install the
+/// handlers. Idempotent.
+pub fn install_child_handlers() {
+    if HANDLERS_ON.swap(true, Ordering::SeqCst) {
+        return;
+    }
+    if let Some(path) = std::env::var_os(RECORD_ENV) {
+        if let Ok(f) = std::fs::OpenOptions::new().create(true).append(true).open(path) {
+            use std::os::fd::AsRawFd;
+            RECORD_FD.store(f.as_raw_fd(), Ordering::SeqCst);
+            *RECORD_FILE.lock().unwrap_or_else(|p| p.into_inner()) = Some(f);
+        }
+    }
+    // SAFETY: installing handlers that only touch atomics and call
+    // async-signal-safe functions.
+    unsafe {
+        for sig in [SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL] {
+            signal(sig, on_crash as extern "C" fn(c_int) as usize);
+        }
+        for sig in [SIGINT, SIGTERM] {
+            signal(sig, on_interrupt as extern "C" fn(c_int) as usize);
+        }
+    }
+}
+
+extern "C" fn forward(sig: c_int) {
+    let pid = CHILD_PID.load(Ordering::SeqCst);
+    if pid > 0 {
+        // SAFETY: kill(2) is async-signal-safe; the pid is our child's.
+        unsafe {
+            kill(pid, sig);
+        }
+    }
+}
+
+/// Should this process supervise a child rather than run?
+pub fn should_supervise() -> bool {
+    std::env::var_os(CHILD_ENV).is_none() && std::env::var_os(NO_GUARD_ENV).is_none_or(|v| v.is_empty() || v == "0")
+}
+
+fn signal_name(sig: i32) -> &'static str {
+    match sig {
+        4 => "SIGILL",
+        6 => "SIGABRT",
+        7 => "SIGBUS",
+        8 => "SIGFPE",
+        9 => "SIGKILL",
+        11 => "SIGSEGV",
+        2 => "SIGINT",
+        15 => "SIGTERM",
+        _ => "a signal",
+    }
+}
+
+/// What the child left in the record.
+#[derive(Debug, Default)]
+struct Record {
+    names: Vec<String>,
+    csv: Option<PathBuf>,
+    /// (tag, signal, instance, call, in call, time).
+    last: Option<(String, i32, usize, usize, bool, f64)>,
+}
+
+fn read_record(path: &Path) -> Record {
+    let mut r = Record::default();
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    for line in text.lines() {
+        let mut it = line.splitn(2, ' ');
+        match (it.next(), it.next()) {
+            (Some("instance"), Some(rest)) => {
+                if let Some((idx, name)) = rest.split_once(' ') {
+                    if let Ok(i) = idx.parse::<usize>() {
+                        if r.names.len() <= i {
+                            r.names.resize(i + 1, String::new());
+                        }
+                        r.names[i] = name.to_string();
+                    }
+                }
+            }
+            (Some("csv"), Some(p)) => r.csv = Some(PathBuf::from(p)),
+            (Some(tag @ ("crash" | "interrupt")), Some(rest)) => {
+                let f: Vec<&str> = rest.split(' ').collect();
+                if f.len() == 5 {
+                    let sig = f[0].parse().unwrap_or(0);
+                    let inst = f[1].parse().unwrap_or(usize::MAX);
+                    let call = f[2].parse().unwrap_or(usize::MAX);
+                    let time = u64::from_str_radix(f[4], 16).map(f64::from_bits).unwrap_or(f64::NAN);
+                    r.last = Some((tag.to_string(), sig, inst, call, f[3] == "1", time));
+                }
+            }
+            _ => {}
+        }
+    }
+    r
+}
+
+/// Completed rows in a results CSV (lines after the header; a torn last
+/// line is not counted), and the time of the last one.
+pub fn completed_rows(csv: &Path) -> (usize, Option<f64>) {
+    let text = std::fs::read_to_string(csv).unwrap_or_default();
+    let mut rows = 0;
+    let mut last = None;
+    for line in text.split_inclusive('\n').skip(1) {
+        if !line.ends_with('\n') {
+            break;
+        }
+        rows += 1;
+        last = line.split(',').next().and_then(|t| t.trim().parse::<f64>().ok());
+    }
+    (rows, last)
+}
+
+/// The parent: run this program again with the same arguments as a
+/// guarded child, forward SIGINT/SIGTERM, report a child killed by a
+/// signal, remove its temporary files. Returns the exit code.
+pub fn supervise() -> i32 {
+    let guard = match tempfile::Builder::new().prefix("mgfmu-run-").tempdir() {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: cannot create the run's temporary folder: {e}");
+            return 1;
+        }
+    };
+    let tmp = guard.path().join("tmp");
+    let record = guard.path().join("record");
+    if let Err(e) = std::fs::create_dir(&tmp) {
+        eprintln!("error: cannot create {}: {e}", tmp.display());
+        return 1;
+    }
+    let exe = match std::env::current_exe() {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("error: cannot find this program to run the guarded child: {e}");
+            return 1;
+        }
+    };
+    let mut cmd = std::process::Command::new(exe);
+    cmd.args(std::env::args_os().skip(1)).env(CHILD_ENV, "1").env(RECORD_ENV, &record).env("TMPDIR", &tmp);
+    let mut child = match cmd.spawn() {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: cannot start the guarded child: {e}");
+            return 1;
+        }
+    };
+    CHILD_PID.store(child.id() as i32, Ordering::SeqCst);
+    // SAFETY: the handler only reads an atomic and calls kill(2).
+    unsafe {
+        signal(SIGINT, forward as extern "C" fn(c_int) as usize);
+        signal(SIGTERM, forward as extern "C" fn(c_int) as usize);
+    }
+    let status = loop {
+        match child.wait() {
+            Ok(s) => break s,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => {
+                eprintln!("error: cannot wait for the guarded child: {e}");
+                return 1;
+            }
+        }
+    };
+    CHILD_PID.store(0, Ordering::SeqCst);
+    use std::os::unix::process::ExitStatusExt;
+    let rec = read_record(&record);
+    let code = match (status.code(), status.signal()) {
+        (Some(c), _) if !(c == EXIT_INTERRUPTED && rec.last.as_ref().is_some_and(|l| l.0 == "interrupt")) => c,
+        (code, sig) => {
+            let sig = sig.or_else(|| rec.last.as_ref().map(|l| l.1)).unwrap_or(0);
+            let place = match &rec.last {
+                Some((_, _, inst, call, in_call, time)) if *inst < rec.names.len() => {
+                    let call = CALLS.get(*call).copied().unwrap_or("(unknown call)");
+                    let name = &rec.names[*inst];
+                    if *in_call {
+                        format!("in {name}: {call} at t = {time} s")
+                    } else {
+                        format!("between fmi2 calls, after {name}: {call} at t = {time} s")
+                    }
+                }
+                _ => "outside any fmi2 call".to_string(),
+            };
+            let how = if code.is_some() {
+                format!("stopped by a second {} while an FMU did not return", signal_name(sig))
+            } else {
+                format!("died with signal {sig} ({}) {place}", signal_name(sig))
+            };
+            let how = if code.is_some() { format!("{how} ({place})") } else { how };
+            eprintln!("error: the run {how}; the master ran it in a child process, so this report and the clean-up survive");
+            if let Some(csv) = &rec.csv {
+                let (rows, last) = completed_rows(csv);
+                let upto = last.map(|t| format!(", up to t = {t} s")).unwrap_or_default();
+                eprintln!("the rows up to the last completed step are in {} ({rows} rows{upto})", csv.display());
+            }
+            code.unwrap_or(128 + sig)
+        }
+    };
+    drop(guard);
+    code
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn records_are_read_back() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("r");
+        let t = 0.25f64;
+        std::fs::write(&p, format!("instance 0 plant\ninstance 1 crasher\ncsv /x/results.csv\ncrash 6 1 4 1 {:x}\n", t.to_bits())).unwrap();
+        let r = read_record(&p);
+        assert_eq!(r.names, ["plant", "crasher"]);
+        assert_eq!(r.csv.as_deref(), Some(Path::new("/x/results.csv")));
+        assert_eq!(r.last, Some(("crash".into(), 6, 1, 4, true, 0.25)));
+        assert_eq!(CALLS[4], "fmi2DoStep");
+    }
+
+    #[test]
+    fn torn_rows_do_not_count() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("r.csv");
+        std::fs::write(&p, "time,a\n0,1\n0.5,2\n1.0,").unwrap();
+        assert_eq!(completed_rows(&p), (2, Some(0.5)));
+    }
+}
