@@ -22,6 +22,7 @@
 //!   `.fmu` archives (`mgfmu export`).
 
 pub mod archive;
+pub mod bench;
 pub mod check;
 pub mod export;
 pub mod fmu;

@@ -133,6 +133,61 @@ enum Command {
         #[arg(long)]
         preload: Vec<PathBuf>,
     },
+    /// Print the performance tables (docs/performance.md): master overhead
+    /// against FMPy and libcosim, case 3 real-time factor, scale, sweeps.
+    Bench {
+        /// Scratch folder for FMUs, SSPs and CSVs.
+        #[arg(long, default_value = "target/bench")]
+        dir: PathBuf,
+        /// Only these tables (1 overhead, 2 real-time factor, 3 scale, 4 sweep).
+        #[arg(long = "table")]
+        tables: Vec<u8>,
+        /// Python with fmpy and libcosimpy (default: MGFMU_PYTHON, .venv/bin/python, python3).
+        #[arg(long)]
+        python: Option<PathBuf>,
+        /// Largest generated system of table 3.
+        #[arg(long, default_value_t = 1024)]
+        max_dg: usize,
+        /// Also write the tables (markdown) to this file.
+        #[arg(long)]
+        markdown: Option<PathBuf>,
+        #[arg(long)]
+        lib: Option<PathBuf>,
+    },
+    /// Run a grid or Monte Carlo set of scenarios on an SSP system in
+    /// parallel; one CSV row per run (see src/bench/sweep.rs for the file).
+    Sweep {
+        /// The system (.ssp).
+        system: PathBuf,
+        /// The sweep file (TOML).
+        #[arg(long)]
+        sweep: PathBuf,
+        /// Output CSV.
+        #[arg(long, default_value = "sweep.csv")]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Only the runs of shard K of N (run number = K-1 mod N).
+        #[arg(long, value_parser = mgfmu::bench::sweep::parse_shard)]
+        shard: Option<(usize, usize)>,
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Internal: one size of `mgfmu bench` table 3, in a child process.
+    #[command(name = "__bench-scale", hide = true)]
+    BenchScale {
+        #[arg(long)]
+        n: usize,
+        #[arg(long)]
+        stop: f64,
+        #[arg(long)]
+        step: f64,
+        #[arg(long)]
+        dir: PathBuf,
+        #[arg(long)]
+        lib: Option<PathBuf>,
+    },
     /// Internal: one probe of `mgfmu check`, run in a child process.
     #[command(name = "__check-probe", hide = true)]
     CheckProbe {
@@ -247,6 +302,25 @@ fn run(cli: Cli) -> Result<()> {
                 ..Default::default()
             };
             std::process::exit(mgfmu::check::cli(&files, json, &options));
+        }
+        Command::Bench { dir, tables, python, max_dg, markdown, lib } => {
+            let opts = mgfmu::bench::BenchOptions { dir, python, library: lib, tables, max_dg };
+            let text = mgfmu::bench::run(&opts)?;
+            if let Some(path) = markdown {
+                std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+            }
+        }
+        Command::Sweep { system, sweep, out, threads, shard, quiet } => {
+            use mgfmu::bench::sweep;
+            let file = sweep::SweepFile::from_file(&sweep)?;
+            let specs: Vec<_> = file.runs().into_iter().filter(|r| shard.is_none_or(|s| sweep::in_shard(r.index, s))).collect();
+            let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            let mut csv = std::io::BufWriter::new(std::fs::File::create(&out).with_context(|| format!("cannot create {}", out.display()))?);
+            let o = sweep::run_sweep(&system, &file, &specs, threads, &mut csv, !quiet)?;
+            println!("{} runs ({} failed) on {} threads in {:.2} s ({:.1} runs/s); wrote {}", o.runs, o.failed, o.threads, o.wall_s, o.runs as f64 / o.wall_s, out.display());
+        }
+        Command::BenchScale { n, stop, step, dir, lib } => {
+            println!("{}", mgfmu::bench::scale_child(n, stop, step, &dir, lib.as_deref())?);
         }
         Command::CheckProbe { probe, dir, stop, step, preload } => {
             std::process::exit(mgfmu::check::probe::child_main(&probe, &dir, mgfmu::check::RunSettings { stop, step, preload }));

@@ -107,14 +107,14 @@ pub struct Recorder {
     pub data: Vec<Vec<f64>>,
     csv: Option<(PathBuf, std::io::BufWriter<std::fs::File>)>,
     keep_in_memory: bool,
+    /// The CSV line being formatted (reused: no allocation per row).
+    line: String,
 }
 
-fn fmt_num(x: f64) -> String {
-    if x.is_finite() && x == x.trunc() && x.abs() < 1e15 {
-        format!("{}", x as i64)
-    } else {
-        format!("{x:?}")
-    }
+fn fmt_num(out: &mut String, x: f64) {
+    use std::fmt::Write as _;
+    // Writing into a String cannot fail.
+    let _ = if x.is_finite() && x == x.trunc() && x.abs() < 1e15 { write!(out, "{}", x as i64) } else { write!(out, "{x:?}") };
 }
 
 impl Recorder {
@@ -133,21 +133,31 @@ impl Recorder {
             }
         };
         let n = names.len();
-        Ok(Recorder { names, time: Vec::new(), data: vec![Vec::new(); n], csv, keep_in_memory })
+        Ok(Recorder {
+            names,
+            time: Vec::new(),
+            data: vec![Vec::new(); n],
+            csv,
+            keep_in_memory,
+            line: String::new(),
+        })
     }
 
-    /// Append one row and flush it to disk.
+    /// Append one row and flush it to disk (a write(2) per row, about 5 us
+    /// here: the price of losing no completed row if the process dies).
     pub fn push(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError> {
         if let Some((path, w)) = &mut self.csv {
-            let mut line = format!("{t:?}");
+            use std::fmt::Write as _;
+            let line = &mut self.line;
+            line.clear();
+            let _ = write!(line, "{t:?}");
             for &v in values {
                 line.push(',');
-                line.push_str(&fmt_num(v));
+                fmt_num(line, v);
             }
             line.push('\n');
-            w.write_all(line.as_bytes())
-                .and_then(|_| w.flush())
-                .map_err(|source| ObserverError::Io { path: path.display().to_string(), source })?;
+            let io = |source| ObserverError::Io { path: path.display().to_string(), source };
+            w.write_all(line.as_bytes()).and_then(|_| w.flush()).map_err(io)?;
         }
         if self.keep_in_memory {
             self.time.push(t);
