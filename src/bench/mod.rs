@@ -258,13 +258,22 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
     writeln!(t, "| fidelity | macro step | plant RK4 substep | output | wall (s) | real-time factor | in fmi2DoStep (s) | master (us/step) | DG1,2 P 45-50 s (kW) | DG3,4 P 45-50 s (kW) | max abs(omega - 314) 10-80 s (rad/s) | first alarm (s) |")?;
     writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|---|")?;
     let csv = fmus.join("case3.csv");
-    for (fid, code) in [("phasor", 1i64), ("averaged dq", 2)] {
-        for (h, h_sub) in [(1e-3, None), (1e-2, if code == 1 { Some(1e-2) } else { None })] {
+    // (fidelity, code, macro step, plant substep parameter and value); None:
+    // the plant's default substep (1 ms phasor, 0.05 ms dq).
+    let configs: [(&str, i64, f64, Option<(&str, f64)>); 5] = [
+        ("phasor", 1, 1e-3, None),
+        ("phasor", 1, 1e-2, Some(("plant.solver.h_max_phasor", 1e-2))),
+        ("averaged dq", 2, 1e-3, None),
+        ("averaged dq", 2, 1e-2, None),
+        ("averaged dq", 2, 1e-2, Some(("plant.solver.h_max_dq", 1e-4))),
+    ];
+    for (fid, code, h, h_sub) in configs {
+        {
             for with_csv in [true, false] {
                 let mut sc = base.clone();
                 sc.events.push(event("plant.fidelity", EventValue::Int(code)));
-                if let Some(s) = h_sub {
-                    sc.events.push(event("plant.solver.h_max_phasor", EventValue::Real(s)));
+                if let Some((var, s)) = h_sub {
+                    sc.events.push(event(var, EventValue::Real(s)));
                 }
                 let opts = RunOptions {
                     stop: Some(stop),
@@ -294,7 +303,7 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
                     .filter(|&x| x >= 0.0)
                     .fold(f64::INFINITY, f64::min);
                 let sub = match (code, h_sub) {
-                    (1, Some(s)) => format!("{} ms", s * 1e3),
+                    (_, Some((_, s))) => format!("{} ms", s * 1e3),
                     (1, None) => "1 ms".into(),
                     _ => "0.05 ms".into(),
                 };

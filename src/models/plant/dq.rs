@@ -155,7 +155,11 @@ impl Dq {
         for (i, d) in net.dg.iter().enumerate() {
             let b = &x[NX_DG * i..NX_DG * (i + 1)];
             let db = &mut dx[NX_DG * i..NX_DG * (i + 1)];
-            let io = rot(cur(i), -b[DELTA]);
+            // One sin/cos pair per DG for both rotations (DG frame <-> common
+            // frame): the trigonometry was most of an evaluation. Bit for bit
+            // the rot() values, as cos is even and sin odd.
+            let (sin_d, cos_d) = (b[DELTA].sin(), b[DELTA].cos());
+            let io = cur(i) * C64::new(cos_d, -sin_d);
             let (iod, ioq) = (io.re, io.im);
             let (vod, voq) = (b[VO_D], b[VO_Q]);
             let (ild, ilq) = (b[IL_D], b[IL_Q]);
@@ -179,7 +183,7 @@ impl Dq {
             db[IL_Q] = (-inv.rlf * ilq + viq - voq) / inv.lf - w * ild;
             db[VO_D] = w * voq + (ild - iod) / inv.cf;
             db[VO_Q] = -w * vod + (ilq - ioq) / inv.cf;
-            v_src[i] = rot(C64::new(vod, voq), b[DELTA]);
+            v_src[i] = C64::new(vod, voq) * C64::new(cos_d, sin_d);
             p_inst[i] = p;
         }
         // Bus voltages from d/dt(KCL) = 0.
