@@ -96,11 +96,36 @@ impl Fidelity {
 /// `system` at its rated loads and v_n = v_ref: every omega_i = omega* and
 /// m_P_i P_i equal for all i (so all omega_n_i are equal, omega* + m_P P).
 pub fn steady_state_setpoints(system: &System) -> Result<Vec<f64>, ModelError> {
+    Ok(steady_state(system)?.omega_n.clone())
+}
+
+/// The secondary-controlled operating point of `system`, remembered for the
+/// last system asked (keyed by its serialized form): exporting builds the
+/// plant and the controller, and the SSP all three models again, and each
+/// asks for it; at 1000 DGs one solve is seconds (dense Newton).
+fn steady_state(system: &System) -> Result<std::sync::Arc<powerflow::OperatingPoint>, ModelError> {
+    use std::hash::{Hash, Hasher};
+    use std::sync::{Arc, Mutex};
+    static LAST: Mutex<Option<(u64, String, Arc<powerflow::OperatingPoint>)>> = Mutex::new(None);
+    let text = serde_json::to_string(system).map_err(|e| ModelError::new(format!("plant: cannot serialize the system: {e}")))?;
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    text.hash(&mut hasher);
+    let key = hasher.finish();
+    if let Ok(last) = LAST.lock() {
+        if let Some((k, t, op)) = last.as_ref() {
+            if *k == key && *t == text {
+                return Ok(Arc::clone(op));
+            }
+        }
+    }
     let net = Network::from_system(system)?;
     let v_n = vec![net.v_ref; net.n_dg()];
     let scale = vec![1.0; net.load.len()];
-    let op = powerflow::solve(&net, powerflow::Mode::Secondary { omega: net.omega_star }, &v_n, &scale)?;
-    Ok(op.omega_n)
+    let op = Arc::new(powerflow::solve(&net, powerflow::Mode::Secondary { omega: net.omega_star }, &v_n, &scale)?);
+    if let Ok(mut last) = LAST.lock() {
+        *last = Some((key, text, Arc::clone(&op)));
+    }
+    Ok(op)
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -142,6 +167,11 @@ pub struct Plant {
     omega_n: Vec<f64>,
     v_n: Vec<f64>,
     scale: Vec<f64>,
+    /// The secondary-controlled point of the start values: the power flow
+    /// of `initialize` starts from it (for the start set-points it is the
+    /// answer). Recomputable, so not part of the FMU state.
+    #[serde(skip)]
+    steady: Option<std::sync::Arc<powerflow::OperatingPoint>>,
 }
 
 fn convention_code(c: PowerConvention) -> f64 {
@@ -175,7 +205,8 @@ impl Plant {
     /// The model and its variable table for `system`.
     pub fn new(system: &System) -> Result<(Plant, VariableTable), ModelError> {
         let base = Network::from_system(system)?;
-        let omega_n0 = steady_state_setpoints(system)?;
+        let steady = steady_state(system)?;
+        let omega_n0 = steady.omega_n.clone();
         let conv = base.convention;
         let cd = conv.describe();
         let mut t = VariableTable::new();
@@ -339,6 +370,7 @@ impl Plant {
             omega_n: vec![],
             v_n: vec![],
             scale: vec![],
+            steady: Some(steady),
         };
         Ok((plant, t))
     }
@@ -442,11 +474,12 @@ impl SimModel for Plant {
             .chain(self.omega_n.iter().chain(&self.v_n).chain(&self.scale).copied())
             .collect();
         if self.state.is_none() || self.init_key.as_ref() != Some(&key) {
-            let op = powerflow::solve(
+            let op = powerflow::solve_from(
                 &net,
                 powerflow::Mode::Droop { omega_n: &self.omega_n },
                 &self.v_n,
                 &self.scale,
+                self.steady.as_deref(),
             )?;
             self.state = Some(if fidelity == 1 {
                 Fidelity::Phasor(phasor::Phasor::from_operating_point(&net, &op)?)

@@ -100,30 +100,60 @@ fn norm_inf(v: &[f64]) -> f64 {
 /// Solve the droop power flow. `v_n` and `scale` are the voltage
 /// set-points and load scales; the DG data (m_P, n_Q) come from `net`.
 pub fn solve(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64]) -> Result<OperatingPoint, ModelError> {
+    solve_from(net, mode, v_n, scale, None)
+}
+
+/// [`solve`] starting from a known operating point of the same network
+/// (angles, voltages, frequency) instead of the flat start. The plant's
+/// initialization starts from the secondary-controlled point it computed for
+/// its start values: with those set-points it already is the solution, and
+/// no Jacobian (O(n^3) at 1000 DGs) is formed. Falls back to the flat start
+/// if Newton fails from the guess.
+pub fn solve_from(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64], guess: Option<&OperatingPoint>) -> Result<OperatingPoint, ModelError> {
+    let n = net.n_dg();
+    if let Some(g) = guess.filter(|g| g.delta.len() == n && g.e.len() == n && g.omega_n.len() == n && n > 0) {
+        let mut x = vec![0.0; 2 * n];
+        x[..n - 1].copy_from_slice(&g.delta[1..]);
+        x[n - 1..2 * n - 1].copy_from_slice(&g.e);
+        x[2 * n - 1] = match mode {
+            Mode::Droop { .. } => g.omega,
+            Mode::Secondary { .. } => g.omega_n[0] - g.omega,
+        };
+        if let Ok(op) = newton(net, mode, v_n, scale, x, false) {
+            return Ok(op);
+        }
+    }
+    newton(net, mode, v_n, scale, Vec::new(), true)
+}
+
+fn newton(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64], start: Vec<f64>, flat: bool) -> Result<OperatingPoint, ModelError> {
     let n = net.n_dg();
     let dim = 2 * n;
     let mut pb = Problem { net, mode, v_n, scale, pn: PhasorNet::new(net)?, flow: PhasorFlow::default(), e_c: Vec::new() };
     // Flat start: all angles 0, E = v_n; then s from the total power drawn
     // at the flat start, which the DGs share by their droop.
-    let mut x = vec![0.0; dim];
-    x[n - 1..n - 1 + n].copy_from_slice(v_n);
-    let inv_m: f64 = net.dg.iter().map(|d| 1.0 / d.m_p).sum();
     let mut r = vec![0.0; dim];
-    x[dim - 1] = match mode {
-        Mode::Droop { .. } => net.omega_star,
-        Mode::Secondary { .. } => 0.0,
-    };
-    pb.residual(&x, &mut r)?;
-    let p_total: f64 = (0..n).map(|i| r[i] + match mode {
-        Mode::Droop { omega_n } => (omega_n[i] - x[dim - 1]) / net.dg[i].m_p,
-        Mode::Secondary { .. } => 0.0,
-    }).sum();
-    x[dim - 1] = match mode {
-        Mode::Droop { omega_n } => {
-            (net.dg.iter().zip(omega_n).map(|(d, w)| w / d.m_p).sum::<f64>() - p_total) / inv_m
-        }
-        Mode::Secondary { .. } => p_total / inv_m,
-    };
+    let mut x = start;
+    if flat {
+        x = vec![0.0; dim];
+        x[n - 1..n - 1 + n].copy_from_slice(v_n);
+        let inv_m: f64 = net.dg.iter().map(|d| 1.0 / d.m_p).sum();
+        x[dim - 1] = match mode {
+            Mode::Droop { .. } => net.omega_star,
+            Mode::Secondary { .. } => 0.0,
+        };
+        pb.residual(&x, &mut r)?;
+        let p_total: f64 = (0..n).map(|i| r[i] + match mode {
+            Mode::Droop { omega_n } => (omega_n[i] - x[dim - 1]) / net.dg[i].m_p,
+            Mode::Secondary { .. } => 0.0,
+        }).sum();
+        x[dim - 1] = match mode {
+            Mode::Droop { omega_n } => {
+                (net.dg.iter().zip(omega_n).map(|(d, w)| w / d.m_p).sum::<f64>() - p_total) / inv_m
+            }
+            Mode::Secondary { .. } => p_total / inv_m,
+        };
+    }
     pb.residual(&x, &mut r)?;
     let scaled = |r: &[f64]| -> f64 {
         // Converged at 1 uW of droop mismatch (m_P*P to ~1e-9 rad/s) and
@@ -235,4 +265,37 @@ fn jacobian(pb: &mut Problem<'_>, x: &[f64], r0: &[f64]) -> Result<DMatrix<f64>,
         }
     }
     Ok(j)
+}
+
+#[cfg(test)]
+mod warm_start_tests {
+    use super::*;
+    use crate::system::System;
+
+    fn close(a: &OperatingPoint, b: &OperatingPoint) -> f64 {
+        let d = |x: &[f64], y: &[f64]| x.iter().zip(y).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+        d(&a.delta, &b.delta).max(d(&a.e, &b.e)).max((a.omega - b.omega).abs()).max(d(&a.p, &b.p) * 1e-3)
+    }
+
+    #[test]
+    fn a_warm_start_finds_the_flat_starts_point() {
+        let net = Network::from_system(&System::reference()).unwrap();
+        let n = net.n_dg();
+        let (v_n, scale) = (vec![net.v_ref; n], vec![1.0; net.load.len()]);
+        let sec = solve(&net, Mode::Secondary { omega: net.omega_star }, &v_n, &scale).unwrap();
+        let flat = solve(&net, Mode::Droop { omega_n: &sec.omega_n }, &v_n, &scale).unwrap();
+        let warm = solve_from(&net, Mode::Droop { omega_n: &sec.omega_n }, &v_n, &scale, Some(&sec)).unwrap();
+        assert!(close(&flat, &warm) < 1e-9, "{}", close(&flat, &warm));
+        assert!((warm.omega - net.omega_star).abs() < 1e-9, "the start set-points hold omega*: {}", warm.omega);
+        // A guess from other loads (L +50 %) still converges to this point.
+        let heavy = vec![1.5; net.load.len()];
+        let other = solve(&net, Mode::Secondary { omega: net.omega_star }, &v_n, &heavy).unwrap();
+        let from_other = solve_from(&net, Mode::Droop { omega_n: &sec.omega_n }, &v_n, &scale, Some(&other)).unwrap();
+        assert!(close(&flat, &from_other) < 1e-9, "{}", close(&flat, &from_other));
+        // A guess of the wrong size is ignored.
+        let mut bad = sec.clone();
+        bad.delta.pop();
+        let ignored = solve_from(&net, Mode::Droop { omega_n: &sec.omega_n }, &v_n, &scale, Some(&bad)).unwrap();
+        assert!(close(&flat, &ignored) < 1e-12);
+    }
 }
