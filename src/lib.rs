@@ -24,6 +24,7 @@
 pub mod archive;
 pub mod bench;
 pub mod check;
+pub mod detection_mc;
 pub mod export;
 pub mod fmu;
 pub mod import_log;
@@ -31,3 +32,4 @@ pub mod master;
 pub mod models;
 pub mod package;
 pub mod system;
+pub mod toml_error;

@@ -189,8 +189,17 @@ impl System {
 
     pub fn from_toml(text: &str, origin: &str) -> Result<System, SystemError> {
         let system: System = toml::from_str(text)
-            .map_err(|e| SystemError::Parse { path: origin.to_string(), message: e.to_string() })?;
-        system.validate()?;
+            .map_err(|e| SystemError::Parse { path: origin.to_string(), message: crate::toml_error::describe(text, &e) })?;
+        // A failed check names a field; say where it is in the file.
+        system.validate().map_err(|e| match e {
+            SystemError::Invalid { system, message } => match crate::toml_error::locate_message(text, &message) {
+                Some((field, line)) => {
+                    SystemError::Parse { path: origin.to_string(), message: format!("line {line}, field `{field}`: {message}") }
+                }
+                None => SystemError::Invalid { system, message },
+            },
+            other => other,
+        })?;
         Ok(system)
     }
 

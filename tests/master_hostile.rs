@@ -17,9 +17,11 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+type Entries = Vec<(String, Vec<u8>)>;
+
 /// The reference FMUs, exported once for the whole file.
-fn exported() -> &'static (tempfile::TempDir, Vec<(String, Vec<u8>)>) {
-    static E: OnceLock<(tempfile::TempDir, Vec<(String, Vec<u8>)>)> = OnceLock::new();
+fn exported() -> &'static (tempfile::TempDir, Entries) {
+    static E: OnceLock<(tempfile::TempDir, Entries)> = OnceLock::new();
     E.get_or_init(|| {
         let (dir, fmus) = common::export(&Kind::ALL);
         let files = fmus.iter().map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(p).unwrap())).collect();

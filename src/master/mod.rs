@@ -84,8 +84,15 @@ pub struct Outcome {
 /// exchange would overwrite it).
 pub fn resolve_events(system: &CheckedSystem, scenario: &Scenario, start: f64) -> Result<Vec<TimedSet>, MasterError> {
     let mut out = Vec::new();
-    for e in &scenario.events {
-        let err = |message: String| MasterError::Event { scenario: scenario.name.clone(), time: e.time, target: e.set.clone(), message };
+    for (k, e) in scenario.events.iter().enumerate() {
+        // "name (file, line N of its [[event]])" when the scenario came from a file.
+        let line = scenario.event_lines.get(k).copied().unwrap_or(0);
+        let shown = match (scenario.origin.is_empty(), line) {
+            (true, _) => scenario.name.clone(),
+            (false, 0) => format!("{} ({})", scenario.name, scenario.origin),
+            (false, l) => format!("{} ({}, line {l}, field `set`)", scenario.name, scenario.origin),
+        };
+        let err = |message: String| MasterError::Event { scenario: shown.clone(), time: e.time, target: e.set.clone(), message };
         let (ci, var_name) = system.split_target(&e.set).ok_or_else(|| {
             let names: Vec<&str> = system.components.iter().map(|c| c.name.as_str()).collect();
             err(format!("no component of that name (components: {})", names.join(", ")))

@@ -77,6 +77,13 @@ pub struct Scenario {
     pub events: Vec<Event>,
     #[serde(default, rename = "paper")]
     pub paper: Vec<PaperCheck>,
+    /// Where the scenario was read from, for messages (not in the file).
+    #[serde(skip)]
+    pub origin: String,
+    /// The line of each event's `set` key, aligned with `events` (0 where
+    /// unknown), for messages.
+    #[serde(skip)]
+    pub event_lines: Vec<usize>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -99,15 +106,37 @@ pub const BUILT_IN: [(&str, &str); 4] = [
 
 impl Scenario {
     pub fn from_toml(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        let mut s: Scenario =
-            toml::from_str(text).map_err(|e| ScenarioError::Parse { path: origin.to_string(), message: e.to_string() })?;
+        let mut s: Scenario = toml::from_str(text)
+            .map_err(|e| ScenarioError::Parse { path: origin.to_string(), message: crate::toml_error::describe(text, &e) })?;
+        let headers: Vec<usize> =
+            text.lines().enumerate().filter(|(_, l)| l.trim_start().starts_with("[[event]]")).map(|(i, _)| i + 1).collect();
+        // The line of a key inside the k-th [[event]] block (its header if absent).
+        let key_line = |k: usize, key: &str| -> usize {
+            let Some(&h) = headers.get(k).filter(|_| headers.len() == s.events.len()) else { return 0 };
+            text.lines()
+                .enumerate()
+                .skip(h)
+                .take_while(|(_, l)| !l.trim_start().starts_with('['))
+                .find(|(_, l)| l.split_once('=').is_some_and(|(a, _)| a.trim() == key))
+                .map(|(i, _)| i + 1)
+                .unwrap_or(h)
+        };
+        let lines: Vec<usize> = (0..s.events.len()).map(|k| key_line(k, "set")).collect();
         for (k, e) in s.events.iter().enumerate() {
             if !e.time.is_finite() {
-                return Err(ScenarioError::Parse { path: origin.into(), message: format!("event {} (`{}`): time {} is not finite", k + 1, e.set, e.time) });
+                let l = key_line(k, "time");
+                let at = if l > 0 { format!("line {l}, ") } else { String::new() };
+                return Err(ScenarioError::Parse {
+                    path: origin.into(),
+                    message: format!("{at}event {} (`{}`), field `time`: {} is not finite", k + 1, e.set, e.time),
+                });
             }
         }
         // Stable: events at the same time keep their file order.
-        s.events.sort_by(|a, b| a.time.total_cmp(&b.time));
+        let mut paired: Vec<(Event, usize)> = std::mem::take(&mut s.events).into_iter().zip(lines).collect();
+        paired.sort_by(|a, b| a.0.time.total_cmp(&b.0.time));
+        (s.events, s.event_lines) = paired.into_iter().unzip();
+        s.origin = origin.to_string();
         Ok(s)
     }
 

@@ -1,0 +1,884 @@
+//! Monte Carlo of the attack detector on the reference system: how often
+//! an attack is detected, how fast, and how often a clean link alarms, as a
+//! function of the attack's size relative to the detection threshold.
+//!
+//! Each run closes the three models in-process (the `SimModel`s behind our
+//! FMUs, no FMI layer): plant (phasor fidelity) -> attack (Sigma) ->
+//! controller (Sigma + Pi, detection), stepped Gauss-Seidel with the
+//! reference macro step, as `mgfmu run` does. Drawn per run: the attacked
+//! directed link and signal (omega or m_P P), the attack kind (bias, ramp,
+//! sinusoid, noise, the paper's LTI attack, replay, DoS, delay), its
+//! magnitude as a multiple r of the threshold (log-uniform), its onset, and
+//! 0-3 load steps. A fraction of the runs has no attack.
+//!
+//! **Noise, and where it enters.**
+//! * *Measurement noise* at each DG's sensors: omega_j and m_P,j P_j as
+//!   measured carry independent uniform noise (a new draw every step). One
+//!   measurement feeds DG j's own loop, what Pi carries and what j transmits
+//!   over Sigma, so the same noisy value goes to the controller's `dg[j].*`
+//!   and the attack model's `tx[j].*`.
+//! * *Channel noise* on Sigma only: the attack model's sender-stage noise on
+//!   every DG and signal, below the threshold, so every link carries a small
+//!   corruption the detector must tolerate.
+//!
+//! The detector compares what Sigma delivered with the Pi estimate of one
+//! or two steps ago (`lag_steps` = 1); with white measurement noise the
+//! older estimate differs by the noise increment, so an attack slightly
+//! above the threshold can be masked step by step: the tables show it.
+//!
+//! **Beyond the paper's assumption** ([`Experiment::Evasion`]): the
+//! attacker also corrupts what the auxiliary layer carries. Pi is internal
+//! to the controller FMU and carries DG j's own measurement, so the
+//! corruption is applied to that measurement (the controller's `dg[j].omega`
+//! and `tx[j].omega` alike): upstream of both layers, on every link leaving
+//! j and in j's own loop. omega_hat then follows the corruption and the
+//! residual is zero. The same corruption on Sigma only is run as the
+//! control.
+
+use crate::fmu::{BuiltModel, VecLog, Vr};
+use crate::models::{self, Kind};
+use crate::system::System;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// The attack kinds drawn, in table order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum AttackKind {
+    Bias,
+    Ramp,
+    Sinusoid,
+    Noise,
+    Lti,
+    Replay,
+    Dos,
+    Delay,
+}
+
+impl AttackKind {
+    pub const ALL: [AttackKind; 8] = [
+        AttackKind::Bias,
+        AttackKind::Ramp,
+        AttackKind::Sinusoid,
+        AttackKind::Noise,
+        AttackKind::Lti,
+        AttackKind::Replay,
+        AttackKind::Dos,
+        AttackKind::Delay,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            AttackKind::Bias => "bias",
+            AttackKind::Ramp => "ramp",
+            AttackKind::Sinusoid => "sinusoid",
+            AttackKind::Noise => "noise",
+            AttackKind::Lti => "LTI",
+            AttackKind::Replay => "replay",
+            AttackKind::Dos => "DoS",
+            AttackKind::Delay => "delay",
+        }
+    }
+    /// Does the kind have a magnitude of its own (else it is a time shift
+    /// of the true signal and its size depends on how the signal moves)?
+    pub fn has_magnitude(self) -> bool {
+        !matches!(self, AttackKind::Replay | AttackKind::Dos | AttackKind::Delay)
+    }
+    /// The attack model's `kind` code (docs/attack-ports.md).
+    fn code(self) -> f64 {
+        match self {
+            AttackKind::Bias => 1.0,
+            AttackKind::Ramp => 2.0,
+            AttackKind::Sinusoid => 3.0,
+            AttackKind::Noise => 4.0,
+            AttackKind::Replay => 5.0,
+            AttackKind::Dos => 6.0,
+            AttackKind::Delay => 7.0,
+            AttackKind::Lti => 0.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Signal {
+    Omega,
+    MpP,
+}
+
+impl Signal {
+    fn name(self) -> &'static str {
+        match self {
+            Signal::Omega => "omega",
+            Signal::MpP => "mP_P",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Experiment {
+    /// The paper's threat model: only Sigma is attacked.
+    Sigma,
+    /// Beyond it: DG j's omega corrupted upstream of Sigma and Pi alike.
+    Evasion,
+    /// The control for [`Experiment::Evasion`]: the same corruption of
+    /// omega_j on Sigma only (every link leaving j).
+    SenderSigmaOnly,
+    /// No attack and no load step: the frequency error of noise alone.
+    Quiet,
+}
+
+#[derive(Debug, Clone)]
+pub struct Config {
+    pub runs: usize,
+    /// Simulated seconds per run.
+    pub horizon: f64,
+    /// Macro step (s).
+    pub step: f64,
+    pub threads: usize,
+    pub seed: u64,
+    /// Fraction of the runs without an attack.
+    pub no_attack_fraction: f64,
+    /// Bounds of the uniform measurement noise on omega and m_P P (rad/s).
+    pub sensor_noise_omega: f64,
+    pub sensor_noise_mp_p: f64,
+    /// Bound of the Sigma channel noise (sender stage, every DG and signal).
+    pub channel_noise: f64,
+    /// Runs of the evasion experiment (each also run Sigma-only).
+    pub evasion_runs: usize,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            runs: 1000,
+            horizon: 20.0,
+            step: 1e-3,
+            threads: 2,
+            seed: 1,
+            no_attack_fraction: 0.2,
+            sensor_noise_omega: 0.05,
+            sensor_noise_mp_p: 0.05,
+            channel_noise: 0.02,
+            evasion_runs: 60,
+        }
+    }
+}
+
+/// One drawn attack.
+#[derive(Debug, Clone)]
+pub struct Attack {
+    pub kind: AttackKind,
+    /// Index into `Communication::directed_links()`.
+    pub link: usize,
+    /// (receiver, sender), 1-based.
+    pub receiver_sender: (usize, usize),
+    pub signal: Signal,
+    /// Nominal magnitude / threshold (bias value, ramp after 1 s,
+    /// sinusoid amplitude, noise bound, LTI d0); NaN for replay, DoS, delay.
+    pub ratio: f64,
+    pub onset: f64,
+    /// Signed magnitude (rad/s; rad/s per s for the ramp).
+    pub magnitude: f64,
+    pub frequency: f64,
+    pub phase: f64,
+    pub period: f64,
+    pub delay: f64,
+    pub t_rec: f64,
+    pub window: f64,
+    /// For the LTI attack: the component of `attack.links`.
+    pub lti_component: usize,
+}
+
+#[derive(Debug, Clone)]
+pub struct RunSpec {
+    pub index: usize,
+    pub experiment: Experiment,
+    pub attack: Option<Attack>,
+    /// (time, load index 0-based, scale).
+    pub loads: Vec<(f64, usize, f64)>,
+    pub seed: u64,
+}
+
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    pub spec: RunSpec,
+    /// First alarm rise on the attacked link at or after the onset (s).
+    pub t_detect: Option<f64>,
+    /// Alarm rises on links that carry no attack, and on the attacked link
+    /// before the onset.
+    pub false_alarms: usize,
+    /// Seconds of link time without attack (summed over links).
+    pub clean_link_seconds: f64,
+    /// Largest |rx - tx| on the attacked link after the onset (rad/s),
+    /// channel noise included.
+    pub peak_corruption: f64,
+    /// Largest corruption held for the detector's dwell: max over windows
+    /// of dwell/h steps of min |rx - tx| (rad/s).
+    pub sustained_corruption: f64,
+    /// Largest |omega_i - omega*| of the true plant over the last 5 s.
+    pub freq_dev_end: f64,
+}
+
+fn splitmix64(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self) -> f64 {
+        (splitmix64(&mut self.0) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.uniform()
+    }
+    fn log_range(&mut self, a: f64, b: f64) -> f64 {
+        (a.ln() + (b.ln() - a.ln()) * self.uniform()).exp()
+    }
+    fn index(&mut self, n: usize) -> usize {
+        ((self.uniform() * n as f64) as usize).min(n - 1)
+    }
+    fn sign(&mut self) -> f64 {
+        if self.uniform() < 0.5 {
+            -1.0
+        } else {
+            1.0
+        }
+    }
+}
+
+pub const THRESHOLD: f64 = crate::models::controller::detection::DEFAULT.threshold_omega;
+
+/// Draw run `index` (deterministic in (seed, index)).
+pub fn draw(system: &System, config: &Config, index: usize, experiment: Experiment) -> RunSpec {
+    let mut rng = Rng(config.seed.wrapping_mul(0x2545_F491_4F6C_DD1D) ^ (index as u64).wrapping_mul(0x9E37_79B9) ^ (experiment as u64) << 60);
+    let seed = splitmix64(&mut rng.0);
+    let links = system.communication.directed_links();
+    let t_end = config.horizon;
+    // The evasion pairs have no load steps, so their frequency error is the attack's.
+    let n_loads = if experiment == Experiment::Sigma { rng.index(4) } else { 0 };
+    let loads = (0..n_loads)
+        .map(|_| (rng.range(1.0, t_end - 1.0), rng.index(system.electrical.load.len()), rng.range(0.5, 1.5)))
+        .collect();
+    let no_attack = experiment == Experiment::Quiet || (experiment == Experiment::Sigma && rng.uniform() < config.no_attack_fraction);
+    let attack = if no_attack {
+        None
+    } else {
+        let kind = match experiment {
+            Experiment::Sigma => AttackKind::ALL[rng.index(8)],
+            _ => [AttackKind::Bias, AttackKind::Ramp, AttackKind::Sinusoid][rng.index(3)],
+        };
+        let mut link = rng.index(links.len());
+        let mut lti_component = 0;
+        if kind == AttackKind::Lti {
+            // The paper's LTI attack corrupts the links of `attack.links` only.
+            lti_component = rng.index(system.attack.links.len());
+            let [s, r] = system.attack.links[lti_component];
+            link = links.iter().position(|&l| l == (r, s)).unwrap_or(0);
+        }
+        let signal = if experiment != Experiment::Sigma || rng.uniform() < 0.5 { Signal::Omega } else { Signal::MpP };
+        // Onset late enough for a replay window, early enough to leave 40 %
+        // of the horizon for detection.
+        let onset = rng.range(0.2 * t_end, 0.6 * t_end);
+        let (ratio, magnitude) = if kind.has_magnitude() {
+            let r = if experiment == Experiment::Sigma { rng.log_range(0.25, 20.0) } else { rng.log_range(1.0, 20.0) };
+            (r, rng.sign() * r * THRESHOLD)
+        } else {
+            (f64::NAN, 0.0)
+        };
+        let window = rng.range(0.2, 0.5 * onset.min(4.0));
+        Some(Attack {
+            kind,
+            link,
+            receiver_sender: links[link],
+            signal,
+            ratio,
+            onset,
+            magnitude,
+            frequency: rng.log_range(0.1, 10.0),
+            phase: rng.range(0.0, std::f64::consts::TAU),
+            period: rng.log_range(1e-3, 50e-3),
+            delay: rng.log_range(2e-3, 0.5),
+            t_rec: rng.range(0.5, onset - window),
+            window,
+            lti_component,
+        })
+    };
+    RunSpec { index, experiment, attack, loads, seed }
+}
+
+/// One model, its values and its log.
+struct Part {
+    built: BuiltModel,
+    v: crate::fmu::Values,
+    log: VecLog,
+}
+
+impl Part {
+    fn new(kind: Kind, system: &System) -> Result<Part, String> {
+        let built = models::build(kind, system).map_err(|e| format!("{}: {e}", kind.name()))?;
+        let v = built.table.start_values();
+        Ok(Part { built, v, log: VecLog::default() })
+    }
+    fn vr(&self, name: &str) -> Result<Vr, String> {
+        self.built.table.by_name(name).map(|v| v.vr).ok_or_else(|| format!("{}: no variable `{name}`", self.built.info.kind))
+    }
+    fn set(&mut self, name: &str, x: f64) -> Result<(), String> {
+        let vr = self.vr(name)?;
+        self.v.set(vr, x);
+        Ok(())
+    }
+    fn init(&mut self, t: f64) -> Result<(), String> {
+        self.built.model.initialize(&mut self.v, t, &mut self.log).map_err(|e| format!("{} initialize: {e}", self.built.info.kind))
+    }
+    fn step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        // Keep the log small: only the detector's warnings and infos pile up.
+        self.log.0.clear();
+        self.built.model.do_step(&mut self.v, t, h, &mut self.log).map_err(|e| format!("{} at t = {t}: {e}", self.built.info.kind))
+    }
+}
+
+fn vrs(p: &Part, names: impl Iterator<Item = String>) -> Result<Vec<Vr>, String> {
+    names.map(|n| p.vr(&n)).collect()
+}
+
+/// Run one drawn case.
+pub fn run_one(system: &System, config: &Config, spec: &RunSpec) -> Result<RunResult, String> {
+    let n = system.n_dg();
+    let links = system.communication.directed_links();
+    let h = config.step;
+    let mut plant = Part::new(Kind::Plant, system)?;
+    let mut attack = Part::new(Kind::Attack, system)?;
+    let mut ctl = Part::new(Kind::Controller, system)?;
+    plant.set("fidelity", 1.0)?;
+    ctl.set("aux_layer", 1.0)?;
+    ctl.set("isolate", 0.0)?;
+    let dg = |s: &'static str| (1..=n).map(move |i| format!("dg[{i}].{s}"));
+    let lk = |p: &'static str, s: &'static str| links.iter().map(move |(i, j)| format!("{p}[{i},{j}].{s}")).collect::<Vec<_>>().into_iter();
+    let p_omega_n = vrs(&plant, dg("omega_n"))?;
+    let p_omega = vrs(&plant, dg("omega"))?;
+    let p_x = vrs(&plant, dg("mP_P"))?;
+    let p_load = vrs(&plant, (1..=system.electrical.load.len()).map(|k| format!("load[{k}].scale")))?;
+    let a_tx_omega = vrs(&attack, (1..=n).map(|j| format!("tx[{j}].omega")))?;
+    let a_tx_x = vrs(&attack, (1..=n).map(|j| format!("tx[{j}].mP_P")))?;
+    let a_rx_omega = vrs(&attack, lk("rx", "omega"))?;
+    let a_rx_x = vrs(&attack, lk("rx", "mP_P"))?;
+    let c_omega = vrs(&ctl, dg("omega"))?;
+    let c_x = vrs(&ctl, dg("mP_P"))?;
+    let c_rx_omega = vrs(&ctl, lk("rx", "omega"))?;
+    let c_rx_x = vrs(&ctl, lk("rx", "mP_P"))?;
+    let c_omega_n = vrs(&ctl, dg("omega_n"))?;
+    let c_omega_n0 = vrs(&ctl, dg("omega_n0"))?;
+    let c_alarm = vrs(&ctl, lk("rx", "alarm"))?;
+
+    // Channel noise on Sigma: every sender, both signals.
+    if config.channel_noise > 0.0 {
+        for j in 1..=n {
+            for (s, sig) in ["omega", "mP_P"].iter().enumerate() {
+                let slot = format!("sender[{j}].{sig}");
+                attack.set(&format!("{slot}.kind"), 4.0)?;
+                attack.set(&format!("{slot}.magnitude"), config.channel_noise)?;
+                attack.set(&format!("{slot}.period"), h)?;
+                attack.set(&format!("{slot}.seed"), ((spec.seed >> 8) % 1_000_000 * 16 + (2 * j + s) as u64) as f64)?;
+            }
+        }
+    }
+    let mut delta_vr = None;
+    // Sender-side corruption applied by the harness (evasion and its control).
+    let mut harness_attack: Option<(usize, Attack)> = None;
+    if let Some(a) = &spec.attack {
+        let (i, j) = a.receiver_sender;
+        match spec.experiment {
+            Experiment::Sigma => {
+                delta_vr = Some(attack.vr(&format!("link[{i},{j}].{}.delta", a.signal.name()))?);
+                if a.kind == AttackKind::Lti {
+                    let k = a.lti_component + 1;
+                    let l = format!("lti.{}", a.signal.name());
+                    attack.set(&format!("{l}.t_start"), a.onset)?;
+                    attack.set(&format!("{l}.on[{k}]"), 1.0)?;
+                    attack.set(&format!("{l}.d0[{k}]"), a.magnitude)?;
+                } else {
+                    let slot = format!("link[{i},{j}].{}", a.signal.name());
+                    attack.set(&format!("{slot}.kind"), a.kind.code())?;
+                    attack.set(&format!("{slot}.t_start"), a.onset)?;
+                    match a.kind {
+                        AttackKind::Bias => attack.set(&format!("{slot}.magnitude"), a.magnitude)?,
+                        AttackKind::Noise => attack.set(&format!("{slot}.magnitude"), a.magnitude.abs())?,
+                        AttackKind::Ramp => attack.set(&format!("{slot}.rate"), a.magnitude)?,
+                        AttackKind::Sinusoid => {
+                            attack.set(&format!("{slot}.magnitude"), a.magnitude.abs())?;
+                            attack.set(&format!("{slot}.frequency"), a.frequency)?;
+                            attack.set(&format!("{slot}.phase"), a.phase)?;
+                        }
+                        _ => {}
+                    }
+                    if a.kind == AttackKind::Noise {
+                        attack.set(&format!("{slot}.period"), a.period)?;
+                        attack.set(&format!("{slot}.seed"), (spec.seed % 1_000_000) as f64)?;
+                    }
+                    if a.kind == AttackKind::Delay {
+                        attack.set(&format!("{slot}.delay"), a.delay)?;
+                    }
+                    if a.kind == AttackKind::Replay {
+                        attack.set(&format!("{slot}.t_rec"), a.t_rec)?;
+                        attack.set(&format!("{slot}.window"), a.window)?;
+                    }
+                }
+            }
+            Experiment::Evasion | Experiment::SenderSigmaOnly => harness_attack = Some((j - 1, a.clone())),
+            Experiment::Quiet => {}
+        }
+    }
+    let corruption = |a: &Attack, t: f64| -> f64 {
+        if t < a.onset {
+            return 0.0;
+        }
+        let s = t - a.onset;
+        match a.kind {
+            AttackKind::Bias => a.magnitude,
+            AttackKind::Ramp => a.magnitude * s,
+            AttackKind::Sinusoid => a.magnitude * (std::f64::consts::TAU * a.frequency * s + a.phase).sin(),
+            _ => 0.0,
+        }
+    };
+
+    // Initialization, as the master's initial exchange: the plant from the
+    // controller's start set-points, then Sigma and the controller from the plant.
+    let mut rng = Rng(spec.seed ^ 0xA5A5_5A5A_1234_5678);
+    let mut meas = vec![0.0; 2 * n];
+    let measure = |plant: &Part, rng: &mut Rng, meas: &mut Vec<f64>| {
+        for i in 0..n {
+            meas[i] = plant.v.get(p_omega[i]) + config.sensor_noise_omega * (2.0 * rng.uniform() - 1.0);
+            meas[n + i] = plant.v.get(p_x[i]) + config.sensor_noise_mp_p * (2.0 * rng.uniform() - 1.0);
+        }
+    };
+    for i in 0..n {
+        let w0 = ctl.v.get(c_omega_n0[i]);
+        plant.v.set(p_omega_n[i], w0);
+    }
+    plant.init(0.0)?;
+    let feed = |plant: &Part, attack: &mut Part, ctl: &mut Part, meas: &[f64], t: f64| {
+        for j in 0..n {
+            let (mut w_tx, mut w_pi) = (meas[j], meas[j]);
+            if let Some((sender, a)) = &harness_attack {
+                if *sender == j {
+                    let d = corruption(a, t);
+                    w_tx += d;
+                    if spec.experiment == Experiment::Evasion {
+                        w_pi += d;
+                    }
+                }
+            }
+            attack.v.set(a_tx_omega[j], w_tx);
+            attack.v.set(a_tx_x[j], meas[n + j]);
+            ctl.v.set(c_omega[j], w_pi);
+            ctl.v.set(c_x[j], meas[n + j]);
+        }
+        let _ = plant;
+    };
+    let to_ctl = |attack: &Part, ctl: &mut Part| {
+        for l in 0..links.len() {
+            ctl.v.set(c_rx_omega[l], attack.v.get(a_rx_omega[l]));
+            ctl.v.set(c_rx_x[l], attack.v.get(a_rx_x[l]));
+        }
+    };
+    measure(&plant, &mut rng, &mut meas);
+    feed(&plant, &mut attack, &mut ctl, &meas, 0.0);
+    attack.init(0.0)?;
+    to_ctl(&attack, &mut ctl);
+    ctl.init(0.0)?;
+
+    let steps = (config.horizon / h).round() as usize;
+    let dwell_steps = (crate::models::controller::detection::DEFAULT.dwell / h).round().max(1.0) as usize;
+    let mut alarm = vec![false; links.len()];
+    let mut t_detect = None;
+    let mut false_alarms = 0;
+    let mut window: std::collections::VecDeque<f64> = std::collections::VecDeque::new();
+    let (mut peak, mut sustained) = (0.0f64, 0.0f64);
+    let mut freq_dev_end = 0.0f64;
+    let mut loads = spec.loads.clone();
+    loads.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut next_load = 0;
+    let onset = spec.attack.as_ref().map(|a| a.onset);
+    let attacked_links: Vec<usize> = match (&spec.attack, spec.experiment) {
+        (None, _) => vec![],
+        (Some(a), Experiment::Sigma) => vec![a.link],
+        (Some(a), _) => (0..links.len()).filter(|&l| links[l].1 == a.receiver_sender.1).collect(),
+    };
+    for k in 0..steps {
+        let t = k as f64 * h;
+        while next_load < loads.len() && loads[next_load].0 <= t + 1e-9 {
+            plant.v.set(p_load[loads[next_load].1], loads[next_load].2);
+            next_load += 1;
+        }
+        for i in 0..n {
+            plant.v.set(p_omega_n[i], ctl.v.get(c_omega_n[i]));
+        }
+        plant.step(t, h)?;
+        let t1 = (k + 1) as f64 * h;
+        measure(&plant, &mut rng, &mut meas);
+        feed(&plant, &mut attack, &mut ctl, &meas, t1);
+        attack.step(t, h)?;
+        to_ctl(&attack, &mut ctl);
+        ctl.step(t, h)?;
+        for l in 0..links.len() {
+            let a = ctl.v.get(c_alarm[l]) > 0.5;
+            if a && !alarm[l] {
+                let is_attacked = attacked_links.contains(&l) && onset.is_some_and(|o| t1 >= o - 1e-9);
+                if is_attacked {
+                    if t_detect.is_none() {
+                        t_detect = Some(t1);
+                    }
+                } else {
+                    false_alarms += 1;
+                }
+            }
+            alarm[l] = a;
+        }
+        if let (Some(vr), Some(o)) = (delta_vr, onset) {
+            if t1 >= o {
+                let d = attack.v.get(vr).abs();
+                peak = peak.max(d);
+                window.push_back(d);
+                if window.len() > dwell_steps {
+                    window.pop_front();
+                }
+                if window.len() == dwell_steps {
+                    sustained = sustained.max(window.iter().cloned().fold(f64::INFINITY, f64::min));
+                }
+            }
+        }
+        if let Some((_, a)) = &harness_attack {
+            if t1 >= a.onset {
+                let d = corruption(a, t1).abs();
+                peak = peak.max(d);
+                window.push_back(d);
+                if window.len() > dwell_steps {
+                    window.pop_front();
+                }
+                if window.len() == dwell_steps {
+                    sustained = sustained.max(window.iter().cloned().fold(f64::INFINITY, f64::min));
+                }
+            }
+        }
+        if t1 >= config.horizon - 5.0 {
+            for &vr in &p_omega {
+                freq_dev_end = freq_dev_end.max((plant.v.get(vr) - system.omega_star).abs());
+            }
+        }
+    }
+    let clean = links.len() as f64 * config.horizon
+        - match (&spec.attack, onset) {
+            (Some(_), Some(o)) => attacked_links.len() as f64 * (config.horizon - o),
+            _ => 0.0,
+        };
+    Ok(RunResult {
+        spec: spec.clone(),
+        t_detect,
+        false_alarms,
+        clean_link_seconds: clean,
+        peak_corruption: peak,
+        sustained_corruption: sustained,
+        freq_dev_end,
+    })
+}
+
+/// Run `specs` on `threads` threads; results in spec order.
+pub fn run_all(system: &System, config: &Config, specs: &[RunSpec]) -> Result<Vec<RunResult>, String> {
+    let next = AtomicUsize::new(0);
+    let out: Mutex<Vec<Option<Result<RunResult, String>>>> = Mutex::new(vec![None; specs.len()]);
+    std::thread::scope(|s| {
+        for _ in 0..config.threads.max(1) {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                if i >= specs.len() {
+                    break;
+                }
+                let r = run_one(system, config, &specs[i]);
+                out.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(r);
+            });
+        }
+    });
+    out.into_inner()
+        .unwrap_or_else(|p| p.into_inner())
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| r.unwrap_or_else(|| Err(format!("run {i} did not finish"))))
+        .collect()
+}
+
+/// The draws of a whole study: `runs` Sigma runs, then the evasion pairs.
+pub fn specs(system: &System, config: &Config) -> Vec<RunSpec> {
+    let mut v: Vec<RunSpec> = (0..config.runs).map(|i| draw(system, config, i, Experiment::Sigma)).collect();
+    for i in 0..config.evasion_runs {
+        let e = draw(system, config, i, Experiment::Evasion);
+        let mut c = e.clone();
+        c.experiment = Experiment::SenderSigmaOnly;
+        v.push(e);
+        v.push(c);
+    }
+    if config.evasion_runs > 0 {
+        v.extend((0..5).map(|i| draw(system, config, i, Experiment::Quiet)));
+    }
+    v
+}
+
+// ---------------------------------------------------------------- report
+
+/// Bin edges of r = magnitude / threshold.
+pub const BINS: [f64; 11] = [0.25, 0.5, 0.8, 1.0, 1.25, 1.6, 2.0, 3.0, 5.0, 10.0, 20.0];
+
+fn bin_of(r: f64) -> Option<usize> {
+    (0..BINS.len() - 1).find(|&b| r >= BINS[b] && (r < BINS[b + 1] || (b == BINS.len() - 2 && r <= BINS[b + 1] * 1.0001)))
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let k = ((p / 100.0) * (sorted.len() - 1) as f64).round() as usize;
+    sorted[k.min(sorted.len() - 1)]
+}
+
+fn latency_ms(r: &RunResult) -> Option<f64> {
+    Some((r.t_detect? - r.spec.attack.as_ref()?.onset) * 1e3)
+}
+
+/// Summary figures a test can check.
+#[derive(Debug, Clone, Default)]
+pub struct Summary {
+    pub runs: usize,
+    pub no_attack_runs: usize,
+    pub no_attack_false_alarms: usize,
+    pub no_attack_hours: f64,
+    pub clean_link_false_alarms: usize,
+    pub clean_link_hours: f64,
+    /// Smallest bin edge m such that every Sigma attack with a magnitude of
+    /// its own and r >= m was detected (None: even the top bin missed some).
+    pub detected_above: Option<f64>,
+    /// Same on the sustained corruption / threshold, every kind.
+    pub detected_above_sustained: Option<f64>,
+    pub evasion_detected: usize,
+    pub evasion_runs: usize,
+    pub control_detected: usize,
+    pub control_runs: usize,
+}
+
+pub fn summarize(results: &[RunResult], config: &Config) -> Summary {
+    let sigma: Vec<&RunResult> = results.iter().filter(|r| r.spec.experiment == Experiment::Sigma).collect();
+    let mut s = Summary { runs: sigma.len(), ..Default::default() };
+    for r in &sigma {
+        if r.spec.attack.is_none() {
+            s.no_attack_runs += 1;
+            s.no_attack_false_alarms += r.false_alarms;
+            s.no_attack_hours += config.horizon / 3600.0;
+        }
+        s.clean_link_false_alarms += r.false_alarms;
+        s.clean_link_hours += r.clean_link_seconds / 3600.0;
+    }
+    let above = |metric: &dyn Fn(&RunResult) -> Option<f64>| -> Option<f64> {
+        let mut best = None;
+        for &edge in BINS.iter().rev() {
+            let all = sigma.iter().filter_map(|r| metric(r).map(|m| (m, r))).filter(|(m, _)| *m >= edge).all(|(_, r)| r.t_detect.is_some());
+            if all {
+                best = Some(edge);
+            } else {
+                break;
+            }
+        }
+        best
+    };
+    s.detected_above = above(&|r| r.spec.attack.as_ref().filter(|a| a.kind.has_magnitude()).map(|a| a.ratio));
+    s.detected_above_sustained = above(&|r| r.spec.attack.as_ref().map(|_| r.sustained_corruption / THRESHOLD));
+    for r in results {
+        match r.spec.experiment {
+            Experiment::Evasion => {
+                s.evasion_runs += 1;
+                s.evasion_detected += usize::from(r.t_detect.is_some());
+            }
+            Experiment::SenderSigmaOnly => {
+                s.control_runs += 1;
+                s.control_detected += usize::from(r.t_detect.is_some());
+            }
+            Experiment::Sigma | Experiment::Quiet => {}
+        }
+    }
+    s
+}
+
+fn fmt_rate(det: usize, n: usize) -> String {
+    if n == 0 {
+        "".into()
+    } else {
+        format!("{:.0} % ({det}/{n})", 100.0 * det as f64 / n as f64)
+    }
+}
+
+fn bin_label(b: usize) -> String {
+    format!("[{}, {})", BINS[b], BINS[b + 1])
+}
+
+/// The tables, in markdown.
+pub fn report(results: &[RunResult], config: &Config) -> String {
+    let s = summarize(results, config);
+    let sigma: Vec<&RunResult> = results.iter().filter(|r| r.spec.experiment == Experiment::Sigma).collect();
+    let mut out = String::new();
+    let th = THRESHOLD;
+    out.push_str(&format!(
+        "{} runs of {} s (h = {} s, phasor plant), threshold {th} rad/s on both signals, dwell {} s, lag_steps {}; \
+         measurement noise +-{} rad/s (omega) and +-{} rad/s (m_P P) per step at every DG's sensors; Sigma channel noise \
+         +-{} rad/s on every sender; {} runs without attack; 0-3 load steps (scale 0.5-1.5) per run.\n\n",
+        s.runs,
+        config.horizon,
+        config.step,
+        crate::models::controller::detection::DEFAULT.dwell,
+        crate::models::controller::detection::DEFAULT.lag_steps,
+        config.sensor_noise_omega,
+        config.sensor_noise_mp_p,
+        config.channel_noise,
+        s.no_attack_runs
+    ));
+    out.push_str("### False alarms\n\n| where | alarms | simulated hours | per hour |\n|---|---|---|---|\n");
+    out.push_str(&format!(
+        "| runs without attack (all 8 links) | {} | {:.3} | {:.2} |\n",
+        s.no_attack_false_alarms,
+        s.no_attack_hours,
+        s.no_attack_false_alarms as f64 / s.no_attack_hours.max(1e-12)
+    ));
+    out.push_str(&format!(
+        "| every link while it carries no attack (all runs; link-hours) | {} | {:.3} | {:.2} |\n\n",
+        s.clean_link_false_alarms,
+        s.clean_link_hours,
+        s.clean_link_false_alarms as f64 / s.clean_link_hours.max(1e-12)
+    ));
+
+    out.push_str("### Detection rate by nominal magnitude r = |magnitude| / threshold\n\n");
+    out.push_str("Nominal magnitude: bias value, ramp corruption after 1 s, sinusoid amplitude, noise bound, LTI d0.\n\n| r | ");
+    let mk: Vec<AttackKind> = AttackKind::ALL.iter().copied().filter(|k| k.has_magnitude()).collect();
+    for k in &mk {
+        out.push_str(&format!("{} | ", k.name()));
+    }
+    out.push_str("all |\n|---|");
+    out.push_str(&"---|".repeat(mk.len() + 1));
+    out.push('\n');
+    for b in 0..BINS.len() - 1 {
+        out.push_str(&format!("| {} | ", bin_label(b)));
+        let (mut da, mut na) = (0, 0);
+        for k in &mk {
+            let rs: Vec<&&RunResult> = sigma.iter().filter(|r| r.spec.attack.as_ref().is_some_and(|a| a.kind == *k && bin_of(a.ratio) == Some(b))).collect();
+            let d = rs.iter().filter(|r| r.t_detect.is_some()).count();
+            da += d;
+            na += rs.len();
+            out.push_str(&format!("{} | ", fmt_rate(d, rs.len())));
+        }
+        out.push_str(&format!("{} |\n", fmt_rate(da, na)));
+    }
+    out.push('\n');
+
+    out.push_str("### Detection rate by sustained corruption c = max over dwell windows of min |rx - tx|, / threshold\n\n");
+    out.push_str("Measured on the attacked link from the attack model's `link[i,j].*.delta` (channel noise included), every kind.\n\n| c | ");
+    for k in AttackKind::ALL {
+        out.push_str(&format!("{} | ", k.name()));
+    }
+    out.push_str("all |\n|---|");
+    out.push_str(&"---|".repeat(AttackKind::ALL.len() + 1));
+    out.push('\n');
+    let below: Vec<&&RunResult> = sigma.iter().filter(|r| r.spec.attack.is_some() && r.sustained_corruption / th < BINS[0]).collect();
+    for b in std::iter::once(None).chain((0..BINS.len() - 1).map(Some)) {
+        let label = match b {
+            None => format!("< {}", BINS[0]),
+            Some(b) => bin_label(b),
+        };
+        out.push_str(&format!("| {label} | "));
+        let (mut da, mut na) = (0, 0);
+        for k in AttackKind::ALL {
+            let rs: Vec<&&RunResult> = sigma
+                .iter()
+                .filter(|r| {
+                    r.spec.attack.as_ref().is_some_and(|a| a.kind == k)
+                        && match b {
+                            None => below.iter().any(|x| x.spec.index == r.spec.index),
+                            Some(b) => bin_of(r.sustained_corruption / th) == Some(b) || (b == BINS.len() - 2 && r.sustained_corruption / th > BINS[b + 1]),
+                        }
+                })
+                .collect();
+            let d = rs.iter().filter(|r| r.t_detect.is_some()).count();
+            da += d;
+            na += rs.len();
+            out.push_str(&format!("{} | ", fmt_rate(d, rs.len())));
+        }
+        out.push_str(&format!("{} |\n", fmt_rate(da, na)));
+    }
+    out.push('\n');
+
+    out.push_str("### Latency (onset to alarm, ms) of the detected attacks\n\n| kind | detected | median | p90 | p99 | max |\n|---|---|---|---|---|---|\n");
+    let lat_row = |name: String, rs: Vec<&&RunResult>| -> String {
+        let mut l: Vec<f64> = rs.iter().filter_map(|r| latency_ms(r)).collect();
+        l.sort_by(f64::total_cmp);
+        format!(
+            "| {name} | {} | {:.0} | {:.0} | {:.0} | {:.0} |\n",
+            fmt_rate(l.len(), rs.len()),
+            percentile(&l, 50.0),
+            percentile(&l, 90.0),
+            percentile(&l, 99.0),
+            l.last().copied().unwrap_or(f64::NAN)
+        )
+    };
+    for k in AttackKind::ALL {
+        let rs: Vec<&&RunResult> = sigma.iter().filter(|r| r.spec.attack.as_ref().is_some_and(|a| a.kind == k)).collect();
+        out.push_str(&lat_row(k.name().into(), rs));
+    }
+    out.push_str(
+        "\nBy nominal magnitude, bias, sinusoid and noise (the ramp's latency is set by its rate, and the LTI attack \
+         settles at -F^-1 G x whatever its d0):\n\n| r | detected | median | p90 | p99 | max |\n|---|---|---|---|---|---|\n",
+    );
+    for b in 0..BINS.len() - 1 {
+        let rs: Vec<&&RunResult> = sigma
+            .iter()
+            .filter(|r| {
+                r.spec.attack.as_ref().is_some_and(|a| matches!(a.kind, AttackKind::Bias | AttackKind::Sinusoid | AttackKind::Noise) && bin_of(a.ratio) == Some(b))
+            })
+            .collect();
+        out.push_str(&lat_row(bin_label(b), rs));
+    }
+    out.push('\n');
+
+    let fmt_opt = |x: Option<f64>| x.map(|m| format!("{m}")).unwrap_or_else(|| "none (the top bin missed some)".into());
+    out.push_str(&format!(
+        "**Every attack with r >= {} was detected** (kinds with a magnitude of their own); on the measured sustained \
+         corruption, every attack of any kind with c >= {} x threshold was detected. False alarms in the runs without \
+         attack: {}.\n\n",
+        fmt_opt(s.detected_above),
+        fmt_opt(s.detected_above_sustained),
+        s.no_attack_false_alarms
+    ));
+
+    if s.evasion_runs > 0 {
+        out.push_str("### Beyond the assumption: the attacker also corrupts what Pi carries\n\n");
+        out.push_str("omega_j of one DG corrupted (bias, ramp or sinusoid, r in [1, 20]; no load steps) upstream of both layers, so Sigma and Pi agree, against the same corruption on Sigma only (every link leaving j). Detected = an alarm on a link leaving j.\n\n");
+        out.push_str("| experiment | detected | median max |omega_i - omega*| over the last 5 s (rad/s) | max |\n|---|---|---|---|\n");
+        let mut base: Vec<f64> = results.iter().filter(|r| r.spec.experiment == Experiment::Quiet).map(|r| r.freq_dev_end).collect();
+        base.sort_by(f64::total_cmp);
+        out.push_str(&format!("| no attack ({} runs) | | {:.3} | {:.3} |\n", base.len(), percentile(&base, 50.0), base.last().copied().unwrap_or(f64::NAN)));
+        for (e, name) in [(Experiment::SenderSigmaOnly, "Sigma only (the paper's model)"), (Experiment::Evasion, "Sigma and Pi consistently")] {
+          for kind in [None, Some(AttackKind::Bias), Some(AttackKind::Ramp), Some(AttackKind::Sinusoid)] {
+            let rs: Vec<&RunResult> = results
+                .iter()
+                .filter(|r| r.spec.experiment == e && (kind.is_none() || r.spec.attack.as_ref().map(|a| a.kind) == kind))
+                .collect();
+            let name = match kind {
+                None => format!("{name}, all"),
+                Some(k) => format!("{name}, {}", k.name()),
+            };
+            let d = rs.iter().filter(|r| r.t_detect.is_some()).count();
+            let mut dev: Vec<f64> = rs.iter().map(|r| r.freq_dev_end).collect();
+            dev.sort_by(f64::total_cmp);
+            out.push_str(&format!("| {name} | {} | {:.3} | {:.3} |\n", fmt_rate(d, rs.len()), percentile(&dev, 50.0), dev.last().copied().unwrap_or(f64::NAN)));
+          }
+        }
+        out.push('\n');
+    }
+    out
+}
