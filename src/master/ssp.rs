@@ -108,6 +108,19 @@ pub struct Ssd {
     pub experiment: Experiment,
 }
 
+/// Where each element of the parsed SSD is (1-based lines of its start
+/// tag), for the system check's messages. Parameters from an `.ssv` file
+/// point at their `ssd:ParameterBinding`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SsdLines {
+    /// The SSD as messages show it (`x.ssp:SystemStructure.ssd`).
+    pub file: String,
+    pub components: Vec<usize>,
+    pub connectors: Vec<Vec<usize>>,
+    pub parameters: Vec<Vec<usize>>,
+    pub connections: Vec<usize>,
+}
+
 /// Where an SSP lives: a folder, or a `.ssp` unpacked into a temporary
 /// folder (removed on drop).
 pub struct SspPackage {
@@ -117,6 +130,7 @@ pub struct SspPackage {
     pub ssd: Ssd,
     /// The archive limits for the `.ssp` and the FMUs it names.
     pub limits: Limits,
+    pub lines: SsdLines,
 }
 
 impl SspPackage {
@@ -153,10 +167,10 @@ impl SspPackage {
         let text = std::fs::read_to_string(&ssd_path)
             .map_err(|e| err(format!("cannot read {SSD_FILE}: {e}")))?;
         let in_zip = unpacked.is_some();
-        let ssd = parse_ssd(&text, &format!("{shown}:{SSD_FILE}"), &|source: &str| {
+        let (ssd, lines) = parse_ssd_located(&text, &format!("{shown}:{SSD_FILE}"), &|source: &str| {
             read_package_file(&root, source, in_zip)
         })?;
-        Ok(SspPackage { origin: path.to_path_buf(), root, _unpacked: unpacked, ssd, limits: *limits })
+        Ok(SspPackage { origin: path.to_path_buf(), root, _unpacked: unpacked, ssd, limits: *limits, lines })
     }
 
     /// The path of a component's FMU. Inside a `.ssp` the source must stay
@@ -310,7 +324,8 @@ fn connector_type(node: &Node) -> Option<VarType> {
     })
 }
 
-fn parse_parameter_set(set: &Node, text: &str, file: &str) -> Result<Vec<Parameter>, SspError> {
+/// The parameters of a set, each with the line of its `ssv:Parameter`.
+fn parse_parameter_set(set: &Node, text: &str, file: &str) -> Result<Vec<(Parameter, usize)>, SspError> {
     let err = |node: &Node, message: String| SspError { file: file.to_string(), message: format!("line {}: {message}", line_of(text, node.pos)) };
     let mut out = Vec::new();
     for params in set.children(NS_SSV, "Parameters") {
@@ -334,19 +349,21 @@ fn parse_parameter_set(set: &Node, text: &str, file: &str) -> Result<Vec<Paramet
                 "String" => ParamValue::String(raw.to_string()),
                 other => return Err(err(typed, format!("parameter `{name}`: unsupported value type ssv:{other}"))),
             };
-            out.push(Parameter { name, value });
+            out.push((Parameter { name, value }, line_of(text, p.pos)));
         }
     }
     Ok(out)
 }
 
 /// The parameters of an element's `ssd:ParameterBindings`, prefixes stripped.
-fn parse_bindings(
+/// The parameters of an element's `ssd:ParameterBindings`, prefixes
+/// stripped, with the line of each one's binding.
+fn parse_bindings_located(
     element: &Node,
     text: &str,
     file: &str,
     read: &dyn Fn(&str) -> Result<String, String>,
-) -> Result<Vec<Parameter>, SspError> {
+) -> Result<Vec<(Parameter, usize)>, SspError> {
     let err = |node: &Node, message: String| SspError { file: file.to_string(), message: format!("line {}: {message}", line_of(text, node.pos)) };
     let mut out = Vec::new();
     let Some(bindings) = element.child(NS_SSD, "ParameterBindings") else { return Ok(out) };
@@ -362,7 +379,9 @@ fn parse_bindings(
             if !(root.ns == NS_SSV && root.local == "ParameterSet") {
                 return Err(err(b, format!("`{source}` is not an ssv:ParameterSet")));
             }
-            params.extend(parse_parameter_set(&root, &ssv_text, &ssv_file)?);
+            // Messages point at the binding: the lines are the .ssv file's.
+            let here = line_of(text, b.pos);
+            params.extend(parse_parameter_set(&root, &ssv_text, &ssv_file)?.into_iter().map(|(p, _)| (p, here)));
         }
         if let Some(values) = b.child(NS_SSD, "ParameterValues") {
             for set in values.children(NS_SSV, "ParameterSet") {
@@ -370,9 +389,9 @@ fn parse_bindings(
             }
         }
         let prefix = b.attr("prefix").unwrap_or("");
-        for p in params {
+        for (p, p_line) in params {
             match p.name.strip_prefix(prefix) {
-                Some(rest) => out.push(Parameter { name: rest.to_string(), value: p.value }),
+                Some(rest) => out.push((Parameter { name: rest.to_string(), value: p.value }, p_line)),
                 None => {
                     return Err(err(b, format!("parameter `{}` does not start with the binding's prefix `{prefix}`", p.name)))
                 }
@@ -424,6 +443,12 @@ fn parse_experiment(de: &Node, text: &str, file: &str) -> Result<Experiment, Ssp
 /// Parse the text of a `SystemStructure.ssd`. `read` reads other files of
 /// the package (referenced `.ssv` parameter sets).
 pub fn parse_ssd(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, String>) -> Result<Ssd, SspError> {
+    parse_ssd_located(text, file, read).map(|(ssd, _)| ssd)
+}
+
+/// [`parse_ssd`], with where each element is.
+pub fn parse_ssd_located(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, String>) -> Result<(Ssd, SsdLines), SspError> {
+    let mut lines = SsdLines { file: file.to_string(), ..Default::default() };
     let root = parse_tree(text, file)?;
     let at = |node: &Node, message: String| SspError { file: file.to_string(), message: format!("line {}: {message}", line_of(text, node.pos)) };
     if !(root.ns == NS_SSD && root.local == "SystemStructureDescription") {
@@ -458,11 +483,19 @@ pub fn parse_ssd(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, S
                     if components.iter().any(|c: &ComponentDef| c.name == cname) {
                         return Err(at(e, format!("two components are named `{cname}`")));
                     }
+                    let (params, param_lines): (Vec<Parameter>, Vec<usize>) = parse_bindings_located(e, text, file, read)?.into_iter().unzip();
+                    lines.components.push(line_of(text, e.pos));
+                    lines.connectors.push(
+                        e.child(NS_SSD, "Connectors")
+                            .map(|cs| cs.children(NS_SSD, "Connector").map(|c| line_of(text, c.pos)).collect())
+                            .unwrap_or_default(),
+                    );
+                    lines.parameters.push(param_lines);
                     components.push(ComponentDef {
                         name: cname.to_string(),
                         source: source.to_string(),
                         connectors: parse_connectors(e, text, file)?,
-                        parameters: parse_bindings(e, text, file, read)?,
+                        parameters: params,
                     });
                 }
                 (NS_SSD, "System") => return Err(at(e, "nested systems are not supported".into())),
@@ -472,7 +505,7 @@ pub fn parse_ssd(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, S
         }
     }
     // System-level bindings name `component.variable`.
-    for p in parse_bindings(system, text, file, read)? {
+    for (p, p_line) in parse_bindings_located(system, text, file, read)? {
         let Some((cname, var)) = p.name.split_once('.') else {
             return Err(at(system, format!("system parameter `{}` does not name a component (`component.variable`)", p.name)));
         };
@@ -481,6 +514,9 @@ pub fn parse_ssd(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, S
         };
         // Higher levels take precedence (SSP 1.0): system after component.
         c.parameters.push(Parameter { name: var.to_string(), value: p.value });
+        if let Some(ci) = components.iter().position(|c| c.name == cname) {
+            lines.parameters[ci].push(p_line);
+        }
     }
     let mut connections = Vec::new();
     if let Some(cs) = system.child(NS_SSD, "Connections") {
@@ -503,6 +539,7 @@ pub fn parse_ssd(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, S
             if c.children.iter().any(|t| t.ns == NS_SSC && t.local.ends_with("Transformation")) {
                 return Err(at(c, format!("connection {shown}: transformations are not supported")));
             }
+            lines.connections.push(line_of(text, c.pos));
             connections.push(ConnectionDef { start_element: se, start_connector: sc, end_element: ee, end_connector: ec });
         }
     }
@@ -510,7 +547,7 @@ pub fn parse_ssd(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, S
         Some(de) => parse_experiment(de, text, file)?,
         None => Experiment::default(),
     };
-    Ok(Ssd { name, system_name, components, connections, experiment })
+    Ok((Ssd { name, system_name, components, connections, experiment }, lines))
 }
 
 // ---------------------------------------------------------------- writing

@@ -21,6 +21,17 @@ pub enum SystemError {
     Connection { connection: String, message: String },
     #[error("component `{component}`, parameter binding `{parameter}`: {message}")]
     Parameter { component: String, parameter: String, message: String },
+    /// One of the above, with the line in the SSD it refers to.
+    #[error("{file}, line {line}: {inner}")]
+    At { file: String, line: usize, inner: Box<SystemError> },
+}
+
+/// `e` located at `line` of the SSD (0: unknown, left as it is).
+fn at(lines: &super::ssp::SsdLines, line: Option<&usize>, e: SystemError) -> SystemError {
+    match line {
+        Some(&line) if line > 0 => SystemError::At { file: lines.file.clone(), line, inner: Box::new(e) },
+        _ => e,
+    }
 }
 
 pub struct Component {
@@ -125,15 +136,19 @@ pub fn load_with(path: &Path, limits: &super::loader::Limits) -> Result<CheckedS
 pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
     let ssd = package.ssd.clone();
     let mut components = Vec::new();
-    for c in &ssd.components {
-        let cerr = |message: String| SystemError::Component { component: c.name.clone(), file: c.source.clone(), message };
+    let lines = &package.lines;
+    for (ci, c) in ssd.components.iter().enumerate() {
+        let cerr = |message: String| {
+            at(lines, lines.components.get(ci), SystemError::Component { component: c.name.clone(), file: c.source.clone(), message })
+        };
         let path = package.resolve(&c.source).map_err(cerr)?;
         if !path.is_file() {
             return Err(cerr(format!("the FMU {} does not exist", path.display())));
         }
         let fmu = Fmu::open_with(&path, &package.limits).map_err(|e| cerr(e.to_string()))?;
-        for k in &c.connectors {
-            let kerr = |message: String| SystemError::Connector { component: c.name.clone(), connector: k.name.clone(), message };
+        for (ki, k) in c.connectors.iter().enumerate() {
+            let kline = lines.connectors.get(ci).and_then(|l| l.get(ki));
+            let kerr = |message: String| at(lines, kline, SystemError::Connector { component: c.name.clone(), connector: k.name.clone(), message });
             let v = fmu.variable(&k.name).ok_or_else(|| {
                 kerr(format!("the FMU `{}` has no variable of that name{}", fmu.model_name(), suggest(&fmu, &k.name)))
             })?;
@@ -147,8 +162,9 @@ pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
             }
         }
         let mut parameters = Vec::new();
-        for p in &c.parameters {
-            let perr = |message: String| SystemError::Parameter { component: c.name.clone(), parameter: p.name.clone(), message };
+        for (pi, p) in c.parameters.iter().enumerate() {
+            let pline = lines.parameters.get(ci).and_then(|l| l.get(pi));
+            let perr = |message: String| at(lines, pline, SystemError::Parameter { component: c.name.clone(), parameter: p.name.clone(), message });
             let v = fmu
                 .variable(&p.name)
                 .ok_or_else(|| perr(format!("the FMU has no variable of that name{}", suggest(&fmu, &p.name))))?;
@@ -164,9 +180,9 @@ pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
     }
 
     let mut connections: Vec<Connection> = Vec::new();
-    for def in &ssd.connections {
+    for (di, def) in ssd.connections.iter().enumerate() {
         let shown = def.to_string();
-        let err = |message: String| SystemError::Connection { connection: shown.clone(), message };
+        let err = |message: String| at(lines, lines.connections.get(di), SystemError::Connection { connection: shown.clone(), message });
         let find = |element: &str, connector: &str, role: &str| -> Result<(usize, VarInfo), SystemError> {
             let ci = ssd
                 .components
