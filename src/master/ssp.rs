@@ -231,7 +231,38 @@ impl Node {
 
 fn line_of(text: &str, pos: u64) -> usize {
     let end = (pos as usize).min(text.len());
-    text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+    let key = (text.as_ptr() as usize, text.len());
+    let indexed = LINE_INDEX.with(|c| {
+        c.borrow().as_ref().filter(|(p, l, _)| (*p, *l) == key).map(|(_, _, nl)| nl.partition_point(|&o| o < end) + 1)
+    });
+    indexed.unwrap_or_else(|| text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1)
+}
+
+thread_local! {
+    /// The newline offsets of the SSD text being parsed (pointer, length,
+    /// offsets), set by [`LineIndex`] for the duration of one parse: counting
+    /// from the start for every element was quadratic, a minute for the SSD
+    /// of a 1024-DG system.
+    static LINE_INDEX: std::cell::RefCell<Option<(usize, usize, Vec<usize>)>> = const { std::cell::RefCell::new(None) };
+}
+
+/// While alive, [`line_of`] answers for `text` by binary search; the
+/// previous index comes back when it is dropped, so no index outlives its
+/// text.
+struct LineIndex(Option<(usize, usize, Vec<usize>)>);
+
+impl LineIndex {
+    fn new(text: &str) -> LineIndex {
+        let nl: Vec<usize> = text.bytes().enumerate().filter(|&(_, b)| b == b'\n').map(|(i, _)| i).collect();
+        LineIndex(LINE_INDEX.with(|c| c.replace(Some((text.as_ptr() as usize, text.len(), nl)))))
+    }
+}
+
+impl Drop for LineIndex {
+    fn drop(&mut self) {
+        let prev = self.0.take();
+        LINE_INDEX.with(|c| *c.borrow_mut() = prev);
+    }
 }
 
 fn parse_tree(text: &str, file: &str) -> Result<Node, SspError> {
@@ -448,6 +479,7 @@ pub fn parse_ssd(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, S
 
 /// [`parse_ssd`], with where each element is.
 pub fn parse_ssd_located(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, String>) -> Result<(Ssd, SsdLines), SspError> {
+    let _lines = LineIndex::new(text);
     let mut lines = SsdLines { file: file.to_string(), ..Default::default() };
     let root = parse_tree(text, file)?;
     let at = |node: &Node, message: String| SspError { file: file.to_string(), message: format!("line {}: {message}", line_of(text, node.pos)) };
