@@ -253,7 +253,7 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
     let base = Scenario::built_in("case3-load-steps").ok_or_else(|| anyhow!("case3-load-steps is not built in"))?;
     let stop = 80.0;
     let mut t = String::new();
-    writeln!(t, "### 2. Real-time factor, the paper's case 3 (80 simulated seconds)\n")?;
+    writeln!(t, "### 2. Real-time factor, the paper's case 3 (80 simulated seconds; best of two runs)\n")?;
     writeln!(t, "Machine: {}\n", machine())?;
     writeln!(t, "| fidelity | macro step | plant RK4 substep | output | wall (s) | real-time factor | in fmi2DoStep (s) | master (us/step) | DG1,2 P 45-50 s (kW) | DG3,4 P 45-50 s (kW) | max abs(omega - 314) 10-80 s (rad/s) | first alarm (s) |")?;
     writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|---|")?;
@@ -284,7 +284,12 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
                     fmu_logging: false,
                     ..Default::default()
                 };
-                let r = run_mgfmu(&ssp, &sc, opts)?;
+                // Best of two: the machine is shared.
+                let mut r = run_mgfmu(&ssp, &sc, opts.clone())?;
+                let again = run_mgfmu(&ssp, &sc, opts)?;
+                if again.wall < r.wall {
+                    r = again;
+                }
                 let rec = &r.recorder;
                 let p12 = (window_mean(rec, "plant.dg[1].P", 45.0, 50.0) + window_mean(rec, "plant.dg[2].P", 45.0, 50.0)) / 2e3;
                 let p34 = (window_mean(rec, "plant.dg[3].P", 45.0, 50.0) + window_mean(rec, "plant.dg[4].P", 45.0, 50.0)) / 2e3;
@@ -440,19 +445,24 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
 pub fn table_sweep(fmus: &Path, system: &System) -> Result<String> {
     let ssp = fmus.join(format!("{}.ssp", system.name));
     let file = sweep::SweepFile::from_toml(
-        "stop = 20.0\nstep = 0.01\n[parameters]\nbeta = [1.0, 2.0]\nkind = [\"bias\", \"ramp\", \"lti\", \"noise\"]\nmagnitude = [1.0, 3.0]\nlink = [\"4->1\", \"1->2\"]\nonset = [5.0]\n",
+        "stop = 20.0\nstep = 0.01\n[parameters]\nbeta = [1.0, 2.0]\nkind = [\"bias\", \"ramp\", \"lti\", \"noise\"]\nmagnitude = [1.0, 3.0]\nlink = [\"4->1\", \"1->2\"]\nonset = [5.0, 10.0]\n",
         "bench",
     )?;
     let specs = file.runs();
     let mut t = String::new();
     writeln!(t, "### 4. Sweep throughput (`mgfmu sweep`, {} runs of 20 simulated s at h = 10 ms, reference system)\n", specs.len())?;
     writeln!(t, "Machine: {}\n", machine())?;
+    writeln!(t, "Each worker thread loads (unpacks, dlopens) the system once, then runs its share; wall time includes that. Best of two sweeps per thread count.\n")?;
     writeln!(t, "| threads | wall (s) | runs/s | speed-up | failed runs |")?;
     writeln!(t, "|---|---|---|---|---|")?;
     let mut one = None;
     for threads in [1usize, 2] {
-        let mut sink = Vec::new();
-        let o = sweep::run_sweep(&ssp, &file, &specs, threads, &mut sink, false)?;
+        // Best of two: the machine is shared.
+        let mut o = sweep::run_sweep(&ssp, &file, &specs, threads, &mut Vec::new(), false)?;
+        let again = sweep::run_sweep(&ssp, &file, &specs, threads, &mut Vec::new(), false)?;
+        if again.wall_s < o.wall_s {
+            o = again;
+        }
         let rate = o.runs as f64 / o.wall_s;
         let base = *one.get_or_insert(rate);
         writeln!(t, "| {threads} | {:.2} | {rate:.1} | **{:.2}x** | {} |", o.wall_s, rate / base, o.failed)?;
