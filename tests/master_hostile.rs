@@ -319,3 +319,25 @@ fn missing_and_foreign_binaries_guid_and_fmi_version() {
         refused(&w, &w.folder_system(Some(fmu), None), &[], &["component `attack`", &format!("fmiVersion=\"{v}\""), "not an FMI 2.0 FMU"]);
     }
 }
+
+/// The checker unpacks with the same code: it reports the same entries
+/// and refuses the same DTD (as findings, with a non-zero exit code).
+#[test]
+fn the_checker_refuses_the_same_archives() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("climb.fmu", attack_fmu_edited(|e| e.push(("../../evil.txt".into(), b"x".to_vec()))), "contains a `..` component"),
+        ("laughs.fmu", attack_fmu_edited(|e| edit_md(e, |x| with_laughs(x, "description"))), "entity bomb"),
+    ];
+    for (name, bytes, expect) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).unwrap();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_mgfmu")).arg("check").arg(&p).env("TMPDIR", dir.path()).output().unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.code().is_some_and(|c| c >= 1), "{name}: {text}");
+        assert!(text.contains(expect), "{name}: {text}");
+    }
+    assert!(!dir.path().parent().unwrap().join("evil.txt").exists());
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().map(|e| e.file_name()).collect();
+    assert_eq!(left.len(), 2, "the checker left files in TMPDIR: {left:?}");
+}
