@@ -61,6 +61,17 @@ pub fn peak_memory_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
+/// CPU time (user + system, all threads) of this process so far, in
+/// seconds, from /proc/self/stat (clock ticks of 1/100 s).
+pub fn cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which is in parentheses).
+    let rest = &s[s.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let (utime, stime): (f64, f64) = (f.get(11)?.parse().ok()?, f.get(12)?.parse().ok()?);
+    Some((utime + stime) / 100.0)
+}
+
 fn python(opts: &BenchOptions) -> PathBuf {
     if let Some(p) = &opts.python {
         return p.clone();
@@ -452,20 +463,26 @@ pub fn table_sweep(fmus: &Path, system: &System) -> Result<String> {
     let mut t = String::new();
     writeln!(t, "### 4. Sweep throughput (`mgfmu sweep`, {} runs of 20 simulated s at h = 10 ms, reference system)\n", specs.len())?;
     writeln!(t, "Machine: {}\n", machine())?;
-    writeln!(t, "Each worker thread loads (unpacks, dlopens) the system once, then runs its share; wall time includes that. Best of two sweeps per thread count.\n")?;
-    writeln!(t, "| threads | wall (s) | runs/s | speed-up | failed runs |")?;
-    writeln!(t, "|---|---|---|---|---|")?;
+    writeln!(t, "Each worker thread loads (unpacks, dlopens) the system once, then runs its share; wall time includes that. Best of three sweeps per thread count.\n")?;
+    writeln!(t, "| threads | wall (s) | runs/s | speed-up | cores obtained (CPU s / wall s) | failed runs |")?;
+    writeln!(t, "|---|---|---|---|---|---|")?;
     let mut one = None;
     for threads in [1usize, 2] {
-        // Best of two: the machine is shared.
-        let mut o = sweep::run_sweep(&ssp, &file, &specs, threads, &mut Vec::new(), false)?;
-        let again = sweep::run_sweep(&ssp, &file, &specs, threads, &mut Vec::new(), false)?;
-        if again.wall_s < o.wall_s {
-            o = again;
+        // Best of three: the machine is shared; the cores column says how
+        // much of it the sweep got.
+        let mut best: Option<(sweep::SweepOutcome, f64)> = None;
+        for _ in 0..3 {
+            let cpu0 = cpu_seconds().unwrap_or(f64::NAN);
+            let o = sweep::run_sweep(&ssp, &file, &specs, threads, &mut Vec::new(), false)?;
+            let cores = (cpu_seconds().unwrap_or(f64::NAN) - cpu0) / o.wall_s;
+            if best.as_ref().is_none_or(|(b, _)| o.wall_s < b.wall_s) {
+                best = Some((o, cores));
+            }
         }
+        let (o, cores) = best.expect("three sweeps");
         let rate = o.runs as f64 / o.wall_s;
         let base = *one.get_or_insert(rate);
-        writeln!(t, "| {threads} | {:.2} | {rate:.1} | **{:.2}x** | {} |", o.wall_s, rate / base, o.failed)?;
+        writeln!(t, "| {threads} | {:.2} | {rate:.1} | **{:.2}x** | {cores:.2} | {} |", o.wall_s, rate / base, o.failed)?;
     }
     Ok(t)
 }
