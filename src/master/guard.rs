@@ -127,7 +127,17 @@ pub fn register_instance(name: &str) -> usize {
 /// Before an fmi2 call: which instance, which call, at which time.
 #[inline]
 pub fn note_call(instance: usize, call: &str, time: f64) {
-    let c = CALLS.iter().position(|&k| k == call).unwrap_or(CALLS.len() - 1);
+    // A match (length, then bytes) rather than a search: this runs before every call.
+    let c = match call {
+        "fmi2DoStep" => 4,
+        "fmi2GetReal" => 6,
+        "fmi2SetReal" => 7,
+        "fmi2GetInteger" => 8,
+        "fmi2SetInteger" => 9,
+        "fmi2GetBoolean" => 10,
+        "fmi2SetBoolean" => 11,
+        other => CALLS.iter().position(|&k| k == other).unwrap_or(CALLS.len() - 1),
+    };
     INSTANCE.store(instance, Ordering::Relaxed);
     CALL.store(c, Ordering::Relaxed);
     TIME.store(time.to_bits(), Ordering::Relaxed);
@@ -490,7 +500,11 @@ mod tests {
         assert_eq!(r.names, ["plant", "crasher"]);
         assert_eq!(r.csv.as_deref(), Some(Path::new("/x/results.csv")));
         assert_eq!(r.last, Some(("crash".into(), 6, 1, 4, true, 0.25)));
-        assert_eq!(CALLS[4], "fmi2DoStep");
+        for (i, c) in CALLS.iter().enumerate().take(CALLS.len() - 1) {
+            note_call(0, c, 0.0);
+            assert_eq!(CALL.load(Ordering::Relaxed), i, "{c}");
+        }
+        note_return();
     }
 
     #[test]
