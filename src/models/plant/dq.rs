@@ -55,6 +55,37 @@ pub struct Dq {
     v_src: Vec<C64>,
     p_inst: Vec<f64>,
     rk: Rk4,
+    /// Reciprocals of the inductances and capacitances, so an evaluation of
+    /// f multiplies instead of dividing (some 50 divisions per evaluation on
+    /// the reference system). Derived from the network: rebuilt when empty.
+    #[serde(skip)]
+    coef: Coef,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Coef {
+    inv_lf: f64,
+    inv_cf: f64,
+    /// (1/L, R/L) of the DG feeders, lines, loads.
+    dg: Vec<(f64, f64)>,
+    line: Vec<(f64, f64)>,
+    load: Vec<(f64, f64)>,
+}
+
+impl Coef {
+    fn of(net: &Network) -> Coef {
+        Coef {
+            inv_lf: 1.0 / net.inv.lf,
+            inv_cf: 1.0 / net.inv.cf,
+            dg: net.dg.iter().map(|d| (1.0 / d.l, d.r / d.l)).collect(),
+            line: net.line.iter().map(|l| (1.0 / l.l, l.r / l.l)).collect(),
+            load: net.load.iter().map(|l| (1.0 / l.l, l.r / l.l)).collect(),
+        }
+    }
+
+    fn fits(&self, net: &Network) -> bool {
+        self.dg.len() == net.dg.len() && self.line.len() == net.line.len() && self.load.len() == net.load.len() && self.inv_lf != 0.0
+    }
 }
 
 fn rot(v: C64, theta: f64) -> C64 {
@@ -108,6 +139,7 @@ impl Dq {
             v_src: vec![C64::ZERO; n],
             p_inst: vec![0.0; n],
             rk: Rk4::default(),
+            coef: Coef::of(net),
         })
     }
 
@@ -136,6 +168,7 @@ impl Dq {
     /// dx = f(x); leaves the bus voltages in `rhs` and the DG powers in `p_inst`.
     #[allow(clippy::too_many_arguments)]
     fn rhs(
+        c: &Coef,
         m: &Ldl,
         rhs: &mut [C64],
         work: &mut Vec<C64>,
@@ -179,28 +212,28 @@ impl Dq {
             db[PHI_Q] = voq_ref - voq;
             db[GAM_D] = ild_ref - ild;
             db[GAM_Q] = ilq_ref - ilq;
-            db[IL_D] = (-inv.rlf * ild + vid - vod) / inv.lf + w * ilq;
-            db[IL_Q] = (-inv.rlf * ilq + viq - voq) / inv.lf - w * ild;
-            db[VO_D] = w * voq + (ild - iod) / inv.cf;
-            db[VO_Q] = -w * vod + (ilq - ioq) / inv.cf;
+            db[IL_D] = (-inv.rlf * ild + vid - vod) * c.inv_lf + w * ilq;
+            db[IL_Q] = (-inv.rlf * ilq + viq - voq) * c.inv_lf - w * ild;
+            db[VO_D] = w * voq + (ild - iod) * c.inv_cf;
+            db[VO_Q] = -w * vod + (ilq - ioq) * c.inv_cf;
             v_src[i] = C64::new(vod, voq) * C64::new(cos_d, sin_d);
             p_inst[i] = p;
         }
         // Bus voltages from d/dt(KCL) = 0.
         rhs.iter_mut().for_each(|v| *v = C64::ZERO);
         let jw = C64::new(0.0, w_com);
-        for (i, d) in net.dg.iter().enumerate() {
-            let f = (C64::new(d.r / d.l, w_com)) * cur(i) - v_src[i].scale(1.0 / d.l);
+        for (i, (d, &(inv_l, r_l))) in net.dg.iter().zip(&c.dg).enumerate() {
+            let f = (C64::new(r_l, w_com)) * cur(i) - v_src[i].scale(inv_l);
             rhs[d.bus] -= f;
         }
         let nl = net.line.len();
-        for (k, l) in net.line.iter().enumerate() {
-            let f = (C64::new(l.r / l.l, 0.0) + jw) * cur(n + k);
+        for (k, (l, &(_, r_l))) in net.line.iter().zip(&c.line).enumerate() {
+            let f = (C64::new(r_l, 0.0) + jw) * cur(n + k);
             rhs[l.from] += f;
             rhs[l.to] -= f;
         }
-        for (k, l) in net.load.iter().enumerate() {
-            rhs[l.bus] += (C64::new(l.r / l.l, 0.0) + jw) * cur(n + nl + k);
+        for (k, (l, &(_, r_l))) in net.load.iter().zip(&c.load).enumerate() {
+            rhs[l.bus] += (C64::new(r_l, 0.0) + jw) * cur(n + nl + k);
         }
         m.solve(rhs, work);
         let v = &*rhs;
@@ -208,22 +241,25 @@ impl Dq {
             dx[off + 2 * k] = c.re;
             dx[off + 2 * k + 1] = c.im;
         };
-        for (i, d) in net.dg.iter().enumerate() {
-            put(i, (v_src[i] - v[d.bus]).scale(1.0 / d.l) - C64::new(d.r / d.l, w_com) * cur(i));
+        for (i, (d, &(inv_l, r_l))) in net.dg.iter().zip(&c.dg).enumerate() {
+            put(i, (v_src[i] - v[d.bus]).scale(inv_l) - C64::new(r_l, w_com) * cur(i));
         }
-        for (k, l) in net.line.iter().enumerate() {
-            put(n + k, (v[l.from] - v[l.to]).scale(1.0 / l.l) - C64::new(l.r / l.l, w_com) * cur(n + k));
+        for (k, (l, &(inv_l, r_l))) in net.line.iter().zip(&c.line).enumerate() {
+            put(n + k, (v[l.from] - v[l.to]).scale(inv_l) - C64::new(r_l, w_com) * cur(n + k));
         }
-        for ((k, l), &s) in net.load.iter().enumerate().zip(inp.scale) {
-            put(n + nl + k, v[l.bus].scale(s / l.l) - C64::new(l.r / l.l, w_com) * cur(n + nl + k));
+        for ((k, (l, &(inv_l, r_l))), &s) in net.load.iter().zip(&c.load).enumerate().zip(inp.scale) {
+            put(n + nl + k, v[l.bus].scale(s * inv_l) - C64::new(r_l, w_com) * cur(n + nl + k));
         }
     }
 
     pub fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: f64) -> Result<(), ModelError> {
         Self::factor_m(&mut self.m, &self.stamps, &mut self.m_scale, net, inp.scale)?;
-        let (m, rhs, work, v_src, p_inst) = (&self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst);
+        if !self.coef.fits(net) {
+            self.coef = Coef::of(net);
+        }
+        let (c, m, rhs, work, v_src, p_inst) = (&self.coef, &self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst);
         self.rk.advance(&mut self.x, h, substeps(h, h_max), |x, dx| {
-            Self::rhs(m, rhs, work, v_src, p_inst, net, inp, x, dx);
+            Self::rhs(c, m, rhs, work, v_src, p_inst, net, inp, x, dx);
             Ok(())
         })
     }
@@ -231,8 +267,11 @@ impl Dq {
     /// The derivative at the current state (for tests of the rest point).
     pub fn derivative(&mut self, net: &Network, inp: &Inputs<'_>) -> Result<Vec<f64>, ModelError> {
         Self::factor_m(&mut self.m, &self.stamps, &mut self.m_scale, net, inp.scale)?;
+        if !self.coef.fits(net) {
+            self.coef = Coef::of(net);
+        }
         let mut dx = vec![0.0; self.x.len()];
-        Self::rhs(&self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst, net, inp, &self.x, &mut dx);
+        Self::rhs(&self.coef, &self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst, net, inp, &self.x, &mut dx);
         Ok(dx)
     }
 
