@@ -29,4 +29,8 @@ valgrind --tool=callgrind --trace-children=yes --callgrind-out-file="$work/cg.%p
 # The largest profile is the child that ran the co-simulation.
 profile=$(ls -S "$work"/cg.* | head -1)
 echo "case 3, $fidelity, ${stop} s at h = ${step} s: top functions by instructions (self)"
-callgrind_annotate --inclusive=no "$profile" 2> /dev/null | sed -n '/^Ir/,$p' | sed -n '3,28p' | cut -c1-160
+# Library names are dropped: the three FMUs are copies of one library, and
+# callgrind files a function under the first copy that loaded it.
+echo "(startup included: unpacking the FMUs is the zlib and refuse_dtd lines; the CSV rows are the float formatting)"
+callgrind_annotate --inclusive=no "$profile" 2> /dev/null | sed -n '/^Ir/,$p' | sed -n '3,28p' \
+    | sed -E 's/ \[[^]]*\]$//; s/\?\?\?://' | cut -c1-150

@@ -210,19 +210,39 @@ pub fn table_overhead(opts: &BenchOptions, fmus: &Path, system: &System) -> Resu
         let master = (ours.wall - ours.in_do_step) / ours.steps as f64;
         let label = if n_fmu == 3 { format!("reference system (3 FMUs, {n_conn} connections)") } else { label.to_string() };
         writeln!(t, "| {label} | mgfmu | {} | {:.2} | {:.2} | **{:.3}** | |", ours.steps, do_step * 1e6, master * 1e6, master * 1e6 / n_fmu as f64)?;
-        for (tool, stop, tries) in [("libcosim", stop, 3), ("fmpy", fmpy_stop, 2)] {
-            let mut result = peer(opts, tool, ssp, stop, step);
-            for _ in 1..tries {
-                if let (Ok(a), Ok(b)) = (&result, peer(opts, tool, ssp, stop, step)) {
-                    if b.0 < a.0 {
-                        result = Ok(b);
+        for (tool, stop, tries, busy) in [("libcosim", stop, 3, false), ("libcosim", stop, 3, true), ("fmpy", fmpy_stop, 2, false)] {
+            // libcosim steps the FMUs on worker threads; on this VM an idle
+            // core wakes slowly, which costs it tens of us per step. The
+            // second libcosim row keeps one core busy with a spinning thread
+            // of ours, its best case.
+            let spin = std::sync::atomic::AtomicBool::new(busy);
+            let result = std::thread::scope(|scope| {
+                if busy {
+                    scope.spawn(|| {
+                        while spin.load(std::sync::atomic::Ordering::Relaxed) {
+                            std::hint::spin_loop();
+                        }
+                    });
+                }
+                let mut result = peer(opts, tool, ssp, stop, step);
+                for _ in 1..tries {
+                    if let (Ok(a), Ok(b)) = (&result, peer(opts, tool, ssp, stop, step)) {
+                        if b.0 < a.0 {
+                            result = Ok(b);
+                        }
                     }
                 }
-            }
+                spin.store(false, std::sync::atomic::Ordering::Relaxed);
+                result
+            });
             match result {
                 Ok((wall, steps, version)) => {
                     let m = (wall / steps as f64 - do_step).max(0.0);
-                    let name = if tool == "fmpy" { format!("FMPy {version} simulate_ssp") } else { format!("libcosim (libcosimpy {version})") };
+                    let name = match (tool, busy) {
+                        ("fmpy", _) => format!("FMPy {version} simulate_ssp"),
+                        (_, false) => format!("libcosim (libcosimpy {version})"),
+                        (_, true) => format!("libcosim (libcosimpy {version}), other core kept busy"),
+                    };
                     writeln!(
                         t,
                         "| | {name} | {steps} | {:.2} (mgfmu's) | {:.2} | {:.3} | {:.0}x |",
@@ -236,7 +256,7 @@ pub fn table_overhead(opts: &BenchOptions, fmus: &Path, system: &System) -> Resu
             }
         }
     }
-    writeln!(t, "\nmgfmu's master time includes the fmi2Get/SetReal calls' own cost inside the FMUs and the two clock reads around every fmi2DoStep. FMPy runs to the stop time shown in its steps column and to a fifth of it; the difference removes its unpacking and instantiation. Best of three runs for mgfmu and libcosim, of two for FMPy (the machine is shared).")?;
+    writeln!(t, "\nmgfmu's master time includes the fmi2Get/SetReal calls' own cost inside the FMUs and the two clock reads around every fmi2DoStep. FMPy runs to the stop time shown in its steps column and to a fifth of it; the difference removes its unpacking and instantiation. Best of three runs for mgfmu and libcosim, of two for FMPy (the machine is shared). libcosim hands each step to worker threads: with the second core idle, waking it costs tens of us per step on this VM; 'other core kept busy' runs a spinning thread beside it, libcosim's best case and the one the ratios of docs/performance.md's goals use.")?;
     Ok(t)
 }
 
@@ -271,7 +291,8 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
     let csv = fmus.join("case3.csv");
     // (fidelity, code, macro step, plant substep parameter and value); None:
     // the plant's default substep (1 ms phasor, 0.05 ms dq).
-    let configs: [(&str, i64, f64, Option<(&str, f64)>); 5] = [
+    type Config<'a> = (&'a str, i64, f64, Option<(&'a str, f64)>);
+    let configs: [Config; 5] = [
         ("phasor", 1, 1e-3, None),
         ("phasor", 1, 1e-2, Some(("plant.solver.h_max_phasor", 1e-2))),
         ("averaged dq", 2, 1e-3, None),

@@ -183,7 +183,7 @@ impl SweepFile {
     pub fn from_toml(text: &str, origin: &str) -> Result<SweepFile, SweepError> {
         let f: SweepFile = toml::from_str(text).map_err(|e| SweepError::File { path: origin.into(), message: e.to_string() })?;
         let bad = |m: String| SweepError::File { path: origin.into(), message: m };
-        if !(f.stop > 0.0 && f.stop.is_finite()) || !(f.step > 0.0 && f.step <= f.stop) {
+        if !(f.stop > 0.0 && f.stop.is_finite() && f.step > 0.0 && f.step <= f.stop) {
             return Err(bad(format!("stop = {} and step = {} must satisfy 0 < step <= stop", f.stop, f.step)));
         }
         if f.signal != "omega" && f.signal != "mP_P" {
