@@ -7,7 +7,7 @@
 //! ```toml
 //! [[paper]]
 //! label = "common frequency under the frequency attack"
-//! metric = "mean"               # mean | settling_time | first_above | alarms
+//! metric = "mean"               # mean | settling_time | first_above | max_deviation | alarms
 //! signals = "plant.dg[*].omega" # globs over the CSV columns, space-separated
 //! window = [25.0, 30.0]         # s
 //! paper = 295.0                 # number, or text
@@ -22,6 +22,8 @@
 //!   target is `target`, or each signal's own mean over `reference_window`.
 //! * `first_above`: the time from `window[0]` to the first row where any
 //!   matching signal (minus `minus`, in absolute value) exceeds `threshold`.
+//! * `max_deviation`: the largest |signal - target| (target default 0) over
+//!   the matching signals and rows, times `scale`.
 //! * `alarms`: the matching signals that exceed `threshold` (default 0.5)
 //!   anywhere in the window, as text ("none" if none).
 
@@ -34,6 +36,7 @@ pub enum Metric {
     Mean,
     SettlingTime,
     FirstAbove,
+    MaxDeviation,
     Alarms,
 }
 
@@ -168,6 +171,15 @@ pub fn measure(check: &PaperCheck, rec: &Recorder) -> Result<Value, String> {
                 None => Value::Text("never".into()),
             }
         }
+        Metric::MaxDeviation => {
+            let target = check.target.unwrap_or(0.0);
+            let worst = rows
+                .iter()
+                .flat_map(|&i| signals.iter().map(move |(_, s)| (s, i)))
+                .map(|(s, i)| (scale * (value(s, i) - target)).abs())
+                .fold(0.0, f64::max);
+            Value::Number(worst)
+        }
         Metric::Alarms => {
             let th = check.threshold.unwrap_or(0.5);
             let names: Vec<&str> =
@@ -277,6 +289,12 @@ mod tests {
         assert_eq!(measure(&c, &r).unwrap(), Value::Text("c.alarm[1,4]".into()));
         c.window = [0.0, 1.5];
         assert_eq!(measure(&c, &r).unwrap(), Value::Text("none".into()));
+        // dg[1] falls from 314 to 300 and dg[2] from 316 to 302: 14 below 314.
+        let mut c = check(Metric::MaxDeviation, [0.0, 10.0]);
+        c.target = Some(314.0);
+        assert_eq!(measure(&c, &r).unwrap(), Value::Number(14.0));
+        c.window = [6.0, 10.0];
+        assert_eq!(measure(&c, &r).unwrap(), Value::Number(2.0));
         let e = measure(&check(Metric::Mean, [20.0, 30.0]), &r).unwrap_err();
         assert!(e.contains("no rows"), "{e}");
     }
