@@ -708,6 +708,29 @@ pub fn summarize(results: &[RunResult], config: &Config) -> Summary {
     s
 }
 
+/// (detected, total) over a set of runs.
+trait CountDetected {
+    fn count_detected(self) -> (usize, usize);
+}
+
+impl<'a, I: Iterator<Item = &'a &'a RunResult>> CountDetected for I {
+    fn count_detected(self) -> (usize, usize) {
+        self.fold((0, 0), |(d, n), r| (d + r.t_detect.is_some() as usize, n + 1))
+    }
+}
+
+/// The cells of one rate-table row: one per kind, then all kinds together.
+fn push_rate_cells(out: &mut String, kinds: &[AttackKind], detected_of: impl Fn(AttackKind) -> (usize, usize)) {
+    let (mut da, mut na) = (0, 0);
+    for &k in kinds {
+        let (d, n) = detected_of(k);
+        da += d;
+        na += n;
+        out.push_str(&format!("{} | ", fmt_rate(d, n)));
+    }
+    out.push_str(&format!("{} |\n", fmt_rate(da, na)));
+}
+
 fn fmt_rate(det: usize, n: usize) -> String {
     if n == 0 {
         "".into()
@@ -765,15 +788,9 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
     out.push('\n');
     for b in 0..BINS.len() - 1 {
         out.push_str(&format!("| {} | ", bin_label(b)));
-        let (mut da, mut na) = (0, 0);
-        for k in &mk {
-            let rs: Vec<&&RunResult> = sigma.iter().filter(|r| r.spec.attack.as_ref().is_some_and(|a| a.kind == *k && bin_of(a.ratio) == Some(b))).collect();
-            let d = rs.iter().filter(|r| r.t_detect.is_some()).count();
-            da += d;
-            na += rs.len();
-            out.push_str(&format!("{} | ", fmt_rate(d, rs.len())));
-        }
-        out.push_str(&format!("{} |\n", fmt_rate(da, na)));
+        push_rate_cells(&mut out, &mk, |k| {
+            sigma.iter().filter(|r| r.spec.attack.as_ref().is_some_and(|a| a.kind == k && bin_of(a.ratio) == Some(b))).count_detected()
+        });
     }
     out.push('\n');
 
@@ -792,9 +809,8 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
             Some(b) => bin_label(b),
         };
         out.push_str(&format!("| {label} | "));
-        let (mut da, mut na) = (0, 0);
-        for k in AttackKind::ALL {
-            let rs: Vec<&&RunResult> = sigma
+        push_rate_cells(&mut out, &AttackKind::ALL, |k| {
+            sigma
                 .iter()
                 .filter(|r| {
                     r.spec.attack.as_ref().is_some_and(|a| a.kind == k)
@@ -803,13 +819,8 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
                             Some(b) => bin_of(r.sustained_corruption / th) == Some(b) || (b == BINS.len() - 2 && r.sustained_corruption / th > BINS[b + 1]),
                         }
                 })
-                .collect();
-            let d = rs.iter().filter(|r| r.t_detect.is_some()).count();
-            da += d;
-            na += rs.len();
-            out.push_str(&format!("{} | ", fmt_rate(d, rs.len())));
-        }
-        out.push_str(&format!("{} |\n", fmt_rate(da, na)));
+                .count_detected()
+        });
     }
     out.push('\n');
 
