@@ -357,7 +357,6 @@ impl Plant {
         )
         .output()
         .unit("W"))?;
-        drop(add);
         let plant = Plant {
             net: base.clone(),
             base,

@@ -250,13 +250,8 @@ fn jacobian(pb: &mut Problem<'_>, x: &[f64], r0: &[f64]) -> Result<DMatrix<f64>,
     let mut xp = x.to_vec();
     let mut rp = vec![0.0; dim];
     for k in 0..dim {
-        let h = if k < n - 1 {
-            1e-7
-        } else if k < 2 * n - 1 {
-            1e-6 * x[k].abs().max(1.0)
-        } else {
-            1e-6 * x[k].abs().max(1.0)
-        };
+        // Angles (the first n - 1 unknowns) in rad; the rest scale with their size.
+        let h = if k < n - 1 { 1e-7 } else { 1e-6 * x[k].abs().max(1.0) };
         xp[k] = x[k] + h;
         pb.residual(&xp, &mut rp)?;
         xp[k] = x[k];
