@@ -537,30 +537,26 @@ pub fn run_one(system: &System, config: &Config, spec: &RunSpec) -> Result<RunRe
             }
             alarm[l] = a;
         }
+        // The corruption the attacked link carries: its peak, and the
+        // largest value held for a whole dwell.
+        let mut observe = |d: f64| {
+            peak = peak.max(d);
+            window.push_back(d);
+            if window.len() > dwell_steps {
+                window.pop_front();
+            }
+            if window.len() == dwell_steps {
+                sustained = sustained.max(window.iter().cloned().fold(f64::INFINITY, f64::min));
+            }
+        };
         if let (Some(vr), Some(o)) = (delta_vr, onset) {
             if t1 >= o {
-                let d = attack.v.get(vr).abs();
-                peak = peak.max(d);
-                window.push_back(d);
-                if window.len() > dwell_steps {
-                    window.pop_front();
-                }
-                if window.len() == dwell_steps {
-                    sustained = sustained.max(window.iter().cloned().fold(f64::INFINITY, f64::min));
-                }
+                observe(attack.v.get(vr).abs());
             }
         }
         if let Some((_, a)) = &harness_attack {
             if t1 >= a.onset {
-                let d = corruption(a, t1).abs();
-                peak = peak.max(d);
-                window.push_back(d);
-                if window.len() > dwell_steps {
-                    window.pop_front();
-                }
-                if window.len() == dwell_steps {
-                    sustained = sustained.max(window.iter().cloned().fold(f64::INFINITY, f64::min));
-                }
+                observe(corruption(a, t1).abs());
             }
         }
         if t1 >= config.horizon - 5.0 {
