@@ -1,0 +1,307 @@
+//! The `modelDescription.xml` of a model and the GUID that ties it to the
+//! binary, both derived from the variable table.
+//!
+//! The XML states the co-simulation capabilities the export layer really
+//! has: variable communication step size, FMU state get/set and
+//! serialization; no input interpolation, no output derivatives, no
+//! directional derivatives, no asynchronous stepping.
+
+use crate::model::ModelInfo;
+use crate::table::{Variable, VariableTable};
+use crate::values::Start;
+use mgfmu_fmi2::md::{self, ModelDescription, NamingConvention, ScalarVariable, Unknown, Unknowns};
+use mgfmu_fmi2::{variables, BaseType, Causality};
+use serde::Serialize;
+
+/// The log categories the export layer understands (`fmi2SetDebugLogging`).
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logStatusWarning", "Warnings from the model (fmi2Warning)"),
+    ("logStatusError", "Errors: rejected calls and failed steps (fmi2Error)"),
+    ("logStatusFatal", "Fatal errors (fmi2Fatal)"),
+    ("logEvents", "Model events: attack onsets, alarms, link isolation"),
+    ("logCalls", "Every fmi2 function call with its arguments"),
+    ("logAll", "Everything above"),
+];
+
+pub const GENERATION_TOOL: &str = concat!("mgfmu ", env!("CARGO_PKG_VERSION"));
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// The GUID of a model: a hash of its kind, identifier and complete
+/// variable table (names, types, causalities, starts, units, bounds), so an
+/// FMU whose resources were edited or whose XML belongs to another build is
+/// refused at `fmi2Instantiate`.
+pub fn guid(info: &ModelInfo, table: &VariableTable) -> String {
+    let mut bytes = Vec::new();
+    bytes.extend_from_slice(info.kind.as_bytes());
+    bytes.push(0);
+    bytes.extend_from_slice(info.model_identifier.as_bytes());
+    bytes.push(0);
+    // serde_json writes f64 in the shortest round-trip form: deterministic.
+    let hashed = Hashed { vars: table.iter().map(HashedVariable::from).collect() };
+    bytes.extend_from_slice(serde_json::to_string(&hashed).unwrap_or_default().as_bytes());
+    let a = fnv1a64(&bytes, 0xcbf2_9ce4_8422_2325);
+    let b = fnv1a64(&bytes, 0x6c62_272e_07bb_0142);
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
+}
+
+/// The hashed form of a variable table. Its shape is fixed (it is what every
+/// GUID mgfmu has written is a hash of): starts as numbers, enums by name.
+#[derive(Serialize)]
+struct Hashed<'a> {
+    vars: Vec<HashedVariable<'a>>,
+}
+
+#[derive(Serialize)]
+struct HashedVariable<'a> {
+    name: &'a str,
+    vr: u32,
+    ty: &'static str,
+    causality: &'static str,
+    variability: &'static str,
+    initial: Option<&'static str>,
+    initial_explicit: bool,
+    start: Option<f64>,
+    unit: Option<&'a str>,
+    description: &'a str,
+    min: Option<f64>,
+    max: Option<f64>,
+}
+
+fn pascal(s: &str) -> &'static str {
+    match s {
+        "parameter" => "Parameter",
+        "calculatedParameter" => "CalculatedParameter",
+        "input" => "Input",
+        "output" => "Output",
+        "local" => "Local",
+        "independent" => "Independent",
+        "constant" => "Constant",
+        "fixed" => "Fixed",
+        "tunable" => "Tunable",
+        "discrete" => "Discrete",
+        "continuous" => "Continuous",
+        "exact" => "Exact",
+        "approx" => "Approx",
+        "calculated" => "Calculated",
+        _ => "?",
+    }
+}
+
+impl<'a> From<&'a Variable> for HashedVariable<'a> {
+    fn from(v: &'a Variable) -> Self {
+        HashedVariable {
+            name: &v.name,
+            vr: v.vr,
+            ty: v.ty.name(),
+            causality: pascal(v.causality.xml_name()),
+            variability: pascal(v.variability.xml_name()),
+            initial: v.initial.map(|i| pascal(i.xml_name())),
+            initial_explicit: v.initial_explicit,
+            start: v.start.as_ref().and_then(Start::as_f64),
+            unit: v.unit.as_deref(),
+            description: &v.description,
+            min: v.min,
+            max: v.max,
+        }
+    }
+}
+
+fn fnv1a64(bytes: &[u8], seed: u64) -> u64 {
+    bytes.iter().fold(seed, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
+}
+
+/// SI base-unit exponents (kg, m, s, A, K, mol, cd, rad) of the units our
+/// models use; any other unit is declared without a BaseUnit.
+fn base_unit(unit: &str) -> Option<[i32; 8]> {
+    Some(match unit {
+        "s" => [0, 0, 1, 0, 0, 0, 0, 0],
+        "Hz" | "1/s" => [0, 0, -1, 0, 0, 0, 0, 0],
+        "rad" => [0, 0, 0, 0, 0, 0, 0, 1],
+        "rad/s" => [0, 0, -1, 0, 0, 0, 0, 1],
+        "rad/s2" => [0, 0, -2, 0, 0, 0, 0, 1],
+        "W" | "var" | "VA" => [1, 2, -3, 0, 0, 0, 0, 0],
+        "V" => [1, 2, -3, -1, 0, 0, 0, 0],
+        "A" => [0, 0, 0, 1, 0, 0, 0, 0],
+        "ohm" => [1, 2, -3, -2, 0, 0, 0, 0],
+        "S" => [-1, -2, 3, 2, 0, 0, 0, 0],
+        "H" => [1, 2, -2, -2, 0, 0, 0, 0],
+        "F" => [-1, -2, 4, 2, 0, 0, 0, 0],
+        "rad/s/W" | "rad/(s.W)" => [-1, -2, 2, 0, 0, 0, 0, 1],
+        "V/var" => [0, 0, 0, -1, 0, 0, 0, 0],
+        "W/s" => [1, 2, -4, 0, 0, 0, 0, 0],
+        "V/s" => [1, 2, -4, -1, 0, 0, 0, 0],
+        "V.s" => [1, 2, -2, -1, 0, 0, 0, 0],
+        "A.s" => [0, 0, 1, 1, 0, 0, 0, 0],
+        "rad.s" => [0, 0, 1, 0, 0, 0, 0, 1],
+        _ => return None,
+    })
+}
+
+fn scalar_variable(v: &Variable) -> ScalarVariable {
+    let (lo, hi) = (v.min, v.max);
+    let mut sv = ScalarVariable {
+        name: v.name.clone(),
+        value_reference: v.vr,
+        description: (!v.description.is_empty()).then(|| v.description.clone()),
+        causality: Some(v.causality),
+        variability: Some(v.variability),
+        initial: if v.initial_explicit { v.initial } else { None },
+        ..Default::default()
+    };
+    match (v.ty, &v.start) {
+        (BaseType::Real, start) => {
+            sv.real = Some(md::RealType {
+                unit: v.unit.clone(),
+                start: start.as_ref().and_then(Start::as_f64),
+                min: lo,
+                max: hi,
+                ..Default::default()
+            })
+        }
+        (BaseType::Integer | BaseType::Enumeration, start) => {
+            sv.integer = Some(md::IntegerType {
+                start: start.as_ref().and_then(Start::as_f64).map(|x| x as i32),
+                min: lo.map(|x| x as i32),
+                max: hi.map(|x| x as i32),
+                ..Default::default()
+            })
+        }
+        (BaseType::Boolean, start) => {
+            sv.boolean = Some(md::BooleanType { start: start.as_ref().and_then(Start::as_f64).map(|x| x != 0.0), ..Default::default() })
+        }
+        (BaseType::String, start) => {
+            let start = match start {
+                Some(Start::String(s)) => Some(s.clone()),
+                _ => None,
+            };
+            sv.string = Some(md::StringType { start, ..Default::default() })
+        }
+    }
+    sv
+}
+
+/// The complete model description of a model.
+pub fn model_description(info: &ModelInfo, table: &VariableTable) -> ModelDescription {
+    let units: Vec<md::Unit> = table
+        .iter()
+        .filter(|v| v.ty == BaseType::Real)
+        .filter_map(|v| v.unit.as_deref())
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .map(|name| md::Unit {
+            name: name.to_string(),
+            base_unit: base_unit(name).map(md::BaseUnit::from_exponents),
+            display_units: Vec::new(),
+        })
+        .collect();
+    // ScalarVariable indices are 1-based in ModelStructure.
+    let index_of = |pred: &dyn Fn(&Variable) -> bool| -> Option<Unknowns> {
+        let unknowns: Vec<Unknown> = table
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| pred(v))
+            .map(|(i, _)| Unknown { index: i as u32 + 1, ..Default::default() })
+            .collect();
+        (!unknowns.is_empty()).then_some(Unknowns { unknowns })
+    };
+    let de = &info.default_experiment;
+    ModelDescription {
+        fmi_version: "2.0".into(),
+        model_name: info.model_name.clone(),
+        guid: guid(info, table),
+        description: Some(info.description.clone()),
+        version: Some(VERSION.into()),
+        generation_tool: Some(GENERATION_TOOL.into()),
+        variable_naming_convention: Some(NamingConvention::Structured),
+        number_of_event_indicators: Some(0),
+        co_simulation: Some(md::CoSimulation {
+            model_identifier: info.model_identifier.clone(),
+            needs_execution_tool: Some(false),
+            can_handle_variable_communication_step_size: Some(true),
+            can_interpolate_inputs: Some(false),
+            max_output_derivative_order: Some(0),
+            can_run_asynchronuously: Some(false),
+            can_be_instantiated_only_once_per_process: Some(false),
+            can_not_use_memory_management_functions: Some(true),
+            can_get_and_set_fmu_state: Some(true),
+            can_serialize_fmu_state: Some(true),
+            provides_directional_derivative: Some(false),
+        }),
+        unit_definitions: (!units.is_empty()).then_some(md::UnitDefinitions { units }),
+        log_categories: Some(md::LogCategories {
+            categories: LOG_CATEGORIES
+                .iter()
+                .map(|&(name, description)| md::Category { name: name.into(), description: Some(description.into()) })
+                .collect(),
+        }),
+        default_experiment: Some(md::DefaultExperiment {
+            start_time: Some(de.start_time),
+            stop_time: Some(de.stop_time),
+            tolerance: de.tolerance,
+            step_size: Some(de.step_size),
+        }),
+        model_variables: md::ModelVariables { variables: table.iter().map(scalar_variable).collect() },
+        model_structure: md::ModelStructure {
+            outputs: index_of(&|v| v.causality == Causality::Output),
+            derivatives: None,
+            initial_unknowns: index_of(&|v| variables::is_initial_unknown(v.causality, v.initial)),
+        },
+        ..Default::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::DefaultExperiment;
+    use crate::table::Declare;
+
+    fn sample() -> (ModelInfo, VariableTable) {
+        let mut t = VariableTable::new();
+        let mut d = Declare::new(&mut t);
+        d.real("tx[1].omega", "sent <frequency> & \"more\"").input(314.0).unit("rad/s").add().unwrap();
+        d.real("rx[2,1].omega", "received").output().unit("rad/s").add().unwrap();
+        d.boolean("on", "switch").tunable(true).add().unwrap();
+        d.integer("k", "kind").parameter(3).add().unwrap();
+        let info = ModelInfo {
+            kind: "test",
+            model_name: "t".into(),
+            model_identifier: "t".into(),
+            description: "d".into(),
+            default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 1e-3, tolerance: None },
+        };
+        (info, t)
+    }
+
+    #[test]
+    fn xml_has_the_declared_structure() {
+        let (info, t) = sample();
+        let xml = model_description(&info, &t).to_xml();
+        assert!(xml.contains(r#"fmiVersion="2.0""#), "{xml}");
+        assert!(xml.contains(r#"<Real unit="rad/s" start="314.0"/>"#), "{xml}");
+        assert!(xml.contains("&lt;frequency&gt; &amp; &quot;more&quot;"), "{xml}");
+        assert!(xml.contains(r#"<Boolean start="true"/>"#), "{xml}");
+        assert!(xml.contains(r#"<Integer start="3"/>"#), "{xml}");
+        assert!(xml.contains("<Outputs>\n      <Unknown index=\"2\"/>"), "{xml}");
+        assert!(xml.contains(r#"<Unit name="rad/s">"#), "{xml}");
+        assert!(xml.contains(r#"<DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.001"/>"#), "{xml}");
+        assert_eq!(ModelDescription::from_xml(&xml).unwrap(), model_description(&info, &t));
+    }
+
+    #[test]
+    fn guid_changes_with_the_table() {
+        let (info, t) = sample();
+        let (_, mut t2) = sample();
+        Declare::new(&mut t2).real("extra", "").output().add().unwrap();
+        assert_ne!(guid(&info, &t), guid(&info, &t2));
+        assert_eq!(guid(&info, &t), guid(&info, &sample().1));
+        assert_eq!(guid(&info, &t).len(), 38);
+    }
+}

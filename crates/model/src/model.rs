@@ -1,0 +1,161 @@
+//! What a model is to the export layer: built from its configuration (its
+//! variable table and metadata with it), a start-up computation and a step,
+//! over plain Rust state. No FFI here.
+
+use crate::table::VariableTable;
+use crate::values::Values;
+use serde::{de::DeserializeOwned, Serialize};
+
+/// Severity of a message a model sends to the FMU's logger.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Level {
+    Info,
+    Warning,
+}
+
+/// Where a model's messages go; the export layer forwards them to the
+/// importer's logger callback with the instance name.
+pub trait Log {
+    fn log(&mut self, level: Level, message: &str);
+
+    fn info(&mut self, message: &str) {
+        self.log(Level::Info, message)
+    }
+    fn warning(&mut self, message: &str) {
+        self.log(Level::Warning, message)
+    }
+}
+
+/// A sink for tests and for running models without an FMI wrapper.
+#[derive(Debug, Default)]
+pub struct VecLog(pub Vec<(Level, String)>);
+
+impl Log for VecLog {
+    fn log(&mut self, level: Level, message: &str) {
+        self.0.push((level, message.to_string()))
+    }
+}
+
+/// A model failed; the export layer answers fmi2Error and logs the message.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{0}")]
+pub struct ModelError(pub String);
+
+impl ModelError {
+    pub fn new(msg: impl Into<String>) -> Self {
+        ModelError(msg.into())
+    }
+}
+
+impl From<crate::table::TableError> for ModelError {
+    fn from(e: crate::table::TableError) -> Self {
+        ModelError(format!("variable table: {e}"))
+    }
+}
+
+/// `<DefaultExperiment>` of a model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+    pub tolerance: Option<f64>,
+}
+
+/// What the modelDescription says about the model besides its variables.
+#[derive(Debug, Clone)]
+pub struct ModelInfo {
+    /// Short kind name: `attack`, `controller`, `plant`.
+    pub kind: &'static str,
+    pub model_name: String,
+    pub model_identifier: String,
+    pub description: String,
+    pub default_experiment: DefaultExperiment,
+}
+
+/// A model ready to be instantiated or described: its state, its variables
+/// and its metadata, all built from one configuration.
+pub struct Built<M> {
+    pub model: M,
+    pub table: VariableTable,
+    pub info: ModelInfo,
+}
+
+/// The behaviour of a model. State lives in `self`; every FMI variable
+/// lives in `values`, indexed by the typed references its table handed out.
+pub trait SimModel: Clone + Send + Serialize + DeserializeOwned + 'static {
+    /// The resolved configuration an FMU carries in `resources/`: every
+    /// parameter's start value already computed, so building needs no
+    /// other model's code.
+    type Config: Serialize + DeserializeOwned;
+
+    /// The kind name (`plant`); the FMU's resources name it too.
+    const KIND: &'static str;
+
+    /// Check the configuration, declare every variable, set up the state.
+    fn build(config: &Self::Config) -> Result<Built<Self>, ModelError>;
+
+    /// Compute the initial state and every calculated output from the
+    /// parameters and inputs in `values`. Called in Initialization Mode
+    /// whenever a calculated value is read and at fmi2ExitInitializationMode,
+    /// so it must depend only on `values` (idempotent).
+    fn initialize(&mut self, values: &mut Values, t_start: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+
+    /// Advance from `t` to `t + h` (h > 0) with the inputs in `values`
+    /// held constant, and update the outputs.
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+
+    /// Called after an fmi2Set* call wrote a parameter (fixed or tunable;
+    /// not after inputs), in any state. A model that caches its validated
+    /// parameters between steps drops the cache here and reads them again
+    /// at its next step; one that reads everything every step ignores it.
+    fn parameters_changed(&mut self) {}
+}
+
+/// The object-safe view of a [`SimModel`] that the export layer drives, so
+/// that an in-process master can hold instances of different models.
+pub trait Model: Send {
+    fn initialize(&mut self, values: &mut Values, t_start: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError>;
+    fn parameters_changed(&mut self);
+    fn clone_box(&self) -> Box<dyn Model>;
+    /// The state as bytes, for FMU-state serialization.
+    fn to_bytes(&self) -> Result<Vec<u8>, ModelError>;
+    /// A model of the same kind restored from [`Model::to_bytes`].
+    fn from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Model>, ModelError>;
+    /// The model itself, for in-process diagnostics and tests that look at
+    /// its state (`downcast_mut::<Plant>()`).
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any;
+}
+
+impl<T: SimModel> Model for T {
+    fn initialize(&mut self, values: &mut Values, t_start: f64, log: &mut dyn Log) -> Result<(), ModelError> {
+        SimModel::initialize(self, values, t_start, log)
+    }
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError> {
+        SimModel::do_step(self, values, t, h, log)
+    }
+    fn parameters_changed(&mut self) {
+        SimModel::parameters_changed(self)
+    }
+    fn clone_box(&self) -> Box<dyn Model> {
+        Box::new(self.clone())
+    }
+    fn to_bytes(&self) -> Result<Vec<u8>, ModelError> {
+        postcard::to_allocvec(self).map_err(|e| ModelError::new(format!("cannot serialize the model state: {e}")))
+    }
+    fn from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Model>, ModelError> {
+        let m: T = postcard::from_bytes(bytes)
+            .map_err(|e| ModelError::new(format!("the serialized FMU state does not fit this model: {e}")))?;
+        Ok(Box::new(m))
+    }
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+}
+
+impl Clone for Box<dyn Model> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
