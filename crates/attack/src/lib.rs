@@ -44,20 +44,23 @@
 //! 6 denial of service (hold), 7 transport delay, in force for
 //! t_start <= t < t_stop. docs/attack-ports.md lists every parameter.
 
+pub mod config;
 mod lti;
 mod ports;
 mod slot;
 mod time;
 
 #[cfg(test)]
+mod testing;
+#[cfg(test)]
 mod tests;
 
-pub use ports::{Signal, NEVER};
+pub use config::{AttackConfig, AttackSpec};
+pub use ports::{Signal, DEFAULT_T_START_OMEGA, DEFAULT_T_START_P, NEVER};
 pub use slot::AttackKind;
 
-use crate::fmu::{BuiltModel, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable};
-use crate::system::System;
 use lti::{Lti, LtiParams};
+use mgfmu_model::{Built, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values};
 use ports::SignalPorts;
 use serde::{Deserialize, Serialize};
 use slot::{Slot, Tunable};
@@ -104,34 +107,27 @@ pub struct AttackModel {
     params_cached: bool,
 }
 
-/// Build the attack model for a system.
-pub fn build(system: &System) -> Result<BuiltModel, ModelError> {
-    let (model, table) = AttackModel::new(system)?;
-    Ok(BuiltModel { model: Box::new(model), table, info: info(system) })
-}
-
-fn info(system: &System) -> ModelInfo {
+fn info(config: &AttackConfig) -> ModelInfo {
     ModelInfo {
-        kind: crate::models::Kind::Attack.name(),
-        model_name: format!("mgfmu_attack_{}", system.name),
-        model_identifier: crate::models::Kind::Attack.model_identifier().to_string(),
+        kind: AttackModel::KIND,
+        model_name: format!("mgfmu_attack_{}", config.system),
+        model_identifier: "mgfmu_attack".to_string(),
         description: format!(
             "Attackable communication layer Sigma of the {}-DG microgrid `{}`: passes what each DG transmits \
              (tx[j].omega, tx[j].mP_P) to each receiver over the {} directed links (rx[i,j].*), with bias, ramp, \
              sinusoid, noise, replay, denial-of-service, delay and the paper's LTI attacks d' = F d + G x",
-            system.n_dg(),
-            system.name,
-            system.communication.directed_links().len()
+            config.n_dg,
+            config.system,
+            config.links.len()
         ),
         default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3, tolerance: None },
     }
 }
 
 impl AttackModel {
-    /// The model and its variable table.
-    pub fn new(system: &System) -> Result<(AttackModel, VariableTable), ModelError> {
-        let links = system.communication.directed_links();
-        let lti_link = system
+    fn new(config: &AttackConfig) -> Result<Built<AttackModel>, ModelError> {
+        let links = config.links.clone();
+        let lti_link = config
             .attack
             .links
             .iter()
@@ -141,17 +137,17 @@ impl AttackModel {
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let (table, [omega, mpp]) = ports::declare(system, &links)?;
+        let (table, [omega, mpp]) = ports::declare(config)?;
         let values = table.start_values();
-        let m = system.attack.links.len();
-        let n = system.n_dg();
+        let m = config.attack.links.len();
+        let n = config.n_dg;
         let layer = |ports: SignalPorts| -> Result<Layer, ModelError> {
             let sender = ports.sender.iter().map(|p| p.fixed(&values).map(Slot::new)).collect::<Result<_, _>>()?;
             let link = ports.link.iter().map(|p| p.fixed(&values).map(Slot::new)).collect::<Result<_, _>>()?;
             Ok(Layer { ports, sender, link, lti: Lti::new(m, n), scratch: Scratch::default() })
         };
         let model = AttackModel { links, lti_link, layers: [layer(omega)?, layer(mpp)?], params_cached: false };
-        Ok((model, table))
+        Ok(Built { model, table, info: info(config) })
     }
 
     /// The directed links (receiver, sender) in port order.
@@ -185,7 +181,7 @@ impl Layer {
     fn read_inputs(&mut self, values: &Values) {
         let s = &mut self.scratch;
         s.x.clear();
-        s.x.extend(self.ports.tx.iter().map(|&vr| values.get(vr)));
+        s.x.extend(self.ports.tx.iter().map(|&vr| values[vr]));
     }
 
     /// Feed the inputs at communication point `t` to every slot and
@@ -218,16 +214,23 @@ impl Layer {
                     rx += d[k];
                 }
             }
-            values.set(self.ports.rx[l], rx);
-            values.set(self.ports.delta[l], rx - s.x[j]);
+            values[self.ports.rx[l]] = rx;
+            values[self.ports.delta[l]] = rx - s.x[j];
         }
         for (k, &vr) in self.ports.lti.d.iter().enumerate() {
-            values.set(vr, d[k]);
+            values[vr] = d[k];
         }
     }
 }
 
 impl SimModel for AttackModel {
+    type Config = AttackConfig;
+    const KIND: &'static str = "attack";
+
+    fn build(config: &AttackConfig) -> Result<Built<AttackModel>, ModelError> {
+        AttackModel::new(config)
+    }
+
     fn initialize(&mut self, values: &mut Values, t0: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         for layer in &mut self.layers {
             // Everything starts afresh from the parameters: initialize may be

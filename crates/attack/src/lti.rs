@@ -13,8 +13,8 @@
 //! inverse of F, so singular F is fine. The result does not depend on the
 //! step size beyond rounding.
 
-use super::time::reached;
-use crate::fmu::ModelError;
+use crate::time::reached;
+use mgfmu_model::ModelError;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;

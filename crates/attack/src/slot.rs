@@ -5,7 +5,7 @@
 //! ([`Slot::eval`]), without changing its state there, so the same answer
 //! comes back however often it is asked.
 
-use super::time::{before, in_window, reached};
+use crate::time::{before, in_window, reached};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
@@ -34,8 +34,8 @@ impl AttackKind {
         AttackKind::Delay,
     ];
 
-    pub fn from_code(code: f64) -> Option<AttackKind> {
-        Self::ALL.into_iter().find(|k| *k as i32 as f64 == code)
+    pub fn from_code(code: i32) -> Option<AttackKind> {
+        Self::ALL.into_iter().find(|k| *k as i32 == code)
     }
 
     pub fn name(self) -> &'static str {

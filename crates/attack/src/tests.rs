@@ -1,93 +1,13 @@
-//! The attack model driven directly through `SimModel`, each attack kind
-//! against its closed form.
+//! The attack model through the export layer's instance (as an importer
+//! drives it), each attack kind against its closed form.
 
 use super::*;
-use crate::fmu::{Causality, VarType, VecLog, Vr};
-use crate::system::System;
-
-/// A model instance with its values, stepped like a master would: inputs
-/// set at the communication point, then `do_step`.
-#[derive(Clone)]
-struct Run {
-    model: AttackModel,
-    table: VariableTable,
-    values: Values,
-    t: f64,
-}
-
-impl Run {
-    fn new() -> Run {
-        Self::with(&System::reference())
-    }
-
-    fn with(system: &System) -> Run {
-        let (model, table) = AttackModel::new(system).expect("attack model builds");
-        let values = table.start_values();
-        Run { model, table, values, t: 0.0 }
-    }
-
-    fn vr(&self, name: &str) -> Vr {
-        self.table.by_name(name).unwrap_or_else(|| panic!("no variable `{name}`")).vr
-    }
-
-    fn set(&mut self, name: &str, v: f64) -> &mut Self {
-        let vr = self.vr(name);
-        self.values.set(vr, v);
-        // What the export layer does after every fmi2Set* of a parameter
-        // (harmless after an input).
-        SimModel::parameters_changed(&mut self.model);
-        self
-    }
-
-    fn get(&self, name: &str) -> f64 {
-        self.values.get(self.vr(name))
-    }
-
-    fn init(&mut self, t0: f64) -> Result<(), ModelError> {
-        self.t = t0;
-        self.model.initialize(&mut self.values, t0, &mut VecLog::default())
-    }
-
-    fn step(&mut self, h: f64) -> Result<(), ModelError> {
-        self.model.do_step(&mut self.values, self.t, h, &mut VecLog::default())?;
-        self.t += h;
-        Ok(())
-    }
-
-    fn set_inputs(&mut self, k: usize) {
-        for j in 1..=4 {
-            self.set(&format!("tx[{j}].omega"), omega_in(j, k));
-            self.set(&format!("tx[{j}].mP_P"), mpp_in(j, k));
-        }
-    }
-
-    /// Initialize at 0 with the inputs of index 0, then take `steps` steps of
-    /// `h` with the inputs of index k at communication point k*h. Returns the
-    /// value of `name` after each step (index q-1 holds the value at q*h).
-    fn trace(&mut self, h: f64, steps: usize, name: &str) -> Vec<f64> {
-        self.set_inputs(0);
-        self.init(0.0).unwrap();
-        (0..steps)
-            .map(|k| {
-                self.set_inputs(k);
-                self.step(h).unwrap();
-                self.get(name)
-            })
-            .collect()
-    }
-}
-
-/// Test inputs: distinct per DG and per communication point.
-fn omega_in(j: usize, k: usize) -> f64 {
-    314.0 + 0.1 * j as f64 + 0.3 * (0.7 * k as f64 + j as f64).sin()
-}
-
-fn mpp_in(j: usize, k: usize) -> f64 {
-    13.4 + 0.05 * j as f64 + 0.5 * (0.3 * k as f64 - j as f64).cos()
-}
+use crate::testing::{mpp_in, omega_in, reference_config, Run};
+use mgfmu_model::fmi2::{BaseType, Causality, Variability};
+use mgfmu_model::Start;
 
 fn links() -> Vec<(usize, usize)> {
-    System::reference().communication.directed_links()
+    reference_config().links
 }
 
 /// Every rx output except those of `skip` equals its tx input bit for bit.
@@ -389,13 +309,19 @@ fn diagonal_closed_form(f: &[f64; 4], g: &[[f64; 4]; 4], x: &[f64; 4], d0: &[f64
 /// Component k corrupts links[k] = [sender, receiver] = 1->2, 2->3, 3->4, 4->1.
 const LTI_RX: [(usize, usize); 4] = [(2, 1), (3, 2), (4, 3), (1, 4)];
 
-fn lti_run(sig: &str, t0: f64, t_start: f64, d0: &[f64; 4], x: &[f64; 4]) -> Run {
+/// An instance with the LTI attack on every component of `sig`, not yet initialized.
+fn lti_setup(sig: &str, t_start: f64, d0: &[f64; 4], x: &[f64; 4]) -> Run {
     let mut run = Run::new();
     run.set(&format!("lti.{sig}.t_start"), t_start);
     for k in 0..4 {
         run.set(&format!("lti.{sig}.on[{}]", k + 1), 1.0).set(&format!("lti.{sig}.d0[{}]", k + 1), d0[k]);
         run.set(&format!("tx[{}].{sig}", k + 1), x[k]);
     }
+    run
+}
+
+fn lti_run(sig: &str, t0: f64, t_start: f64, d0: &[f64; 4], x: &[f64; 4]) -> Run {
+    let mut run = lti_setup(sig, t_start, d0, x);
     run.init(t0).unwrap();
     run
 }
@@ -483,7 +409,7 @@ fn lti_with_coupled_singular_f_matches_rk4() {
     // A Jordan block at eigenvalue 0 (F singular: F^-1 does not exist) and a
     // lightly damped complex pair; d grows linearly and quadratically there.
     let f = [[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.0, 2.0], [0.0, 0.0, -2.0, -1.0]];
-    let mut run = lti_run("omega", 10.0, 10.0, &D0_W, &OMEGA_X);
+    let mut run = lti_setup("omega", 10.0, &D0_W, &OMEGA_X);
     for k in 0..4 {
         for l in 0..4 {
             run.set(&format!("lti.omega.F[{},{}]", k + 1, l + 1), f[k][l]);
@@ -535,7 +461,7 @@ fn lti_power_attack_matches_its_closed_form() {
 
 #[test]
 fn lti_case_4_attacks_only_link_4_to_1() {
-    let mut run = lti_run("omega", 9.99, 10.0, &D0_W, &OMEGA_X);
+    let mut run = lti_setup("omega", 10.0, &D0_W, &OMEGA_X);
     for k in 1..=3 {
         run.set(&format!("lti.omega.on[{k}]"), 0.0);
     }
@@ -567,7 +493,7 @@ fn lti_case_4_attacks_only_link_4_to_1() {
 
 #[test]
 fn lti_honours_t_stop_and_components_switched_on_mid_run() {
-    let mut run = lti_run("omega", 10.0, 10.0, &D0_W, &OMEGA_X);
+    let mut run = lti_setup("omega", 10.0, &D0_W, &OMEGA_X);
     run.set("lti.omega.t_stop", 10.5).set("lti.omega.on[2]", 0.0);
     run.init(10.0).unwrap();
     assert_eq!(lti_d(&run, "omega")[0], D0_W[0], "in force at the start time: d = d0");
@@ -594,12 +520,29 @@ fn lti_honours_t_stop_and_components_switched_on_mid_run() {
 
 // ---- validation, state, declarations ------------------------------------
 
+/// The first refusal of a setup: at fmi2Set* (a value outside what the
+/// variable declares, or not representable) or at initialization (what the
+/// model checks).
 fn init_error(setup: &[(&str, f64)]) -> String {
     let mut run = Run::new();
     for &(name, v) in setup {
-        run.set(name, v);
+        if let Err(e) = run.try_set(name, v) {
+            return e;
+        }
     }
-    run.init(0.0).expect_err("initialization must fail").to_string()
+    run.init(0.0).expect_err("initialization must fail")
+}
+
+/// The model's own check of a value its declaration already refuses (the
+/// second line of defence, for an importer that ignores min/max): written
+/// into the values directly, then initialized.
+fn model_init_error(name: &str, v: i32) -> String {
+    let mut run = Run::new();
+    let vr = run.inst.table().vr::<i32>(name).unwrap_or_else(|| panic!("{name} is not an Integer"));
+    let mut values = run.inst.values().clone();
+    values[vr] = v;
+    let mut model = run.model().clone();
+    model.initialize(&mut values, 0.0, &mut mgfmu_model::VecLog::default()).expect_err("the model refuses it").to_string()
 }
 
 #[test]
@@ -607,12 +550,17 @@ fn invalid_parameters_are_rejected_with_the_variable_name() {
     // (parameters set, the variable the message must name, why).
     type Case = (Vec<(&'static str, f64)>, &'static str, &'static str);
     let cases: Vec<Case> = vec![
-        (vec![("link[1,2].omega.kind", 9.0)], "`link[1,2].omega.kind` = 9", "not an attack kind"),
-        (vec![("sender[3].mP_P.kind", 1.5)], "`sender[3].mP_P.kind`", "not an attack kind"),
-        (vec![("link[2,1].mP_P.delay", -0.1)], "`link[2,1].mP_P.delay` = -0.1", "negative"),
+        // Refused by the declared bounds at fmi2SetInteger / fmi2SetReal.
+        (vec![("link[1,2].omega.kind", 9.0)], "`link[1,2].omega.kind` = 9", "outside"),
+        (vec![("link[2,1].mP_P.delay", -0.1)], "`link[2,1].mP_P.delay` = -0.1", "outside"),
+        (vec![("link[1,2].omega.seed", -3.0)], "`link[1,2].omega.seed` = -3", "outside"),
+        (vec![("sender[1].omega.magnitude", f64::NAN)], "`sender[1].omega.magnitude`", "not a finite number"),
+        (vec![("link[1,4].omega.t_rec", f64::INFINITY)], "`link[1,4].omega.t_rec`", "not a finite number"),
+        (vec![("lti.omega.F[2,3]", f64::INFINITY)], "`lti.omega.F[2,3]`", "not a finite number"),
+        (vec![("lti.mP_P.G[4,1]", f64::NAN)], "`lti.mP_P.G[4,1]`", "not a finite number"),
+        (vec![("lti.mP_P.d0[3]", f64::NAN)], "`lti.mP_P.d0[3]`", "not a finite number"),
+        // Refused by the model at initialization.
         (vec![("link[4,3].omega.t_start", 2.0), ("link[4,3].omega.t_stop", 1.0)], "`link[4,3].omega.t_stop` = 1", "before"),
-        (vec![("sender[1].omega.magnitude", f64::NAN)], "`sender[1].omega.magnitude`", "not finite"),
-        (vec![("link[1,4].omega.t_rec", f64::INFINITY)], "`link[1,4].omega.t_rec`", "not finite"),
         (vec![("sender[2].omega.kind", 4.0), ("sender[2].omega.period", 0.0)], "`sender[2].omega.period`", "positive"),
         (vec![("sender[2].omega.kind", 4.0), ("sender[2].omega.magnitude", -1.0)], "`sender[2].omega.magnitude`", "negative"),
         (vec![("link[3,4].mP_P.kind", 5.0)], "`link[3,4].mP_P.window` = 0", "positive"),
@@ -626,15 +574,19 @@ fn invalid_parameters_are_rejected_with_the_variable_name() {
             "`link[3,4].mP_P.t_rec` = -1",
             "start time",
         ),
-        (vec![("link[1,2].omega.seed", -3.0)], "`link[1,2].omega.seed`", "non-negative"),
-        (vec![("lti.omega.F[2,3]", f64::INFINITY)], "`lti.omega.F[2,3]`", "not finite"),
-        (vec![("lti.mP_P.G[4,1]", f64::NAN)], "`lti.mP_P.G[4,1]`", "not finite"),
-        (vec![("lti.mP_P.d0[3]", f64::NAN)], "`lti.mP_P.d0[3]`", "not finite"),
         (vec![("lti.omega.t_stop", 5.0)], "`lti.omega.t_stop` = 5", "before lti.omega.t_start = 10"),
     ];
     for (setup, name, why) in cases {
         let e = init_error(&setup);
         assert!(e.contains(name) && e.contains(why), "{setup:?}: {e}");
+    }
+    // Behind the bounds, the model checks the same values itself.
+    for (name, v, why) in [
+        ("link[1,2].omega.kind", 9, "`link[1,2].omega.kind` = 9 is not an attack kind"),
+        ("link[1,2].omega.seed", -3, "`link[1,2].omega.seed` = -3 must be a non-negative Integer"),
+    ] {
+        let e = model_init_error(name, v);
+        assert!(e.contains(why), "{name}: {e}");
     }
 }
 
@@ -649,25 +601,36 @@ fn a_bad_tunable_mid_run_fails_the_step_and_leaves_the_state_alone() {
         good.set_inputs(k);
         good.step(0.01).unwrap();
     }
-    let mut bad = good.clone();
-    bad.set("link[2,3].mP_P.kind", 12.0);
-    bad.set_inputs(10);
-    let e = bad.step(0.01).unwrap_err().to_string();
+    let mut bad = good.fork();
+    // Outside its declared range: refused at fmi2SetInteger, nothing changes.
+    let e = bad.try_set("link[2,3].mP_P.kind", 12.0).unwrap_err();
     assert!(e.contains("`link[2,3].mP_P.kind` = 12"), "{e}");
-    bad.set("link[2,3].mP_P.kind", 0.0);
+    // Behind the bounds the model refuses it at the step, state intact.
+    {
+        let vr = bad.inst.table().vr::<i32>("link[2,3].mP_P.kind").unwrap();
+        let mut values = bad.inst.values().clone();
+        values[vr] = 12;
+        let mut model = bad.model().clone();
+        model.parameters_changed();
+        let before = model.clone();
+        let e = model.do_step(&mut values, bad.t, 0.01, &mut mgfmu_model::VecLog::default()).unwrap_err().to_string();
+        assert!(e.contains("`link[2,3].mP_P.kind` = 12"), "{e}");
+        assert_eq!(postcard_bytes(&model), postcard_bytes(&before), "a failed step leaves the state alone");
+    }
+    bad.set_inputs(10);
     // An unused stage's other parameters are checked when it is switched on.
-    let mut off = bad.clone();
+    let mut off = bad.fork();
     off.set("link[2,3].mP_P.t_stop", -1.0);
     off.step(0.01).unwrap();
     off.set("link[2,3].mP_P.kind", 1.0);
-    let e = off.step(0.01).unwrap_err().to_string();
+    let e = off.step(0.01).unwrap_err();
     assert!(e.contains("`link[2,3].mP_P.t_stop` = -1 is before link[2,3].mP_P.t_start = 0"), "{e}");
     for k in 10..20 {
         good.set_inputs(k);
         good.step(0.01).unwrap();
         bad.set_inputs(k);
         bad.step(0.01).unwrap();
-        assert_eq!(good.values, bad.values);
+        assert_eq!(good.inst.values(), bad.inst.values());
     }
 }
 
@@ -693,24 +656,29 @@ fn cloned_and_deserialized_states_continue_identically() {
         run.set_inputs(k);
         run.step(0.01).unwrap();
     }
-    // The export layer's FMU state path: Model::save, bytes, Model::load
-    // into another instance (fmi2SerializeFMUstate / DeSerialize).
-    let cloned = run.clone();
-    let bytes = serde_json::to_vec(&crate::fmu::Model::save(&run.model).unwrap()).unwrap();
-    let mut restored = Run::new();
-    restored.values = run.values.clone();
-    restored.t = run.t;
-    crate::fmu::Model::load(&mut restored.model, serde_json::from_slice(&bytes).unwrap()).unwrap();
-    let mut runs = [run, cloned, restored];
+    // The export layer's FMU state paths: fmi2GetFMUstate /
+    // fmi2SetFMUstate on the same instance, and bytes into another instance
+    // (fmi2SerializeFMUstate / DeSerialize).
+    let id = run.inst.new_state_handle().unwrap();
+    let restored = run.fork();
+    let mut runs = [run, restored];
     for k in 40..100 {
         for r in runs.iter_mut() {
             r.set_inputs(k);
             r.step(0.01).unwrap();
         }
-        let bits = |r: &Run| r.values.0.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&runs[0]), bits(&runs[1]), "clone at step {k}");
-        assert_eq!(bits(&runs[0]), bits(&runs[2]), "serde round trip at step {k}");
+        let bits = |r: &Run| r.inst.values().real.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&runs[0]), bits(&runs[1]), "serialized round trip at step {k}");
     }
+    // Back to the saved state of step 40 and on again: the same values.
+    let at_100 = runs[0].inst.values().clone();
+    assert_eq!(runs[0].inst.set_state(id), mgfmu_model::fmi2::Status::Ok);
+    runs[0].t = 0.4;
+    for k in 40..100 {
+        runs[0].set_inputs(k);
+        runs[0].step(0.01).unwrap();
+    }
+    assert_eq!(runs[0].inst.values(), &at_100, "restored state replays bit for bit");
     // Every attack did something in that window.
     for name in ["link[2,1].omega.delta", "link[2,3].omega.delta", "link[3,4].mP_P.delta", "link[1,4].omega.delta"] {
         assert_ne!(runs[0].get(name), 0.0, "{name}");
@@ -719,8 +687,8 @@ fn cloned_and_deserialized_states_continue_identically() {
 
 #[test]
 fn the_declared_ports_follow_the_convention() {
-    let system = System::reference();
-    let built = crate::models::build(crate::models::Kind::Attack, &system).unwrap();
+    let config = reference_config();
+    let built = AttackModel::build(&config).unwrap();
     assert_eq!(built.info.kind, "attack");
     assert_eq!(built.info.model_identifier, "mgfmu_attack");
     let t = &built.table;
@@ -728,15 +696,14 @@ fn the_declared_ports_follow_the_convention() {
     assert_eq!(inputs.len(), 8);
     for j in 1..=4 {
         let v = t.by_name(&format!("tx[{j}].omega")).unwrap();
-        assert_eq!((v.causality, v.start, v.unit.as_deref()), (Causality::Input, Some(314.0), Some("rad/s")));
+        assert_eq!((v.causality, v.start.clone(), v.unit.as_deref()), (Causality::Input, Some(Start::Real(314.0)), Some("rad/s")));
         assert!(t.by_name(&format!("tx[{j}].mP_P")).is_some());
     }
     // rx outputs in directed_links order, omega and mP_P of each link.
     let rx: Vec<&str> =
         t.iter().filter(|v| v.causality == Causality::Output && v.name.starts_with("rx[")).map(|v| v.name.as_str()).collect();
-    let want: Vec<String> = system
-        .communication
-        .directed_links()
+    let want: Vec<String> = config
+        .links
         .iter()
         .flat_map(|(i, j)| [format!("rx[{i},{j}].omega"), format!("rx[{i},{j}].mP_P")])
         .collect();
@@ -744,16 +711,16 @@ fn the_declared_ports_follow_the_convention() {
     assert_eq!(&rx[..4], ["rx[1,2].omega", "rx[1,2].mP_P", "rx[1,4].omega", "rx[1,4].mP_P"]);
     for v in t.iter() {
         assert!(v.description.len() > 20, "{} needs a description", v.name);
-        if v.ty == VarType::Real {
+        if v.ty == BaseType::Real {
             assert!(v.unit.is_some(), "{} needs a unit", v.name);
         }
     }
     // F and G start from the system file.
-    assert_eq!(t.by_name("lti.omega.F[2,2]").unwrap().start, Some(-3.0));
-    assert_eq!(t.by_name("lti.mP_P.G[2,3]").unwrap().start, Some(-0.086));
-    assert_eq!(t.by_name("lti.omega.on[4]").unwrap().ty, VarType::Boolean);
+    assert_eq!(t.by_name("lti.omega.F[2,2]").unwrap().start, Some(Start::Real(-3.0)));
+    assert_eq!(t.by_name("lti.mP_P.G[2,3]").unwrap().start, Some(Start::Real(-0.086)));
+    assert_eq!(t.by_name("lti.omega.on[4]").unwrap().ty, BaseType::Boolean);
     // What a scenario flips mid-run is tunable; what sizes the memory is not.
-    use crate::fmu::Variability::{Fixed, Tunable};
+    use Variability::{Fixed, Tunable};
     for (name, var) in [
         ("link[1,2].omega.kind", Tunable),
         ("link[1,2].omega.t_start", Tunable),
@@ -773,7 +740,8 @@ fn the_declared_ports_follow_the_convention() {
 #[test]
 fn the_port_document_covers_every_parameter() {
     let doc = include_str!("../../../docs/attack-ports.md");
-    let t = Run::new().table;
+    let run = Run::new();
+    let t = run.inst.table();
     for v in t.iter() {
         // `link[1,2].omega.delay` -> `link[i,j].<signal>.delay` etc.
         let generic = generic_name(&v.name);
@@ -821,19 +789,19 @@ fn generic_name(name: &str) -> String {
 
 #[test]
 fn other_graphs_get_their_own_ports() {
-    let mut s = System::reference();
-    s.electrical.dg.truncate(3);
-    s.communication.edges = vec![[1, 2], [2, 3]];
-    s.communication.pinning = vec![1.0, 0.0, 0.0];
-    s.attack.links = vec![[3, 2]];
-    s.attack.f_omega = vec![vec![-1.0]];
-    s.attack.f_p = vec![vec![-1.0]];
-    s.attack.g_omega = vec![vec![0.0, 0.0, 0.01]];
-    s.attack.g_p = vec![vec![0.0, 0.0, 0.01]];
-    let mut run = Run::with(&s);
-    assert_eq!(run.model.links(), &[(1, 2), (2, 1), (2, 3), (3, 2)]);
-    assert!(run.table.by_name("rx[1,3].omega").is_none());
-    assert!(run.table.by_name("lti.omega.G[1,3]").is_some() && run.table.by_name("lti.omega.d[2]").is_none());
+    let mut c = reference_config();
+    c.n_dg = 3;
+    c.links = crate::testing::directed(&[[1, 2], [2, 3]]);
+    c.attack.links = vec![[3, 2]];
+    c.attack.f_omega = vec![vec![-1.0]];
+    c.attack.f_p = vec![vec![-1.0]];
+    c.attack.g_omega = vec![vec![0.0, 0.0, 0.01]];
+    c.attack.g_p = vec![vec![0.0, 0.0, 0.01]];
+    let mut run = Run::with(c);
+    assert_eq!(run.model().links(), &[(1, 2), (2, 1), (2, 3), (3, 2)]);
+    let t = run.inst.table();
+    assert!(t.by_name("rx[1,3].omega").is_none());
+    assert!(t.by_name("lti.omega.G[1,3]").is_some() && t.by_name("lti.omega.d[2]").is_none());
     run.set("lti.omega.on[1]", 1.0).set("lti.omega.t_start", 0.0).set("lti.omega.d0[1]", 1.0);
     run.init(0.0).unwrap();
     run.step(0.5).unwrap();
@@ -841,4 +809,8 @@ fn other_graphs_get_their_own_ports() {
     assert!((run.get("lti.omega.d[1]") - want).abs() < 1e-12);
     assert_eq!(run.get("rx[2,3].omega"), 314.0 + run.get("lti.omega.d[1]"));
     assert_eq!(run.get("rx[3,2].omega"), 314.0);
+}
+
+fn postcard_bytes(m: &AttackModel) -> Vec<u8> {
+    mgfmu_model::Model::to_bytes(m).unwrap()
 }

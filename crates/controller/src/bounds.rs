@@ -11,9 +11,9 @@
 //! controller's module documentation for how that relates to per-link
 //! corruption.
 
-use super::graph::{pinning_matrix, validate_pinning, Graph};
-use crate::fmu::ModelError;
-use crate::system::System;
+use crate::config::Communication;
+use crate::graph::{pinning_matrix, validate_pinning, Graph};
+use mgfmu_model::ModelError;
 use std::fmt;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,16 +30,17 @@ pub struct Bounds {
     pub eps_p: f64,
 }
 
-/// Eigenvalues of L and L + G of `system`'s graph, and the bounds for
-/// gain `beta` and attack bounds `d_omega` (rad/s), `d_p` (rad/s, on m_P P).
-pub fn bounds(system: &System, beta: f64, d_omega: f64, d_p: f64) -> Result<Bounds, ModelError> {
+/// Eigenvalues of L and L + G of the communication graph on n DGs, and the
+/// bounds for gain `beta` and attack bounds `d_omega` (rad/s), `d_p`
+/// (rad/s, on m_P P).
+pub fn bounds(n: usize, communication: &Communication, beta: f64, d_omega: f64, d_p: f64) -> Result<Bounds, ModelError> {
     for (name, v) in [("beta", beta), ("d_omega", d_omega), ("d_p", d_p)] {
         if !(v.is_finite() && v >= 0.0) {
             return Err(ModelError::new(format!("bounds: {name} = {v} must be finite and >= 0")));
         }
     }
-    let graph = Graph::from_system(system)?;
-    let pinning = &system.communication.pinning;
+    let graph = Graph::new(n, communication)?;
+    let pinning = &communication.pinning;
     validate_pinning(pinning, graph.n())?;
     let active = vec![true; graph.edges().len()];
     let l = graph.laplacian(&active);
@@ -91,7 +92,8 @@ mod tests {
 
     #[test]
     fn reference_ring_eigenvalues_and_bounds() {
-        let b = bounds(&System::reference(), 2.0, 1.0, 1.0).unwrap();
+        let c = crate::testing::reference_communication();
+        let b = bounds(4, &c, 2.0, 1.0, 1.0).unwrap();
         // Ring of 4: L has eigenvalues 0, 2, 2, 4.
         assert!((b.lambda_max_l - 4.0).abs() < 1e-12 && (b.lambda_2_l - 2.0).abs() < 1e-12, "{b}");
         // L + G with g = (1,0,0,0): smallest root of the characteristic
@@ -103,9 +105,9 @@ mod tests {
         assert!((b.eps_p - 4.0 / (2.0 * s5)).abs() < 1e-12);
         let text = b.to_string();
         assert!(text.contains("lambda_min(L + G) = 0.186393") && text.contains("eps_P"), "{text}");
-        assert!(bounds(&System::reference(), -1.0, 1.0, 1.0).is_err());
-        let mut s = System::reference();
-        s.communication.pinning = vec![0.0; 4];
-        assert!(bounds(&s, 1.0, 1.0, 1.0).unwrap_err().to_string().contains("no leader"));
+        assert!(bounds(4, &c, -1.0, 1.0, 1.0).is_err());
+        let mut c = c;
+        c.pinning = vec![0.0; 4];
+        assert!(bounds(4, &c, 1.0, 1.0, 1.0).unwrap_err().to_string().contains("no leader"));
     }
 }

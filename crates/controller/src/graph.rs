@@ -5,8 +5,8 @@
 //!
 //! DG numbers are 1-based in the system file and in messages, 0-based here.
 
-use crate::fmu::ModelError;
-use crate::system::System;
+use mgfmu_model::ModelError;
+use crate::config::Communication;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -30,14 +30,12 @@ fn err(msg: String) -> ModelError {
 }
 
 impl Graph {
-    /// The graph of `system.communication`, rejected with a clear error if an
+    /// The graph of `[communication]` on n DGs, rejected with a clear error if an
     /// edge names a DG that does not exist, is a self-loop, appears twice
     /// (in either orientation), has a non-positive or non-finite weight, or
     /// if the graph is not connected. Theorems 1 and 2 need an undirected
     /// connected graph; a disconnected one cannot share power at all.
-    pub fn from_system(system: &System) -> Result<Graph, ModelError> {
-        let n = system.n_dg();
-        let c = &system.communication;
+    pub fn new(n: usize, c: &Communication) -> Result<Graph, ModelError> {
         if n == 0 {
             return Err(err("the system has no DG".into()));
         }
@@ -189,20 +187,20 @@ pub fn pinning_matrix(pinning: &[f64]) -> DMatrix<f64> {
 mod tests {
     use super::*;
 
-    fn system_with(edges: Vec<[usize; 2]>, weights: Option<Vec<f64>>) -> System {
-        let mut s = System::reference();
-        s.communication.edges = edges;
-        s.communication.weights = weights;
-        s
+    fn system_with(edges: Vec<[usize; 2]>, weights: Option<Vec<f64>>) -> Communication {
+        let mut c = crate::testing::reference_communication();
+        c.edges = edges;
+        c.weights = weights;
+        c
     }
 
-    fn build_err(s: &System) -> String {
-        Graph::from_system(s).unwrap_err().to_string()
+    fn build_err(c: &Communication) -> String {
+        Graph::new(4, c).unwrap_err().to_string()
     }
 
     #[test]
     fn reference_ring_laplacian() {
-        let g = Graph::from_system(&System::reference()).unwrap();
+        let g = Graph::new(4, &crate::testing::reference_communication()).unwrap();
         let l = g.laplacian(&[true; 4]);
         let expect =
             DMatrix::from_row_slice(4, 4, &[2., -1., 0., -1., -1., 2., -1., 0., 0., -1., 2., -1., -1., 0., -1., 2.]);
@@ -236,7 +234,7 @@ mod tests {
 
     #[test]
     fn isolation_rules() {
-        let g = Graph::from_system(&System::reference()).unwrap();
+        let g = Graph::new(4, &crate::testing::reference_communication()).unwrap();
         let pin = [1.0, 0.0, 0.0, 0.0];
         let mut active = vec![true; 4];
         // The ring minus one edge is a path: still connected, may go.

@@ -10,6 +10,8 @@
 //! * [`detection`]: the Pi estimates, residuals and alarms per link.
 //! * [`graph`]: graph validation, Laplacian, connectivity checks.
 //! * [`bounds`]: the bounds of Theorems 1 and 2.
+//! * [`config`]: the `[communication]` and `[controller]` sections of a system
+//!   file and the resolved configuration an FMU carries.
 //!
 //! Decisions the paper leaves open, documented here once:
 //!
@@ -47,31 +49,21 @@
 //!   redrawn from the new seed at initialization; values set explicitly win.
 
 pub mod bounds;
+pub mod config;
 pub mod detection;
 pub mod dynamics;
 pub mod graph;
+#[cfg(test)]
+pub(crate) mod testing;
 
 pub use bounds::{bounds, Bounds};
+pub use config::{Communication, ControllerConfig, ControllerSpec};
 
-use crate::fmu::{
-    BuiltModel, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VarSpec, VariableTable, Vr,
-};
-use crate::models::Kind;
-use crate::system::System;
 use detection::{Detector, Event, Settings};
 use dynamics::{Gains, Inputs, Law, Neighbour, Neighbours};
 use graph::{validate_pinning, Graph};
+use mgfmu_model::{group, Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable, Vr};
 use serde::{Deserialize, Serialize};
-
-/// Start values of `dg[i].omega_n0`, the set-points the secondary control
-/// starts from (rad/s): the plant's secondary-controlled steady state
-/// (all omega_i = omega*, power shared in proportion to m_P), so the
-/// reference co-simulation starts at rest. A system whose network has no
-/// such operating point falls back to omega* (the controller may drive
-/// another tool's plant).
-pub fn default_omega_n0(system: &System) -> Vec<f64> {
-    crate::models::plant::steady_state_setpoints(system).unwrap_or_else(|_| vec![system.omega_star; system.n_dg()])
-}
 
 fn splitmix64(state: &mut u64) -> u64 {
     *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -91,45 +83,114 @@ pub fn draw_initial_aux(seed: u64, n: usize) -> (Vec<f64>, Vec<f64>) {
     (z, zeta)
 }
 
+group! {
+    /// The controller-wide parameters.
+    pub struct Parameters(c: &ControllerSpec, omega_star: f64) {
+        beta: f64 = real("beta", "gain beta > 0 of the coupling between Sigma and the auxiliary layer Pi (paper eqs. (u_w), (u_P)); \
+             also divides in the Pi estimates (1)").unit("1").parameter(c.beta).min(0.0);
+        omega_star: f64 = real("omega_star", "frequency reference omega* fed to the leaders (rad/s)").unit("rad/s").parameter(omega_star);
+        c_omega: f64 = real("c_omega", "rate gain of the frequency controller u_omega, 1 reproduces the paper; 0 switches frequency control off (1/s)")
+            .unit("1/s").parameter(c.c_omega).min(0.0);
+        c_P: f64 = real("c_P", "rate gain of the power-sharing controller u_P, 1 reproduces the paper; 0 switches power sharing off (1/s)")
+            .unit("1/s").parameter(c.c_p).min(0.0);
+        aux_layer: bool = boolean("aux_layer", "auxiliary layer Pi present: true uses every beta term and runs detection; false is the paper's case 1 \
+             (no Pi: beta terms dropped, z and zeta held, detection off). Tunable").tunable(c.aux_layer);
+        isolate: bool = boolean("isolate", "isolate alarmed links: the edge leaves Sigma and Pi (both directions) if the rest stays connected with a \
+             path to a leader; latched while true, false restores every edge. Tunable").tunable(false);
+        seed: i32 = integer("seed", "seed of the splitmix64 draw of dg[i].z0, dg[i].zeta0 (uniform in [-1,1) rad/s); a changed seed redraws \
+             those still at their start values").parameter(c.seed as i32);
+    }
+}
+
+group! {
+    /// The detector's settings, `detection.*`.
+    pub struct DetectionParameters(d: Settings) {
+        threshold_omega: f64 = real("threshold_omega", "alarm threshold on the frequency residual statistic min over m <= lag_steps of \
+             |rx[i,j].omega(t) - omega_hat(t - m h)| (rad/s)").unit("rad/s").parameter(d.threshold_omega).min(0.0);
+        threshold_mP_P: f64 = real("threshold_mP_P", "alarm threshold on the same statistic for m_P*P (rad/s)")
+            .unit("rad/s").parameter(d.threshold_mp_p).min(0.0);
+        dwell: f64 = real("dwell", "time a statistic must stay above its threshold before the alarm rises, and below before it falls (s)")
+            .unit("s").parameter(d.dwell).min(0.0);
+        lag_steps: i32 = integer("lag_steps", "communication points of lag tolerated between what Sigma delivers and the Pi values \
+             (1: Jacobi master, 0: exact coupling)").parameter(d.lag_steps as i32).min(0.0).max(64.0);
+    }
+}
+
+group! {
+    /// The per-DG parameters, `dg[k].*`.
+    pub struct DgParameters(k: usize, g: f64, z0: f64, zeta0: f64, omega_n0: f64) {
+        g: f64 = real("g", format!("pinning gain g_{k} of DG{k}; > 0 makes DG{k} a leader that receives omega_star (1)"))
+            .unit("1").parameter(g).min(0.0);
+        z0: f64 = real("z0", format!("initial frequency auxiliary state z_{k}(0) (rad/s)")).unit("rad/s").parameter(z0);
+        zeta0: f64 = real("zeta0", format!("initial power auxiliary state zeta_{k}(0) (rad/s)")).unit("rad/s").parameter(zeta0);
+        omega_n0: f64 = real("omega_n0", format!("initial droop set-point omega_n_{k}(0) (rad/s)")).unit("rad/s").parameter(omega_n0);
+    }
+}
+
+group! {
+    /// What a DG measures itself, `dg[k].*`: the true local values, which Pi carries too.
+    pub struct DgInputs(k: usize, omega_star: f64) {
+        omega: f64 = real("omega", format!(
+            "measured frequency omega_{k} of DG{k}, the true local value; also what Pi carries to the neighbours (rad/s)"
+        )).unit("rad/s").input(omega_star);
+        mP_P: f64 = real("mP_P", format!(
+            "m_P,{k}*P_{k} of DG{k} from its measured active power, the true local value; also what Pi carries (rad/s)"
+        )).unit("rad/s").input(0.0);
+    }
+}
+
+group! {
+    /// The secondary control of one DG and its auxiliary states, `dg[k].*`.
+    pub struct DgOutputs(k: usize) {
+        omega_n: f64 = real("omega_n", format!(
+            "nominal-frequency set-point omega_n_{k} = omega_n_{k}(0) + integral(u_omega_{k} + u_P_{k}) to the \
+             primary droop omega = omega_n - m_P P (rad/s)"
+        )).unit("rad/s").output();
+        u_omega: f64 = real("u_omega", format!("frequency control u_omega_{k} (rad/s2)")).unit("rad/s2").output();
+        u_P: f64 = real("u_P", format!("power-sharing control u_P_{k} (rad/s2)")).unit("rad/s2").output();
+        z: f64 = real("z", format!("frequency auxiliary state z_{k} of Pi (rad/s)")).unit("rad/s").output();
+        zeta: f64 = real("zeta", format!("power auxiliary state zeta_{k} of Pi (rad/s)")).unit("rad/s").output();
+    }
+}
+
+group! {
+    /// One directed Sigma link j -> i, `rx[i,j].*`: what DG i received, its
+    /// Pi estimate, residuals, alarm and isolation.
+    pub struct LinkVars(a: usize, b: usize, omega_star: f64) {
+        rx_omega: f64 = real("omega", format!("frequency of DG{b} as DG{a} received it over Sigma, possibly corrupted (rad/s)"))
+            .unit("rad/s").input(omega_star);
+        rx_mP_P: f64 = real("mP_P", format!("m_P*P of DG{b} as DG{a} received it over Sigma, possibly corrupted (rad/s)"))
+            .unit("rad/s").input(0.0);
+        omega_hat: f64 = real("omega_hat", format!(
+            "DG{a}'s Pi estimate of omega_{b}, (1/beta)(zbar/beta - wbar) with zbar = beta z_{b}, \
+             wbar = z_{b} - beta omega_{b}; 0 with aux_layer off (rad/s)"
+        )).unit("rad/s").output();
+        r_omega: f64 = real("r_omega", format!(
+            "frequency residual rx[{a},{b}].omega - omega_hat (the corruption, plus any coupling lag); \
+             0 with aux_layer off (rad/s)"
+        )).unit("rad/s").output();
+        mP_P_hat: f64 = real("mP_P_hat", format!(
+            "DG{a}'s Pi estimate of m_P,{b} P_{b}, (1/beta)(xbar - zbar/beta) with zbar = beta zeta_{b}, \
+             xbar = zeta_{b} + beta m_P,{b} P_{b}; 0 with aux_layer off (rad/s)"
+        )).unit("rad/s").output();
+        r_mP_P: f64 = real("r_mP_P", format!("power residual rx[{a},{b}].mP_P - mP_P_hat; 0 with aux_layer off (rad/s)"))
+            .unit("rad/s").output();
+        alarm: bool = boolean("alarm", format!("attack alarm on link {b}->{a}: a residual statistic above its threshold for detection.dwell"))
+            .output();
+        t_alarm: f64 = real("t_alarm", format!("time the alarm of link {b}->{a} first rose, -1 before (s)")).unit("s").output().discrete();
+        isolated: bool = boolean("isolated", format!("edge {{{a},{b}}} removed from Sigma and Pi (either direction alarmed)")).output();
+    }
+}
+
 /// Value references of every variable.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 struct Vars {
-    beta: Vr,
-    omega_star: Vr,
-    c_omega: Vr,
-    c_p: Vr,
-    aux_layer: Vr,
-    isolate: Vr,
-    seed: Vr,
-    threshold_omega: Vr,
-    threshold_mp_p: Vr,
-    dwell: Vr,
-    lag_steps: Vr,
-    g: Vec<Vr>,
-    z0: Vec<Vr>,
-    zeta0: Vec<Vr>,
-    omega_n0: Vec<Vr>,
-    omega: Vec<Vr>,
-    mp_p: Vec<Vr>,
-    omega_n: Vec<Vr>,
-    u_omega: Vec<Vr>,
-    u_p: Vec<Vr>,
-    z: Vec<Vr>,
-    zeta: Vec<Vr>,
+    p: Parameters,
+    detection: DetectionParameters,
+    dg_p: Vec<DgParameters>,
+    dg_in: Vec<DgInputs>,
+    dg_out: Vec<DgOutputs>,
     link: Vec<LinkVars>,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-struct LinkVars {
-    rx_omega: Vr,
-    rx_mp_p: Vr,
-    omega_hat: Vr,
-    r_omega: Vr,
-    mp_p_hat: Vr,
-    r_mp_p: Vr,
-    alarm: Vr,
-    t_alarm: Vr,
-    isolated: Vr,
 }
 
 /// The controller's state between steps.
@@ -174,24 +235,20 @@ fn cfg_err(msg: String) -> ModelError {
     ModelError::new(format!("controller configuration: {msg}"))
 }
 
-fn table_err(e: crate::fmu::variables::TableError) -> ModelError {
-    ModelError::new(format!("controller variable table: {e}"))
-}
-
-/// Build the controller for `system`: validate the graph and gains,
-/// declare every variable.
-pub fn build(system: &System) -> Result<BuiltModel, ModelError> {
-    let graph = Graph::from_system(system)?;
+/// Validate the graph and gains, declare every variable.
+fn build(config: &ControllerConfig) -> Result<Built<Controller>, ModelError> {
+    let graph = Graph::new(config.n_dg, &config.communication)?;
     let n = graph.n();
-    let c = &system.controller;
-    validate_pinning(&system.communication.pinning, n)?;
-    check_gains(c.beta, system.omega_star, c.c_omega, c.c_p)?;
+    let c = &config.controller;
+    let pinning = &config.communication.pinning;
+    validate_pinning(pinning, n)?;
+    check_gains(c.beta, config.omega_star, c.c_omega, c.c_p)?;
     if c.seed > i32::MAX as u64 {
         return Err(cfg_err(format!("controller.seed = {} must fit an FMI Integer (<= {})", c.seed, i32::MAX)));
     }
     let mut links = Vec::new();
     let mut link_edge = Vec::new();
-    for (i, j) in system.communication.directed_links() {
+    for (i, j) in config.communication.directed_links() {
         let k = graph
             .edge_index(i - 1, j - 1)
             .ok_or_else(|| cfg_err(format!("directed link ({i}, {j}) has no edge in the graph")))?;
@@ -199,194 +256,35 @@ pub fn build(system: &System) -> Result<BuiltModel, ModelError> {
         link_edge.push(k);
     }
     let (z0, zeta0) = draw_initial_aux(c.seed, n);
-    let omega_n0 = default_omega_n0(system);
+    let omega_n0 = config.omega_n0.clone();
     if omega_n0.len() != n || omega_n0.iter().any(|v| !v.is_finite()) {
-        return Err(cfg_err("default_omega_n0 must give one finite set-point per DG".into()));
+        return Err(cfg_err("omega_n0 must give one finite set-point per DG".into()));
     }
 
-    let mut t = VariableTable::new();
-    let mut add = |spec: VarSpec| t.add(spec).map_err(table_err);
-    let real = |name: &str, unit: &str, description: String| VarSpec::real(name, description).unit(unit);
-    let flag = |b: bool| if b { 1.0 } else { 0.0 };
-    let d = detection::DEFAULT;
-    let beta = add(real(
-        "beta",
-        "1",
-        "gain beta > 0 of the coupling between Sigma and the auxiliary layer Pi (paper eqs. (u_w), (u_P)); \
-         also divides in the Pi estimates (1)"
-            .into(),
-    )
-    .parameter(c.beta)
-    .min(0.0))?;
-    let omega_star = add(real("omega_star", "rad/s", "frequency reference omega* fed to the leaders (rad/s)".into())
-        .parameter(system.omega_star))?;
-    let c_omega = add(real(
-        "c_omega",
-        "1/s",
-        "rate gain of the frequency controller u_omega, 1 reproduces the paper; 0 switches frequency control off (1/s)"
-            .into(),
-    )
-    .parameter(c.c_omega)
-    .min(0.0))?;
-    let c_p = add(real(
-        "c_P",
-        "1/s",
-        "rate gain of the power-sharing controller u_P, 1 reproduces the paper; 0 switches power sharing off (1/s)"
-            .into(),
-    )
-    .parameter(c.c_p)
-    .min(0.0))?;
-    let aux_layer = add(VarSpec::boolean(
-        "aux_layer",
-        "auxiliary layer Pi present: true uses every beta term and runs detection; false is the paper's case 1 \
-         (no Pi: beta terms dropped, z and zeta held, detection off). Tunable",
-    )
-    .tunable(flag(c.aux_layer)))?;
-    let isolate = add(VarSpec::boolean(
-        "isolate",
-        "isolate alarmed links: the edge leaves Sigma and Pi (both directions) if the rest stays connected with a \
-         path to a leader; latched while true, false restores every edge. Tunable",
-    )
-    .tunable(0.0))?;
-    let seed = add(VarSpec::integer(
-        "seed",
-        "seed of the splitmix64 draw of dg[i].z0, dg[i].zeta0 (uniform in [-1,1) rad/s); a changed seed redraws \
-         those still at their start values",
-    )
-    .parameter(c.seed as f64))?;
-    let threshold_omega = add(real(
-        "detection.threshold_omega",
-        "rad/s",
-        "alarm threshold on the frequency residual statistic min over m <= lag_steps of \
-         |rx[i,j].omega(t) - omega_hat(t - m h)| (rad/s)"
-            .into(),
-    )
-    .parameter(d.threshold_omega)
-    .min(0.0))?;
-    let threshold_mp_p = add(real(
-        "detection.threshold_mP_P",
-        "rad/s",
-        "alarm threshold on the same statistic for m_P*P (rad/s)".into(),
-    )
-    .parameter(d.threshold_mp_p)
-    .min(0.0))?;
-    let dwell = add(real(
-        "detection.dwell",
-        "s",
-        "time a statistic must stay above its threshold before the alarm rises, and below before it falls (s)".into(),
-    )
-    .parameter(d.dwell)
-    .min(0.0))?;
-    let lag_steps = add(VarSpec::integer(
-        "detection.lag_steps",
-        "communication points of lag tolerated between what Sigma delivers and the Pi values \
-         (1: Jacobi master, 0: exact coupling)",
-    )
-    .parameter(d.lag_steps as f64)
-    .min(0.0)
-    .max(64.0))?;
-    let (mut g, mut z0v, mut zeta0v, mut omega_n0v) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut table = VariableTable::new();
+    let mut d = Declare::new(&mut table);
+    let det = detection::DEFAULT;
+    let p = Parameters::declare(&mut d, c, config.omega_star)?;
+    let detection = d.within("detection", |d| DetectionParameters::declare(d, det))?;
+    let mut dg_p = Vec::with_capacity(n);
     for i in 0..n {
         let k = i + 1;
-        let pin = format!("pinning gain g_{k} of DG{k}; > 0 makes DG{k} a leader that receives omega_star (1)");
-        g.push(add(real(&format!("dg[{k}].g"), "1", pin).parameter(system.communication.pinning[i]).min(0.0))?);
-        let z = format!("initial frequency auxiliary state z_{k}(0) (rad/s)");
-        z0v.push(add(real(&format!("dg[{k}].z0"), "rad/s", z).parameter(z0[i]))?);
-        let zeta = format!("initial power auxiliary state zeta_{k}(0) (rad/s)");
-        zeta0v.push(add(real(&format!("dg[{k}].zeta0"), "rad/s", zeta).parameter(zeta0[i]))?);
-        let wn = format!("initial droop set-point omega_n_{k}(0) (rad/s)");
-        omega_n0v.push(add(real(&format!("dg[{k}].omega_n0"), "rad/s", wn).parameter(omega_n0[i]))?);
+        dg_p.push(d.within(format!("dg[{k}]"), |d| DgParameters::declare(d, k, pinning[i], z0[i], zeta0[i], omega_n0[i]))?);
     }
-    let (mut omega, mut mp_p) = (Vec::new(), Vec::new());
-    for i in 0..n {
-        let k = i + 1;
-        let w = format!(
-            "measured frequency omega_{k} of DG{k}, the true local value; also what Pi carries to the \
-             neighbours (rad/s)"
-        );
-        omega.push(add(real(&format!("dg[{k}].omega"), "rad/s", w).input(system.omega_star))?);
-        let x = format!(
-            "m_P,{k}*P_{k} of DG{k} from its measured active power, the true local value; also what Pi carries (rad/s)"
-        );
-        mp_p.push(add(real(&format!("dg[{k}].mP_P"), "rad/s", x).input(0.0))?);
+    let mut dg_in = Vec::with_capacity(n);
+    for k in 1..=n {
+        dg_in.push(d.within(format!("dg[{k}]"), |d| DgInputs::declare(d, k, config.omega_star))?);
     }
-    let (mut omega_n, mut u_omega, mut u_p, mut zv, mut zetav) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for i in 0..n {
-        let k = i + 1;
-        let wn = format!(
-            "nominal-frequency set-point omega_n_{k} = omega_n_{k}(0) + integral(u_omega_{k} + u_P_{k}) to the \
-             primary droop omega = omega_n - m_P P (rad/s)"
-        );
-        omega_n.push(add(real(&format!("dg[{k}].omega_n"), "rad/s", wn).output())?);
-        let uw = format!("frequency control u_omega_{k} (rad/s2)");
-        u_omega.push(add(real(&format!("dg[{k}].u_omega"), "rad/s2", uw).output())?);
-        let up = format!("power-sharing control u_P_{k} (rad/s2)");
-        u_p.push(add(real(&format!("dg[{k}].u_P"), "rad/s2", up).output())?);
-        let z = format!("frequency auxiliary state z_{k} of Pi (rad/s)");
-        zv.push(add(real(&format!("dg[{k}].z"), "rad/s", z).output())?);
-        let zeta = format!("power auxiliary state zeta_{k} of Pi (rad/s)");
-        zetav.push(add(real(&format!("dg[{k}].zeta"), "rad/s", zeta).output())?);
+    let mut dg_out = Vec::with_capacity(n);
+    for k in 1..=n {
+        dg_out.push(d.within(format!("dg[{k}]"), |d| DgOutputs::declare(d, k))?);
     }
-    let mut link = Vec::new();
+    let mut link = Vec::with_capacity(links.len());
     for &(i, j) in &links {
         let (a, b) = (i + 1, j + 1);
-        let name = |s: &str| format!("rx[{a},{b}].{s}");
-        let rx = |what: &str| format!("{what} of DG{b} as DG{a} received it over Sigma, possibly corrupted (rad/s)");
-        let w_hat = format!(
-            "DG{a}'s Pi estimate of omega_{b}, (1/beta)(zbar/beta - wbar) with zbar = beta z_{b}, \
-             wbar = z_{b} - beta omega_{b}; 0 with aux_layer off (rad/s)"
-        );
-        let r_w = format!(
-            "frequency residual rx[{a},{b}].omega - omega_hat (the corruption, plus any coupling lag); \
-             0 with aux_layer off (rad/s)"
-        );
-        let x_hat = format!(
-            "DG{a}'s Pi estimate of m_P,{b} P_{b}, (1/beta)(xbar - zbar/beta) with zbar = beta zeta_{b}, \
-             xbar = zeta_{b} + beta m_P,{b} P_{b}; 0 with aux_layer off (rad/s)"
-        );
-        let r_x = format!("power residual rx[{a},{b}].mP_P - mP_P_hat; 0 with aux_layer off (rad/s)");
-        let alarm =
-            format!("attack alarm on link {b}->{a}: a residual statistic above its threshold for detection.dwell");
-        let t_alarm = format!("time the alarm of link {b}->{a} first rose, -1 before (s)");
-        let isolated = format!("edge {{{a},{b}}} removed from Sigma and Pi (either direction alarmed)");
-        link.push(LinkVars {
-            rx_omega: add(real(&name("omega"), "rad/s", rx("frequency")).input(system.omega_star))?,
-            rx_mp_p: add(real(&name("mP_P"), "rad/s", rx("m_P*P")).input(0.0))?,
-            omega_hat: add(real(&name("omega_hat"), "rad/s", w_hat).output())?,
-            r_omega: add(real(&name("r_omega"), "rad/s", r_w).output())?,
-            mp_p_hat: add(real(&name("mP_P_hat"), "rad/s", x_hat).output())?,
-            r_mp_p: add(real(&name("r_mP_P"), "rad/s", r_x).output())?,
-            alarm: add(VarSpec::boolean(name("alarm"), alarm).output())?,
-            t_alarm: add(real(&name("t_alarm"), "s", t_alarm).output().discrete())?,
-            isolated: add(VarSpec::boolean(name("isolated"), isolated).output())?,
-        });
+        link.push(d.within(format!("rx[{a},{b}]"), |d| LinkVars::declare(d, a, b, config.omega_star))?);
     }
-    let vars = Vars {
-        beta,
-        omega_star,
-        c_omega,
-        c_p,
-        aux_layer,
-        isolate,
-        seed,
-        threshold_omega,
-        threshold_mp_p,
-        dwell,
-        lag_steps,
-        g,
-        z0: z0v,
-        zeta0: zeta0v,
-        omega_n0: omega_n0v,
-        omega,
-        mp_p,
-        omega_n,
-        u_omega,
-        u_p,
-        z: zv,
-        zeta: zetav,
-        link,
-    };
+    let vars = Vars { p, detection, dg_p, dg_in, dg_out, link };
     let n_edges = graph.edges().len();
     let n_links = links.len();
     let model = Controller {
@@ -398,18 +296,18 @@ pub fn build(system: &System) -> Result<BuiltModel, ModelError> {
         export_z0: z0.clone(),
         export_zeta0: zeta0.clone(),
         y: [z0, zeta0, omega_n0].concat(),
-        pinning: system.communication.pinning.clone(),
-        gains: Gains { beta: c.beta, omega_star: system.omega_star, c_omega: c.c_omega, c_p: c.c_p, aux: c.aux_layer },
-        settings: d,
+        pinning: pinning.clone(),
+        gains: Gains { beta: c.beta, omega_star: config.omega_star, c_omega: c.c_omega, c_p: c.c_p, aux: c.aux_layer },
+        settings: det,
         active: vec![true; n_edges],
         refused: vec![false; n_edges],
         nb: Vec::new(),
         detectors: vec![Detector::default(); n_links],
     };
     let info = ModelInfo {
-        kind: Kind::Controller.name(),
-        model_name: format!("mgfmu controller ({})", system.name),
-        model_identifier: Kind::Controller.model_identifier().to_string(),
+        kind: Controller::KIND,
+        model_name: format!("mgfmu controller ({})", config.system),
+        model_identifier: "mgfmu_controller".to_string(),
         description: format!(
             "Cyber-resilient distributed secondary control of {n} DGs: leader-follower frequency control and \
              leaderless power sharing over the control layer Sigma with the hidden auxiliary layer Pi, \
@@ -417,7 +315,7 @@ pub fn build(system: &System) -> Result<BuiltModel, ModelError> {
         ),
         default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3, tolerance: None },
     };
-    Ok(BuiltModel { model: Box::new(model), table: t, info })
+    Ok(Built { model, table, info })
 }
 
 fn check_gains(beta: f64, omega_star: f64, c_omega: f64, c_p: f64) -> Result<(), ModelError> {
@@ -459,8 +357,8 @@ impl Controller {
     /// Read the inputs, rejecting non-finite values with the variable's name.
     fn read_inputs(&self, values: &Values) -> Result<Measured, ModelError> {
         let v = &self.vars;
-        let get = |vr: Vr, what: &dyn Fn() -> String| {
-            let x = values.get(vr);
+        let get = |vr: Vr<f64>, what: &dyn Fn() -> String| {
+            let x = values[vr];
             if x.is_finite() {
                 Ok(x)
             } else {
@@ -469,15 +367,15 @@ impl Controller {
         };
         let mut omega = Vec::with_capacity(self.n());
         let mut x = Vec::with_capacity(self.n());
-        for i in 0..self.n() {
-            omega.push(get(v.omega[i], &|| format!("dg[{}].omega", i + 1))?);
-            x.push(get(v.mp_p[i], &|| format!("dg[{}].mP_P", i + 1))?);
+        for (i, dg) in v.dg_in.iter().enumerate() {
+            omega.push(get(dg.omega, &|| format!("dg[{}].omega", i + 1))?);
+            x.push(get(dg.mP_P, &|| format!("dg[{}].mP_P", i + 1))?);
         }
         let mut rx_omega = Vec::with_capacity(self.links.len());
         let mut rx_x = Vec::with_capacity(self.links.len());
         for (l, lv) in v.link.iter().enumerate() {
             rx_omega.push(get(lv.rx_omega, &|| format!("{}.omega", self.link_name(l)))?);
-            rx_x.push(get(lv.rx_mp_p, &|| format!("{}.mP_P", self.link_name(l)))?);
+            rx_x.push(get(lv.rx_mP_P, &|| format!("{}.mP_P", self.link_name(l)))?);
         }
         Ok(Measured { omega, x, rx_omega, rx_x })
     }
@@ -487,21 +385,21 @@ impl Controller {
         let v = &self.vars;
         let n = self.n();
         let gains = Gains {
-            beta: values.get(v.beta),
-            omega_star: values.get(v.omega_star),
-            c_omega: values.get(v.c_omega),
-            c_p: values.get(v.c_p),
-            aux: values.bool(v.aux_layer),
+            beta: values[v.p.beta],
+            omega_star: values[v.p.omega_star],
+            c_omega: values[v.p.c_omega],
+            c_p: values[v.p.c_P],
+            aux: values[v.p.aux_layer],
         };
         check_gains(gains.beta, gains.omega_star, gains.c_omega, gains.c_p)?;
-        let pinning: Vec<f64> = v.g.iter().map(|&vr| values.get(vr)).collect();
+        let pinning: Vec<f64> = v.dg_p.iter().map(|dg| values[dg.g]).collect();
         validate_pinning(&pinning, n)?;
-        let lag = values.get(v.lag_steps);
+        let lag = values[v.detection.lag_steps];
         let settings = Settings {
-            threshold_omega: values.get(v.threshold_omega),
-            threshold_mp_p: values.get(v.threshold_mp_p),
-            dwell: values.get(v.dwell),
-            lag_steps: lag.max(0.0) as usize,
+            threshold_omega: values[v.detection.threshold_omega],
+            threshold_mp_p: values[v.detection.threshold_mP_P],
+            dwell: values[v.detection.dwell],
+            lag_steps: lag.max(0) as usize,
         };
         for (name, x) in [
             ("detection.threshold_omega", settings.threshold_omega),
@@ -512,10 +410,10 @@ impl Controller {
                 return Err(cfg_err(format!("{name} = {x} must be finite and >= 0")));
             }
         }
-        if !(0.0..=64.0).contains(&lag) {
+        if !(0..=64).contains(&lag) {
             return Err(cfg_err(format!("detection.lag_steps = {lag} must be in 0..=64")));
         }
-        let seed = values.int(v.seed);
+        let seed = values[v.p.seed];
         let redraw = seed as u64 != self.export_seed;
         let (dz, dzeta) = if redraw { draw_initial_aux(seed as u64, n) } else { (Vec::new(), Vec::new()) };
         if redraw {
@@ -526,18 +424,18 @@ impl Controller {
             ));
         }
         let mut y = vec![0.0; 3 * n];
-        for i in 0..n {
-            let pick = |vr: Vr, start: f64, drawn: &[f64]| {
-                let x = values.get(vr);
+        for (i, dg) in v.dg_p.iter().enumerate() {
+            let pick = |vr: Vr<f64>, start: f64, drawn: &[f64]| {
+                let x = values[vr];
                 if redraw && x.to_bits() == start.to_bits() {
                     drawn[i]
                 } else {
                     x
                 }
             };
-            y[i] = pick(v.z0[i], self.export_z0[i], &dz);
-            y[n + i] = pick(v.zeta0[i], self.export_zeta0[i], &dzeta);
-            y[2 * n + i] = values.get(v.omega_n0[i]);
+            y[i] = pick(dg.z0, self.export_z0[i], &dz);
+            y[n + i] = pick(dg.zeta0, self.export_zeta0[i], &dzeta);
+            y[2 * n + i] = values[dg.omega_n0];
         }
         if let Some(k) = y.iter().position(|x| !x.is_finite()) {
             let what = ["z0", "zeta0", "omega_n0"][k / n];
@@ -559,12 +457,12 @@ impl Controller {
         let mut u_p = vec![0.0; n];
         law.controls(&self.y, &inp, &mut u_omega, &mut u_p);
         let v = &self.vars;
-        for i in 0..n {
-            values.set(v.omega_n[i], self.y[2 * n + i]);
-            values.set(v.u_omega[i], u_omega[i]);
-            values.set(v.u_p[i], u_p[i]);
-            values.set(v.z[i], self.y[i]);
-            values.set(v.zeta[i], self.y[n + i]);
+        for (i, dg) in v.dg_out.iter().enumerate() {
+            values[dg.omega_n] = self.y[2 * n + i];
+            values[dg.u_omega] = u_omega[i];
+            values[dg.u_P] = u_p[i];
+            values[dg.z] = self.y[i];
+            values[dg.zeta] = self.y[n + i];
         }
         let beta = self.gains.beta;
         for (l, lv) in v.link.iter().enumerate() {
@@ -575,13 +473,13 @@ impl Controller {
                 (0.0, 0.0)
             };
             let aux = self.gains.aux;
-            values.set(lv.omega_hat, w_hat);
-            values.set(lv.r_omega, if aux { rx_omega[l] - w_hat } else { 0.0 });
-            values.set(lv.mp_p_hat, x_hat);
-            values.set(lv.r_mp_p, if aux { rx_x[l] - x_hat } else { 0.0 });
-            values.set_bool(lv.alarm, self.detectors[l].alarm);
-            values.set(lv.t_alarm, self.detectors[l].t_alarm);
-            values.set_bool(lv.isolated, !self.active[self.link_edge[l]]);
+            values[lv.omega_hat] = w_hat;
+            values[lv.r_omega] = if aux { rx_omega[l] - w_hat } else { 0.0 };
+            values[lv.mP_P_hat] = x_hat;
+            values[lv.r_mP_P] = if aux { rx_x[l] - x_hat } else { 0.0 };
+            values[lv.alarm] = self.detectors[l].alarm;
+            values[lv.t_alarm] = self.detectors[l].t_alarm;
+            values[lv.isolated] = !self.active[self.link_edge[l]];
         }
     }
 
@@ -672,6 +570,13 @@ impl Controller {
 }
 
 impl SimModel for Controller {
+    type Config = ControllerConfig;
+    const KIND: &'static str = "controller";
+
+    fn build(config: &ControllerConfig) -> Result<Built<Controller>, ModelError> {
+        build(config)
+    }
+
     fn initialize(&mut self, values: &mut Values, _t_start: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         self.read_parameters(values, log)?;
         self.active.iter_mut().for_each(|a| *a = true);
@@ -687,13 +592,13 @@ impl SimModel for Controller {
         if !(h.is_finite() && h > 0.0) {
             return Err(ModelError::new(format!("controller: communication step h = {h} must be positive")));
         }
-        let aux = values.bool(self.vars.aux_layer);
+        let aux = values[self.vars.p.aux_layer];
         if aux != self.gains.aux {
             log.info(&format!("controller: auxiliary layer switched {} at t = {t} s", if aux { "on" } else { "off" }));
             self.gains.aux = aux;
         }
         let m = self.read_inputs(values)?;
-        let isolate = values.bool(self.vars.isolate);
+        let isolate = values[self.vars.p.isolate];
         if !isolate {
             self.restore_all(t, log);
         }

@@ -20,12 +20,12 @@
 //! Load scale s enters as Gamma = s/L0 at fixed rho = R0/L0, so s = 0 is
 //! an open load, not a division by zero.
 
-use super::integrate::{substeps, Rk4};
-use super::network::{y_rl, Network, Stamps};
-use super::powerflow::OperatingPoint;
-use super::sparse::{Ldl, C64};
-use super::{Inputs, Outputs};
-use crate::fmu::ModelError;
+use crate::integrate::{substeps, Rk4};
+use crate::network::{y_rl, Network, Stamps};
+use crate::powerflow::OperatingPoint;
+use crate::sparse::{Ldl, C64};
+use crate::{Inputs, Outputs};
+use mgfmu_model::ModelError;
 use serde::{Deserialize, Serialize};
 
 /// States per DG.

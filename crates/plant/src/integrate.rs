@@ -7,7 +7,7 @@
 //! keeps h*|lambda| <= 0.4, where the method is also accurate. The phasor
 //! model's fastest modes are near 1e2 rad/s.
 
-use crate::fmu::ModelError;
+use mgfmu_model::ModelError;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]

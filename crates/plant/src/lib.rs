@@ -1,11 +1,12 @@
 //! The droop-controlled islanded microgrid (the physical layer).
 //!
-//! * [`network`]: validation of `system.electrical`, admittance assembly and
+//! * [`config`]: the `[electrical]` section of a system file and the
+//!   resolved configuration an FMU carries.
+//! * [`network`]: validation of the electrical data, admittance assembly and
 //!   the sparse network solves ([`sparse`]: LDL^T in minimum-degree order).
 //! * [`powerflow`]: the droop power flow a run starts from, and
-//!   [`steady_state_setpoints`], the secondary-controlled equilibrium.
+//!   [`steady_state`], the secondary-controlled equilibrium.
 //! * [`phasor`] (fidelity 1) and [`dq`] (fidelity 2, Pogaku et al. 2007).
-//! * [`generate`]: synthetic systems of any size for tests and benchmarks.
 //!
 //! Powers: internally every P and Q is v_d*i_d + v_q*i_q (and v_q*i_d -
 //! v_d*i_q) of peak-phase dq quantities (S = V I^*, peak phasors), which is
@@ -14,24 +15,24 @@
 //! what the power outputs report, so changing it never changes the
 //! dynamics; `dg[i].mP_P` is the droop term m_P*P in rad/s in either case.
 
+pub mod config;
 pub mod dq;
-pub mod generate;
 pub mod integrate;
 pub mod network;
 pub mod phasor;
 pub mod powerflow;
 pub mod sparse;
 #[cfg(test)]
+mod testing;
+#[cfg(test)]
 mod tests;
 
-pub use generate::generated_system;
+pub use config::{Dg, Electrical, Impedance, Line, Load, PlantConfig, PowerConvention};
 
-use crate::fmu::{
-    BuiltModel, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VarSpec, VariableTable, Vr,
-};
-use crate::system::{PowerConvention, System};
+use mgfmu_model::{group, Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable, Vr};
 use network::Network;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// The inputs both fidelities read during a step (held constant over it).
 #[derive(Debug, Clone, Copy)]
@@ -92,71 +93,187 @@ impl Fidelity {
     }
 }
 
-/// The omega_n_i that hold the secondary-controlled equilibrium of
-/// `system` at its rated loads and v_n = v_ref: every omega_i = omega* and
-/// m_P_i P_i equal for all i (so all omega_n_i are equal, omega* + m_P P).
-pub fn steady_state_setpoints(system: &System) -> Result<Vec<f64>, ModelError> {
-    Ok(steady_state(system)?.omega_n.clone())
-}
-
-/// The secondary-controlled operating point of `system`, remembered for the
-/// last system asked (keyed by its serialized form): exporting builds the
-/// plant and the controller, and the SSP all three models again, and each
-/// asks for it; at 1000 DGs one solve is seconds (dense Newton).
-fn steady_state(system: &System) -> Result<std::sync::Arc<powerflow::OperatingPoint>, ModelError> {
-    use std::hash::{Hash, Hasher};
-    use std::sync::{Arc, Mutex};
-    static LAST: Mutex<Option<(u64, String, Arc<powerflow::OperatingPoint>)>> = Mutex::new(None);
-    let text = serde_json::to_string(system).map_err(|e| ModelError::new(format!("plant: cannot serialize the system: {e}")))?;
-    let mut hasher = std::collections::hash_map::DefaultHasher::new();
-    text.hash(&mut hasher);
-    let key = hasher.finish();
-    if let Ok(last) = LAST.lock() {
-        if let Some((k, t, op)) = last.as_ref() {
-            if *k == key && *t == text {
-                return Ok(Arc::clone(op));
-            }
-        }
-    }
-    let net = Network::from_system(system)?;
+/// The secondary-controlled operating point of a network at its rated
+/// loads and v_n = v_ref: every omega_i = omega* and m_P_i P_i equal for all
+/// i (so all omega_n_i are equal, omega* + m_P P). The exporter computes it
+/// once; its set-points are the start values of `dg[i].omega_n`.
+pub fn steady_state(omega_star: f64, electrical: &Electrical) -> Result<powerflow::OperatingPoint, ModelError> {
+    let net = Network::new(omega_star, electrical)?;
     let v_n = vec![net.v_ref; net.n_dg()];
     let scale = vec![1.0; net.load.len()];
-    let op = Arc::new(powerflow::solve(&net, powerflow::Mode::Secondary { omega: net.omega_star }, &v_n, &scale)?);
-    if let Ok(mut last) = LAST.lock() {
-        *last = Some((key, text, Arc::clone(&op)));
+    powerflow::solve(&net, powerflow::Mode::Secondary { omega: net.omega_star }, &v_n, &scale)
+}
+
+group! {
+    /// The droop coefficients of one DG, `dg[k].*`.
+    pub struct DgDroop(k: usize, d: &Dg) {
+        m_P: f64 = real("m_P", format!("P-f droop coefficient of DG{k} ({}): rad/s per W of peak-dq active power", d.name))
+            .parameter(d.m_p).unit("rad/s/W").min(0.0);
+        n_Q: f64 = real("n_Q", format!("Q-V droop coefficient of DG{k} ({}): V (peak phase) per var of peak-dq reactive power", d.name))
+            .parameter(d.n_q).unit("V/var").min(0.0);
     }
-    Ok(op)
 }
 
+group! {
+    /// The secondary set-points of one DG, `dg[k].*`: the plant's inputs.
+    pub struct DgSetpoints(k: usize, omega_n0: f64, v_ref: f64) {
+        omega_n: f64 = real("omega_n", format!(
+            "secondary set-point of DG{k}'s P-f droop, omega_{k} = omega_n - m_P*P (rad/s); \
+             the start holds the secondary-controlled equilibrium (all at omega*, m_P*P equal)"
+        )).input(omega_n0).unit("rad/s");
+        v_n: f64 = real("v_n", format!("voltage set-point of DG{k}'s Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase)"))
+            .input(v_ref).unit("V");
+    }
+}
+
+group! {
+    /// The multiplier of one load, `load[k].scale`.
+    pub struct LoadInput(k: usize, l: &Load, v_rated_ll: f64) {
+        scale: f64 = real("scale", format!(
+            "multiplier of load L{k} ({}): its admittance is scale times the rated one \
+             (P = {} W, Q = {} var three-phase at {} V line-to-line); 1 = rated, >= 0",
+            l.name, l.p, l.q, v_rated_ll
+        )).input(1.0).min(0.0);
+    }
+}
+
+group! {
+    /// What the plant reports of one DG, `dg[k].*`.
+    pub struct DgOutputs(k: usize, nm: &str, cd: &str) {
+        omega: f64 = real("omega", format!("angular frequency of DG{k} ({nm}) (rad/s)")).output().unit("rad/s");
+        P: f64 = real("P", format!(
+            "measured (low-pass filtered) active power of DG{k} at its filter capacitor (W), {cd} when \
+             power_convention has its start value; see power_convention"
+        )).output().unit("W");
+        Q: f64 = real("Q", format!(
+            "measured (low-pass filtered) reactive power of DG{k}, positive when supplying lagging loads (var), \
+             {cd} when power_convention has its start value; see power_convention"
+        )).output().unit("var");
+        mP_P: f64 = real("mP_P", format!(
+            "droop term m_P*P of DG{k} (rad/s), P in the peak-dq convention whatever power_convention says"
+        )).output().unit("rad/s");
+        v: f64 = real("v", format!("output (filter capacitor) voltage magnitude of DG{k} (V, peak phase)")).output().unit("V");
+        delta: f64 = real("delta", format!("angle of DG{k}'s reference frame against DG1's (rad), diagnostic"))
+            .output().unit("rad");
+    }
+}
+
+group! {
+    /// The voltage of one bus, `bus[b].v`.
+    pub struct BusOutput(b: usize) {
+        v: f64 = real("v", format!("voltage magnitude of bus B{b} (V, peak phase)")).output().unit("V");
+    }
+}
+
+group! {
+    /// The power of one load, `load[k].P`.
+    pub struct LoadOutput(k: usize, l: &Load, cd: &str) {
+        P: f64 = real("P", format!(
+            "active power drawn by load L{k} ({}) (W), {cd} when power_convention has its start value; \
+             see power_convention",
+            l.name
+        )).output().unit("W");
+    }
+}
+
+/// Every variable of the plant, in value-reference order.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-struct Refs {
-    fidelity: Vr,
-    convention: Vr,
-    h_max_phasor: Vr,
-    h_max_dq: Vr,
-    m_p: Vec<Vr>,
-    n_q: Vec<Vr>,
-    omega_n: Vec<Vr>,
-    v_n: Vec<Vr>,
-    scale: Vec<Vr>,
-    omega: Vec<Vr>,
-    p: Vec<Vr>,
-    q: Vec<Vr>,
-    mp_p: Vec<Vr>,
-    v: Vec<Vr>,
-    delta: Vec<Vr>,
-    bus_v: Vec<Vr>,
-    load_p: Vec<Vr>,
-    p_loss: Vr,
+struct Vars {
+    fidelity: Vr<i32>,
+    convention: Vr<i32>,
+    h_max_phasor: Vr<f64>,
+    h_max_dq: Vr<f64>,
+    droop: Vec<DgDroop>,
+    setpoints: Vec<DgSetpoints>,
+    load_in: Vec<LoadInput>,
+    dg: Vec<DgOutputs>,
+    bus: Vec<BusOutput>,
+    load_out: Vec<LoadOutput>,
+    p_loss: Vr<f64>,
 }
 
-/// The plant model: the network from the system file, the parameter and
-/// input handles, and the state of the fidelity chosen at initialization.
+impl Vars {
+    fn declare(d: &mut Declare<'_>, config: &PlantConfig, net: &Network) -> Result<Vars, ModelError> {
+        let e = &config.electrical;
+        let cd = e.power_convention.describe();
+        let fidelity = d
+            .integer(
+                "fidelity",
+                "model fidelity: 1 = phasor (quasi-static network, droop and power-filter dynamics), \
+                 2 = averaged dq (Pogaku et al. 2007: power, voltage and current loops, LC filter, R-L network)",
+            )
+            .parameter(1)
+            .min(1.0)
+            .max(2.0)
+            .add()?;
+        let convention = d
+            .integer(
+                "power_convention",
+                "convention of the power outputs: 1 = peak-dq v_d*i_d+v_q*i_q with peak-phase dq values \
+                 (2/3 of three-phase power, the paper's), 2 = true three-phase power; does not change the dynamics",
+            )
+            .parameter(convention_code(e.power_convention))
+            .min(1.0)
+            .max(2.0)
+            .add()?;
+        let h_max_phasor = d
+            .real("solver.h_max_phasor", "largest internal RK4 substep of the phasor fidelity (s)")
+            .parameter(1e-3)
+            .unit("s")
+            .min(0.0)
+            .add()?;
+        let h_max_dq = d
+            .real("solver.h_max_dq", "largest internal RK4 substep of the averaged dq fidelity (s)")
+            .parameter(5e-5)
+            .unit("s")
+            .min(0.0)
+            .add()?;
+        let mut droop = Vec::new();
+        for (i, g) in e.dg.iter().enumerate() {
+            droop.push(d.within(format!("dg[{}]", i + 1), |d| DgDroop::declare(d, i + 1, g))?);
+        }
+        let mut setpoints = Vec::new();
+        for (i, w) in config.steady.omega_n.iter().enumerate() {
+            setpoints.push(d.within(format!("dg[{}]", i + 1), |d| DgSetpoints::declare(d, i + 1, *w, net.v_ref))?);
+        }
+        let mut load_in = Vec::new();
+        for (k, l) in e.load.iter().enumerate() {
+            load_in.push(d.within(format!("load[{}]", k + 1), |d| LoadInput::declare(d, k + 1, l, e.v_rated_ll))?);
+        }
+        let mut dg = Vec::new();
+        for (i, g) in e.dg.iter().enumerate() {
+            dg.push(d.within(format!("dg[{}]", i + 1), |d| DgOutputs::declare(d, i + 1, &g.name, cd))?);
+        }
+        let mut bus = Vec::new();
+        for b in 1..=net.n_bus {
+            bus.push(d.within(format!("bus[{b}]"), |d| BusOutput::declare(d, b))?);
+        }
+        let mut load_out = Vec::new();
+        for (k, l) in e.load.iter().enumerate() {
+            load_out.push(d.within(format!("load[{}]", k + 1), |d| LoadOutput::declare(d, k + 1, l, cd))?);
+        }
+        let p_loss = d
+            .real(
+                "network.P_loss",
+                format!(
+                    "resistive losses of all coupling inductors, feeders and lines (W), {cd} when power_convention \
+                     has its start value; see power_convention"
+                ),
+            )
+            .output()
+            .unit("W")
+            .add()?;
+        Ok(Vars { fidelity, convention, h_max_phasor, h_max_dq, droop, setpoints, load_in, dg, bus, load_out, p_loss })
+    }
+}
+
+/// The plant model: the network from the configuration, the value
+/// references, and the state of the fidelity chosen at initialization.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Plant {
     base: Network,
     net: Network,
-    vr: Refs,
+    vr: Vars,
     state: Option<Fidelity>,
     h_max: (f64, f64),
     factor: f64,
@@ -169,211 +286,19 @@ pub struct Plant {
     scale: Vec<f64>,
     /// The secondary-controlled point of the start values: the power flow
     /// of `initialize` starts from it (for the start set-points it is the
-    /// answer). Recomputable, so not part of the FMU state.
+    /// answer). Part of the configuration, so not of the FMU state.
     #[serde(skip)]
-    steady: Option<std::sync::Arc<powerflow::OperatingPoint>>,
+    steady: Option<Arc<powerflow::OperatingPoint>>,
 }
 
-fn convention_code(c: PowerConvention) -> f64 {
+fn convention_code(c: PowerConvention) -> i32 {
     match c {
-        PowerConvention::PeakDq => 1.0,
-        PowerConvention::ThreePhase => 2.0,
+        PowerConvention::PeakDq => 1,
+        PowerConvention::ThreePhase => 2,
     }
-}
-
-pub fn build(system: &System) -> Result<BuiltModel, ModelError> {
-    let (plant, table) = Plant::new(system)?;
-    let n = plant.base.n_dg();
-    let info = ModelInfo {
-        kind: "plant",
-        model_name: format!("mgfmu plant: droop-controlled islanded microgrid `{}`", system.name),
-        model_identifier: crate::models::Kind::Plant.model_identifier().to_string(),
-        description: format!(
-            "Islanded AC microgrid of {n} droop-controlled inverter DGs, {} buses, {} lines and {} \
-             constant-impedance loads; fidelity 1 = phasor (quasi-static network), 2 = averaged dq \
-             (Pogaku et al. 2007). Starts at the droop steady state of its inputs.",
-            plant.base.n_bus,
-            plant.base.line.len(),
-            plant.base.load.len()
-        ),
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 1e-3, tolerance: None },
-    };
-    Ok(BuiltModel { model: Box::new(plant), table, info })
 }
 
 impl Plant {
-    /// The model and its variable table for `system`.
-    pub fn new(system: &System) -> Result<(Plant, VariableTable), ModelError> {
-        let base = Network::from_system(system)?;
-        let steady = steady_state(system)?;
-        let omega_n0 = steady.omega_n.clone();
-        let conv = base.convention;
-        let cd = conv.describe();
-        let mut t = VariableTable::new();
-        let mut add = |spec: VarSpec| t.add(spec).map_err(|e| ModelError::new(format!("plant: {e}")));
-        let fidelity = add(VarSpec::integer(
-            "fidelity",
-            "model fidelity: 1 = phasor (quasi-static network, droop and power-filter dynamics), \
-             2 = averaged dq (Pogaku et al. 2007: power, voltage and current loops, LC filter, R-L network)",
-        )
-        .parameter(1.0)
-        .min(1.0)
-        .max(2.0))?;
-        let convention = add(VarSpec::integer(
-            "power_convention",
-            "convention of the power outputs: 1 = peak-dq v_d*i_d+v_q*i_q with peak-phase dq values \
-             (2/3 of three-phase power, the paper's), 2 = true three-phase power; does not change the dynamics",
-        )
-        .parameter(convention_code(conv))
-        .min(1.0)
-        .max(2.0))?;
-        let h_max_phasor = add(VarSpec::real("solver.h_max_phasor", "largest internal RK4 substep of the phasor fidelity (s)")
-            .parameter(1e-3)
-            .unit("s")
-            .min(0.0))?;
-        let h_max_dq = add(VarSpec::real("solver.h_max_dq", "largest internal RK4 substep of the averaged dq fidelity (s)")
-            .parameter(5e-5)
-            .unit("s")
-            .min(0.0))?;
-        let n = base.n_dg();
-        let mut vr = Refs {
-            fidelity,
-            convention,
-            h_max_phasor,
-            h_max_dq,
-            m_p: vec![],
-            n_q: vec![],
-            omega_n: vec![],
-            v_n: vec![],
-            scale: vec![],
-            omega: vec![],
-            p: vec![],
-            q: vec![],
-            mp_p: vec![],
-            v: vec![],
-            delta: vec![],
-            bus_v: vec![],
-            load_p: vec![],
-            p_loss: Vr(0),
-        };
-        for (i, d) in system.electrical.dg.iter().enumerate() {
-            let k = i + 1;
-            vr.m_p.push(add(VarSpec::real(
-                format!("dg[{k}].m_P"),
-                format!("P-f droop coefficient of DG{k} ({}): rad/s per W of peak-dq active power", d.name),
-            )
-            .parameter(d.m_p)
-            .unit("rad/s/W")
-            .min(0.0))?);
-            vr.n_q.push(add(VarSpec::real(
-                format!("dg[{k}].n_Q"),
-                format!("Q-V droop coefficient of DG{k} ({}): V (peak phase) per var of peak-dq reactive power", d.name),
-            )
-            .parameter(d.n_q)
-            .unit("V/var")
-            .min(0.0))?);
-        }
-        for k in 1..=n {
-            vr.omega_n.push(add(VarSpec::real(
-                format!("dg[{k}].omega_n"),
-                format!(
-                    "secondary set-point of DG{k}'s P-f droop, omega_{k} = omega_n - m_P*P (rad/s); \
-                     the start holds the secondary-controlled equilibrium (all at omega*, m_P*P equal)"
-                ),
-            )
-            .input(omega_n0[k - 1])
-            .unit("rad/s"))?);
-            vr.v_n.push(add(VarSpec::real(
-                format!("dg[{k}].v_n"),
-                format!("voltage set-point of DG{k}'s Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase)"),
-            )
-            .input(base.v_ref)
-            .unit("V"))?);
-        }
-        for (k, l) in system.electrical.load.iter().enumerate() {
-            let k1 = k + 1;
-            vr.scale.push(add(VarSpec::real(
-                format!("load[{k1}].scale"),
-                format!(
-                    "multiplier of load L{k1} ({}): its admittance is scale times the rated one \
-                     (P = {} W, Q = {} var three-phase at {} V line-to-line); 1 = rated, >= 0",
-                    l.name, l.p, l.q, system.electrical.v_rated_ll
-                ),
-            )
-            .input(1.0)
-            .min(0.0))?);
-        }
-        for (i, d) in system.electrical.dg.iter().enumerate() {
-            let k = i + 1;
-            let nm = &d.name;
-            vr.omega.push(add(VarSpec::real(format!("dg[{k}].omega"), format!("angular frequency of DG{k} ({nm}) (rad/s)"))
-                .output()
-                .unit("rad/s"))?);
-            vr.p.push(add(VarSpec::real(
-                format!("dg[{k}].P"),
-                format!("measured (low-pass filtered) active power of DG{k} at its filter capacitor (W), {cd} when power_convention has its start value; see power_convention"),
-            )
-            .output()
-            .unit("W"))?);
-            vr.q.push(add(VarSpec::real(
-                format!("dg[{k}].Q"),
-                format!("measured (low-pass filtered) reactive power of DG{k}, positive when supplying lagging loads (var), {cd} when power_convention has its start value; see power_convention"),
-            )
-            .output()
-            .unit("var"))?);
-            vr.mp_p.push(add(VarSpec::real(
-                format!("dg[{k}].mP_P"),
-                format!("droop term m_P*P of DG{k} (rad/s), P in the peak-dq convention whatever power_convention says"),
-            )
-            .output()
-            .unit("rad/s"))?);
-            vr.v.push(add(VarSpec::real(format!("dg[{k}].v"), format!("output (filter capacitor) voltage magnitude of DG{k} (V, peak phase)"))
-                .output()
-                .unit("V"))?);
-            vr.delta.push(add(VarSpec::real(
-                format!("dg[{k}].delta"),
-                format!("angle of DG{k}'s reference frame against DG1's (rad), diagnostic"),
-            )
-            .output()
-            .unit("rad"))?);
-        }
-        for b in 1..=base.n_bus {
-            vr.bus_v.push(add(VarSpec::real(format!("bus[{b}].v"), format!("voltage magnitude of bus B{b} (V, peak phase)"))
-                .output()
-                .unit("V"))?);
-        }
-        for (k, l) in system.electrical.load.iter().enumerate() {
-            let k1 = k + 1;
-            vr.load_p.push(add(VarSpec::real(
-                format!("load[{k1}].P"),
-                format!("active power drawn by load L{k1} ({}) (W), {cd} when power_convention has its start value; see power_convention", l.name),
-            )
-            .output()
-            .unit("W"))?);
-        }
-        vr.p_loss = add(VarSpec::real(
-            "network.P_loss",
-            format!("resistive losses of all coupling inductors, feeders and lines (W), {cd} when power_convention has its start value; see power_convention"),
-        )
-        .output()
-        .unit("W"))?;
-        let plant = Plant {
-            net: base.clone(),
-            base,
-            vr,
-            state: None,
-            h_max: (1e-3, 5e-5),
-            factor: conv.factor(),
-            out: Outputs::default(),
-            init_key: None,
-            omega_n: vec![],
-            v_n: vec![],
-            scale: vec![],
-            steady: Some(steady),
-        };
-        Ok((plant, t))
-    }
-
     pub fn network(&self) -> &Network {
         &self.net
     }
@@ -388,13 +313,12 @@ impl Plant {
 
     /// Read and check the inputs into the model's buffers.
     fn read_inputs(&mut self, values: &Values) -> Result<(), ModelError> {
-        let get = |vrs: &[Vr], out: &mut Vec<f64>| {
-            out.clear();
-            out.extend(vrs.iter().map(|&v| values.get(v)));
-        };
-        get(&self.vr.omega_n, &mut self.omega_n);
-        get(&self.vr.v_n, &mut self.v_n);
-        get(&self.vr.scale, &mut self.scale);
+        self.omega_n.clear();
+        self.omega_n.extend(self.vr.setpoints.iter().map(|s| values[s.omega_n]));
+        self.v_n.clear();
+        self.v_n.extend(self.vr.setpoints.iter().map(|s| values[s.v_n]));
+        self.scale.clear();
+        self.scale.extend(self.vr.load_in.iter().map(|l| values[l.scale]));
         for (i, w) in self.omega_n.iter().enumerate() {
             if !w.is_finite() {
                 return Err(ModelError::new(format!("plant: input dg[{}].omega_n = {w} is not finite", i + 1)));
@@ -416,40 +340,86 @@ impl Plant {
     fn write_outputs(&self, values: &mut Values) {
         let o = &self.out;
         let f = self.factor;
-        for (i, d) in self.net.dg.iter().enumerate() {
-            values.set(self.vr.omega[i], o.omega[i]);
-            values.set(self.vr.p[i], f * o.p[i]);
-            values.set(self.vr.q[i], f * o.q[i]);
-            values.set(self.vr.mp_p[i], d.m_p * o.p[i]);
-            values.set(self.vr.v[i], o.v_dg[i]);
-            values.set(self.vr.delta[i], o.delta[i]);
+        for (i, (d, vr)) in self.net.dg.iter().zip(&self.vr.dg).enumerate() {
+            values[vr.omega] = o.omega[i];
+            values[vr.P] = f * o.p[i];
+            values[vr.Q] = f * o.q[i];
+            values[vr.mP_P] = d.m_p * o.p[i];
+            values[vr.v] = o.v_dg[i];
+            values[vr.delta] = o.delta[i];
         }
-        for (b, &vr) in self.vr.bus_v.iter().enumerate() {
-            values.set(vr, o.v_bus[b]);
+        for (b, vr) in self.vr.bus.iter().enumerate() {
+            values[vr.v] = o.v_bus[b];
         }
-        for (k, &vr) in self.vr.load_p.iter().enumerate() {
-            values.set(vr, f * o.p_load[k]);
+        for (k, vr) in self.vr.load_out.iter().enumerate() {
+            values[vr.P] = f * o.p_load[k];
         }
-        values.set(self.vr.p_loss, f * o.p_loss);
+        values[self.vr.p_loss] = f * o.p_loss;
     }
 }
 
 impl SimModel for Plant {
+    type Config = PlantConfig;
+    const KIND: &'static str = "plant";
+
+    fn build(config: &PlantConfig) -> Result<Built<Plant>, ModelError> {
+        let base = Network::new(config.omega_star, &config.electrical)?;
+        if config.steady.omega_n.len() != base.n_dg() {
+            return Err(ModelError::new(format!(
+                "plant configuration: the steady operating point has {} set-points for {} DGs",
+                config.steady.omega_n.len(),
+                base.n_dg()
+            )));
+        }
+        let mut table = VariableTable::new();
+        let vr = Vars::declare(&mut Declare::new(&mut table), config, &base)?;
+        let info = ModelInfo {
+            kind: Self::KIND,
+            model_name: format!("mgfmu plant: droop-controlled islanded microgrid `{}`", config.system),
+            model_identifier: "mgfmu_plant".to_string(),
+            description: format!(
+                "Islanded AC microgrid of {} droop-controlled inverter DGs, {} buses, {} lines and {} \
+                 constant-impedance loads; fidelity 1 = phasor (quasi-static network), 2 = averaged dq \
+                 (Pogaku et al. 2007). Starts at the droop steady state of its inputs.",
+                base.n_dg(),
+                base.n_bus,
+                base.line.len(),
+                base.load.len()
+            ),
+            default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 1e-3, tolerance: None },
+        };
+        let plant = Plant {
+            net: base.clone(),
+            factor: base.convention.factor(),
+            base,
+            vr,
+            state: None,
+            h_max: (1e-3, 5e-5),
+            out: Outputs::default(),
+            init_key: None,
+            omega_n: vec![],
+            v_n: vec![],
+            scale: vec![],
+            steady: Some(Arc::new(config.steady.clone())),
+        };
+        Ok(Built { model: plant, table, info })
+    }
+
     fn initialize(&mut self, values: &mut Values, _t_start: f64, log: &mut dyn Log) -> Result<(), ModelError> {
         self.read_inputs(values)?;
         let vr = &self.vr;
-        let fidelity = values.int(vr.fidelity);
+        let fidelity = values[vr.fidelity];
         if fidelity != 1 && fidelity != 2 {
             return Err(ModelError::new(format!("plant: fidelity = {fidelity}; use 1 (phasor) or 2 (averaged dq)")));
         }
-        self.factor = match values.int(vr.convention) {
+        self.factor = match values[vr.convention] {
             1 => PowerConvention::PeakDq.factor(),
             2 => PowerConvention::ThreePhase.factor(),
             c => return Err(ModelError::new(format!("plant: power_convention = {c}; use 1 (peak-dq) or 2 (three-phase)"))),
         };
         let mut h_max = [0.0; 2];
         for (slot, (vr, name)) in h_max.iter_mut().zip([(vr.h_max_phasor, "solver.h_max_phasor"), (vr.h_max_dq, "solver.h_max_dq")]) {
-            let h = values.get(vr);
+            let h = values[vr];
             if !(h.is_finite() && h > 0.0) {
                 return Err(ModelError::new(format!("plant: {name} = {h} must be a positive time")));
             }
@@ -457,9 +427,9 @@ impl SimModel for Plant {
         }
         self.h_max = (h_max[0], h_max[1]);
         let mut net = self.base.clone();
-        for (i, d) in net.dg.iter_mut().enumerate() {
-            d.m_p = values.get(vr.m_p[i]);
-            d.n_q = values.get(vr.n_q[i]);
+        for (i, (d, droop)) in net.dg.iter_mut().zip(&vr.droop).enumerate() {
+            d.m_p = values[droop.m_P];
+            d.n_q = values[droop.n_Q];
             if !(d.m_p.is_finite() && d.m_p > 0.0) {
                 return Err(ModelError::new(format!("plant: dg[{}].m_P = {} must be positive", i + 1, d.m_p)));
             }
@@ -467,7 +437,7 @@ impl SimModel for Plant {
                 return Err(ModelError::new(format!("plant: dg[{}].n_Q = {} must be non-negative", i + 1, d.n_q)));
             }
         }
-        let key: Vec<f64> = [fidelity as f64]
+        let key: Vec<f64> = [f64::from(fidelity)]
             .into_iter()
             .chain(net.dg.iter().flat_map(|d| [d.m_p, d.n_q]))
             .chain(self.omega_n.iter().chain(&self.v_n).chain(&self.scale).copied())

@@ -1,4 +1,4 @@
-//! The electrical network of the plant: validation of `system.electrical`,
+//! The electrical network of the plant: validation of `[electrical]`,
 //! the per-unit-free data both fidelities use, and the sparse solves.
 //!
 //! Topology: each DG's filter capacitor (its output voltage v_o) reaches its
@@ -8,9 +8,9 @@
 //! ground. There is no shunt capacitance at the buses, so with the DG
 //! voltages known, the bus voltages follow from KCL alone.
 
-use super::sparse::{Ldl, C64};
-use crate::fmu::ModelError;
-use crate::system::{PowerConvention, System};
+use crate::sparse::{Ldl, C64};
+use mgfmu_model::ModelError;
+use crate::config::{Electrical, PowerConvention};
 use serde::{Deserialize, Serialize};
 
 /// Inner-loop and filter data of one averaged inverter (Pogaku et al. 2007).
@@ -85,9 +85,8 @@ fn non_negative(what: String, v: f64) -> Result<f64, ModelError> {
 }
 
 impl Network {
-    /// Validate `system.electrical` and derive the branch data.
-    pub fn from_system(system: &System) -> Result<Network, ModelError> {
-        let e = &system.electrical;
+    /// Validate the `[electrical]` section and derive the branch data.
+    pub fn new(omega_star: f64, e: &Electrical) -> Result<Network, ModelError> {
         let nb = e.buses;
         if nb == 0 {
             return Err(ModelError::new("plant: electrical.buses = 0, the network has no bus"));
@@ -102,7 +101,7 @@ impl Network {
                 Ok(b - 1)
             }
         };
-        let omega_star = positive("omega_star".into(), system.omega_star)?;
+        let omega_star = positive("omega_star".into(), omega_star)?;
         let inv = Inverter {
             lf: positive("electrical.lf".into(), e.lf)?,
             cf: positive("electrical.cf".into(), e.cf)?,
@@ -270,7 +269,7 @@ pub struct PhasorNet {
 }
 
 /// Network quantities at one instant (peak phasors in the common frame).
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct PhasorFlow {
     pub v_bus: Vec<C64>,
     /// Current from each DG's capacitor into its feeder.

@@ -8,12 +8,12 @@
 //! state at any common frequency is a rest point. The inner voltage loop is
 //! taken as ideal: the capacitor voltage is E_i at angle delta_i.
 
-use super::integrate::{substeps, Rk4};
-use super::network::{phasor_losses_and_loads, Network, PhasorFlow, PhasorNet};
-use super::powerflow::OperatingPoint;
-use super::sparse::C64;
-use super::{Inputs, Outputs};
-use crate::fmu::ModelError;
+use crate::integrate::{substeps, Rk4};
+use crate::network::{phasor_losses_and_loads, Network, PhasorFlow, PhasorNet};
+use crate::powerflow::OperatingPoint;
+use crate::sparse::C64;
+use crate::{Inputs, Outputs};
+use mgfmu_model::ModelError;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

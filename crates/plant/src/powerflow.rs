@@ -16,9 +16,9 @@
 //! keeps falling fast, because for large n the O(n^3) LU dominates; this
 //! runs once per initialization.
 
-use super::network::{Network, PhasorFlow, PhasorNet};
-use super::sparse::C64;
-use crate::fmu::ModelError;
+use crate::network::{Network, PhasorFlow, PhasorNet};
+use crate::sparse::C64;
+use mgfmu_model::ModelError;
 use nalgebra::{DMatrix, DVector};
 
 #[derive(Debug, Clone, Copy)]
@@ -29,7 +29,7 @@ pub enum Mode<'a> {
     Secondary { omega: f64 },
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OperatingPoint {
     pub omega: f64,
     /// Angle of each DG's capacitor voltage in DG1's frame (rad).
@@ -265,7 +265,6 @@ fn jacobian(pb: &mut Problem<'_>, x: &[f64], r0: &[f64]) -> Result<DMatrix<f64>,
 #[cfg(test)]
 mod warm_start_tests {
     use super::*;
-    use crate::system::System;
 
     fn close(a: &OperatingPoint, b: &OperatingPoint) -> f64 {
         let d = |x: &[f64], y: &[f64]| x.iter().zip(y).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
@@ -274,7 +273,7 @@ mod warm_start_tests {
 
     #[test]
     fn a_warm_start_finds_the_flat_starts_point() {
-        let net = Network::from_system(&System::reference()).unwrap();
+        let net = crate::testing::reference_network();
         let n = net.n_dg();
         let (v_n, scale) = (vec![net.v_ref; n], vec![1.0; net.load.len()]);
         let sec = solve(&net, Mode::Secondary { omega: net.omega_star }, &v_n, &scale).unwrap();

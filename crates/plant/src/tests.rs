@@ -1,78 +1,8 @@
-//! Plant tests: they drive the model through `SimModel` as an FMU would.
+//! Plant tests: they drive the model through the export layer's instance,
+//! under the rules an FMU obeys (state machine, bounds, finiteness).
 
 use super::*;
-use crate::fmu::VecLog;
-
-struct Rig {
-    plant: Plant,
-    table: VariableTable,
-    values: Values,
-    t: f64,
-    log: VecLog,
-}
-
-impl Rig {
-    fn new(system: &System, params: &[(&str, f64)]) -> Rig {
-        let (plant, table) = Plant::new(system).unwrap();
-        let values = table.start_values();
-        let mut rig = Rig { plant, table, values, t: 0.0, log: VecLog::default() };
-        for &(name, v) in params {
-            rig.set(name, v);
-        }
-        rig
-    }
-    fn reference(fidelity: f64) -> Rig {
-        Rig::new(&System::reference(), &[("fidelity", fidelity)])
-    }
-    fn vr(&self, name: &str) -> Vr {
-        self.table.by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
-    }
-    fn set(&mut self, name: &str, v: f64) {
-        let vr = self.vr(name);
-        self.values.set(vr, v);
-    }
-    fn get(&self, name: &str) -> f64 {
-        self.values.get(self.vr(name))
-    }
-    fn init(&mut self) {
-        self.plant.initialize(&mut self.values, 0.0, &mut self.log).unwrap();
-    }
-    fn step(&mut self, h: f64) {
-        self.plant.do_step(&mut self.values, self.t, h, &mut self.log).unwrap();
-        self.t += h;
-    }
-    fn n_dg(&self) -> usize {
-        self.plant.network().n_dg()
-    }
-    fn powers(&self) -> Vec<f64> {
-        (1..=self.n_dg()).map(|i| self.get(&format!("dg[{i}].P"))).collect()
-    }
-    /// Run with a simple centralised secondary loop in the harness:
-    /// integral action on omega_n that restores omega* and equalises m_P*P.
-    fn run_secondary(&mut self, seconds: f64, h: f64) {
-        let n = self.n_dg();
-        let (k_w, k_p) = (4.0, 4.0);
-        let steps = (seconds / h).round() as usize;
-        for _ in 0..steps {
-            let w: Vec<f64> = (1..=n).map(|i| self.get(&format!("dg[{i}].omega"))).collect();
-            let mp: Vec<f64> = (1..=n).map(|i| self.get(&format!("dg[{i}].mP_P"))).collect();
-            let mean = mp.iter().sum::<f64>() / n as f64;
-            for i in 0..n {
-                let name = format!("dg[{}].omega_n", i + 1);
-                let wn = self.get(&name) + h * (k_w * (314.0 - w[i]) - k_p * (mp[i] - mean));
-                self.set(&name, wn);
-            }
-            self.step(h);
-        }
-    }
-    fn power_balance_error(&self) -> f64 {
-        let gen: f64 = self.powers().iter().sum();
-        let nl = self.plant.network().load.len();
-        let load: f64 = (1..=nl).map(|k| self.get(&format!("load[{k}].P"))).sum();
-        let loss = self.get("network.P_loss");
-        (gen - load - loss).abs() / gen
-    }
-}
+use crate::testing::{reference_config, Rig};
 
 const PAPER_RATED: [f64; 4] = [6700.0, 6700.0, 4500.0, 4500.0];
 const PAPER_STEPPED: [f64; 4] = [8000.0, 8000.0, 5400.0, 5400.0];
@@ -124,7 +54,7 @@ fn check_against_paper(label: &str, rated: &[f64], stepped: &[f64]) {
 
 /// The static secondary equilibrium the dynamic runs must settle at.
 fn power_flow_powers(scale_l2_l4: f64) -> Vec<f64> {
-    let net = Network::from_system(&System::reference()).unwrap();
+    let net = crate::testing::reference_network();
     let scale = [1.0, scale_l2_l4, 1.0, scale_l2_l4, 1.0];
     powerflow::solve(&net, powerflow::Mode::Secondary { omega: 314.0 }, &[338.8; 4], &scale).unwrap().p
 }
@@ -171,9 +101,6 @@ fn power_balance_at_initialization() {
         assert!(e < 1e-3, "fidelity {fidelity}: {e}");
         assert!(rig.get("network.P_loss") > 0.0);
     }
-    let mut rig = Rig::new(&generated_system(16, 3), &[]);
-    rig.init();
-    assert!(rig.power_balance_error() < 1e-3);
 }
 
 #[test]
@@ -181,30 +108,33 @@ fn initialization_is_at_rest() {
     for fidelity in [1.0, 2.0] {
         let mut rig = Rig::reference(fidelity);
         rig.init();
-        let before: Vec<f64> = rig.values.0.clone();
+        let before = rig.inst.values().clone();
         for i in 1..=4 {
             assert!((rig.get(&format!("dg[{i}].omega")) - 314.0).abs() < 1e-6, "fidelity {fidelity}: omega_{i}");
         }
         // initialize is idempotent (the export layer may call it repeatedly).
-        rig.init();
-        assert_eq!(before, rig.values.0);
+        let mut again = before.clone();
+        rig.plant().initialize(&mut again, 0.0, &mut mgfmu_model::VecLog::default()).unwrap();
+        assert_eq!(before, again);
         for _ in 0..100 {
             rig.step(1e-3);
         }
-        for (k, var) in rig.table.iter().enumerate() {
-            if var.causality == crate::fmu::Causality::Output {
-                let (a, b) = (before[k], rig.values.0[k]);
-                assert!((a - b).abs() <= 1e-7 * a.abs().max(1.0), "fidelity {fidelity}: {} drifted {a} -> {b}", var.name);
-            }
+        let outputs: Vec<(String, u32)> =
+            rig.inst.table().iter().filter(|v| v.causality == mgfmu_model::fmi2::Causality::Output).map(|v| (v.name.clone(), v.vr)).collect();
+        for (name, vr) in outputs {
+            let slot = rig.inst.table().get(vr).unwrap().slot as usize;
+            let (a, b) = (before.real[slot], rig.inst.values().real[slot]);
+            assert!((a - b).abs() <= 1e-7 * a.abs().max(1.0), "fidelity {fidelity}: {name} drifted {a} -> {b}");
         }
     }
     // The dq derivative at the start is zero to round-off: i' = v/L ~ 1e5 A/s
     // per volt, so |dx| < 1e-3 means a voltage mismatch below 1e-8 V.
     let mut rig = Rig::reference(2.0);
     rig.init();
-    let inp = Inputs { omega_n: &rig.plant.omega_n.clone(), v_n: &rig.plant.v_n.clone(), scale: &rig.plant.scale.clone() };
-    let net = rig.plant.net.clone();
-    if let Some(Fidelity::Dq(dq)) = rig.plant.state.as_mut() {
+    let plant = rig.plant();
+    let inp = Inputs { omega_n: &plant.omega_n.clone(), v_n: &plant.v_n.clone(), scale: &plant.scale.clone() };
+    let net = plant.net.clone();
+    if let Some(Fidelity::Dq(dq)) = plant.state.as_mut() {
         let dx = dq.derivative(&net, &inp).unwrap();
         let worst = dx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         eprintln!("dq |dx/dt| at start: {worst:.2e}");
@@ -221,7 +151,7 @@ fn initialization_is_at_rest() {
 #[test]
 fn dq_error_falls_at_fourth_order() {
     let run = |h_max: f64| -> Vec<f64> {
-        let mut rig = Rig::new(&System::reference(), &[("fidelity", 2.0), ("solver.h_max_dq", h_max)]);
+        let mut rig = Rig::new(reference_config(), &[("fidelity", 2.0), ("solver.h_max_dq", h_max)]);
         rig.init();
         rig.set("load[2].scale", 1.5);
         rig.set("load[4].scale", 0.5);
@@ -229,7 +159,7 @@ fn dq_error_falls_at_fourth_order() {
         for _ in 0..10 {
             rig.step(1e-3);
         }
-        match rig.plant.state() {
+        match rig.plant().state() {
             Some(Fidelity::Dq(dq)) => dq.x.clone(),
             _ => panic!("not dq"),
         }
@@ -254,7 +184,7 @@ fn dq_error_falls_at_fourth_order() {
 #[test]
 fn three_phase_convention_only_rescales_outputs() {
     let mut a = Rig::reference(1.0);
-    let mut b = Rig::new(&System::reference(), &[("fidelity", 1.0), ("power_convention", 2.0)]);
+    let mut b = Rig::new(reference_config(), &[("fidelity", 1.0), ("power_convention", 2.0)]);
     for r in [&mut a, &mut b] {
         r.init();
         r.set("load[3].scale", 1.3);
@@ -270,52 +200,59 @@ fn three_phase_convention_only_rescales_outputs() {
     }
 }
 
-fn build_err(edit: impl FnOnce(&mut System)) -> String {
-    let mut s = System::reference();
-    edit(&mut s);
-    match build(&s) {
-        Ok(_) => panic!("the edited system must be rejected"),
+fn build_err(edit: impl FnOnce(&mut Electrical)) -> String {
+    let mut c = reference_config();
+    edit(&mut c.electrical);
+    match Plant::build(&c) {
+        Ok(_) => panic!("the edited network must be rejected"),
         Err(e) => e.to_string(),
     }
 }
 
 #[test]
 fn invalid_networks_are_rejected_with_clear_errors() {
-    let e = build_err(|s| s.electrical.line.retain(|l| l.name != "Z3"));
+    let e = build_err(|e| e.line.retain(|l| l.name != "Z3"));
     assert!(e.contains("disconnected") && e.contains("3, 4, 5"), "{e}");
-    let e = build_err(|s| s.electrical.dg[1].bus = 9);
+    let e = build_err(|e| e.dg[1].bus = 9);
     assert!(e.contains("DG2") && e.contains("bus 9") && e.contains("1..=5"), "{e}");
-    let e = build_err(|s| s.electrical.load[2].bus = 0);
+    let e = build_err(|e| e.load[2].bus = 0);
     assert!(e.contains("load 3 (L3)") && e.contains("bus 0"), "{e}");
-    let e = build_err(|s| s.electrical.line[0].r = 0.0);
+    let e = build_err(|e| e.line[0].r = 0.0);
     assert!(e.contains("line 1 (Z1) resistance") && e.contains("positive"), "{e}");
-    let e = build_err(|s| s.electrical.dg[0].feeder.l = -5e-3);
+    let e = build_err(|e| e.dg[0].feeder.l = -5e-3);
     assert!(e.contains("DG1") && e.contains("feeder Z7 inductance"), "{e}");
-    let e = build_err(|s| s.electrical.load[0].q = 0.0);
+    let e = build_err(|e| e.load[0].q = 0.0);
     assert!(e.contains("load 1 (L1) reactive power"), "{e}");
-    let e = build_err(|s| s.electrical.line[1].to = s.electrical.line[1].from);
+    let e = build_err(|e| e.line[1].to = e.line[1].from);
     assert!(e.contains("to itself"), "{e}");
-    let e = build_err(|s| s.electrical.cf = f64::NAN);
+    let e = build_err(|e| e.cf = f64::NAN);
     assert!(e.contains("electrical.cf"), "{e}");
 }
 
 #[test]
 fn bad_parameters_and_inputs_are_errors() {
-    let mut rig = Rig::reference(3.0);
-    let e = rig.plant.initialize(&mut rig.values, 0.0, &mut rig.log).unwrap_err().to_string();
+    // Out of the declared range: refused by fmi2SetInteger, named.
+    let mut rig = Rig::reference(1.0);
+    let e = rig.try_set("fidelity", 3.0).unwrap_err();
+    assert!(e.contains("`fidelity` = 3"), "{e}");
+    // Inside the declared range but not a model the plant can build: the
+    // model's own check, at initialization.
+    let mut plant = rig.plant().clone();
+    let mut values = rig.inst.values().clone();
+    let fidelity = rig.inst.table().vr::<i32>("fidelity").unwrap();
+    values[fidelity] = 3;
+    let e = plant.initialize(&mut values, 0.0, &mut mgfmu_model::VecLog::default()).unwrap_err().to_string();
     assert!(e.contains("fidelity = 3"), "{e}");
     let mut rig = Rig::reference(1.0);
     rig.set("dg[2].m_P", 0.0);
-    let e = rig.plant.initialize(&mut rig.values, 0.0, &mut rig.log).unwrap_err().to_string();
+    let e = rig.try_init().unwrap_err();
     assert!(e.contains("dg[2].m_P"), "{e}");
     let mut rig = Rig::reference(2.0);
     rig.init();
-    rig.set("load[5].scale", -1.0);
-    let e = rig.plant.do_step(&mut rig.values, 0.0, 1e-3, &mut rig.log).unwrap_err().to_string();
+    let e = rig.try_set("load[5].scale", -1.0).unwrap_err();
     assert!(e.contains("load[5].scale"), "{e}");
     let mut rig = Rig::reference(1.0);
-    rig.set("dg[1].omega_n", f64::INFINITY);
-    assert!(rig.plant.initialize(&mut rig.values, 0.0, &mut rig.log).is_err());
+    assert!(rig.try_set("dg[1].omega_n", f64::INFINITY).is_err());
 }
 
 #[test]
@@ -325,44 +262,24 @@ fn state_survives_serialization() {
         rig.init();
         rig.set("load[2].scale", 1.5);
         rig.step(1e-3);
-        let saved = crate::fmu::Model::save(&rig.plant).unwrap();
-        let mut copy = rig.plant.clone();
-        crate::fmu::Model::load(&mut copy, saved).unwrap();
-        let mut values2 = rig.values.clone();
+        let id = rig.inst.new_state_handle().unwrap();
+        let bytes = rig.inst.serialize_state(id).unwrap();
+        let mut copy = Rig::reference(fidelity);
+        let restored = copy.inst.deserialize_state(&bytes).unwrap();
+        assert_eq!(copy.inst.set_state(restored), mgfmu_model::fmi2::Status::Ok);
+        copy.t = rig.t;
         rig.step(1e-3);
-        copy.do_step(&mut values2, 1e-3, 1e-3, &mut rig.log).unwrap();
-        assert_eq!(rig.values.0, values2.0);
-    }
-}
-
-#[test]
-fn generated_systems_are_valid_and_start_at_rest() {
-    for (n, seed) in [(1, 1), (2, 5), (16, 7), (64, 11)] {
-        let s = generated_system(n, seed);
-        s.validate().unwrap();
-        assert_eq!(s.n_dg(), n);
-        assert_eq!(s.attack.links.len(), if n >= 2 { n } else { 0 });
-        let again = System::from_toml(&s.to_toml(), "generated").unwrap();
-        assert_eq!(again, s);
-        let wn = steady_state_setpoints(&s).unwrap();
-        assert!(wn.iter().all(|w| (w - wn[0]).abs() < 1e-6), "{wn:?}");
-        let mut rig = Rig::new(&s, &[]);
-        rig.init();
-        for _ in 0..20 {
-            rig.step(1e-3);
-        }
-        for i in 1..=n {
-            let w = rig.get(&format!("dg[{i}].omega"));
-            assert!((w - 314.0).abs() < 1e-6, "n = {n}: omega_{i} = {w}");
-        }
+        copy.step(1e-3);
+        assert_eq!(rig.inst.values(), copy.inst.values());
     }
 }
 
 #[test]
 fn built_model_metadata() {
-    let b = build(&System::reference()).unwrap();
+    let config = reference_config();
+    let b = Plant::build(&config).unwrap();
     assert_eq!(b.info.kind, "plant");
-    assert_eq!(b.info.model_identifier, crate::models::Kind::Plant.model_identifier());
+    assert_eq!(b.info.model_identifier, "mgfmu_plant");
     for name in ["dg[1].omega_n", "dg[4].v_n", "load[5].scale", "dg[2].omega", "dg[3].P", "dg[1].Q", "dg[4].mP_P", "dg[2].v", "bus[5].v", "load[1].P"] {
         assert!(b.table.by_name(name).is_some(), "{name}");
     }
@@ -371,7 +288,7 @@ fn built_model_metadata() {
             assert!(var.description.contains("convention"), "{}: {}", var.name, var.description);
         }
     }
-    let wn = steady_state_setpoints(&System::reference()).unwrap();
-    assert_eq!(b.table.by_name("dg[3].omega_n").unwrap().start, Some(wn[2]));
+    let wn = &config.steady.omega_n;
+    assert_eq!(b.table.by_name("dg[3].omega_n").unwrap().start, Some(mgfmu_model::Start::Real(wn[2])));
 }
 

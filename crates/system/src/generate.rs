@@ -13,7 +13,7 @@
 //! vector with one component per ring link k -> k+1 (the reference's
 //! mapping), with the paper's F and G magnitudes on a band.
 
-use crate::system::{AttackSpec, Communication, Dg, Impedance, Line, Load, System};
+use crate::{AttackSpec, Communication, Dg, Electrical, Impedance, Line, Load, System};
 
 /// xorshift64*: small, deterministic, good enough for test topologies.
 struct Rng(u64);
@@ -112,7 +112,7 @@ pub fn generated_system(n_dg: usize, seed: u64) -> System {
             })
             .collect()
     };
-    let electrical = crate::system::Electrical {
+    let electrical = Electrical {
         buses: n_bus,
         dg,
         line: lines,

@@ -1,14 +1,33 @@
 //! The system file: the microgrid, its communication graph, the attack
 //! model and the controller defaults, in one TOML document. The paper's
 //! reference system (`systems/reference.toml`) is embedded and is the default
-//! everywhere. Every FMU carries the system it was exported from in its
-//! `resources/`, and builds its model from it at `fmi2Instantiate`.
+//! everywhere.
+//!
+//! Each section's type belongs to the model that reads it (`[electrical]` to
+//! the plant, `[communication]` and `[controller]` to the controller,
+//! `[attack]` to the attack model); this crate checks what ties them
+//! together and [`resolve`]s a system into each model's configuration,
+//! with every start value computed, which is what an FMU carries.
+//!
+//! * [`generate`]: synthetic systems of any size for tests and benchmarks.
+//! * [`toml_error`]: TOML errors with file, line and field.
+
+pub mod generate;
+pub mod ports;
+pub mod resolve;
+pub mod toml_error;
+
+pub use generate::generated_system;
+pub use mgfmu_attack::AttackSpec;
+pub use mgfmu_controller::{Communication, ControllerSpec};
+pub use mgfmu_plant::{Dg, Electrical, Impedance, Line, Load, PowerConvention};
+pub use resolve::{Kind, ModelConfig};
 
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// The embedded reference system (shared/REFERENCE-SYSTEM.md).
-pub const REFERENCE_TOML: &str = include_str!("../systems/reference.toml");
+pub const REFERENCE_TOML: &str = include_str!("../../../systems/reference.toml");
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -20,153 +39,6 @@ pub struct System {
     pub communication: Communication,
     pub attack: AttackSpec,
     pub controller: ControllerSpec,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Electrical {
-    /// Voltage reference, peak phase (V).
-    pub v_ref: f64,
-    /// Line-to-line RMS voltage at which the loads are rated (V).
-    pub v_rated_ll: f64,
-    pub power_convention: PowerConvention,
-    pub lf: f64,
-    pub cf: f64,
-    pub lc: f64,
-    pub rlf: f64,
-    pub rlc: f64,
-    pub omega_c: f64,
-    pub kpv: f64,
-    pub kiv: f64,
-    pub kpc: f64,
-    pub kic: f64,
-    pub f_ff: f64,
-    /// Number of buses, numbered 1..=buses.
-    pub buses: usize,
-    pub dg: Vec<Dg>,
-    pub line: Vec<Line>,
-    pub load: Vec<Load>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PowerConvention {
-    /// P = v_od*i_od + v_oq*i_oq with amplitude-invariant (peak) dq values:
-    /// 2/3 of the three-phase power. The paper's figures use it.
-    PeakDq,
-    /// The true three-phase power, 3/2 (v_od*i_od + v_oq*i_oq).
-    ThreePhase,
-}
-
-impl PowerConvention {
-    /// Factor from v_od*i_od + v_oq*i_oq (peak dq) to the reported power.
-    pub fn factor(self) -> f64 {
-        match self {
-            PowerConvention::PeakDq => 1.0,
-            PowerConvention::ThreePhase => 1.5,
-        }
-    }
-    pub fn describe(self) -> &'static str {
-        match self {
-            PowerConvention::PeakDq => "peak-dq convention v_od*i_od+v_oq*i_oq (2/3 of three-phase power)",
-            PowerConvention::ThreePhase => "true three-phase power 3/2*(v_od*i_od+v_oq*i_oq)",
-        }
-    }
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Dg {
-    pub name: String,
-    /// 1-based bus the DG's feeder ends at.
-    pub bus: usize,
-    /// P-f droop coefficient (rad/s/W).
-    pub m_p: f64,
-    /// Q-V droop coefficient (V/var, peak volts).
-    pub n_q: f64,
-    pub feeder: Impedance,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Impedance {
-    #[serde(default)]
-    pub name: String,
-    /// Series resistance (ohm).
-    pub r: f64,
-    /// Series inductance (H).
-    pub l: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Line {
-    pub name: String,
-    pub from: usize,
-    pub to: usize,
-    pub r: f64,
-    pub l: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Load {
-    pub name: String,
-    pub bus: usize,
-    /// Rated active power at `v_rated_ll` (W, true three-phase).
-    pub p: f64,
-    /// Rated reactive power at `v_rated_ll` (var, true three-phase).
-    pub q: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Communication {
-    /// Undirected edges [i, j] of Sigma (and Pi), 1-based DG numbers.
-    pub edges: Vec<[usize; 2]>,
-    /// Edge weights a_ij (default 1).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub weights: Option<Vec<f64>>,
-    /// Pinning gains g_i, one per DG; g_i > 0 makes DG i a leader.
-    pub pinning: Vec<f64>,
-}
-
-impl Communication {
-    /// Every directed Sigma link (receiver i, sender j) in a fixed order:
-    /// receivers ascending, then senders ascending. 1-based.
-    pub fn directed_links(&self) -> Vec<(usize, usize)> {
-        let mut links: Vec<(usize, usize)> =
-            self.edges.iter().flat_map(|&[a, b]| [(a, b), (b, a)]).collect();
-        links.sort_unstable();
-        links.dedup();
-        links
-    }
-
-    pub fn weight(&self, edge_index: usize) -> f64 {
-        self.weights.as_ref().and_then(|w| w.get(edge_index).copied()).unwrap_or(1.0)
-    }
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AttackSpec {
-    /// The directed links [sender, receiver] the LTI attack vector's
-    /// components corrupt, in component order.
-    pub links: Vec<[usize; 2]>,
-    pub f_omega: Vec<Vec<f64>>,
-    pub g_omega: Vec<Vec<f64>>,
-    pub f_p: Vec<Vec<f64>>,
-    pub g_p: Vec<Vec<f64>>,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ControllerSpec {
-    pub beta: f64,
-    pub c_omega: f64,
-    pub c_p: f64,
-    pub aux_layer: bool,
-    pub seed: u64,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -189,10 +61,10 @@ impl System {
 
     pub fn from_toml(text: &str, origin: &str) -> Result<System, SystemError> {
         let system: System = toml::from_str(text)
-            .map_err(|e| SystemError::Parse { path: origin.to_string(), message: crate::toml_error::describe(text, &e) })?;
+            .map_err(|e| SystemError::Parse { path: origin.to_string(), message: toml_error::describe(text, &e) })?;
         // A failed check names a field; say where it is in the file.
         system.validate().map_err(|e| match e {
-            SystemError::Invalid { system, message } => match crate::toml_error::locate_message(text, &message) {
+            SystemError::Invalid { system, message } => match toml_error::locate_message(text, &message) {
                 Some((field, line)) => {
                     SystemError::Parse { path: origin.to_string(), message: format!("line {line}, field `{field}`: {message}") }
                 }
