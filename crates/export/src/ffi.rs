@@ -1,23 +1,22 @@
-//! Every function of the FMI 2.0 standard's `fmi2Functions.h`, and the only
-//! `extern "C"` code of the crate.
+//! What each function of `fmi2Functions.h` does with its C arguments; the
+//! `#[no_mangle]` symbols themselves are written by [`crate::export_fmu!`]
+//! in the model's cdylib crate, and forward here.
 //!
-//! Each function's signature is checked at compile time against the
-//! standard's function-pointer typedef from `fmi-sys` (the `const _` items
-//! below). Components are handles into a registry, never raw pointers to
-//! Rust memory, so a NULL, stale or foreign `fmi2Component` is answered with
+//! Components are handles into a registry, never raw pointers to Rust
+//! memory, so a NULL, stale or foreign `fmi2Component` is answered with
 //! fmi2Error instead of a crash; each instance has its own mutex, so
 //! instances may be used from different threads. No panic crosses the C
 //! boundary: a panic inside a model is caught, the instance goes to the
 //! Fatal state, and the call answers fmi2Fatal.
 
-#![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)]
 
-use super::instance::{Call, Instance, State, Status};
-use super::logger::{Category, Logger};
-use crate::fmu::VarType;
-use fmi_sys::fmi2::*;
-use std::ffi::{c_char, CStr};
+use crate::abi::*;
+use crate::instance::{CBool, CValue, Instance};
+use crate::logger::{Category, Logger};
+use mgfmu_fmi2::{Call, Interface, State, Status};
+use mgfmu_model::SimModel;
+use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex, OnceLock, RwLock};
@@ -133,7 +132,8 @@ unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
     if p.is_null() {
         None
     } else {
-        CStr::from_ptr(p).to_str().ok()
+        // SAFETY: the caller passes a NUL-terminated string.
+        unsafe { CStr::from_ptr(p) }.to_str().ok()
     }
 }
 
@@ -144,7 +144,8 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     } else if p.is_null() {
         None
     } else {
-        Some(std::slice::from_raw_parts(p, n))
+        // SAFETY: the caller passes n elements at p.
+        Some(unsafe { std::slice::from_raw_parts(p, n) })
     }
 }
 
@@ -154,7 +155,8 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     } else if p.is_null() {
         None
     } else {
-        Some(std::slice::from_raw_parts_mut(p, n))
+        // SAFETY: the caller passes room for n elements at p.
+        Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
     }
 }
 
@@ -165,270 +167,217 @@ fn null_argument(inst: &mut Instance, function: Call, what: &str) -> Status {
 // ---------------------------------------------------------------------------
 // Common functions
 
-#[no_mangle]
-pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+pub fn types_platform() -> *const c_char {
     c"default".as_ptr()
 }
 
-#[no_mangle]
-pub extern "C" fn fmi2GetVersion() -> *const c_char {
+pub fn version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(
-    c: fmi2Component,
-    loggingOn: fmi2Boolean,
-    nCategories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status {
+pub unsafe fn set_debug_logging(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
     const F: Call = Call::SetDebugLogging;
     with_instance(c, F, |inst| {
         if let Err(s) = inst.check_state(F) {
             return s;
         }
-        let Some(ptrs) = slice(categories, nCategories) else {
+        // SAFETY: the importer passes n category pointers (or NULL with n = 0).
+        let Some(ptrs) = (unsafe { slice(categories, n) }) else {
             return null_argument(inst, F, "categories");
         };
         let mut names = Vec::with_capacity(ptrs.len());
         for &p in ptrs {
-            match c_str(p) {
+            // SAFETY: each is NULL or a NUL-terminated string of the importer's.
+            match unsafe { c_str(p) } {
                 Some(s) => names.push(s),
                 None => return inst.error(F, "a category is NULL or not UTF-8"),
             }
         }
-        match inst.logger.set_debug_logging(loggingOn != 0, &names) {
+        match inst.logger.set_debug_logging(on != 0, &names) {
             Ok(()) => Status::Ok,
             Err(msg) => inst.error(F, msg),
         }
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Instantiate(
-    instanceName: fmi2String,
-    fmuType: fmi2Type,
-    fmuGUID: fmi2String,
-    fmuResourceLocation: fmi2String,
+pub unsafe fn instantiate<M: SimModel>(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
-    loggingOn: fmi2Boolean,
+    logging_on: fmi2Boolean,
 ) -> fmi2Component {
     let result = catch_unwind(AssertUnwindSafe(|| {
-        // The callbacks are copied: the standard lets the master free the
+        // The callbacks are copied: the standard lets the importer free the
         // struct after this call in FMI 2.0.1+.
-        let callbacks = functions.as_ref()?;
-        let name = c_str(instanceName).unwrap_or("?").to_string();
-        let mut logger = Logger::c(&name, callbacks.logger, callbacks.componentEnvironment, loggingOn != 0);
+        // SAFETY: NULL or the importer's callback struct.
+        let callbacks = unsafe { functions.as_ref() }?;
+        // SAFETY: NULL or a NUL-terminated string (all three below).
+        let name = unsafe { c_str(instance_name) }.unwrap_or("?").to_string();
+        let mut logger = Logger::c(&name, callbacks.logger, callbacks.componentEnvironment, logging_on != 0);
         let mut fail = |msg: String| {
             logger.log(Status::Error, Category::Error, &format!("fmi2Instantiate: {msg}"));
         };
-        if instanceName.is_null() {
+        if instance_name.is_null() {
             fail("instanceName is NULL".into());
             return None;
         }
-        if fmuType != fmi2Type_fmi2CoSimulation {
+        if fmu_type != fmi2CoSimulation {
             fail("this FMU supports Co-Simulation only (fmuType must be fmi2CoSimulation)".into());
             return None;
         }
-        let Some(guid) = c_str(fmuGUID) else {
+        let Some(guid) = (unsafe { c_str(guid) }) else {
             fail("fmuGUID is NULL".into());
             return None;
         };
-        let Some(location) = c_str(fmuResourceLocation) else {
+        let Some(location) = (unsafe { c_str(resource_location) }) else {
             fail("fmuResourceLocation is NULL: the model is configured from the FMU's resources/".into());
             return None;
         };
         // An error is already logged by instantiate.
-        let instance = super::instantiate(&name, guid, location, logger).ok()?;
+        let instance = crate::instantiate::<M>(&name, guid, location, Interface::CoSimulation, logger).ok()?;
         register(instance)
     }));
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+pub fn free_instance(c: fmi2Component) {
     // Freeing is allowed in every state, Fatal included, so memory is
     // always recoverable; the registry drops the instance.
     let _ = catch_unwind(AssertUnwindSafe(|| drop(unregister(c))));
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(
+pub fn setup_experiment(
     c: fmi2Component,
-    toleranceDefined: fmi2Boolean,
+    tolerance_defined: fmi2Boolean,
     tolerance: fmi2Real,
-    startTime: fmi2Real,
-    stopTimeDefined: fmi2Boolean,
-    stopTime: fmi2Real,
+    start: fmi2Real,
+    stop_defined: fmi2Boolean,
+    stop: fmi2Real,
 ) -> fmi2Status {
     with_instance(c, Call::SetupExperiment, |inst| {
-        inst.setup_experiment(
-            (toleranceDefined != 0).then_some(tolerance),
-            startTime,
-            (stopTimeDefined != 0).then_some(stopTime),
-        )
+        inst.setup_experiment((tolerance_defined != 0).then_some(tolerance), start, (stop_defined != 0).then_some(stop))
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+pub fn enter_initialization_mode(c: fmi2Component) -> fmi2Status {
     with_instance(c, Call::EnterInitializationMode, |inst| inst.enter_initialization_mode())
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+pub fn exit_initialization_mode(c: fmi2Component) -> fmi2Status {
     with_instance(c, Call::ExitInitializationMode, |inst| inst.exit_initialization_mode())
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+pub fn terminate(c: fmi2Component) -> fmi2Status {
     with_instance(c, Call::Terminate, |inst| inst.terminate())
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+pub fn reset(c: fmi2Component) -> fmi2Status {
     with_instance(c, Call::Reset, |inst| inst.reset())
 }
 
 // ---------------------------------------------------------------------------
 // Getting and setting values
 
-unsafe fn get_values<T>(
-    c: fmi2Component,
-    function: Call,
-    ty: VarType,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut T,
-    convert: impl Fn(f64) -> T,
-) -> fmi2Status {
+/// fmi2Get* of a type whose C representation `T` is (fmi2Real, fmi2Integer,
+/// and fmi2Boolean as the transparent [`CBool`]): straight into the
+/// importer's array, no copy.
+unsafe fn get_values<T: CValue>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut T) -> fmi2Status {
+    let function = T::CALL_GET;
     with_instance(c, function, |inst| {
-        let Some(vrs) = slice(vr, nvr) else { return null_argument(inst, function, "vr") };
-        let Some(out) = slice_mut(value, nvr) else { return null_argument(inst, function, "value") };
-        inst.get(function, ty, vrs, out, &convert)
+        // SAFETY: the importer passes arrays of n elements (checked for NULL).
+        let Some(vrs) = (unsafe { slice(vr, n) }) else { return null_argument(inst, function, "vr") };
+        let Some(out) = (unsafe { slice_mut(value, n) }) else { return null_argument(inst, function, "value") };
+        inst.get(vrs, out)
     })
 }
 
-unsafe fn set_values<T: Copy>(
-    c: fmi2Component,
-    function: Call,
-    ty: VarType,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const T,
-    convert: impl Fn(T) -> f64,
-) -> fmi2Status {
+unsafe fn set_values<T: CValue>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const T) -> fmi2Status {
+    let function = T::CALL_SET;
     with_instance(c, function, |inst| {
-        let Some(vrs) = slice(vr, nvr) else { return null_argument(inst, function, "vr") };
-        let Some(vals) = slice(value, nvr) else { return null_argument(inst, function, "value") };
-        inst.set(function, ty, vrs, vals, &convert)
+        // SAFETY: as for get_values.
+        let Some(vrs) = (unsafe { slice(vr, n) }) else { return null_argument(inst, function, "vr") };
+        let Some(vals) = (unsafe { slice(value, n) }) else { return null_argument(inst, function, "value") };
+        inst.set(vrs, vals)
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    get_values(c, Call::GetReal, VarType::Real, vr, nvr, value, |v| v)
+pub unsafe fn get_real(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
+    // SAFETY: forwarded from fmi2GetReal.
+    unsafe { get_values(c, vr, n, value) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    get_values(c, Call::GetInteger, VarType::Integer, vr, nvr, value, |v| v as fmi2Integer)
+pub unsafe fn get_integer(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) -> fmi2Status {
+    // SAFETY: forwarded from fmi2GetInteger.
+    unsafe { get_values(c, vr, n, value) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    get_values(c, Call::GetBoolean, VarType::Boolean, vr, nvr, value, |v| (v != 0.0) as fmi2Boolean)
+pub unsafe fn get_boolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Boolean) -> fmi2Status {
+    // SAFETY: forwarded from fmi2GetBoolean; CBool is a transparent fmi2Boolean.
+    unsafe { get_values(c, vr, n, value as *mut CBool) }
 }
 
-/// These FMUs declare no String variables: any value reference is unknown.
-fn no_strings(inst: &mut Instance, function: Call, vrs: &[fmi2ValueReference]) -> Status {
-    if let Err(s) = inst.check_state(function) {
-        return s;
-    }
-    match vrs.first() {
-        None => Status::Ok,
-        Some(vr) => inst.error(function, format!("unknown value reference {vr}: this FMU has no String variables")),
-    }
+pub unsafe fn set_real(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
+    // SAFETY: forwarded from fmi2SetReal.
+    unsafe { set_values(c, vr, n, value) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2String,
-) -> fmi2Status {
+pub unsafe fn set_integer(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) -> fmi2Status {
+    // SAFETY: forwarded from fmi2SetInteger.
+    unsafe { set_values(c, vr, n, value) }
+}
+
+pub unsafe fn set_boolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Boolean) -> fmi2Status {
+    // SAFETY: forwarded from fmi2SetBoolean; CBool is a transparent fmi2Boolean.
+    unsafe { set_values(c, vr, n, value as *const CBool) }
+}
+
+pub unsafe fn get_string(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2String) -> fmi2Status {
     const F: Call = Call::GetString;
     with_instance(c, F, |inst| {
-        let Some(vrs) = slice(vr, nvr) else { return null_argument(inst, F, "vr") };
-        if value.is_null() && nvr > 0 {
-            return null_argument(inst, F, "value");
+        // SAFETY: as for get_values.
+        let Some(vrs) = (unsafe { slice(vr, n) }) else { return null_argument(inst, F, "vr") };
+        let Some(out) = (unsafe { slice_mut(value, n) }) else { return null_argument(inst, F, "value") };
+        match inst.get_strings(vrs) {
+            Ok(strings) => {
+                // The pointers stay valid until the next fmi2GetString on
+                // this instance (FMI 2.0 section 2.1.7).
+                let held = &mut strings_of(inst);
+                held.clear();
+                held.extend(strings.iter().map(|s| CString::new(s.replace('\0', " ")).unwrap_or_default()));
+                for (o, s) in out.iter_mut().zip(held.iter()) {
+                    *o = s.as_ptr();
+                }
+                Status::Ok
+            }
+            Err(s) => s,
         }
-        no_strings(inst, F, vrs)
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    set_values(c, Call::SetReal, VarType::Real, vr, nvr, value, |v| v)
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    set_values(c, Call::SetInteger, VarType::Integer, vr, nvr, value, |v| v as f64)
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    set_values(c, Call::SetBoolean, VarType::Boolean, vr, nvr, value, |v| if v != 0 { 1.0 } else { 0.0 })
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
+pub unsafe fn set_string(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2String) -> fmi2Status {
     const F: Call = Call::SetString;
     with_instance(c, F, |inst| {
-        let Some(vrs) = slice(vr, nvr) else { return null_argument(inst, F, "vr") };
-        if value.is_null() && nvr > 0 {
-            return null_argument(inst, F, "value");
+        // SAFETY: as for get_values.
+        let Some(vrs) = (unsafe { slice(vr, n) }) else { return null_argument(inst, F, "vr") };
+        let Some(ptrs) = (unsafe { slice(value, n) }) else { return null_argument(inst, F, "value") };
+        let mut vals = Vec::with_capacity(n);
+        for &p in ptrs {
+            // SAFETY: each is NULL or a NUL-terminated string of the importer's.
+            match unsafe { c_str(p) } {
+                Some(s) => vals.push(s.to_string()),
+                None => return inst.error(F, "a value is NULL or not UTF-8"),
+            }
         }
-        no_strings(inst, F, vrs)
+        inst.set_strings(vrs, &vals)
     })
+}
+
+/// The C strings last handed out by fmi2GetString, per instance.
+fn strings_of(inst: &mut Instance) -> &mut Vec<CString> {
+    &mut inst.c_strings
 }
 
 // ---------------------------------------------------------------------------
@@ -438,20 +387,21 @@ fn state_key(s: fmi2FMUstate) -> usize {
     s as usize
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn get_fmu_state(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: Call = Call::GetFMUstate;
     with_instance(c, F, |inst| {
-        if FMUstate.is_null() {
+        if state.is_null() {
             return null_argument(inst, F, "FMUstate");
         }
-        let existing = state_key(*FMUstate);
+        // SAFETY: checked non-NULL; the importer's variable.
+        let existing = state_key(unsafe { *state });
         if existing != 0 && inst.has_state(existing) {
             return inst.update_state(existing);
         }
         match inst.new_state_handle() {
             Ok(id) => {
-                *FMUstate = id as fmi2FMUstate;
+                // SAFETY: as above.
+                unsafe { *state = id as fmi2FMUstate };
                 Status::Ok
             }
             Err(s) => s,
@@ -459,44 +409,41 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    with_instance(c, Call::SetFMUstate, |inst| inst.set_state(state_key(FMUstate)))
+pub fn set_fmu_state(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    with_instance(c, Call::SetFMUstate, |inst| inst.set_state(state_key(state)))
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn free_fmu_state(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: Call = Call::FreeFMUstate;
     with_instance(c, F, |inst| {
-        if FMUstate.is_null() {
+        if state.is_null() {
             return null_argument(inst, F, "FMUstate");
         }
+        // SAFETY: checked non-NULL; the importer's variable.
+        let key = unsafe { *state };
         // Freeing NULL is a no-op, as free(NULL) is.
-        if (*FMUstate).is_null() {
+        if key.is_null() {
             return Status::Ok;
         }
-        let s = inst.free_state(state_key(*FMUstate));
+        let s = inst.free_state(state_key(key));
         if s == Status::Ok {
-            *FMUstate = std::ptr::null_mut();
+            // SAFETY: as above.
+            unsafe { *state = std::ptr::null_mut() };
         }
         s
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-    c: fmi2Component,
-    FMUstate: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
     const F: Call = Call::SerializedFMUstateSize;
     with_instance(c, F, |inst| {
         if size.is_null() {
             return null_argument(inst, F, "size");
         }
-        match inst.serialize_state(state_key(FMUstate)) {
+        match inst.serialize_state(state_key(state)) {
             Ok(bytes) => {
-                *size = bytes.len();
+                // SAFETY: checked non-NULL.
+                unsafe { *size = bytes.len() };
                 Status::Ok
             }
             Err(s) => s,
@@ -504,23 +451,18 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(
-    c: fmi2Component,
-    FMUstate: fmi2FMUstate,
-    serializedState: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
+pub unsafe fn serialize_fmu_state(c: fmi2Component, state: fmi2FMUstate, serialized: *mut fmi2Byte, size: usize) -> fmi2Status {
     const F: Call = Call::SerializeFMUstate;
     with_instance(c, F, |inst| {
-        let bytes = match inst.serialize_state(state_key(FMUstate)) {
+        let bytes = match inst.serialize_state(state_key(state)) {
             Ok(b) => b,
             Err(s) => return s,
         };
         if bytes.len() != size {
             return inst.error(F, format!("size = {size}, but the state needs {} bytes", bytes.len()));
         }
-        let Some(out) = slice_mut(serializedState as *mut u8, size) else {
+        // SAFETY: the importer passes a buffer of `size` bytes.
+        let Some(out) = (unsafe { slice_mut(serialized as *mut u8, size) }) else {
             return null_argument(inst, F, "serializedState");
         };
         out.copy_from_slice(&bytes);
@@ -528,24 +470,25 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+pub unsafe fn deserialize_fmu_state(
     c: fmi2Component,
-    serializedState: *const fmi2Byte,
+    serialized: *const fmi2Byte,
     size: usize,
-    FMUstate: *mut fmi2FMUstate,
+    state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     const F: Call = Call::DeSerializeFMUstate;
     with_instance(c, F, |inst| {
-        if FMUstate.is_null() {
+        if state.is_null() {
             return null_argument(inst, F, "FMUstate");
         }
-        let Some(bytes) = slice(serializedState as *const u8, size) else {
+        // SAFETY: the importer passes `size` bytes.
+        let Some(bytes) = (unsafe { slice(serialized as *const u8, size) }) else {
             return null_argument(inst, F, "serializedState");
         };
         match inst.deserialize_state(bytes) {
             Ok(id) => {
-                *FMUstate = id as fmi2FMUstate;
+                // SAFETY: checked non-NULL.
+                unsafe { *state = id as fmi2FMUstate };
                 Status::Ok
             }
             Err(s) => s,
@@ -565,53 +508,23 @@ fn unsupported(c: fmi2Component, function: Call, why: &str) -> fmi2Status {
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-    c: fmi2Component,
-    _vUnknown_ref: *const fmi2ValueReference,
-    _nUnknown: usize,
-    _vKnown_ref: *const fmi2ValueReference,
-    _nKnown: usize,
-    _dvKnown: *const fmi2Real,
-    _dvUnknown: *mut fmi2Real,
-) -> fmi2Status {
+pub fn get_directional_derivative(c: fmi2Component) -> fmi2Status {
     unsupported(c, Call::GetDirectionalDerivative, "not provided (providesDirectionalDerivative=\"false\")")
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-    c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
-) -> fmi2Status {
+pub fn set_real_input_derivatives(c: fmi2Component) -> fmi2Status {
     unsupported(c, Call::SetRealInputDerivatives, "inputs are held constant (canInterpolateInputs=\"false\")")
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-    c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
-) -> fmi2Status {
+pub fn get_real_output_derivatives(c: fmi2Component) -> fmi2Status {
     unsupported(c, Call::GetRealOutputDerivatives, "no output derivatives (maxOutputDerivativeOrder=\"0\")")
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(
-    c: fmi2Component,
-    currentCommunicationPoint: fmi2Real,
-    communicationStepSize: fmi2Real,
-    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
-) -> fmi2Status {
-    with_instance(c, Call::DoStep, |inst| inst.do_step(currentCommunicationPoint, communicationStepSize))
+pub fn do_step(c: fmi2Component, t: fmi2Real, h: fmi2Real) -> fmi2Status {
+    with_instance(c, Call::DoStep, |inst| inst.do_step(t, h))
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+pub fn cancel_step(c: fmi2Component) -> fmi2Status {
     // Allowed only while an asynchronous step is pending, which never happens here.
     with_instance(c, Call::CancelStep, |inst| match inst.check_state(Call::CancelStep) {
         Err(s) => s,
@@ -619,7 +532,12 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     })
 }
 
-fn status_query<T>(c: fmi2Component, function: Call, value: *mut T, answer: impl FnOnce(&Instance) -> Option<T>) -> fmi2Status {
+unsafe fn status_query<T>(
+    c: fmi2Component,
+    function: Call,
+    value: *mut T,
+    answer: impl FnOnce(&Instance) -> Option<T>,
+) -> fmi2Status {
     with_instance(c, function, |inst| {
         if let Err(s) = inst.check_state(function) {
             return s;
@@ -629,7 +547,7 @@ fn status_query<T>(c: fmi2Component, function: Call, value: *mut T, answer: impl
         }
         match answer(inst) {
             Some(v) => {
-                // SAFETY: checked non-NULL; the master passes room for one value.
+                // SAFETY: checked non-NULL; the importer passes room for one value.
                 unsafe { *value = v };
                 Status::Ok
             }
@@ -639,172 +557,83 @@ fn status_query<T>(c: fmi2Component, function: Call, value: *mut T, answer: impl
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, _s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
-    status_query(c, Call::GetStatus, value, |_| None)
+pub unsafe fn get_status(c: fmi2Component, _s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
+    // SAFETY: forwarded from fmi2GetStatus.
+    unsafe { status_query(c, Call::GetStatus, value, |_| None) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-    status_query(c, Call::GetRealStatus, value, |inst| {
-        (s == fmi2StatusKind_fmi2LastSuccessfulTime).then(|| inst.time())
-    })
+pub unsafe fn get_real_status(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+    // SAFETY: forwarded from fmi2GetRealStatus.
+    unsafe { status_query(c, Call::GetRealStatus, value, |inst| (s == fmi2LastSuccessfulTime).then(|| inst.time())) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
-    c: fmi2Component,
-    _s: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    status_query(c, Call::GetIntegerStatus, value, |_| None)
+pub unsafe fn get_integer_status(c: fmi2Component, _s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
+    // SAFETY: forwarded from fmi2GetIntegerStatus.
+    unsafe { status_query(c, Call::GetIntegerStatus, value, |_| None) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
+pub unsafe fn get_boolean_status(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
     // The slave never asks to end the simulation early.
-    status_query(c, Call::GetBooleanStatus, value, |_| (s == fmi2StatusKind_fmi2Terminated).then_some(0))
+    // SAFETY: forwarded from fmi2GetBooleanStatus.
+    unsafe { status_query(c, Call::GetBooleanStatus, value, |_| (s == fmi2Terminated).then_some(0)) }
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(
-    c: fmi2Component,
-    _s: fmi2StatusKind,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    status_query(c, Call::GetStringStatus, value, |_| None)
+pub unsafe fn get_string_status(c: fmi2Component, _s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
+    // SAFETY: forwarded from fmi2GetStringStatus.
+    unsafe { status_query(c, Call::GetStringStatus, value, |_| None) }
 }
 
 // ---------------------------------------------------------------------------
 // Model Exchange: not offered; each answers fmi2Error and says so.
 
-const ME_ONLY: &str = "is a Model Exchange function; this FMU implements Co-Simulation only";
-
 fn model_exchange(c: fmi2Component, function: Call) -> fmi2Status {
-    with_instance(c, function, |inst| inst.error(function, ME_ONLY))
+    with_instance(c, function, |inst| match inst.check_state(function) {
+        Err(s) => s,
+        Ok(()) => inst.error(function, "is not implemented by this FMU"),
+    })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+pub fn enter_event_mode(c: fmi2Component) -> fmi2Status {
     model_exchange(c, Call::EnterEventMode)
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, _eventInfo: *mut fmi2EventInfo) -> fmi2Status {
+pub unsafe fn new_discrete_states(c: fmi2Component, _info: *mut fmi2EventInfo) -> fmi2Status {
     model_exchange(c, Call::NewDiscreteStates)
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+pub fn enter_continuous_time_mode(c: fmi2Component) -> fmi2Status {
     model_exchange(c, Call::EnterContinuousTimeMode)
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+pub unsafe fn completed_integrator_step(
     c: fmi2Component,
-    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
-    _enterEventMode: *mut fmi2Boolean,
-    _terminateSimulation: *mut fmi2Boolean,
+    _no_set_prior: fmi2Boolean,
+    _enter_event_mode: *mut fmi2Boolean,
+    _terminate: *mut fmi2Boolean,
 ) -> fmi2Status {
     model_exchange(c, Call::CompletedIntegratorStep)
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, _time: fmi2Real) -> fmi2Status {
+pub fn set_time(c: fmi2Component, _time: fmi2Real) -> fmi2Status {
     model_exchange(c, Call::SetTime)
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, _x: *const fmi2Real, _nx: usize) -> fmi2Status {
+pub unsafe fn set_continuous_states(c: fmi2Component, _x: *const fmi2Real, _n: usize) -> fmi2Status {
     model_exchange(c, Call::SetContinuousStates)
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, _derivatives: *mut fmi2Real, _nx: usize) -> fmi2Status {
+pub unsafe fn get_derivatives(c: fmi2Component, _dx: *mut fmi2Real, _n: usize) -> fmi2Status {
     model_exchange(c, Call::GetDerivatives)
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetEventIndicators(
-    c: fmi2Component,
-    _eventIndicators: *mut fmi2Real,
-    _ni: usize,
-) -> fmi2Status {
+pub unsafe fn get_event_indicators(c: fmi2Component, _z: *mut fmi2Real, _n: usize) -> fmi2Status {
     model_exchange(c, Call::GetEventIndicators)
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, _x: *mut fmi2Real, _nx: usize) -> fmi2Status {
+pub unsafe fn get_continuous_states(c: fmi2Component, _x: *mut fmi2Real, _n: usize) -> fmi2Status {
     model_exchange(c, Call::GetContinuousStates)
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
-    c: fmi2Component,
-    _x_nominal: *mut fmi2Real,
-    _nx: usize,
-) -> fmi2Status {
+pub unsafe fn get_nominals_of_continuous_states(c: fmi2Component, _x: *mut fmi2Real, _n: usize) -> fmi2Status {
     model_exchange(c, Call::GetNominalsOfContinuousStates)
-}
-
-// ---------------------------------------------------------------------------
-// Compile-time check of every signature against the standard's typedefs.
-
-macro_rules! check_signatures {
-    ($($name:ident: $ty:ident),* $(,)?) => {
-        $( const _: $ty = Some($name); )*
-        /// The names of every exported fmi2 function, for the symbol test.
-        pub const EXPORTED_FUNCTIONS: &[&str] = &[$(stringify!($name)),*];
-    };
-}
-
-check_signatures! {
-    fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE,
-    fmi2GetVersion: fmi2GetVersionTYPE,
-    fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE,
-    fmi2Instantiate: fmi2InstantiateTYPE,
-    fmi2FreeInstance: fmi2FreeInstanceTYPE,
-    fmi2SetupExperiment: fmi2SetupExperimentTYPE,
-    fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE,
-    fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE,
-    fmi2Terminate: fmi2TerminateTYPE,
-    fmi2Reset: fmi2ResetTYPE,
-    fmi2GetReal: fmi2GetRealTYPE,
-    fmi2GetInteger: fmi2GetIntegerTYPE,
-    fmi2GetBoolean: fmi2GetBooleanTYPE,
-    fmi2GetString: fmi2GetStringTYPE,
-    fmi2SetReal: fmi2SetRealTYPE,
-    fmi2SetInteger: fmi2SetIntegerTYPE,
-    fmi2SetBoolean: fmi2SetBooleanTYPE,
-    fmi2SetString: fmi2SetStringTYPE,
-    fmi2GetFMUstate: fmi2GetFMUstateTYPE,
-    fmi2SetFMUstate: fmi2SetFMUstateTYPE,
-    fmi2FreeFMUstate: fmi2FreeFMUstateTYPE,
-    fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE,
-    fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE,
-    fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE,
-    fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE,
-    fmi2EnterEventMode: fmi2EnterEventModeTYPE,
-    fmi2NewDiscreteStates: fmi2NewDiscreteStatesTYPE,
-    fmi2EnterContinuousTimeMode: fmi2EnterContinuousTimeModeTYPE,
-    fmi2CompletedIntegratorStep: fmi2CompletedIntegratorStepTYPE,
-    fmi2SetTime: fmi2SetTimeTYPE,
-    fmi2SetContinuousStates: fmi2SetContinuousStatesTYPE,
-    fmi2GetDerivatives: fmi2GetDerivativesTYPE,
-    fmi2GetEventIndicators: fmi2GetEventIndicatorsTYPE,
-    fmi2GetContinuousStates: fmi2GetContinuousStatesTYPE,
-    fmi2GetNominalsOfContinuousStates: fmi2GetNominalsOfContinuousStatesTYPE,
-    fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE,
-    fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE,
-    fmi2DoStep: fmi2DoStepTYPE,
-    fmi2CancelStep: fmi2CancelStepTYPE,
-    fmi2GetStatus: fmi2GetStatusTYPE,
-    fmi2GetRealStatus: fmi2GetRealStatusTYPE,
-    fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE,
-    fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE,
-    fmi2GetStringStatus: fmi2GetStringStatusTYPE,
 }

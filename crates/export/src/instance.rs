@@ -1,189 +1,31 @@
-//! One FMU instance in safe Rust: the FMI 2.0 co-simulation state machine
-//! (FMI 2.0 section 4.2.4), value access rules, stepping and FMU states.
-//! `ffi.rs` only translates C arguments into calls on this type.
+//! One FMU instance in safe Rust: the FMI 2.0 state machine (its table is
+//! [`mgfmu_fmi2::Call::allowed_states`]), value access rules, stepping and
+//! FMU states. `ffi.rs` only translates C arguments into calls on this
+//! type; an in-process master drives it directly, under the same rules.
 
-use super::logger::{Category, Logger};
-use crate::fmu::{Causality, Log, Level, Model, ModelError, VarType, Values, VariableTable};
+use crate::logger::{Category, Logger};
+use mgfmu_fmi2::{BaseType, Call, Causality, Interface, State, Status};
+use mgfmu_model::{Level, Log, Model, ModelError, SimModel, ValueType, Values, VariableTable};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::sync::Arc;
 
-/// fmi2Status, in the standard's numbering.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-/// The co-simulation states of FMI 2.0 figure 4.2.4 that a synchronous
-/// slave can be in (StepInProgress and StepCanceled need asynchronous
-/// stepping, which these FMUs do not offer).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum State {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-    Fatal,
-}
-
-impl State {
-    pub const ALL: [State; 7] = [
-        State::Instantiated,
-        State::InitializationMode,
-        State::StepComplete,
-        State::StepFailed,
-        State::Terminated,
-        State::Error,
-        State::Fatal,
-    ];
-}
-
 use State::*;
 
-/// An fmi2 function, for the state machine and for messages.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Call {
-    GetTypesPlatform,
-    GetVersion,
-    SetDebugLogging,
-    Instantiate,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    EnterEventMode,
-    NewDiscreteStates,
-    EnterContinuousTimeMode,
-    CompletedIntegratorStep,
-    SetTime,
-    SetContinuousStates,
-    GetDerivatives,
-    GetEventIndicators,
-    GetContinuousStates,
-    GetNominalsOfContinuousStates,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-}
-
-impl Call {
-    pub fn name(self) -> &'static str {
-        match self {
-            Call::GetTypesPlatform => "fmi2GetTypesPlatform",
-            Call::GetVersion => "fmi2GetVersion",
-            Call::SetDebugLogging => "fmi2SetDebugLogging",
-            Call::Instantiate => "fmi2Instantiate",
-            Call::FreeInstance => "fmi2FreeInstance",
-            Call::SetupExperiment => "fmi2SetupExperiment",
-            Call::EnterInitializationMode => "fmi2EnterInitializationMode",
-            Call::ExitInitializationMode => "fmi2ExitInitializationMode",
-            Call::Terminate => "fmi2Terminate",
-            Call::Reset => "fmi2Reset",
-            Call::GetReal => "fmi2GetReal",
-            Call::GetInteger => "fmi2GetInteger",
-            Call::GetBoolean => "fmi2GetBoolean",
-            Call::GetString => "fmi2GetString",
-            Call::SetReal => "fmi2SetReal",
-            Call::SetInteger => "fmi2SetInteger",
-            Call::SetBoolean => "fmi2SetBoolean",
-            Call::SetString => "fmi2SetString",
-            Call::GetFMUstate => "fmi2GetFMUstate",
-            Call::SetFMUstate => "fmi2SetFMUstate",
-            Call::FreeFMUstate => "fmi2FreeFMUstate",
-            Call::SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
-            Call::SerializeFMUstate => "fmi2SerializeFMUstate",
-            Call::DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
-            Call::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            Call::EnterEventMode => "fmi2EnterEventMode",
-            Call::NewDiscreteStates => "fmi2NewDiscreteStates",
-            Call::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
-            Call::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
-            Call::SetTime => "fmi2SetTime",
-            Call::SetContinuousStates => "fmi2SetContinuousStates",
-            Call::GetDerivatives => "fmi2GetDerivatives",
-            Call::GetEventIndicators => "fmi2GetEventIndicators",
-            Call::GetContinuousStates => "fmi2GetContinuousStates",
-            Call::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
-            Call::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            Call::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            Call::DoStep => "fmi2DoStep",
-            Call::CancelStep => "fmi2CancelStep",
-            Call::GetStatus => "fmi2GetStatus",
-            Call::GetRealStatus => "fmi2GetRealStatus",
-            Call::GetIntegerStatus => "fmi2GetIntegerStatus",
-            Call::GetBooleanStatus => "fmi2GetBooleanStatus",
-            Call::GetStringStatus => "fmi2GetStringStatus",
-        }
-    }
-}
-
-impl std::fmt::Display for Call {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// Where each fmi2 function may be called (FMI 2.0 section 4.2.4, table of
-/// the co-simulation calling sequence), for the states above.
-pub fn allowed_states(function: Call) -> &'static [State] {
-    const ANY_LIVE: &[State] = &[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error];
-    const AFTER_INIT_ENTERED: &[State] = &[InitializationMode, StepComplete, StepFailed, Terminated, Error];
-    match function {
-        Call::SetDebugLogging | Call::Reset | Call::FreeInstance => ANY_LIVE,
-        Call::GetFMUstate | Call::SetFMUstate | Call::FreeFMUstate | Call::SerializedFMUstateSize
-        | Call::SerializeFMUstate | Call::DeSerializeFMUstate => ANY_LIVE,
-        Call::SetupExperiment | Call::EnterInitializationMode => &[Instantiated],
-        Call::ExitInitializationMode => &[InitializationMode],
-        Call::Terminate => &[StepComplete, StepFailed],
-        Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => AFTER_INIT_ENTERED,
-        Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => {
-            &[Instantiated, InitializationMode, StepComplete]
-        }
-        Call::GetDirectionalDerivative => AFTER_INIT_ENTERED,
-        Call::SetRealInputDerivatives => &[Instantiated, InitializationMode, StepComplete],
-        Call::GetRealOutputDerivatives => &[StepComplete, StepFailed, Terminated, Error],
-        Call::DoStep => &[StepComplete],
-        Call::CancelStep => &[],
-        // Not in Error: the status functions report on a step, and after
-        // fmi2Error there is none to report on (as in the Reference FMUs).
-        Call::GetStatus | Call::GetRealStatus | Call::GetIntegerStatus | Call::GetBooleanStatus
-        | Call::GetStringStatus => &[StepComplete, StepFailed, Terminated],
-        _ => &[],
-    }
-}
-
-/// A saved FMU state (fmi2GetFMUstate), also the unit of serialization.
-#[derive(Serialize, Deserialize)]
+/// A saved FMU state (fmi2GetFMUstate): a clone of the model and its values.
+#[derive(Clone)]
 struct SavedState {
+    state: State,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    values: Values,
+    model: Box<dyn Model>,
+}
+
+/// A saved state as bytes (fmi2SerializeFMUstate).
+#[derive(Serialize, Deserialize)]
+struct SerializedState {
     format: String,
     guid: String,
     state: State,
@@ -191,15 +33,16 @@ struct SavedState {
     start_time: f64,
     stop_time: Option<f64>,
     values: Values,
-    model: serde_json::Value,
+    model: Vec<u8>,
 }
 
-const STATE_FORMAT: &str = "mgfmu-fmustate-1";
+const STATE_FORMAT: &str = "mgfmu-fmustate-2";
 
 pub struct Instance {
     pub name: String,
     guid: String,
     pub state: State,
+    interface: Interface,
     table: Arc<VariableTable>,
     values: Values,
     model: Box<dyn Model>,
@@ -211,13 +54,17 @@ pub struct Instance {
     /// Calculated values are stale in Initialization Mode after a set.
     init_dirty: bool,
     pub logger: Logger,
-    states: HashMap<usize, Box<SavedState>>,
+    states: HashMap<usize, SavedState>,
     next_state_id: usize,
-    /// What the model computes (outputs, locals, calculated parameters):
-    /// checked finite after every initialization and step, so a master is
-    /// never handed a NaN or an infinity with fmi2OK (finite but huge inputs
-    /// can overflow a model's arithmetic).
-    computed: Vec<u32>,
+    /// The C strings last handed out by fmi2GetString: valid until the next
+    /// call (FMI 2.0 section 2.1.7).
+    pub c_strings: Vec<std::ffi::CString>,
+    /// Real values the model computes (outputs, locals, calculated
+    /// parameters), as (value reference, slot): checked finite after every
+    /// initialization and step, so an importer is never handed a NaN or an
+    /// infinity with fmi2OK (finite but huge inputs can overflow a model's
+    /// arithmetic).
+    computed: Vec<(u32, usize)>,
 }
 
 /// Adapts the instance logger to the model-side `Log` trait.
@@ -238,18 +85,95 @@ fn same_time(a: f64, b: f64, h: f64) -> bool {
     (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0) + 1e-6 * h.abs()
 }
 
+/// A value the C side passes: how it is stored, how it is checked.
+pub trait CValue: Copy {
+    type Stored: ValueType;
+    const CALL_GET: Call;
+    const CALL_SET: Call;
+    fn to_stored(self) -> Self::Stored;
+    fn from_stored(v: &Self::Stored) -> Self;
+    /// The value as a number, for the finiteness and bound checks.
+    fn as_f64(self) -> f64;
+}
+
+impl CValue for f64 {
+    type Stored = f64;
+    const CALL_GET: Call = Call::GetReal;
+    const CALL_SET: Call = Call::SetReal;
+    fn to_stored(self) -> f64 {
+        self
+    }
+    fn from_stored(v: &f64) -> f64 {
+        *v
+    }
+    fn as_f64(self) -> f64 {
+        self
+    }
+}
+
+impl CValue for i32 {
+    type Stored = i32;
+    const CALL_GET: Call = Call::GetInteger;
+    const CALL_SET: Call = Call::SetInteger;
+    fn to_stored(self) -> i32 {
+        self
+    }
+    fn from_stored(v: &i32) -> i32 {
+        *v
+    }
+    fn as_f64(self) -> f64 {
+        f64::from(self)
+    }
+}
+
+/// fmi2Boolean: any non-zero integer is true.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(transparent)]
+pub struct CBool(pub i32);
+
+impl CValue for CBool {
+    type Stored = bool;
+    const CALL_GET: Call = Call::GetBoolean;
+    const CALL_SET: Call = Call::SetBoolean;
+    fn to_stored(self) -> bool {
+        self.0 != 0
+    }
+    fn from_stored(v: &bool) -> CBool {
+        CBool(i32::from(*v))
+    }
+    fn as_f64(self) -> f64 {
+        if self.0 != 0 {
+            1.0
+        } else {
+            0.0
+        }
+    }
+}
+
+fn type_matches(ty: BaseType, want: BaseType) -> bool {
+    ty == want || (want == BaseType::Integer && ty == BaseType::Enumeration)
+}
+
 impl Instance {
-    pub fn new(name: String, guid: String, model: Box<dyn Model>, table: VariableTable, logger: Logger) -> Instance {
+    pub fn new(
+        name: String,
+        guid: String,
+        interface: Interface,
+        model: Box<dyn Model>,
+        table: VariableTable,
+        logger: Logger,
+    ) -> Instance {
         let values = table.start_values();
         let computed = table
             .iter()
-            .filter(|v| !matches!(v.causality, Causality::Parameter | Causality::Input))
-            .map(|v| v.vr.0)
+            .filter(|v| v.is_computed() && v.ty == BaseType::Real)
+            .map(|v| (v.vr, v.slot as usize))
             .collect();
         Instance {
             name,
             guid,
             state: Instantiated,
+            interface,
             pristine: model.clone_box(),
             model,
             values,
@@ -261,19 +185,42 @@ impl Instance {
             logger,
             states: HashMap::new(),
             next_state_id: 1,
+            c_strings: Vec::new(),
             computed,
         }
     }
 
+    /// An instance of model `M` built from its configuration, in this
+    /// process: what fmi2Instantiate does after reading the resources, for
+    /// masters and tests that run models without loading a binary. Its
+    /// GUID is the model's.
+    pub fn in_process<M: SimModel>(name: &str, config: &M::Config, logger: Logger) -> Result<Instance, ModelError> {
+        let built = M::build(config)?;
+        let guid = mgfmu_model::guid(&built.info, &built.table);
+        Ok(Instance::new(name.to_string(), guid, Interface::CoSimulation, Box::new(built.model), built.table, logger))
+    }
+
     /// The first computed value that is not finite, as `name = value`.
     fn non_finite_computed(&self) -> Option<String> {
-        let vr = *self.computed.iter().find(|&&vr| !self.values.0[vr as usize].is_finite())?;
+        let &(vr, slot) = self.computed.iter().find(|&&(_, slot)| !self.values.real[slot].is_finite())?;
         let name = self.table.get(vr).map_or("?", |v| v.name.as_str());
-        Some(format!("`{name}` = {} is not finite", self.values.0[vr as usize]))
+        Some(format!("`{name}` = {} is not finite", self.values.real[slot]))
     }
 
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    pub fn guid(&self) -> &str {
+        &self.guid
+    }
+
+    pub fn table(&self) -> &VariableTable {
+        &self.table
+    }
+
+    pub fn values(&self) -> &Values {
+        &self.values
     }
 
     /// Log an error and answer fmi2Error.
@@ -282,13 +229,25 @@ impl Instance {
         Status::Error
     }
 
+    /// The states this instance can be in (those of its interface's machine).
+    fn machine(&self) -> &'static [State] {
+        match self.interface {
+            Interface::ModelExchange => &State::MODEL_EXCHANGE,
+            _ => &State::CO_SIMULATION,
+        }
+    }
+
     /// The state-machine gate every function passes first.
     pub fn check_state(&mut self, function: Call) -> Result<(), Status> {
-        let allowed = allowed_states(function);
-        if allowed.contains(&self.state) {
+        if function.interface() == Interface::ModelExchange && self.interface == Interface::CoSimulation {
+            return Err(self.error(function, "is a Model Exchange function; this FMU implements Co-Simulation only"));
+        }
+        if function.allowed_in(self.state) {
             return Ok(());
         }
-        let list: Vec<String> = allowed.iter().map(|s| format!("{s:?}")).collect();
+        let machine = self.machine();
+        let list: Vec<String> =
+            function.allowed_states().iter().filter(|s| machine.contains(s)).map(|s| format!("{s:?}")).collect();
         let why = if list.is_empty() {
             "is not supported by this FMU (synchronous co-simulation only)".to_string()
         } else {
@@ -340,11 +299,9 @@ impl Instance {
                 }
                 Some(what) => self.error(function, format!("initialization failed: {what}")),
             },
-            Err(ModelError(msg)) => {
-                // The instance keeps its state: the master can fix the
-                // parameter and try again, or reset.
-                self.error(function, format!("initialization failed: {msg}"))
-            }
+            // The instance keeps its state: the importer can fix the
+            // parameter and try again, or reset.
+            Err(ModelError(msg)) => self.error(function, format!("initialization failed: {msg}")),
         }
     }
 
@@ -384,17 +341,15 @@ impl Instance {
     }
 
     /// Validate value references for a get or set of type `ty`.
-    fn check_vrs(&mut self, function: Call, vrs: &[u32], ty: VarType) -> Result<(), Status> {
+    fn check_vrs(&mut self, function: Call, vrs: &[u32], ty: BaseType) -> Result<(), Status> {
         for &vr in vrs {
             match self.table.get(vr) {
                 None => {
-                    return Err(self.error(
-                        function,
-                        format!("unknown value reference {vr} (this FMU has 0..{})", self.table.len()),
-                    ))
+                    let msg = format!("unknown value reference {vr} (this FMU has 0..{})", self.table.len());
+                    return Err(self.error(function, msg));
                 }
-                Some(v) if v.ty != ty => {
-                    let msg = format!("value reference {vr} (`{}`) is a {} variable", v.name, v.ty.xml_name());
+                Some(v) if !type_matches(v.ty, ty) => {
+                    let msg = format!("value reference {vr} (`{}`) is a {} variable", v.name, v.ty.name());
                     return Err(self.error(function, msg));
                 }
                 _ => {}
@@ -403,82 +358,141 @@ impl Instance {
         Ok(())
     }
 
-    /// Read values, converted from their f64 storage (Integers and
-    /// Booleans are stored exactly) straight into the caller's array.
-    pub fn get<T>(&mut self, function: Call, ty: VarType, vrs: &[u32], out: &mut [T], convert: impl Fn(f64) -> T) -> Status {
+    /// Calculated values are defined from the values set so far.
+    fn refresh_in_initialization(&mut self, function: Call) -> Result<(), Status> {
+        if self.state == InitializationMode && self.init_dirty {
+            let s = self.run_initialize(function);
+            if s != Status::Ok {
+                return Err(s);
+            }
+        }
+        Ok(())
+    }
+
+    /// fmi2GetReal, fmi2GetInteger, fmi2GetBoolean: straight into the
+    /// caller's array.
+    pub fn get<T: CValue>(&mut self, vrs: &[u32], out: &mut [T]) -> Status {
+        let function = T::CALL_GET;
         if let Err(s) = self.check_state(function) {
             return s;
         }
         if vrs.len() != out.len() {
             return self.error(function, "value and reference arrays differ in length");
         }
-        if let Err(s) = self.check_vrs(function, vrs, ty) {
+        if let Err(s) = self.check_vrs(function, vrs, T::Stored::BASE) {
             return s;
         }
-        if self.state == InitializationMode && self.init_dirty {
-            // Calculated values are defined from the values set so far.
-            let s = self.run_initialize(function);
-            if s != Status::Ok {
-                return s;
-            }
+        if let Err(s) = self.refresh_in_initialization(function) {
+            return s;
         }
+        let stored = T::Stored::storage(&self.values);
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = convert(self.values.0[vr as usize]);
+            let slot = self.table.variables()[vr as usize].slot as usize;
+            *o = T::from_stored(&stored[slot]);
         }
         Status::Ok
     }
 
-    /// Write values; all are checked before any is applied, so a rejected
-    /// call leaves the instance as it was.
-    pub fn set<T: Copy>(&mut self, function: Call, ty: VarType, vrs: &[u32], vals: &[T], convert: impl Fn(T) -> f64) -> Status {
-        if let Err(s) = self.check_state(function) {
-            return s;
-        }
-        if vrs.len() != vals.len() {
-            return self.error(function, "value and reference arrays differ in length");
-        }
-        if let Err(s) = self.check_vrs(function, vrs, ty) {
-            return s;
-        }
+    /// fmi2GetString: the values, for the C side to hand out.
+    pub fn get_strings(&mut self, vrs: &[u32]) -> Result<Vec<String>, Status> {
+        const F: Call = Call::GetString;
+        self.check_state(F)?;
+        self.check_vrs(F, vrs, BaseType::String)?;
+        self.refresh_in_initialization(F)?;
+        Ok(vrs.iter().map(|&vr| self.values.string[self.table.variables()[vr as usize].slot as usize].clone()).collect())
+    }
+
+    /// The settability check of one value in the current state.
+    fn check_settable(&mut self, function: Call, vr: u32, x: Option<f64>) -> Result<bool, Status> {
         let table = Arc::clone(&self.table);
-        let mut parameter = false;
-        for (&vr, &x) in vrs.iter().zip(vals) {
-            let x = convert(x);
-            let v = &table.vars_slice()[vr as usize];
-            parameter |= v.causality == Causality::Parameter;
-            let settable = match self.state {
-                Instantiated => v.settable_before_init(),
-                InitializationMode => v.settable_in_init(),
-                _ => v.settable_in_step(),
-            };
-            if !settable {
-                let msg = format!(
-                    "`{}` (causality {}, variability {}) cannot be set in state {:?}",
-                    v.name,
-                    v.causality.xml_name(),
-                    v.variability.xml_name(),
-                    self.state
-                );
-                return self.error(function, msg);
-            }
+        let v = &table.variables()[vr as usize];
+        let settable = match self.state {
+            Instantiated | InitializationMode => v.settable_before_init(),
+            _ => v.settable_during_run(),
+        };
+        if !settable {
+            let msg = format!(
+                "`{}` (causality {}, variability {}) cannot be set in state {:?}",
+                v.name,
+                v.causality.xml_name(),
+                v.variability.xml_name(),
+                self.state
+            );
+            return Err(self.error(function, msg));
+        }
+        if let Some(x) = x {
             if !x.is_finite() {
                 let msg = format!("`{}` = {x} is not a finite number; the value is rejected", v.name);
-                return self.error(function, msg);
+                return Err(self.error(function, msg));
             }
             if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
                 let msg = format!("`{}` = {x} is outside [{:?}, {:?}]", v.name, v.min, v.max);
-                return self.error(function, msg);
+                return Err(self.error(function, msg));
             }
         }
-        for (&vr, &x) in vrs.iter().zip(vals) {
-            self.values.0[vr as usize] = convert(x);
-        }
+        Ok(v.causality == Causality::Parameter)
+    }
+
+    /// After values were written: drop the model's parameter cache, mark
+    /// initialization values stale.
+    fn after_set(&mut self, parameter: bool) {
         if parameter {
             self.model.parameters_changed();
         }
         if self.state == InitializationMode {
             self.init_dirty = true;
         }
+    }
+
+    /// fmi2SetReal, fmi2SetInteger, fmi2SetBoolean: all values are checked
+    /// before any is applied, so a rejected call leaves the instance as it was.
+    pub fn set<T: CValue>(&mut self, vrs: &[u32], vals: &[T]) -> Status {
+        let function = T::CALL_SET;
+        if let Err(s) = self.check_state(function) {
+            return s;
+        }
+        if vrs.len() != vals.len() {
+            return self.error(function, "value and reference arrays differ in length");
+        }
+        if let Err(s) = self.check_vrs(function, vrs, T::Stored::BASE) {
+            return s;
+        }
+        let mut parameter = false;
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            match self.check_settable(function, vr, Some(x.as_f64())) {
+                Ok(p) => parameter |= p,
+                Err(s) => return s,
+            }
+        }
+        let stored = T::Stored::storage_mut(&mut self.values);
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            stored[self.table.variables()[vr as usize].slot as usize] = x.to_stored();
+        }
+        self.after_set(parameter);
+        Status::Ok
+    }
+
+    /// fmi2SetString.
+    pub fn set_strings(&mut self, vrs: &[u32], vals: &[String]) -> Status {
+        const F: Call = Call::SetString;
+        if let Err(s) = self.check_state(F) {
+            return s;
+        }
+        if let Err(s) = self.check_vrs(F, vrs, BaseType::String) {
+            return s;
+        }
+        let mut parameter = false;
+        for &vr in vrs {
+            match self.check_settable(F, vr, None) {
+                Ok(p) => parameter |= p,
+                Err(s) => return s,
+            }
+        }
+        for (&vr, x) in vrs.iter().zip(vals) {
+            let slot = self.table.variables()[vr as usize].slot as usize;
+            self.values.string[slot] = x.clone();
+        }
+        self.after_set(parameter);
         Status::Ok
     }
 
@@ -509,7 +523,10 @@ impl Instance {
                 Some(what) => {
                     // The model's state is as spoilt as its outputs.
                     self.state = Error;
-                    self.error(F, format!("the step from t = {t:?} s with h = {h:?} s failed: {what} (the model's arithmetic overflowed)"))
+                    let msg = format!(
+                        "the step from t = {t:?} s with h = {h:?} s failed: {what} (the model's arithmetic overflowed)"
+                    );
+                    self.error(F, msg)
                 }
             },
             Err(ModelError(msg)) => {
@@ -519,56 +536,40 @@ impl Instance {
         }
     }
 
-    /// Look up a saved state by its handle.
-    pub fn new_state_handle(&mut self) -> Result<usize, Status> {
-        if let Err(s) = self.check_state(Call::GetFMUstate) {
-            return Err(s);
-        }
-        let model = match self.model.save() {
-            Ok(m) => m,
-            Err(ModelError(msg)) => return Err(self.error(Call::GetFMUstate, msg)),
-        };
-        // JSON has no NaN: serde writes a non-finite number (a model spoilt
-        // by a failed step) as null, which cannot be loaded back. Refuse
-        // such a state here rather than hand out one fmi2SetFMUstate refuses.
-        let mut probe = self.pristine.clone_box();
-        if let Err(ModelError(msg)) = probe.load(model.clone()) {
-            let msg = format!("the model state cannot be saved (it holds a non-finite number?): {msg}");
-            return Err(self.error(Call::GetFMUstate, msg));
-        }
-        let saved = SavedState {
-            format: STATE_FORMAT.into(),
-            guid: self.guid.clone(),
+    fn saved(&self) -> SavedState {
+        SavedState {
             state: self.state,
             time: self.time,
             start_time: self.start_time,
             stop_time: self.stop_time,
             values: self.values.clone(),
-            model,
-        };
-        Ok(self.store_state(saved))
+            model: self.model.clone_box(),
+        }
     }
 
     fn store_state(&mut self, saved: SavedState) -> usize {
         let id = self.next_state_id;
         self.next_state_id += 1;
-        self.states.insert(id, Box::new(saved));
+        self.states.insert(id, saved);
         id
+    }
+
+    /// fmi2GetFMUstate with a new state: its handle.
+    pub fn new_state_handle(&mut self) -> Result<usize, Status> {
+        self.check_state(Call::GetFMUstate)?;
+        let saved = self.saved();
+        Ok(self.store_state(saved))
     }
 
     /// Overwrite a state previously handed out (fmi2GetFMUstate with a
     /// non-NULL *FMUstate reuses it, as the standard allows).
     pub fn update_state(&mut self, id: usize) -> Status {
-        match self.new_state_handle() {
-            Ok(new_id) => {
-                if let Some(s) = self.states.remove(&new_id) {
-                    self.states.insert(id, s);
-                }
-                self.next_state_id -= 1;
-                Status::Ok
-            }
-            Err(s) => s,
+        if let Err(s) = self.check_state(Call::GetFMUstate) {
+            return s;
         }
+        let saved = self.saved();
+        self.states.insert(id, saved);
+        Status::Ok
     }
 
     pub fn has_state(&self, id: usize) -> bool {
@@ -583,14 +584,9 @@ impl Instance {
         let Some(saved) = self.states.get(&id) else {
             return self.error(F, "unknown FMUstate (not created by this instance, or already freed)");
         };
-        let model_state = saved.model.clone();
-        let mut model = self.pristine.clone_box();
-        if let Err(ModelError(msg)) = model.load(model_state) {
-            return self.error(F, msg);
-        }
-        let saved = &self.states[&id];
-        self.model = model;
-        self.values = saved.values.clone();
+        let saved = saved.clone();
+        self.model = saved.model;
+        self.values = saved.values;
         self.time = saved.time;
         self.start_time = saved.start_time;
         self.stop_time = saved.stop_time;
@@ -616,96 +612,141 @@ impl Instance {
         let Some(saved) = self.states.get(&id) else {
             return Err(self.error(F, "unknown FMUstate"));
         };
-        let bytes = serde_json::to_vec(saved.as_ref()).map_err(|e| self.error(F, format!("cannot serialize: {e}")))?;
-        // A non-finite value (NaN outputs in the Error state) becomes null.
-        if let Err(e) = serde_json::from_slice::<SavedState>(&bytes) {
-            return Err(self.error(F, format!("cannot serialize: the state holds a non-finite value, which JSON cannot keep ({e})")));
-        }
-        Ok(bytes)
+        let model = match saved.model.to_bytes() {
+            Ok(b) => b,
+            Err(ModelError(msg)) => return Err(self.error(F, msg)),
+        };
+        let s = SerializedState {
+            format: STATE_FORMAT.into(),
+            guid: self.guid.clone(),
+            state: saved.state,
+            time: saved.time,
+            start_time: saved.start_time,
+            stop_time: saved.stop_time,
+            values: saved.values.clone(),
+            model,
+        };
+        postcard::to_allocvec(&s).map_err(|e| self.error(F, format!("cannot serialize: {e}")))
     }
 
     pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<usize, Status> {
         const F: Call = Call::DeSerializeFMUstate;
         self.check_state(F)?;
-        let saved: SavedState = serde_json::from_slice(bytes)
+        let s: SerializedState = postcard::from_bytes(bytes)
             .map_err(|e| self.error(F, format!("the bytes are not a serialized mgfmu FMU state: {e}")))?;
-        if saved.format != STATE_FORMAT {
-            return Err(self.error(F, format!("unknown state format `{}`", saved.format)));
+        if s.format != STATE_FORMAT {
+            return Err(self.error(F, format!("unknown state format `{}`", s.format)));
         }
-        if saved.guid != self.guid {
+        if s.guid != self.guid {
             return Err(self.error(F, "the state belongs to another FMU (GUID differs)"));
         }
-        if saved.values.0.len() != self.table.len() {
+        let fresh = self.table.start_values();
+        let same_shape = s.values.real.len() == fresh.real.len()
+            && s.values.integer.len() == fresh.integer.len()
+            && s.values.boolean.len() == fresh.boolean.len()
+            && s.values.string.len() == fresh.string.len();
+        if !same_shape {
             return Err(self.error(F, "the state has the wrong number of values"));
         }
-        let mut probe = self.pristine.clone_box();
-        if let Err(ModelError(msg)) = probe.load(saved.model.clone()) {
-            return Err(self.error(F, msg));
-        }
+        let model = match self.pristine.from_bytes(&s.model) {
+            Ok(m) => m,
+            Err(ModelError(msg)) => return Err(self.error(F, msg)),
+        };
+        let saved = SavedState {
+            state: s.state,
+            time: s.time,
+            start_time: s.start_time,
+            stop_time: s.stop_time,
+            values: s.values,
+            model,
+        };
         Ok(self.store_state(saved))
     }
 
-    pub fn table(&self) -> &VariableTable {
-        &self.table
+    /// The model, when it is an `M` (in-process diagnostics and tests).
+    pub fn model_mut<M: 'static>(&mut self) -> Option<&mut M> {
+        self.model.as_any_mut().downcast_mut::<M>()
     }
 
-    /// Outputs a master reads after the step are model values; exposed for
-    /// tests of the export layer that bypass the C interface.
+    /// The current value of a variable as f64 (Booleans 0/1), for tests and
+    /// in-process observers; `None` for an unknown reference or a String.
     pub fn value(&self, vr: u32) -> Option<f64> {
-        self.values.0.get(vr as usize).copied()
-    }
-
-    pub fn is_output(&self, vr: u32) -> bool {
-        self.table.get(vr).is_some_and(|v| v.causality == Causality::Output)
+        let v = self.table.get(vr)?;
+        let slot = v.slot as usize;
+        match v.ty {
+            BaseType::Real => Some(self.values.real[slot]),
+            BaseType::Integer | BaseType::Enumeration => Some(f64::from(self.values.integer[slot])),
+            BaseType::Boolean => Some(if self.values.boolean[slot] { 1.0 } else { 0.0 }),
+            BaseType::String => None,
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     //! The Error state and what follows it, on a small model whose step
-    //! fails on demand; the FMUs reach it through the C interface in
-    //! tests/fmi_export.rs.
+    //! fails on demand; the FMUs reach it through the C interface in the
+    //! integration tests.
     use super::*;
-    use crate::fmu::{SimModel, VarSpec, Vr};
+    use mgfmu_model::{Built, Declare, DefaultExperiment, ModelInfo, Vr};
     use std::sync::Mutex;
 
     /// y' = u; fails when `fail` is set, and overflows to infinity for huge u.
     #[derive(Clone, Serialize, Deserialize)]
     struct Integrator {
         y: f64,
+        u: Vr<f64>,
+        fail: Vr<bool>,
+        out: Vr<f64>,
     }
-
-    const U: Vr = Vr(0);
-    const FAIL: Vr = Vr(1);
-    const Y: Vr = Vr(2);
 
     impl SimModel for Integrator {
+        type Config = ();
+        const KIND: &'static str = "integrator";
+
+        fn build(_: &()) -> Result<Built<Integrator>, ModelError> {
+            let mut table = VariableTable::new();
+            let mut d = Declare::new(&mut table);
+            let u = d.real("u", "input (1)").input(0.0).add()?;
+            let fail = d.boolean("fail", "fail the next step").tunable(false).add()?;
+            let out = d.real("y", "integral of u (s)").output().add()?;
+            let info = ModelInfo {
+                kind: "integrator",
+                model_name: "integrator".into(),
+                model_identifier: "integrator".into(),
+                description: "y' = u".into(),
+                default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None },
+            };
+            Ok(Built { model: Integrator { y: 0.0, u, fail, out }, table, info })
+        }
+
         fn initialize(&mut self, values: &mut Values, _t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
             self.y = 0.0;
-            values.set(Y, self.y);
+            values[self.out] = self.y;
             Ok(())
         }
+
         fn do_step(&mut self, values: &mut Values, _t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
-            if values.bool(FAIL) {
+            if values[self.fail] {
                 return Err(ModelError::new("asked to fail"));
             }
-            self.y += values.get(U) * h;
-            values.set(Y, self.y);
+            self.y += values[self.u] * h;
+            values[self.out] = self.y;
             Ok(())
         }
     }
+
+    const U: u32 = 0;
+    const FAIL: u32 = 1;
+    const Y: u32 = 2;
 
     type Lines = Arc<Mutex<Vec<(Status, String)>>>;
 
     fn instance() -> (Instance, Lines) {
-        let mut t = VariableTable::new();
-        assert_eq!(t.add(VarSpec::real("u", "input (1)").input(0.0)).unwrap(), U);
-        assert_eq!(t.add(VarSpec::boolean("fail", "fail the next step").tunable(0.0)).unwrap(), FAIL);
-        assert_eq!(t.add(VarSpec::real("y", "integral of u (s)").output()).unwrap(), Y);
         let lines: Lines = Arc::default();
         let sink = Arc::clone(&lines);
         let logger = Logger::rust("test", Box::new(move |s, _cat, m| sink.lock().unwrap().push((s, m.to_string()))), false);
-        let mut inst = Instance::new("test".into(), "{guid}".into(), Box::new(Integrator { y: 0.0 }), t, logger);
+        let mut inst = Instance::in_process::<Integrator>("test", &(), logger).unwrap();
         assert_eq!(inst.enter_initialization_mode(), Status::Ok);
         assert_eq!(inst.exit_initialization_mode(), Status::Ok);
         (inst, lines)
@@ -715,9 +756,9 @@ mod tests {
         std::mem::take(&mut *lines.lock().unwrap())
     }
 
-    fn get(inst: &mut Instance, vr: Vr) -> (Status, f64) {
+    fn get(inst: &mut Instance, vr: u32) -> (Status, f64) {
         let mut out = [f64::NAN];
-        let s = inst.get(Call::GetReal, VarType::Real, &[vr.0], &mut out, |v| v);
+        let s = inst.get(&[vr], &mut out);
         (s, out[0])
     }
 
@@ -727,9 +768,9 @@ mod tests {
     #[test]
     fn a_failed_step_leaves_the_error_state_with_its_rules() {
         let (mut inst, lines) = instance();
-        assert_eq!(inst.set(Call::SetReal, VarType::Real, &[U.0], &[2.0], |v| v), Status::Ok);
+        assert_eq!(inst.set(&[U], &[2.0]), Status::Ok);
         assert_eq!(inst.do_step(0.0, 0.5), Status::Ok);
-        assert_eq!(inst.set(Call::SetBoolean, VarType::Boolean, &[FAIL.0], &[1.0], |v| v), Status::Ok);
+        assert_eq!(inst.set(&[FAIL], &[CBool(1)]), Status::Ok);
         assert!(take(&lines).is_empty());
         assert_eq!(inst.do_step(0.5, 0.5), Status::Error);
         assert_eq!(inst.state, State::Error);
@@ -742,7 +783,7 @@ mod tests {
         type Op = fn(&mut Instance) -> Status;
         let refused: [(Call, Op); 6] = [
             (Call::DoStep, |i| i.do_step(0.5, 0.5)),
-            (Call::SetReal, |i| i.set(Call::SetReal, VarType::Real, &[U.0], &[1.0], |v| v)),
+            (Call::SetReal, |i| i.set(&[U], &[1.0])),
             (Call::Terminate, |i| i.terminate()),
             (Call::SetupExperiment, |i| i.setup_experiment(None, 0.0, None)),
             (Call::EnterInitializationMode, |i| i.enter_initialization_mode()),
@@ -779,7 +820,7 @@ mod tests {
     fn a_state_saved_before_the_failure_restores_a_steppable_instance() {
         let (mut inst, lines) = instance();
         let before = inst.new_state_handle().unwrap();
-        assert_eq!(inst.set(Call::SetBoolean, VarType::Boolean, &[FAIL.0], &[1.0], |v| v), Status::Ok);
+        assert_eq!(inst.set(&[FAIL], &[CBool(1)]), Status::Ok);
         assert_eq!(inst.do_step(0.0, 0.5), Status::Error);
         assert_eq!(inst.set_state(before), Status::Ok);
         assert_eq!(inst.state, State::StepComplete);
@@ -790,7 +831,7 @@ mod tests {
     #[test]
     fn an_overflowing_step_is_an_error_not_an_infinite_output() {
         let (mut inst, lines) = instance();
-        assert_eq!(inst.set(Call::SetReal, VarType::Real, &[U.0], &[f64::MAX], |v| v), Status::Ok);
+        assert_eq!(inst.set(&[U], &[f64::MAX]), Status::Ok);
         assert_eq!(inst.do_step(0.0, 1.0), Status::Ok, "y = MAX is finite");
         assert_eq!(inst.do_step(1.0, 1.0), Status::Error, "y = 2 MAX overflows");
         assert_eq!(inst.state, State::Error);
@@ -798,5 +839,19 @@ mod tests {
         assert_eq!(log.len(), 1);
         assert!(log[0].1.contains("`y` = inf is not finite"), "{log:?}");
         assert_eq!(inst.time(), 1.0);
+    }
+
+    #[test]
+    fn a_state_with_a_non_finite_value_still_serializes_and_restores() {
+        let (mut inst, _lines) = instance();
+        assert_eq!(inst.set(&[U], &[f64::MAX]), Status::Ok);
+        assert_eq!(inst.do_step(0.0, 1.0), Status::Ok);
+        assert_eq!(inst.do_step(1.0, 1.0), Status::Error);
+        let id = inst.new_state_handle().unwrap();
+        let bytes = inst.serialize_state(id).expect("binary states keep infinities");
+        let id2 = inst.deserialize_state(&bytes).unwrap();
+        assert_eq!(inst.set_state(id2), Status::Ok);
+        assert_eq!(inst.value(Y), Some(f64::INFINITY));
+        assert!(inst.deserialize_state(&bytes[..bytes.len() / 2]).is_err());
     }
 }

@@ -1,8 +1,8 @@
 //! The FMU's logger: categories switched by `fmi2SetDebugLogging`, messages
-//! delivered to the master's callback with its `componentEnvironment`.
+//! delivered to the importer's callback with its `componentEnvironment`.
 
-use super::instance::Status;
-use fmi_sys::fmi2::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+use crate::abi::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+use mgfmu_fmi2::Status;
 use std::ffi::CString;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -121,7 +121,7 @@ impl Logger {
                 // fmi2Instantiate with the standard's signature; "%s" keeps
                 // any '%' in the message from being read as a format.
                 unsafe {
-                    cb(*env, self.instance_name.as_ptr(), status as fmi_sys::fmi2::fmi2Status, cat.as_ptr(), c"%s".as_ptr(), msg.as_ptr());
+                    cb(*env, self.instance_name.as_ptr(), status as crate::abi::fmi2Status, cat.as_ptr(), c"%s".as_ptr(), msg.as_ptr());
                 }
             }
             Sink::Rust(f) => f(status, category.name(), message),

@@ -1,24 +1,25 @@
 //! Finding and reading the FMU's `resources/` at `fmi2Instantiate`.
 //!
-//! `resources/mgfmu.toml` names the model kind and the system file beside
-//! it; the model is built from that system, and its GUID must equal the
-//! `fmuGUID` the master read from the XML.
+//! `resources/model.json` holds the model's kind, its GUID and its resolved
+//! configuration (every start value computed at export); the model is
+//! built from it, and its GUID must equal both the one written beside it
+//! and the `fmuGUID` the importer read from the XML.
 
-use crate::fmu::BuiltModel;
-use crate::models::{self, Kind};
-use crate::system::System;
+use mgfmu_model::{Built, SimModel};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-pub const CONFIG_FILE: &str = "mgfmu.toml";
+pub const MODEL_FILE: &str = "model.json";
 
-/// The content of `resources/mgfmu.toml`.
+/// The content of `resources/model.json`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ResourceConfig {
-    pub kind: Kind,
-    /// The system file, relative to `resources/`.
-    pub system: String,
+pub struct ResourceFile<C> {
+    /// The model kind (`plant`).
+    pub model: String,
+    /// The GUID of the model built from `config`.
+    pub guid: String,
+    pub config: C,
 }
 
 /// Turn `fmuResourceLocation` into a directory. FMI 2.0 section 2.1.5
@@ -38,8 +39,13 @@ pub fn resource_dir(location: &str) -> Result<PathBuf, String> {
         } else {
             rest
         };
-        percent_decode(rest)?
-    } else if location.starts_with('/') {
+        let decoded = percent_decode(rest)?;
+        // file:///C:/dir names C:/dir on Windows.
+        match decoded.as_bytes() {
+            [b'/', drive, b':', ..] if cfg!(windows) && drive.is_ascii_alphabetic() => decoded[1..].to_string(),
+            _ => decoded,
+        }
+    } else if Path::new(location).is_absolute() || location.starts_with('/') {
         location.to_string()
     } else {
         return Err(format!("fmuResourceLocation `{location}` is not a file: URI"));
@@ -65,16 +71,22 @@ fn percent_decode(s: &str) -> Result<String, String> {
     String::from_utf8(out).map_err(|_| format!("`{s}` does not decode to UTF-8"))
 }
 
-/// Read `mgfmu.toml` and the system in a resources directory, and build the model.
-pub fn load_model(dir: &Path) -> Result<BuiltModel, String> {
-    let config_path = dir.join(CONFIG_FILE);
-    let text = std::fs::read_to_string(&config_path)
-        .map_err(|e| format!("cannot read {}: {e}", config_path.display()))?;
-    let config: ResourceConfig =
-        toml::from_str(&text).map_err(|e| format!("{}: {e}", config_path.display()))?;
-    let system_path = dir.join(&config.system);
-    let system = System::from_file(&system_path).map_err(|e| e.to_string())?;
-    models::build(config.kind, &system).map_err(|e| format!("{} model: {e}", config.kind.name()))
+/// Read `model.json` in a resources directory and build the model.
+pub fn load_model<M: SimModel>(dir: &Path) -> Result<(Built<M>, String), String> {
+    let path = dir.join(MODEL_FILE);
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let file: ResourceFile<M::Config> =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    if file.model != M::KIND {
+        return Err(format!(
+            "{} describes a `{}` model, but this binary holds the `{}` model",
+            path.display(),
+            file.model,
+            M::KIND
+        ));
+    }
+    let built = M::build(&file.config).map_err(|e| format!("{} model: {e}", M::KIND))?;
+    Ok((built, file.guid))
 }
 
 #[cfg(test)]
