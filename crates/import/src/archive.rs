@@ -20,9 +20,6 @@
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
-/// The platform folder whose binaries this build can load.
-pub const PLATFORM: &str = "linux64";
-
 /// Caps on what an archive may unpack to. Generous for real FMUs, which
 /// are rarely above 100 MB.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -287,37 +284,6 @@ pub fn refuse_dtd(xml: &[u8]) -> Result<(), String> {
         }
     }
     Ok(())
-}
-
-/// Why a binary is not a 64-bit ELF shared object for this machine
-/// (empty: it is one).
-pub fn elf_problems(path: &Path) -> Vec<String> {
-    let mut head = [0u8; 20];
-    let ok = std::fs::File::open(path).and_then(|mut f| f.read_exact(&mut head)).is_ok();
-    if !ok || &head[..4] != b"\x7fELF" {
-        let what = if ok && &head[..2] == b"MZ" { " (it is a Windows PE file)" } else if ok && head[..4] == [0xcf, 0xfa, 0xed, 0xfe] { " (it is a macOS Mach-O file)" } else { "" };
-        return vec![format!("not an ELF file{what}")];
-    }
-    if head[4] != 2 {
-        return vec!["not a 64-bit ELF file (linux64 holds 64-bit binaries)".into()];
-    }
-    let le = head[5] == 1;
-    let u16_at = |i: usize| if le { u16::from_le_bytes([head[i], head[i + 1]]) } else { u16::from_be_bytes([head[i], head[i + 1]]) };
-    let mut out = Vec::new();
-    if u16_at(16) != 3 {
-        out.push(format!("ELF type {} is not a shared object (ET_DYN)", u16_at(16)));
-    }
-    let host: u16 = if cfg!(target_arch = "x86_64") {
-        62
-    } else if cfg!(target_arch = "aarch64") {
-        183
-    } else {
-        0
-    };
-    if host != 0 && u16_at(18) != host {
-        out.push(format!("ELF machine {} is not this machine's ({host})", u16_at(18)));
-    }
-    out
 }
 
 #[cfg(test)]

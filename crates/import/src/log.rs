@@ -4,7 +4,7 @@
 //! [`LogEnv`] that the shim hands back, so every message arrives with the
 //! environment pointer the FMU was given.
 
-use fmi_sys::fmi2::{fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2Status, fmi2String};
+use fmi::fmi2::binding::{fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2Status, fmi2String};
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::sync::Mutex;
 
@@ -24,7 +24,7 @@ type Sink = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_cha
 
 extern "C" {
     // Declared with the standard's types, so it is an fmi2CallbackLogger as is.
-    fn mgfmu_log_shim(env: fmi2ComponentEnvironment, instance: fmi2String, status: fmi2Status, category: fmi2String, format: fmi2String, ...);
+    pub fn mgfmu_log_shim(env: fmi2ComponentEnvironment, instance: fmi2String, status: fmi2Status, category: fmi2String, format: fmi2String, ...);
 }
 
 /// The componentEnvironment: the shim reads `sink` (first member, as the C
@@ -40,7 +40,8 @@ unsafe fn text(p: *const c_char) -> String {
     if p.is_null() {
         "(null)".into()
     } else {
-        CStr::from_ptr(p).to_string_lossy().into_owned()
+        // SAFETY: the shim passes NUL-terminated strings.
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
     }
 }
 
@@ -48,14 +49,10 @@ unsafe extern "C" fn sink(env: *mut c_void, instance: *const c_char, status: c_i
     // A panic must not unwind into the FMU's C frames.
     let _ = std::panic::catch_unwind(|| {
         // SAFETY: `env` is the LogEnv we handed to fmi2Instantiate; the
-        // shim only calls us with it.
-        let env_ref = &*(env as *const LogEnv);
-        let record = LogRecord {
-            instance: text(instance),
-            status,
-            category: text(category),
-            message: text(message),
-            env: env as usize,
+        // shim only calls us with it, and with C strings.
+        let env_ref = unsafe { &*(env as *const LogEnv) };
+        let record = unsafe {
+            LogRecord { instance: text(instance), status, category: text(category), message: text(message), env: env as usize }
         };
         if let Some(echo) = &env_ref.echo {
             echo(&record);
@@ -91,16 +88,19 @@ impl LogEnv {
     }
 }
 
-unsafe extern "C" fn calloc_callback(n: usize, size: usize) -> *mut c_void {
-    extern "C" {
-        fn calloc(n: usize, size: usize) -> *mut c_void;
-    }
-    calloc(n, size)
+extern "C" {
+    fn calloc(n: usize, size: usize) -> *mut c_void;
+    fn free(p: *mut c_void);
 }
 
-unsafe extern "C" fn free_callback(p: *mut c_void) {
-    extern "C" {
-        fn free(p: *mut c_void);
-    }
-    free(p)
+/// The standard's allocateMemory: calloc.
+pub unsafe extern "C" fn calloc_callback(n: usize, size: usize) -> *mut c_void {
+    // SAFETY: calloc accepts any sizes.
+    unsafe { calloc(n, size) }
+}
+
+/// The standard's freeMemory: free.
+pub unsafe extern "C" fn free_callback(p: *mut c_void) {
+    // SAFETY: the FMU frees what allocateMemory returned (or NULL).
+    unsafe { free(p) }
 }

@@ -13,7 +13,9 @@
 //! dictionaries, transformations on connections) is rejected with an error
 //! that says where it is.
 
-use super::loader::{safe_entry_path, unpack_zip_with, Limits, VarType};
+use crate::archive::{safe_relative_path as safe_entry_path, Limits};
+use crate::fmu::unpack_zip as unpack_zip_with;
+use mgfmu_fmi2::BaseType as VarType;
 use quick_xml::events::Event;
 use quick_xml::name::ResolveResult;
 use quick_xml::NsReader;

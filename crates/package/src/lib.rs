@@ -2,25 +2,29 @@
 //!
 //! ```text
 //! modelDescription.xml
-//! binaries/linux64/<modelIdentifier>.so   the crate's cdylib, renamed
-//! resources/mgfmu.toml                    which model this FMU holds
-//! resources/system.toml                   the system it was exported from
-//! documentation/index.html                the variable table, for people
+//! binaries/<platform>/<modelIdentifier>.<ext>  the model's cdylib, renamed
+//! resources/model.json                         the model, its GUID and its resolved configuration
+//! resources/system.toml                        the system it was exported from (for people)
+//! documentation/index.html                     the variable table, for people
 //! ```
 //!
 //! Archives are reproducible: entries in a fixed order with a fixed date.
+//! [`reference`] writes the reference system as an `.ssp`.
 
-use crate::export::resources::{ResourceConfig, CONFIG_FILE};
-use crate::fmu::{xml, BuiltModel, Causality};
-use crate::models::{self, Kind};
-use crate::system::System;
+pub mod reference;
+
+use mgfmu_export::resources::{ResourceFile, MODEL_FILE};
+use mgfmu_fmi2::Causality;
+use mgfmu_import::Platform;
+use mgfmu_model::{ModelInfo, VariableTable};
+use mgfmu_system::{Kind, ModelConfig, System};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, thiserror::Error)]
 pub enum PackageError {
-    #[error("the FMU shared library was not found (looked for {looked}); build it with `cargo build --release` or pass --lib")]
-    LibraryNotFound { looked: String },
+    #[error("the {kind} FMU binary was not found (looked for {looked}); build it with `cargo build --release --workspace` or pass --lib-dir")]
+    LibraryNotFound { kind: &'static str, looked: String },
     #[error("cannot read the shared library {path}: {source}")]
     ReadLibrary { path: String, source: std::io::Error },
     #[error("cannot write {path}: {source}")]
@@ -31,41 +35,82 @@ pub enum PackageError {
     Model { kind: &'static str, system: String, message: String },
 }
 
-pub const PLATFORM: &str = "linux64";
-pub const LIBRARY_NAME: &str = "libmgfmu.so";
+/// The cargo package and library name of a kind's cdylib.
+pub fn crate_library_name(kind: Kind) -> String {
+    format!("mgfmu_{}_fmu", kind.name())
+}
 
-/// Where the cdylib is: `--lib`, `$MGFMU_LIB`, or beside the running
-/// executable (cargo puts `libmgfmu.so` next to `mgfmu`; test binaries sit
-/// one level deeper, in `deps/`).
-pub fn find_library(explicit: Option<&Path>) -> Result<PathBuf, PackageError> {
-    let mut candidates = Vec::new();
-    if let Some(p) = explicit {
-        candidates.push(p.to_path_buf());
-    } else {
-        if let Some(p) = std::env::var_os("MGFMU_LIB") {
-            candidates.push(PathBuf::from(p));
-        }
-        if let Ok(exe) = std::env::current_exe() {
-            if let Some(dir) = exe.parent() {
-                candidates.push(dir.join(LIBRARY_NAME));
-                if let Some(up) = dir.parent() {
-                    candidates.push(up.join(LIBRARY_NAME));
+/// The file cargo writes for a kind's cdylib on a platform.
+pub fn library_file_name(kind: Kind, platform: Platform) -> String {
+    let lib = crate_library_name(kind);
+    match platform {
+        Platform::Linux64 => format!("lib{lib}.so"),
+        Platform::Win64 => format!("{lib}.dll"),
+        Platform::Darwin64 => format!("lib{lib}.dylib"),
+    }
+}
+
+/// The binaries an export packs: per kind, per platform, a file.
+#[derive(Debug, Clone, Default)]
+pub struct Binaries {
+    pub files: Vec<(Kind, Platform, PathBuf)>,
+}
+
+impl Binaries {
+    /// The host platform's binaries of `kinds` in `dir`, or beside the
+    /// running executable (cargo puts the cdylibs next to `mgfmu`; test
+    /// binaries sit one level deeper, in `deps/`), or in `$MGFMU_LIB_DIR`.
+    pub fn host(kinds: &[Kind], dir: Option<&Path>) -> Result<Binaries, PackageError> {
+        let platform = Platform::host().unwrap_or(Platform::Linux64);
+        let mut dirs = Vec::new();
+        match dir {
+            Some(d) => dirs.push(d.to_path_buf()),
+            None => {
+                if let Some(d) = std::env::var_os("MGFMU_LIB_DIR") {
+                    dirs.push(PathBuf::from(d));
+                }
+                if let Ok(exe) = std::env::current_exe() {
+                    if let Some(d) = exe.parent() {
+                        dirs.push(d.to_path_buf());
+                        if let Some(up) = d.parent() {
+                            dirs.push(up.to_path_buf());
+                        }
+                    }
                 }
             }
         }
+        let mut files = Vec::new();
+        for &kind in kinds {
+            let name = library_file_name(kind, platform);
+            let candidates: Vec<PathBuf> = dirs.iter().map(|d| d.join(&name)).collect();
+            let found = candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| PackageError::LibraryNotFound {
+                kind: kind.name(),
+                looked: candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+            })?;
+            files.push((kind, platform, found));
+        }
+        Ok(Binaries { files })
     }
-    candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| PackageError::LibraryNotFound {
-        looked: candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
-    })
+
+    fn of(&self, kind: Kind) -> impl Iterator<Item = &(Kind, Platform, PathBuf)> {
+        self.files.iter().filter(move |(k, _, _)| *k == kind)
+    }
 }
 
-/// Build the model of `kind` for `system`, with errors that name both.
-pub fn build_model(kind: Kind, system: &System) -> Result<BuiltModel, PackageError> {
-    models::build(kind, system).map_err(|e| PackageError::Model {
-        kind: kind.name(),
-        system: system.name.clone(),
-        message: e.0,
-    })
+fn model_error(config: &ModelConfig, system: &System, message: String) -> PackageError {
+    PackageError::Model { kind: config.kind().name(), system: system.name.clone(), message }
+}
+
+/// The resolved configurations of `kinds`, with errors that name the model.
+pub fn configs(system: &System, kinds: &[Kind]) -> Result<Vec<ModelConfig>, PackageError> {
+    mgfmu_system::resolve::resolve(system, kinds)
+        .map_err(|e| PackageError::Model { kind: e.kind, system: e.system, message: e.message })
+}
+
+/// A kind's metadata and variable table for `system`.
+pub fn describe(kind: Kind, system: &System) -> Result<(ModelInfo, VariableTable), PackageError> {
+    let config = configs(system, &[kind])?.remove(0);
+    config.describe().map_err(|e| model_error(&config, system, e.0))
 }
 
 fn html_escape(s: &str) -> String {
@@ -73,9 +118,15 @@ fn html_escape(s: &str) -> String {
 }
 
 /// documentation/index.html: what the model is and every variable.
-pub fn documentation(built: &BuiltModel) -> String {
+pub fn documentation(info: &ModelInfo, table: &VariableTable) -> String {
     let mut rows = String::new();
-    for v in built.table.iter() {
+    for v in table.iter() {
+        let start = v.start.as_ref().map(|s| match s {
+            mgfmu_model::Start::Real(x) => mgfmu_fmi2::variables::format_real(*x),
+            mgfmu_model::Start::Integer(i) => i.to_string(),
+            mgfmu_model::Start::Boolean(b) => b.to_string(),
+            mgfmu_model::Start::String(s) => html_escape(s),
+        });
         rows.push_str(&format!(
             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             v.vr,
@@ -83,39 +134,54 @@ pub fn documentation(built: &BuiltModel) -> String {
             v.causality.xml_name(),
             v.variability.xml_name(),
             v.unit.as_deref().map(html_escape).unwrap_or_default(),
-            v.format_start().unwrap_or_default(),
+            start.unwrap_or_default(),
             html_escape(&v.description)
         ));
     }
-    let n_in = built.table.iter().filter(|v| v.causality == Causality::Input).count();
-    let n_out = built.table.iter().filter(|v| v.causality == Causality::Output).count();
+    let n_in = table.iter().filter(|v| v.causality == Causality::Input).count();
+    let n_out = table.iter().filter(|v| v.causality == Causality::Output).count();
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n\
          <h1>{name}</h1>\n<p>{desc}</p>\n<p>FMI 2.0 Co-Simulation, modelIdentifier <code>{id}</code>, \
          generated by {tool}. {n} variables ({n_in} inputs, {n_out} outputs). Units are SI.</p>\n\
          <table border=\"1\"><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th>\
          <th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
-        name = html_escape(&built.info.model_name),
-        desc = html_escape(&built.info.description),
-        id = built.info.model_identifier,
-        tool = xml::GENERATION_TOOL,
-        n = built.table.len(),
+        name = html_escape(&info.model_name),
+        desc = html_escape(&info.description),
+        id = info.model_identifier,
+        tool = mgfmu_model::describe::GENERATION_TOOL,
+        n = table.len(),
     )
+}
+
+/// `resources/model.json` of a configuration.
+pub fn model_file(config: &ModelConfig, guid: &str) -> Vec<u8> {
+    fn file<C: serde::Serialize>(model: &str, guid: &str, config: &C) -> Vec<u8> {
+        let f = ResourceFile { model: model.to_string(), guid: guid.to_string(), config };
+        // Serializing plain data into memory cannot fail.
+        serde_json::to_vec(&f).unwrap_or_default()
+    }
+    let kind = config.kind().name();
+    match config {
+        ModelConfig::Attack(c) => file(kind, guid, c),
+        ModelConfig::Controller(c) => file(kind, guid, c),
+        ModelConfig::Plant(c) => file(kind, guid, c),
+    }
 }
 
 /// Write one `.fmu`. The archive is first written beside the target and
 /// renamed into place, so a failure never leaves a truncated FMU.
-pub fn write_fmu(kind: Kind, system: &System, library: &[u8], out: &Path) -> Result<(), PackageError> {
-    let built = build_model(kind, system)?;
-    let id = &built.info.model_identifier;
-    let config = ResourceConfig { kind, system: "system.toml".into() };
-    let entries: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), xml::model_description(&built.info, &built.table).into_bytes()),
-        (format!("binaries/{PLATFORM}/{id}.so"), library.to_vec()),
-        (format!("resources/{CONFIG_FILE}"), toml::to_string(&config).unwrap_or_default().into_bytes()),
-        ("resources/system.toml".into(), system.to_toml().into_bytes()),
-        ("documentation/index.html".into(), documentation(&built).into_bytes()),
-    ];
+pub fn write_fmu(config: &ModelConfig, system: &System, binaries: &[(Platform, Vec<u8>)], out: &Path) -> Result<(), PackageError> {
+    let (info, table) = config.describe().map_err(|e| model_error(config, system, e.0))?;
+    let md = mgfmu_model::model_description(&info, &table);
+    let id = &info.model_identifier;
+    let mut entries: Vec<(String, Vec<u8>)> = vec![("modelDescription.xml".into(), md.to_xml().into_bytes())];
+    for (platform, bytes) in binaries {
+        entries.push((platform.binary_path(id), bytes.clone()));
+    }
+    entries.push((format!("resources/{MODEL_FILE}"), model_file(config, &md.guid)));
+    entries.push(("resources/system.toml".into(), system.to_toml().into_bytes()));
+    entries.push(("documentation/index.html".into(), documentation(&info, &table).into_bytes()));
     write_zip(out, &entries)
 }
 
@@ -128,7 +194,8 @@ pub fn write_zip(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), Packag
     let mut zip = zip::ZipWriter::new(file);
     let date = zip::DateTime::from_date_and_time(2024, 1, 1, 0, 0, 0).unwrap_or_default();
     for (name, data) in entries {
-        let mode = if name.ends_with(".so") { 0o755 } else { 0o644 };
+        let binary = name.starts_with("binaries/");
+        let mode = if binary { 0o755 } else { 0o644 };
         let options = zip::write::SimpleFileOptions::default()
             .compression_method(zip::CompressionMethod::Deflated)
             .last_modified_time(date)
@@ -141,15 +208,21 @@ pub fn write_zip(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), Packag
 }
 
 /// `mgfmu export`: one FMU per kind into `dir`; returns the paths written.
-pub fn export(system: &System, kinds: &[Kind], library: &Path, dir: &Path) -> Result<Vec<PathBuf>, PackageError> {
-    let bytes = std::fs::read(library)
-        .map_err(|source| PackageError::ReadLibrary { path: library.display().to_string(), source })?;
+pub fn export(system: &System, kinds: &[Kind], binaries: &Binaries, dir: &Path) -> Result<Vec<PathBuf>, PackageError> {
     std::fs::create_dir_all(dir).map_err(|source| PackageError::Write { path: dir.display().to_string(), source })?;
+    let configs = configs(system, kinds)?;
     let mut written = Vec::new();
-    for &kind in kinds {
-        let path = dir.join(format!("{}.fmu", kind.model_identifier()));
-        write_fmu(kind, system, &bytes, &path)?;
-        written.push(path);
+    for config in &configs {
+        let kind = config.kind();
+        let mut bins = Vec::new();
+        for (_, platform, path) in binaries.of(kind) {
+            let bytes = std::fs::read(path)
+                .map_err(|source| PackageError::ReadLibrary { path: path.display().to_string(), source })?;
+            bins.push((*platform, bytes));
+        }
+        let out = dir.join(format!("{}.fmu", kind.model_identifier()));
+        write_fmu(config, system, &bins, &out)?;
+        written.push(out);
     }
     Ok(written)
 }
@@ -157,11 +230,11 @@ pub fn export(system: &System, kinds: &[Kind], library: &Path, dir: &Path) -> Re
 /// The generated modelDescription.xml of each kind, keyed by file name
 /// (`<modelIdentifier>.xml`), as checked in under `modelDescription/`.
 pub fn model_descriptions(system: &System, kinds: &[Kind]) -> Result<Vec<(String, String)>, PackageError> {
-    kinds
+    configs(system, kinds)?
         .iter()
-        .map(|&kind| {
-            let built = build_model(kind, system)?;
-            Ok((format!("{}.xml", built.info.model_identifier), xml::model_description(&built.info, &built.table)))
+        .map(|config| {
+            let (info, table) = config.describe().map_err(|e| model_error(config, system, e.0))?;
+            Ok((format!("{}.xml", info.model_identifier), mgfmu_model::model_description(&info, &table).to_xml()))
         })
         .collect()
 }

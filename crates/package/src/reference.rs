@@ -1,22 +1,19 @@
 //! The reference system as an SSP: the three FMUs of `mgfmu export`
 //! connected plant -> attack -> controller -> plant by the port convention
-//! (docs/attack-ports.md):
-//!
-//! * plant `dg[j].omega`, `dg[j].mP_P` -> attack `tx[j].*` and controller `dg[j].*`;
-//! * attack `rx[i,j].*` -> controller `rx[i,j].*`, for every directed link;
-//! * controller `dg[i].omega_n` -> plant `dg[i].omega_n`.
+//! ([`mgfmu_system::ports`], docs/attack-ports.md).
 //!
 //! Each component declares its connected inputs and all its outputs as
 //! connectors: FMPy's `simulate_ssp` sets every declared input each step
 //! (an unconnected one to 0.0), and reports every declared connector.
 
-use super::loader::VarType;
-use super::ssp::{ComponentDef, ConnectionDef, Connector, Experiment, Ssd, SSD_FILE};
-use crate::fmu::{self, BuiltModel, Causality};
-use crate::models::Kind;
-use crate::package::{self, PackageError};
-use crate::system::System;
+use crate::PackageError;
+use mgfmu_fmi2::Causality;
+use mgfmu_import::ssp::{ComponentDef, ConnectionDef, Connector, Experiment, Ssd, SSD_FILE};
+use mgfmu_model::{ModelInfo, VariableTable};
+use mgfmu_system::{Kind, System};
 use std::path::{Path, PathBuf};
+
+type Described = (ModelInfo, VariableTable);
 
 /// Component names in the SSP (and so the CSV column prefixes).
 pub fn instance_name(kind: Kind) -> &'static str {
@@ -28,77 +25,46 @@ pub fn fmu_file(kind: Kind) -> String {
     format!("{}.fmu", kind.model_identifier())
 }
 
-fn var_type(t: fmu::VarType) -> VarType {
-    match t {
-        fmu::VarType::Real => VarType::Real,
-        fmu::VarType::Integer => VarType::Integer,
-        fmu::VarType::Boolean => VarType::Boolean,
-    }
-}
-
-/// The connections of the reference system, checked against the models.
-pub fn connections(system: &System, plant: &BuiltModel, attack: &BuiltModel, controller: &BuiltModel) -> Result<Vec<ConnectionDef>, String> {
-    let n = system.n_dg();
-    let mut out = Vec::new();
-    let mut link = |from: Kind, from_model: &BuiltModel, fv: String, to: Kind, to_model: &BuiltModel, tv: String| -> Result<(), String> {
-        for (kind, model, name) in [(from, from_model, &fv), (to, to_model, &tv)] {
-            if model.table.by_name(name).is_none() {
-                return Err(format!("the {} model has no variable `{name}` that the port convention needs", kind.name()));
-            }
-        }
-        out.push(ConnectionDef {
-            start_element: instance_name(from).into(),
-            start_connector: fv,
-            end_element: instance_name(to).into(),
-            end_connector: tv,
-        });
-        Ok(())
-    };
-    for j in 1..=n {
-        for sig in ["omega", "mP_P"] {
-            link(Kind::Plant, plant, format!("dg[{j}].{sig}"), Kind::Attack, attack, format!("tx[{j}].{sig}"))?;
-        }
-    }
-    for j in 1..=n {
-        for sig in ["omega", "mP_P"] {
-            link(Kind::Plant, plant, format!("dg[{j}].{sig}"), Kind::Controller, controller, format!("dg[{j}].{sig}"))?;
-        }
-    }
-    for (i, j) in system.communication.directed_links() {
-        for sig in ["omega", "mP_P"] {
-            link(Kind::Attack, attack, format!("rx[{i},{j}].{sig}"), Kind::Controller, controller, format!("rx[{i},{j}].{sig}"))?;
-        }
-    }
-    for i in 1..=n {
-        link(Kind::Controller, controller, format!("dg[{i}].omega_n"), Kind::Plant, plant, format!("dg[{i}].omega_n"))?;
-    }
-    Ok(out)
+/// The connections of the reference system as SSP connections.
+pub fn connections(system: &System, plant: &Described, attack: &Described, controller: &Described) -> Result<Vec<ConnectionDef>, String> {
+    let links = mgfmu_system::ports::connections(system, &plant.1, &attack.1, &controller.1)?;
+    Ok(links
+        .into_iter()
+        .map(|l| ConnectionDef {
+            start_element: instance_name(l.from).into(),
+            start_connector: l.from_var,
+            end_element: instance_name(l.to).into(),
+            end_connector: l.to_var,
+        })
+        .collect())
 }
 
 /// The reference system's SSD, with FMU sources `resources/<file>`.
 pub fn reference_ssd(system: &System, stop: f64) -> Result<Ssd, PackageError> {
-    let plant = package::build_model(Kind::Plant, system)?;
-    let attack = package::build_model(Kind::Attack, system)?;
-    let controller = package::build_model(Kind::Controller, system)?;
+    let mut all = crate::configs(system, &[Kind::Plant, Kind::Attack, Kind::Controller])?.into_iter().map(|c| {
+        c.describe().map_err(|e| PackageError::Model { kind: c.kind().name(), system: system.name.clone(), message: e.0 })
+    });
+    let mut next = || all.next().unwrap_or_else(|| Err(PackageError::Model { kind: "reference SSP", system: system.name.clone(), message: "a model is missing".into() }));
+    let (plant, attack, controller) = (next()?, next()?, next()?);
     let conns = connections(system, &plant, &attack, &controller)
         .map_err(|message| PackageError::Model { kind: "reference SSP", system: system.name.clone(), message })?;
     let step = [&plant, &attack, &controller]
         .iter()
-        .map(|m| m.info.default_experiment.step_size)
+        .map(|m| m.0.default_experiment.step_size)
         .fold(0.0_f64, f64::max);
     let mut components = Vec::new();
     // Element order = Gauss-Seidel order = the paper's signal path.
     for (kind, model) in [(Kind::Plant, &plant), (Kind::Attack, &attack), (Kind::Controller, &controller)] {
         let name = instance_name(kind);
         let mut connectors = Vec::new();
-        for v in model.table.iter() {
+        for v in model.1.iter() {
             let connected_input = v.causality == Causality::Input
                 && conns.iter().any(|c| c.end_element == name && c.end_connector == v.name);
             if connected_input || v.causality == Causality::Output {
                 connectors.push(Connector {
                     name: v.name.clone(),
                     kind: if v.causality == Causality::Input { "input" } else { "output" }.into(),
-                    var_type: Some(var_type(v.ty)),
+                    var_type: Some(v.ty),
                 });
             }
         }
@@ -117,7 +83,7 @@ pub fn reference_ssd(system: &System, stop: f64) -> Result<Ssd, PackageError> {
 /// exported into `dir`. Returns the path written.
 pub fn write_ssp(system: &System, dir: &Path) -> Result<PathBuf, PackageError> {
     let ssd = reference_ssd(system, 10.0)?;
-    let mut entries = vec![(SSD_FILE.to_string(), super::ssp::write_ssd(&ssd).into_bytes())];
+    let mut entries = vec![(SSD_FILE.to_string(), mgfmu_import::ssp::write_ssd(&ssd).into_bytes())];
     for kind in [Kind::Plant, Kind::Attack, Kind::Controller] {
         let path = dir.join(fmu_file(kind));
         let bytes = std::fs::read(&path).map_err(|e| PackageError::Model {
@@ -128,6 +94,6 @@ pub fn write_ssp(system: &System, dir: &Path) -> Result<PathBuf, PackageError> {
         entries.push((format!("resources/{}", fmu_file(kind)), bytes));
     }
     let out = dir.join(format!("{}.ssp", system.name));
-    package::write_zip(&out, &entries)?;
+    crate::write_zip(&out, &entries)?;
     Ok(out)
 }
