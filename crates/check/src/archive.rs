@@ -3,13 +3,15 @@
 //! modelIdentifier; unpacked into a temporary folder that is removed when
 //! the [`Unpacked`] is dropped.
 
-use super::md::ModelDescription;
 use super::report::Report;
+use mgfmu_fmi2::ModelDescription;
+use mgfmu_import::archive::{self as unpacker, Limits, Policy};
+use mgfmu_import::binary::{elf_problems, Platform};
 use std::path::{Path, PathBuf};
 
 const RULE: &str = "FMI2 2.3";
 
-pub use crate::archive::{bad_name, MAX_ENTRIES, MAX_ENTRY_BYTES, MAX_TOTAL_BYTES, PLATFORM};
+pub use mgfmu_import::archive::{bad_name, MAX_ENTRIES, MAX_ENTRY_BYTES, MAX_TOTAL_BYTES};
 
 pub struct Unpacked {
     dir: tempfile::TempDir,
@@ -25,9 +27,9 @@ impl Unpacked {
     }
 }
 
-/// Read and unpack the archive (with the master's unpacker and limits,
-/// [`crate::archive`]). `None` when it cannot be read at all (the reason is
-/// a finding). Unsafe entries are reported and not unpacked.
+/// Read and unpack the archive (with the importer's unpacker and limits,
+/// [`mgfmu_import::archive`]). `None` when it cannot be read at all (the
+/// reason is a finding). Unsafe entries are reported and not unpacked.
 pub fn unpack(path: &Path, report: &mut Report) -> Option<Unpacked> {
     let dir = match tempfile::Builder::new().prefix("mgfmu-check-").tempdir() {
         Ok(d) => d,
@@ -36,7 +38,7 @@ pub fn unpack(path: &Path, report: &mut Report) -> Option<Unpacked> {
             return None;
         }
     };
-    let listing = match crate::archive::unpack(path, dir.path(), &crate::archive::Limits::from_env(), crate::archive::Policy::ReportAll) {
+    let listing = match unpacker::unpack(path, dir.path(), &Limits::from_env(), Policy::ReportAll) {
         Ok(l) => l,
         Err(e) => {
             report.error(RULE, path.display().to_string(), e.to_string());
@@ -50,8 +52,8 @@ pub fn unpack(path: &Path, report: &mut Report) -> Option<Unpacked> {
             None => "archive".to_string(),
         };
         match issue.severity {
-            crate::archive::Severity::Error => report.error(RULE, at, issue.message.clone()),
-            crate::archive::Severity::Warning => report.warning(RULE, at, issue.message.clone()),
+            unpacker::Severity::Error => report.error(RULE, at, issue.message.clone()),
+            unpacker::Severity::Warning => report.warning(RULE, at, issue.message.clone()),
         }
     }
     let at_root = listing.entries.iter().any(|e| e == "modelDescription.xml");
@@ -65,44 +67,59 @@ pub fn unpack(path: &Path, report: &mut Report) -> Option<Unpacked> {
     Some(unpacked)
 }
 
-/// The binary of each declared modelIdentifier; returns the linux64 one
-/// of the CoSimulation element (the one the probes load), if present.
+/// The binary of each declared modelIdentifier for this machine's
+/// platform; returns the CoSimulation one (the one the probes load), if
+/// present.
 pub fn check_binaries(unpacked: &Unpacked, md: &ModelDescription, report: &mut Report) -> Option<PathBuf> {
+    let Some(platform) = Platform::host() else {
+        report.skip("binary checks: this machine's platform has no FMI 2.0 binaries folder");
+        return None;
+    };
+    let folder = format!("binaries/{}/", platform.folder());
+    let extension = format!(".{}", platform.extension());
     let mut co_sim = None;
     let has_sources = unpacked.entries.iter().any(|e| e.starts_with("sources/") && !e.ends_with('/'));
-    let in_platform: Vec<&String> = unpacked
-        .entries
-        .iter()
-        .filter(|e| e.starts_with(&format!("binaries/{PLATFORM}/")) && e.ends_with(".so"))
-        .collect();
-    for (element, kind) in [("CoSimulation", &md.co_simulation), ("ModelExchange", &md.model_exchange)] {
-        let Some(id) = kind.as_ref().and_then(|k| k.model_identifier.as_deref()) else { continue };
-        let entry = format!("binaries/{PLATFORM}/{id}.so");
+    let in_platform: Vec<&String> =
+        unpacked.entries.iter().filter(|e| e.starts_with(&folder) && e.ends_with(&extension)).collect();
+    let kinds = [
+        ("CoSimulation", md.co_simulation.as_ref().map(|k| k.model_identifier.as_str())),
+        ("ModelExchange", md.model_exchange.as_ref().map(|k| k.model_identifier.as_str())),
+    ];
+    for (element, id) in kinds {
+        // Without a modelIdentifier (reported by the reader) there is no
+        // name to look for.
+        let Some(id) = id.filter(|id| !id.is_empty()) else { continue };
+        let entry = platform.binary_path(id);
         if unpacked.entries.contains(&entry) {
             if element == "CoSimulation" {
-                co_sim = Some(unpacked.root().join(&entry));
+                co_sim = Some((unpacked.root().join(&entry), entry));
             }
             continue;
         }
         let at = format!("<{element}> modelIdentifier=\"{id}\"");
         if !in_platform.is_empty() {
-            report.error(RULE, at, format!("{entry} is missing; binaries/{PLATFORM}/ holds {in_platform:?}: the binary must be named after the modelIdentifier"));
+            let message = format!(
+                "{entry} is missing; {folder} holds {in_platform:?}: the binary must be named after the modelIdentifier"
+            );
+            report.error(RULE, at, message);
         } else if has_sources {
             report.warning(RULE, at, format!("no {entry} (source-only for this platform): the binary checks cannot run"));
         } else {
             report.error(RULE, at, format!("{entry} is missing, and there are no sources"));
         }
     }
-    if let Some(path) = &co_sim {
-        check_elf(path, report);
-    }
-    co_sim
+    let (path, entry) = co_sim?;
+    check_shared_library(platform, &path, &entry, report);
+    Some(path)
 }
 
-/// The binary is a 64-bit ELF shared object for this machine.
-fn check_elf(path: &Path, report: &mut Report) {
-    let at = format!("binaries/{PLATFORM}/{}", path.file_name().map(|f| f.to_string_lossy()).unwrap_or_default());
-    for problem in crate::archive::elf_problems(path) {
-        report.error(RULE, at.clone(), problem);
+/// The binary is a shared library for this machine (64-bit ELF shared
+/// object of this architecture on linux64; the loader says the rest).
+fn check_shared_library(platform: Platform, path: &Path, entry: &str, report: &mut Report) {
+    if platform != Platform::Linux64 {
+        return;
+    }
+    for problem in elf_problems(path) {
+        report.error(RULE, entry, problem);
     }
 }

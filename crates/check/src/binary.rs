@@ -7,97 +7,76 @@
 //! Everything here runs inside a probe child process (see [`super::probe`]),
 //! so a crash in the FMU is reported by the parent instead of killing it.
 
-use super::md::ModelDescription;
-use super::probe::Out;
-use crate::import_log::{LogEnv, LogRecord};
-use fmi_sys::fmi2::*;
+use super::probe::{Model, Out};
+use mgfmu_fmi2::md::Capabilities;
+use mgfmu_fmi2::{Call, Interface, ModelDescription, Status};
+use mgfmu_import::binding::{fmi2Component, Fmi2Binding};
+use mgfmu_import::{file_uri, CallError, Instance, InstantiateError, Library, LogRecord, Options};
 use std::collections::HashMap;
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
-use std::path::{Path, PathBuf};
+use std::ffi::{c_char, c_void, CStr};
+use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
-/// Which part of the standard declares a function.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Group {
-    /// FMI 2.0 section 2.1: needed by every FMU.
-    Common,
-    /// Section 4.2: needed when `<CoSimulation>` is declared.
-    CoSimulation,
-    /// Section 3.2: needed when `<ModelExchange>` is declared.
-    ModelExchange,
+/// What one raw fmi2 call returned, as the FMU gave it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Answer {
+    Status(Status),
+    /// A return value that is not an fmi2Status, as text.
+    NotAStatus(String),
 }
 
-/// Every function of `fmi2Functions.h`.
-pub const FUNCTIONS: &[(&str, Group)] = {
-    use Group::*;
-    &[
-        ("fmi2GetTypesPlatform", Common),
-        ("fmi2GetVersion", Common),
-        ("fmi2SetDebugLogging", Common),
-        ("fmi2Instantiate", Common),
-        ("fmi2FreeInstance", Common),
-        ("fmi2SetupExperiment", Common),
-        ("fmi2EnterInitializationMode", Common),
-        ("fmi2ExitInitializationMode", Common),
-        ("fmi2Terminate", Common),
-        ("fmi2Reset", Common),
-        ("fmi2GetReal", Common),
-        ("fmi2GetInteger", Common),
-        ("fmi2GetBoolean", Common),
-        ("fmi2GetString", Common),
-        ("fmi2SetReal", Common),
-        ("fmi2SetInteger", Common),
-        ("fmi2SetBoolean", Common),
-        ("fmi2SetString", Common),
-        ("fmi2GetFMUstate", Common),
-        ("fmi2SetFMUstate", Common),
-        ("fmi2FreeFMUstate", Common),
-        ("fmi2SerializedFMUstateSize", Common),
-        ("fmi2SerializeFMUstate", Common),
-        ("fmi2DeSerializeFMUstate", Common),
-        ("fmi2GetDirectionalDerivative", Common),
-        ("fmi2EnterEventMode", ModelExchange),
-        ("fmi2NewDiscreteStates", ModelExchange),
-        ("fmi2EnterContinuousTimeMode", ModelExchange),
-        ("fmi2CompletedIntegratorStep", ModelExchange),
-        ("fmi2SetTime", ModelExchange),
-        ("fmi2SetContinuousStates", ModelExchange),
-        ("fmi2GetDerivatives", ModelExchange),
-        ("fmi2GetEventIndicators", ModelExchange),
-        ("fmi2GetContinuousStates", ModelExchange),
-        ("fmi2GetNominalsOfContinuousStates", ModelExchange),
-        ("fmi2SetRealInputDerivatives", CoSimulation),
-        ("fmi2GetRealOutputDerivatives", CoSimulation),
-        ("fmi2DoStep", CoSimulation),
-        ("fmi2CancelStep", CoSimulation),
-        ("fmi2GetStatus", CoSimulation),
-        ("fmi2GetRealStatus", CoSimulation),
-        ("fmi2GetIntegerStatus", CoSimulation),
-        ("fmi2GetBooleanStatus", CoSimulation),
-        ("fmi2GetStringStatus", CoSimulation),
-    ]
-};
+impl Answer {
+    /// OK or Warning: the call did what was asked.
+    pub fn succeeded(&self) -> bool {
+        matches!(self, Answer::Status(s) if s.succeeded())
+    }
 
-pub const OK: fmi2Status = fmi2Status_fmi2OK;
-pub const WARNING: fmi2Status = fmi2Status_fmi2Warning;
+    pub fn is(&self, status: Status) -> bool {
+        *self == Answer::Status(status)
+    }
 
-pub fn status_name(s: fmi2Status) -> String {
-    match s {
-        0 => "fmi2OK".into(),
-        1 => "fmi2Warning".into(),
-        2 => "fmi2Discard".into(),
-        3 => "fmi2Error".into(),
-        4 => "fmi2Fatal".into(),
-        5 => "fmi2Pending".into(),
-        other => format!("{other} (not an fmi2Status)"),
+    pub fn name(&self) -> String {
+        match self {
+            Answer::Status(s) => s.name().to_string(),
+            Answer::NotAStatus(text) => text.clone(),
+        }
     }
 }
 
-/// OK or Warning: the call did what was asked.
-pub fn succeeded(s: fmi2Status) -> bool {
-    s == OK || s == WARNING
+/// Make one raw fmi2 call through the instance (flight recorder, log
+/// records) and return what the FMU answered; `None` when the binary does
+/// not export the function, or the instance returned fmi2Fatal before
+/// (nothing may be called after that).
+pub fn answer(
+    instance: &mut Instance,
+    call: Call,
+    f: impl FnOnce(&Fmi2Binding, fmi2Component) -> Option<mgfmu_import::binding::fmi2Status>,
+) -> Option<Answer> {
+    if !instance.library().has(call) || instance.is_fatal() {
+        return None;
+    }
+    match instance.status(call, f) {
+        Ok(s) => Some(Answer::Status(s)),
+        // Presence and fatality were ruled out above: what is left is a
+        // return value outside fmi2Status.
+        Err(CallError { status, .. }) => Some(Answer::NotAStatus(status)),
+    }
 }
+
+/// `raw!(instance, DoStep, fmi2DoStep(t, h, 1))`: call an fmi2 function
+/// with the instance's component first, through [`answer`].
+macro_rules! raw {
+    ($instance:expr, $call:ident, $f:ident ( $($a:expr),* $(,)? )) => {
+        $crate::binary::answer($instance, mgfmu_fmi2::Call::$call, |b, c| {
+            let f = b.$f.as_ref().ok()?;
+            // SAFETY: the arguments follow fmi2Functions.h, `c` is the
+            // instance's live component and buffers are sized by the caller.
+            Some(unsafe { f(c $(, $a)*) })
+        })
+    };
+}
+pub(crate) use raw;
 
 // ---------------------------------------------------------------------------
 // Counting memory callbacks
@@ -105,17 +84,6 @@ pub fn succeeded(s: fmi2Status) -> bool {
 extern "C" {
     fn calloc(n: usize, size: usize) -> *mut c_void;
     fn free(p: *mut c_void);
-    fn dladdr(addr: *const c_void, info: *mut DlInfo) -> c_int;
-    // The importer log shim (csrc/log_shim.c), an fmi2CallbackLogger.
-    fn mgfmu_log_shim(env: fmi2ComponentEnvironment, instance: fmi2String, status: fmi2Status, category: fmi2String, format: fmi2String, ...);
-}
-
-#[repr(C)]
-struct DlInfo {
-    dli_fname: *const c_char,
-    dli_fbase: *mut c_void,
-    dli_sname: *const c_char,
-    dli_saddr: *mut c_void,
 }
 
 static LIVE: Mutex<Option<HashMap<usize, usize>>> = Mutex::new(None);
@@ -123,7 +91,8 @@ static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 static BAD_FREES: AtomicUsize = AtomicUsize::new(0);
 
 unsafe extern "C" fn counting_allocate(n: usize, size: usize) -> *mut c_void {
-    let p = calloc(n, size);
+    // SAFETY: calloc accepts any sizes.
+    let p = unsafe { calloc(n, size) };
     if !p.is_null() {
         ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
         let mut live = LIVE.lock().unwrap_or_else(|e| e.into_inner());
@@ -141,7 +110,8 @@ unsafe extern "C" fn counting_free(p: *mut c_void) {
         live.get_or_insert_with(HashMap::new).remove(&(p as usize)).is_some()
     };
     if known {
-        free(p);
+        // SAFETY: `p` came from calloc in counting_allocate and is freed once.
+        unsafe { free(p) };
     } else {
         // Not ours: freeing it would corrupt the heap; count it instead.
         BAD_FREES.fetch_add(1, Ordering::SeqCst);
@@ -158,145 +128,188 @@ pub fn memory_counts() -> (usize, usize, usize) {
 pub fn check_memory(md: &ModelDescription, out: &mut Out) {
     let (made, live, bad) = memory_counts();
     if live > 0 {
-        out.error("FMI2 2.1.5", "allocateMemory/freeMemory", format!("{live} of {made} block(s) from allocateMemory were not returned to freeMemory after fmi2FreeInstance"));
+        let message = format!(
+            "{live} of {made} block(s) from allocateMemory were not returned to freeMemory after fmi2FreeInstance"
+        );
+        out.error("FMI2 2.1.5", "allocateMemory/freeMemory", message);
     }
     if bad > 0 {
-        out.error("FMI2 2.1.5", "allocateMemory/freeMemory", format!("freeMemory was called {bad} time(s) with a pointer allocateMemory did not return"));
+        let message = format!("freeMemory was called {bad} time(s) with a pointer allocateMemory did not return");
+        out.error("FMI2 2.1.5", "allocateMemory/freeMemory", message);
     }
-    let ignores = md.co_simulation.as_ref().is_some_and(|k| k.flag("canNotUseMemoryManagementFunctions"));
+    let ignores = md.co_simulation.as_ref().is_some_and(|k| k.can_not_use_memory_management_functions());
     if ignores && made > 0 {
-        out.warning("FMI2 4.3.1", "<CoSimulation> canNotUseMemoryManagementFunctions", format!("declared true, but the FMU called allocateMemory {made} time(s)"));
+        let message = format!("declared true, but the FMU called allocateMemory {made} time(s)");
+        out.warning("FMI2 4.3.1", "<CoSimulation> canNotUseMemoryManagementFunctions", message);
+    }
+}
+
+/// [`check_memory`] once the probe's instance is gone; an instance that
+/// returned fmi2Fatal is never freed, so its blocks say nothing.
+pub fn check_memory_after(instance: Instance, md: &ModelDescription, out: &mut Out) {
+    let fatal = instance.is_fatal();
+    drop(instance);
+    if fatal {
+        out.skip("memory callbacks: an instance returned fmi2Fatal, so it was not freed");
+    } else {
+        check_memory(md, out);
     }
 }
 
 // ---------------------------------------------------------------------------
 // Loading and instantiating
 
-/// A loaded FMU binary with what instantiation needs.
-pub struct Fmu {
-    pub lib: Fmi2Binding,
-    pub path: PathBuf,
+/// A loaded FMU binary with what every instantiation of a probe needs.
+pub struct Loaded {
+    pub library: Arc<Library>,
     pub guid: String,
-    pub resources: CString,
-    pub env: Box<LogEnv>,
-    pub callbacks: Box<fmi2CallbackFunctions>,
-    /// Messages already taken from `env` (by [`Fmu::recent_log`]).
-    seen: std::cell::RefCell<Vec<LogRecord>>,
+    pub resource_uri: String,
 }
 
-/// `file://` URI of a folder (FMI 2.0 section 2.1.5), percent-encoded.
-pub fn file_uri(path: &Path) -> String {
-    let mut s = String::from("file://");
-    for b in path.to_string_lossy().bytes() {
-        if b.is_ascii_alphanumeric() || b"/-._~".contains(&b) {
-            s.push(b as char);
-        } else {
-            s.push_str(&format!("%{b:02X}"));
-        }
-    }
-    s
-}
-
-/// dlopen with every symbol resolved now, so a missing dependency shows here.
-pub fn open_library(path: &Path) -> Result<libloading::Library, String> {
-    use libloading::os::unix::{Library, RTLD_LOCAL, RTLD_NOW};
-    // SAFETY: loading runs the library's initialisers; that is the point of
-    // the probe, and it runs in a child process.
-    unsafe { Library::open(Some(path), RTLD_NOW | RTLD_LOCAL) }.map(Into::into).map_err(|e| e.to_string())
-}
-
-impl Fmu {
-    pub fn load(binary: &Path, root: &Path, md: &ModelDescription) -> Result<Fmu, String> {
-        let library = open_library(binary)?;
-        // SAFETY: the bindings only look symbols up; calls check presence first.
-        let lib = unsafe { Fmi2Binding::from_library(library) }.map_err(|e| e.to_string())?;
-        let env = LogEnv::new(None);
-        let mut callbacks = Box::new(env.callbacks());
-        callbacks.logger = Some(mgfmu_log_shim);
-        callbacks.allocateMemory = Some(counting_allocate);
-        callbacks.freeMemory = Some(counting_free);
-        let resources = CString::new(file_uri(&root.join("resources"))).map_err(|e| e.to_string())?;
-        Ok(Fmu {
-            lib,
-            path: binary.to_path_buf(),
-            guid: md.guid().unwrap_or_default().to_string(),
-            resources,
-            env,
-            callbacks,
-            seen: Default::default(),
-        })
+impl Loaded {
+    pub fn load(binary: &Path, root: &Path, md: &ModelDescription) -> Result<Loaded, String> {
+        let library = Library::open(binary)?;
+        Ok(Loaded { library, guid: md.guid.clone(), resource_uri: file_uri(&root.join("resources")) })
     }
 
-    /// fmi2Instantiate for co-simulation; NULL on failure.
-    pub fn instantiate(&self, name: &str, guid: &str, logging_on: bool) -> Option<fmi2Component> {
-        let f = self.lib.fmi2Instantiate.as_ref().ok()?;
-        let name = CString::new(name).ok()?;
-        let guid = CString::new(guid).ok()?;
-        // SAFETY: all strings and the callbacks outlive the call; the
-        // callbacks live as long as `self`, which outlives the instance.
-        let c = unsafe {
-            f(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), self.resources.as_ptr(), &*self.callbacks, 0, logging_on as fmi2Boolean)
+    /// fmi2Instantiate for co-simulation, with the counting memory callbacks.
+    pub fn instantiate(&self, name: &str, guid: &str, logging_on: bool) -> Result<Instance, InstantiateError> {
+        let options = Options {
+            interface: Some(Interface::CoSimulation),
+            logging_on,
+            memory: Some((Some(counting_allocate), Some(counting_free))),
+            recorder: None,
         };
-        (!c.is_null()).then_some(c)
+        Instance::new(&self.library, name, guid, &self.resource_uri, &options)
     }
+}
 
-    pub fn free(&self, c: fmi2Component) {
-        if let Ok(f) = self.lib.fmi2FreeInstance.as_ref() {
-            // SAFETY: c came from fmi2Instantiate of this library.
-            unsafe { f(c) }
-        }
+/// "; the FMU logged: a | b | c" with the last three messages, for a
+/// finding's text.
+pub fn log_note<'m>(messages: impl IntoIterator<Item = &'m str>) -> String {
+    let all: Vec<&str> = messages.into_iter().collect();
+    let tail = &all[all.len().saturating_sub(3)..];
+    if tail.is_empty() {
+        String::new()
+    } else {
+        format!("; the FMU logged: {}", tail.join(" | "))
     }
+}
 
-    /// The last few messages logged since the previous call, for a finding's text.
-    pub fn recent_log(&self) -> String {
-        let records = self.env.take();
-        let tail: Vec<String> = records.iter().rev().take(3).rev().map(|r| r.message.clone()).collect();
-        self.seen.borrow_mut().extend(records);
-        if tail.is_empty() {
-            String::new()
-        } else {
-            format!("; the FMU logged: {}", tail.join(" | "))
-        }
-    }
+/// The messages logged since the last look, as a [`log_note`].
+pub fn recent_log(instance: &mut Instance) -> String {
+    let records = instance.take_records();
+    log_note(records.iter().map(|r| r.message.as_str()))
+}
 
-    /// Every message received so far.
-    pub fn all_log(&self) -> Vec<LogRecord> {
-        let mut all = std::mem::take(&mut *self.seen.borrow_mut());
-        all.extend(self.env.take());
-        all
-    }
+/// The messages of a failed fmi2Instantiate, as a [`log_note`].
+pub fn instantiate_log(e: &InstantiateError) -> String {
+    log_note(e.detail.iter().map(String::as_str))
 }
 
 unsafe fn c_text(p: *const c_char) -> Option<String> {
-    (!p.is_null()).then(|| CStr::from_ptr(p).to_string_lossy().into_owned())
+    // SAFETY: the caller passes NULL or a NUL-terminated string.
+    (!p.is_null()).then(|| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned())
 }
 
-/// Whether the symbol at `addr` lies in the file at `path`.
-fn defined_in(addr: *const c_void, path: &Path) -> Option<String> {
-    let mut info = DlInfo { dli_fname: std::ptr::null(), dli_fbase: std::ptr::null_mut(), dli_sname: std::ptr::null(), dli_saddr: std::ptr::null_mut() };
-    // SAFETY: dladdr only reads the loader's tables.
-    if unsafe { dladdr(addr, &mut info) } == 0 || info.dli_fname.is_null() {
-        return None;
+#[cfg(unix)]
+mod symbols {
+    use std::ffi::{c_char, c_int, c_void, CStr};
+    use std::path::Path;
+
+    extern "C" {
+        fn dladdr(addr: *const c_void, info: *mut DlInfo) -> c_int;
     }
-    // SAFETY: dli_fname is a NUL-terminated string owned by the loader.
-    let fname = unsafe { CStr::from_ptr(info.dli_fname) }.to_string_lossy().into_owned();
-    let same = std::fs::canonicalize(&fname).ok() == std::fs::canonicalize(path).ok();
-    Some(if same { String::new() } else { fname })
+
+    #[repr(C)]
+    struct DlInfo {
+        dli_fname: *const c_char,
+        dli_fbase: *mut c_void,
+        dli_sname: *const c_char,
+        dli_saddr: *mut c_void,
+    }
+
+    /// dlopen with every symbol resolved now (a missing dependency shows
+    /// here) and local to the binary, as the importer loads it.
+    pub fn open(path: &Path) -> Result<libloading::Library, String> {
+        use libloading::os::unix::{Library, RTLD_LOCAL, RTLD_NOW};
+        // SAFETY: loading runs the library's initialisers; that is the point
+        // of the probe, and it runs in a child process.
+        unsafe { Library::open(Some(path), RTLD_NOW | RTLD_LOCAL) }.map(Into::into).map_err(|e| e.to_string())
+    }
+
+    /// The file that defines the symbol at `addr`, when it is not `path`
+    /// (`Some("")` when it is, `None` when the loader cannot say).
+    pub fn defined_in(addr: *const c_void, path: &Path) -> Option<String> {
+        let mut info = DlInfo {
+            dli_fname: std::ptr::null(),
+            dli_fbase: std::ptr::null_mut(),
+            dli_sname: std::ptr::null(),
+            dli_saddr: std::ptr::null_mut(),
+        };
+        // SAFETY: dladdr only reads the loader's tables into `info`.
+        if unsafe { dladdr(addr, &mut info) } == 0 || info.dli_fname.is_null() {
+            return None;
+        }
+        // SAFETY: dli_fname is a NUL-terminated string owned by the loader.
+        let fname = unsafe { CStr::from_ptr(info.dli_fname) }.to_string_lossy().into_owned();
+        let same = std::fs::canonicalize(&fname).ok() == std::fs::canonicalize(path).ok();
+        Some(if same { String::new() } else { fname })
+    }
+}
+
+#[cfg(not(unix))]
+mod symbols {
+    use std::ffi::c_void;
+    use std::path::Path;
+
+    pub fn open(path: &Path) -> Result<libloading::Library, String> {
+        // SAFETY: as on unix: loading runs the initialisers, in the child.
+        unsafe { libloading::Library::new(path) }.map_err(|e| e.to_string())
+    }
+
+    /// No dladdr here: every symbol counts as the binary's own.
+    pub fn defined_in(_: *const c_void, _: &Path) -> Option<String> {
+        None
+    }
+}
+
+/// What the FMU logged through one instantiation, with the environment
+/// that instantiation passed (`None` when fmi2Instantiate failed: the
+/// instance and its environment are gone).
+struct Heard {
+    records: Vec<LogRecord>,
+    env: Option<usize>,
+}
+
+impl Heard {
+    fn from_instance(mut instance: Instance) -> Heard {
+        let records = instance.take_records();
+        Heard { records, env: Some(instance.environment()) }
+    }
+
+    fn from_failure(e: InstantiateError) -> Heard {
+        Heard { records: e.records, env: None }
+    }
 }
 
 /// The binary probe.
-pub fn probe(md: &ModelDescription, binary: &Path, root: &Path, preloaded: bool, out: &mut Out) {
+pub fn probe(model: &Model, binary: &Path, root: &Path, preloaded: bool, out: &mut Out) {
+    let md = &model.md;
     out.at("loading the binary");
-    let id = md.co_simulation.as_ref().and_then(|k| k.model_identifier.clone()).unwrap_or_default();
-    let at_bin = format!("binaries/linux64/{id}.so");
-    let symbols = match open_library(binary) {
+    let id = md.co_simulation.as_ref().map_or("", |k| k.model_identifier.as_str());
+    let at_bin = mgfmu_import::Platform::host().map_or_else(|| binary.display().to_string(), |p| p.binary_path(id));
+    let symbols = match symbols::open(binary) {
         Ok(l) => l,
         Err(e) => {
-            let tool = md.co_simulation.as_ref().is_some_and(|k| k.flag("needsExecutionTool"));
+            let tool = md.co_simulation.as_ref().is_some_and(|k| k.needs_execution_tool());
             let hint = if preloaded { "" } else { "; if it needs its tool's libraries in the process, name them with --preload" };
             if tool {
                 // The FMU says it needs its tool; a plain process lacks it.
-                out.warning("FMI2 4.3.1", at_bin, format!("cannot be loaded in a process without its execution tool (needsExecutionTool=\"true\"): {e}{hint}"));
+                let message = format!(
+                    "cannot be loaded in a process without its execution tool (needsExecutionTool=\"true\"): {e}{hint}"
+                );
+                out.warning("FMI2 4.3.1", at_bin, message);
             } else {
                 out.error("FMI2 2.3", at_bin, format!("cannot be loaded: {e}{hint}"));
             }
@@ -304,108 +317,129 @@ pub fn probe(md: &ModelDescription, binary: &Path, root: &Path, preloaded: bool,
         }
     };
     out.checked("exported functions");
-    for &(name, group) in FUNCTIONS {
-        let needed = match group {
-            Group::Common => true,
-            Group::CoSimulation => md.co_simulation.is_some(),
-            Group::ModelExchange => md.model_exchange.is_some(),
-        };
+    let (me, cs) = (md.model_exchange.is_some(), md.co_simulation.is_some());
+    for &call in Call::ALL {
+        let name = call.name();
+        let rule = call.interface().rule();
         let cname = format!("{name}\0");
         // SAFETY: looking a symbol up does not call it.
         let sym = unsafe { symbols.get::<*const c_void>(cname.as_bytes()) };
-        let rule = match group {
-            Group::Common => "FMI2 2.1",
-            Group::CoSimulation => "FMI2 4.2",
-            Group::ModelExchange => "FMI2 3.2",
-        };
         match sym {
-            Err(_) if needed => out.error(rule, at_bin.clone(), format!("{name} is not exported")),
+            Err(_) if call.required(me, cs) => out.error(rule, at_bin.clone(), format!("{name} is not exported")),
             Err(_) => {}
             Ok(s) => {
-                if let Some(other) = defined_in(*s, binary).filter(|o| !o.is_empty()) {
+                if let Some(other) = symbols::defined_in(*s, binary).filter(|o| !o.is_empty()) {
                     out.error(rule, at_bin.clone(), format!("{name} is not the binary's own: it resolves to {other}"));
                 }
             }
         }
     }
-    let fmu = match Fmu::load(binary, root, md) {
+    let loaded = match Loaded::load(binary, root, md) {
         Ok(f) => f,
         Err(e) => {
             out.error("FMI2 2.3", at_bin, format!("cannot be loaded: {e}"));
             return;
         }
     };
+    let binding = loaded.library.binding();
     out.checked("platform and version");
     out.at("fmi2GetTypesPlatform");
-    if let Ok(f) = fmu.lib.fmi2GetTypesPlatform.as_ref() {
+    if let Ok(f) = binding.fmi2GetTypesPlatform.as_ref() {
         // SAFETY: no arguments; returns a static string.
         match unsafe { c_text(f()) } {
             Some(s) if s == "default" => {}
-            other => out.error("FMI2 2.1.4", "fmi2GetTypesPlatform", format!("returned {other:?}, not \"default\" (fmi2TypesPlatform)")),
+            other => {
+                let message = format!("returned {other:?}, not \"default\" (fmi2TypesPlatform)");
+                out.error("FMI2 2.1.4", "fmi2GetTypesPlatform", message);
+            }
         }
     }
     out.at("fmi2GetVersion");
-    if let Ok(f) = fmu.lib.fmi2GetVersion.as_ref() {
+    if let Ok(f) = binding.fmi2GetVersion.as_ref() {
         // SAFETY: as above.
         match unsafe { c_text(f()) } {
             Some(s) if s == "2.0" => {}
             other => out.error("FMI2 2.1.4", "fmi2GetVersion", format!("returned {other:?}, not \"2.0\" (fmi2Version)")),
         }
     }
-    if fmu.lib.fmi2Instantiate.is_err() || fmu.lib.fmi2FreeInstance.is_err() {
+    if !loaded.library.has(Call::Instantiate) || !loaded.library.has(Call::FreeInstance) {
         out.skip("instantiation: fmi2Instantiate or fmi2FreeInstance is missing");
         return;
     }
     out.checked("instantiation");
+    let mut heard = Vec::new();
     out.at("fmi2Instantiate with the XML's guid");
-    match fmu.instantiate("check", &fmu.guid, true) {
-        Some(c) => {
+    match loaded.instantiate("check", &loaded.guid, true) {
+        Ok(instance) => {
             out.at("fmi2FreeInstance");
-            fmu.free(c);
+            heard.push(Heard::from_instance(instance));
         }
-        None => out.error(
-            "FMI2 2.1.5",
-            "fmi2Instantiate",
-            format!("failed with the modelDescription.xml guid {:?} (does the XML belong to this binary?){}", fmu.guid, fmu.recent_log()),
-        ),
+        Err(e) => {
+            let message = format!(
+                "failed with the modelDescription.xml guid {:?} (does the XML belong to this binary?){}",
+                loaded.guid,
+                instantiate_log(&e)
+            );
+            out.error("FMI2 2.1.5", "fmi2Instantiate", message);
+            heard.push(Heard::from_failure(e));
+        }
     }
     out.at("fmi2Instantiate with a wrong guid");
     let wrong = "{00000000-0000-0000-0000-000000000000}";
-    if let Some(c) = fmu.instantiate("check", wrong, true) {
-        out.warning("FMI2 2.1.5", "fmi2Instantiate", format!("accepted the wrong guid {wrong}: the FMU does not check fmuGUID against its model"));
-        fmu.free(c);
+    match loaded.instantiate("check", wrong, true) {
+        Ok(instance) => {
+            let message = format!("accepted the wrong guid {wrong}: the FMU does not check fmuGUID against its model");
+            out.warning("FMI2 2.1.5", "fmi2Instantiate", message);
+            heard.push(Heard::from_instance(instance));
+        }
+        Err(e) => heard.push(Heard::from_failure(e)),
     }
-    if !md.co_simulation.as_ref().is_some_and(|k| k.flag("canBeInstantiatedOnlyOncePerProcess")) {
+    if !md.co_simulation.as_ref().is_some_and(|k| k.can_be_instantiated_only_once_per_process()) {
         out.at("two instances at once");
-        let a = fmu.instantiate("first", &fmu.guid, false);
-        let b = fmu.instantiate("second", &fmu.guid, false);
-        if a.is_some() && b.is_none() {
-            out.error("FMI2 4.3.1", "<CoSimulation> canBeInstantiatedOnlyOncePerProcess", format!("declared false, but a second instance could not be created while the first was alive{}", fmu.recent_log()));
+        let first = loaded.instantiate("first", &loaded.guid, false);
+        let second = loaded.instantiate("second", &loaded.guid, false);
+        if let (Ok(_), Err(e)) = (&first, &second) {
+            let message = format!(
+                "declared false, but a second instance could not be created while the first was alive{}",
+                instantiate_log(e)
+            );
+            out.error("FMI2 4.3.1", "<CoSimulation> canBeInstantiatedOnlyOncePerProcess", message);
         }
-        for c in [a, b].into_iter().flatten() {
-            fmu.free(c);
+        for result in [first, second] {
+            heard.push(match result {
+                Ok(instance) => Heard::from_instance(instance),
+                Err(e) => Heard::from_failure(e),
+            });
         }
     }
-    check_log_records(&fmu.all_log(), fmu.env.env_ptr(), out);
+    check_log_records(&heard, out);
     check_memory(md, out);
 }
 
-fn check_log_records(records: &[LogRecord], env: usize, out: &mut Out) {
-    if records.is_empty() {
+fn check_log_records(heard: &[Heard], out: &mut Out) {
+    let total: usize = heard.iter().map(|h| h.records.len()).sum();
+    if total == 0 {
         out.skip("logger: the FMU sent no message (not even for the wrong guid), so componentEnvironment could not be verified");
         return;
     }
     out.checked("logger");
-    let wrong_env = records.iter().filter(|r| r.env != env).count();
+    let wrong_env: usize =
+        heard.iter().filter_map(|h| h.env.map(|env| h.records.iter().filter(|r| r.env != env).count())).sum();
     if wrong_env > 0 {
-        out.error("FMI2 2.1.5", "logger callback", format!("{wrong_env} of {} message(s) came back with another componentEnvironment than the one passed to fmi2Instantiate", records.len()));
+        let message = format!(
+            "{wrong_env} of {total} message(s) came back with another componentEnvironment than the one passed to fmi2Instantiate"
+        );
+        out.error("FMI2 2.1.5", "logger callback", message);
     }
-    if let Some(r) = records.iter().find(|r| !(0..=4).contains(&r.status)) {
-        out.error("FMI2 2.1.5", "logger callback", format!("status {} is not an fmi2Status (message {:?})", r.status, r.message));
+    let records = || heard.iter().flat_map(|h| &h.records);
+    if let Some(r) = records().find(|r| !(0..=4).contains(&r.status)) {
+        let message = format!("status {} is not an fmi2Status (message {:?})", r.status, r.message);
+        out.error("FMI2 2.1.5", "logger callback", message);
     }
     let names = ["check", "first", "second"];
-    if let Some(r) = records.iter().find(|r| !names.contains(&r.instance.as_str())) {
-        out.warning("FMI2 2.1.5", "logger callback", format!("instanceName {:?} is not the name the instance was created with", r.instance));
+    if let Some(r) = records().find(|r| !names.contains(&r.instance.as_str())) {
+        let message = format!("instanceName {:?} is not the name the instance was created with", r.instance);
+        out.warning("FMI2 2.1.5", "logger callback", message);
     }
 }
 
@@ -431,7 +465,8 @@ mod tests {
     }
 
     #[test]
-    fn resource_uris_are_percent_encoded() {
-        assert_eq!(file_uri(Path::new("/tmp/a b/resources")), "file:///tmp/a%20b/resources");
+    fn the_last_three_messages_make_the_note() {
+        assert_eq!(log_note([]), "");
+        assert_eq!(log_note(["a", "b", "c", "d"]), "; the FMU logged: b | c | d");
     }
 }

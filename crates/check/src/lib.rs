@@ -2,16 +2,19 @@
 //! any FMU, ours or another tool's.
 //!
 //! * [`archive`]: entry names, sizes, modelDescription.xml at the root, the
-//!   binary named after the modelIdentifier (FMI 2.0 section 2.3).
-//! * [`md`]: the model description read strictly with quick-xml: schema
-//!   elements and attributes, and the rules of sections 2.2.1 to 2.2.9.
+//!   binary named after the modelIdentifier (FMI 2.0 section 2.3), unpacked
+//!   with `mgfmu-import`'s hardened unpacker.
+//! * [`md`]: the rules of sections 2.2.1 to 2.2.9 and 4.3.1 over the model
+//!   description that [`mgfmu_fmi2::strict::read`] read (the reader
+//!   reports the schema-level problems itself).
 //! * [`binary`]: exported functions, platform and version, GUID, logger,
 //!   memory callbacks (section 2.1).
 //! * [`run`]: initialization, reading every variable, stepping, reset, FMU
-//!   state, illegal call sequences (sections 2.1.6 to 2.1.8, 4.2).
+//!   state, illegal call sequences (sections 2.1.6 to 2.1.8, 4.2), through
+//!   `mgfmu-import`'s [`Instance`](mgfmu_import::Instance).
 //! * [`probe`]: everything that calls the binary runs in a child process
-//!   (this executable again, with a hidden subcommand), so a crash or hang
-//!   is a finding.
+//!   (the probe executable, normally `mgfmu`, with a hidden subcommand), so
+//!   a crash or hang is a finding.
 //! * [`report`]: findings, text and JSON output; the exit code is the
 //!   number of errors, capped at 255.
 
@@ -22,9 +25,11 @@ pub mod probe;
 pub mod report;
 pub mod run;
 
+pub use mgfmu_fmi2::{Finding, Severity};
 pub use probe::{RunSettings, COMMAND as PROBE_COMMAND};
-pub use report::{Finding, Report, Severity};
+pub use report::Report;
 
+use mgfmu_fmi2::md::Capabilities;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -50,15 +55,15 @@ pub fn check_fmu(path: &Path, options: &Options) -> Report {
     let mut report = Report::new(path.display().to_string());
     let Some(unpacked) = archive::unpack(path, &mut report) else { return report };
     let Some(bytes) = unpacked.model_description.as_deref() else { return report };
-    if let Err(why) = crate::archive::refuse_dtd(bytes) {
+    if let Err(why) = mgfmu_import::archive::refuse_dtd(bytes) {
         report.error("FMI2 2.2", "modelDescription.xml", why);
         report.skip("model description, binary and run checks: the XML declares a DTD");
         return report;
     }
-    let md = md::parse(bytes, &mut report);
+    let (md, map) = mgfmu_fmi2::strict::read(bytes, &mut report.findings);
     report.checked("model description");
-    md::check(&md, &mut report);
-    if !md.complete {
+    md::check(&md, &map, &mut report.findings);
+    if !map.complete {
         report.skip("binary and run checks: the model description could not be read to its end");
         return report;
     }
@@ -70,7 +75,7 @@ pub fn check_fmu(path: &Path, options: &Options) -> Report {
     let root = unpacked.root();
     probe::run_child(exe, "binary", root, &options.run, options.timeout, &mut report);
     probe::run_child(exe, "run", root, &options.run, options.timeout, &mut report);
-    if md.co_simulation.as_ref().is_some_and(|k| k.flag("canGetAndSetFMUstate")) {
+    if md.co_simulation.as_ref().is_some_and(|k| k.can_get_and_set_fmu_state()) {
         probe::run_child(exe, "state", root, &options.run, options.timeout, &mut report);
     } else {
         report.skip("FMU state: canGetAndSetFMUstate is not declared");

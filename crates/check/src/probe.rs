@@ -8,8 +8,12 @@
 //! `{"done": true}` last); the parent reads them back and reports where a
 //! child that died without `done` was.
 
-use super::md::ModelDescription;
+use super::md::{base_type_of, causality_of, initial_of};
 use super::report::{Finding, Report, Severity};
+use mgfmu_fmi2::md::ScalarVariable;
+use mgfmu_fmi2::strict::{self, SourceMap};
+use mgfmu_fmi2::{BaseType, Causality, Initial, ModelDescription};
+use mgfmu_import::binary::Platform;
 use std::io::{BufRead, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -48,8 +52,8 @@ impl Out {
     }
 
     pub fn finding(&mut self, severity: Severity, rule: &str, location: impl Into<String>, message: impl Into<String>) {
-        let f = Finding { severity, rule: rule.into(), location: location.into(), message: message.into() };
-        self.line(serde_json::json!({ "finding": f }));
+        let finding = Finding { severity, rule: rule.into(), location: location.into(), message: message.into() };
+        self.line(serde_json::json!({ "finding": finding }));
     }
 
     pub fn error(&mut self, rule: &str, location: impl Into<String>, message: impl Into<String>) {
@@ -99,7 +103,7 @@ pub fn run_child(exe: &Path, probe: &str, root: &Path, settings: &RunSettings, t
     }
     cmd.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped());
     let where_ = format!("probe {probe}");
-    let mut child = match cmd.spawn() {
+    let mut child = match spawn(&mut cmd) {
         Ok(c) => c,
         Err(e) => {
             report.error("mgfmu", where_, format!("cannot start {}: {e}", exe.display()));
@@ -176,15 +180,40 @@ pub fn run_child(exe: &Path, probe: &str, root: &Path, settings: &RunSettings, t
     let stderr_note = if tail.is_empty() { String::new() } else { format!("; stderr: {tail}") };
     let how = match status {
         None => format!("did not finish within {} s (hang?)", timeout.as_secs_f64()),
-        Some(s) => {
-            use std::os::unix::process::ExitStatusExt;
-            match s.signal() {
-                Some(sig) => format!("crashed with signal {sig}{}", signal_name(sig)),
-                None => format!("exited with code {:?} before finishing", s.code()),
-            }
-        }
+        Some(s) => match exit_signal(&s) {
+            Some(sig) => format!("crashed with signal {sig}{}", signal_name(sig)),
+            None => format!("exited with code {:?} before finishing", s.code()),
+        },
     };
     report.error("FMI2 2.1", where_, format!("the FMU {how} during: {last_at}{stderr_note}"));
+}
+
+#[cfg(unix)]
+fn exit_signal(status: &std::process::ExitStatus) -> Option<i32> {
+    use std::os::unix::process::ExitStatusExt;
+    status.signal()
+}
+
+#[cfg(not(unix))]
+fn exit_signal(_: &std::process::ExitStatus) -> Option<i32> {
+    None
+}
+
+/// Spawn, retrying while the executable is "busy": a process another thread
+/// forked may briefly hold a just-written executable open for writing
+/// (ETXTBSY) until it execs.
+fn spawn(cmd: &mut Command) -> std::io::Result<std::process::Child> {
+    const ETXTBSY: i32 = 26;
+    let mut tries = 0;
+    loop {
+        match cmd.spawn() {
+            Err(e) if e.raw_os_error() == Some(ETXTBSY) && tries < 50 => {
+                tries += 1;
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            other => return other,
+        }
+    }
 }
 
 fn signal_name(sig: i32) -> &'static str {
@@ -199,44 +228,109 @@ fn signal_name(sig: i32) -> &'static str {
     }
 }
 
+/// The model description as the probes see it: the typed model, and where
+/// each part is and what could not be read (a variable whose value
+/// reference or type could not be read is not called with a guess).
+pub struct Model {
+    pub md: ModelDescription,
+    pub map: SourceMap,
+}
+
+impl Model {
+    /// Read the unpacked `modelDescription.xml`; the parent reports its
+    /// findings, the probe only needs its content.
+    pub fn read(bytes: &[u8]) -> Model {
+        let mut findings = Vec::new();
+        let (md, map) = strict::read(bytes, &mut findings);
+        Model { md, map }
+    }
+
+    pub fn variables(&self) -> &[ScalarVariable] {
+        self.md.variables()
+    }
+
+    /// `ScalarVariable "x" (line 12)`.
+    pub fn location(&self, k: usize) -> String {
+        self.map.variable_location(&self.md, k)
+    }
+
+    pub fn value_reference(&self, k: usize) -> Option<u32> {
+        let v = self.variables().get(k)?;
+        self.map.variable(k).readable("valueReference").then_some(v.value_reference)
+    }
+
+    pub fn base_type(&self, k: usize) -> Option<BaseType> {
+        base_type_of(self.variables().get(k)?, self.map.variable(k))
+    }
+
+    pub fn causality(&self, k: usize) -> Option<Causality> {
+        causality_of(self.variables().get(k)?, self.map.variable(k))
+    }
+
+    pub fn initial(&self, k: usize) -> Option<Initial> {
+        initial_of(self.variables().get(k)?, self.map.variable(k))
+    }
+}
+
+/// Why a probe could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum SetupError {
+    #[error("--preload {}: {message}", path.display())]
+    Preload { path: PathBuf, message: String },
+    #[error("cannot read the unpacked modelDescription.xml: {0}")]
+    ModelDescription(#[from] std::io::Error),
+}
+
+/// Load a library with its symbols global, so the FMU binary loaded after
+/// it resolves against them. It stays loaded (leaked) for the life of the
+/// probe.
+fn preload(path: &Path) -> Result<(), SetupError> {
+    let failed = |e: libloading::Error| SetupError::Preload { path: path.to_path_buf(), message: e.to_string() };
+    #[cfg(unix)]
+    // SAFETY: the user asked for this library to be loaded; loading runs its
+    // initialisers, in the probe's child process.
+    let library = unsafe {
+        use libloading::os::unix::{Library, RTLD_GLOBAL, RTLD_NOW};
+        Library::open(Some(path), RTLD_NOW | RTLD_GLOBAL)
+    }
+    .map_err(failed)?;
+    #[cfg(not(unix))]
+    // SAFETY: as above.
+    let library = unsafe { libloading::Library::new(path) }.map_err(failed)?;
+    std::mem::forget(library);
+    Ok(())
+}
+
+fn setup(root: &Path, settings: &RunSettings) -> Result<Model, SetupError> {
+    for p in &settings.preload {
+        preload(p)?;
+    }
+    let bytes = std::fs::read(root.join("modelDescription.xml"))?;
+    Ok(Model::read(&bytes))
+}
+
 /// The child side: `mgfmu __check-probe NAME DIR`. Returns the exit code.
 pub fn child_main(probe: &str, root: &Path, settings: RunSettings) -> i32 {
     let mut out = Out::stdout();
-    for p in &settings.preload {
-        use libloading::os::unix::{Library, RTLD_GLOBAL, RTLD_NOW};
-        // SAFETY: the user asked for this library; it stays loaded (leaked)
-        // so the FMU can resolve its symbols for the life of the probe.
-        match unsafe { Library::open(Some(p), RTLD_NOW | RTLD_GLOBAL) } {
-            Ok(lib) => std::mem::forget(lib),
-            Err(e) => {
-                out.error("mgfmu", format!("probe {probe}"), format!("--preload {}: {e}", p.display()));
-                out.done();
-                return 0;
-            }
-        }
-    }
-    let mut scratch = Report::new("probe");
-    let bytes = match std::fs::read(root.join("modelDescription.xml")) {
-        Ok(b) => b,
+    let model = match setup(root, &settings) {
+        Ok(m) => m,
         Err(e) => {
-            out.error("mgfmu", format!("probe {probe}"), format!("cannot read the unpacked modelDescription.xml: {e}"));
+            out.error("mgfmu", format!("probe {probe}"), e.to_string());
             out.done();
             return 0;
         }
     };
-    // The parent reports the XML's findings; the probe only needs its content.
-    let md = super::md::parse(&bytes, &mut scratch);
-    let Some(binary) = binary_path(&md, root) else {
+    let Some(binary) = binary_path(&model.md, root) else {
         out.skip(&format!("probe {probe}: no binary"));
         out.done();
         return 0;
     };
     match probe {
-        "binary" => super::binary::probe(&md, &binary, root, !settings.preload.is_empty(), &mut out),
-        "run" => super::run::run_probe(&md, &binary, root, &settings, &mut out),
-        "state" => super::run::state_probe(&md, &binary, root, &settings, &mut out),
+        "binary" => super::binary::probe(&model, &binary, root, !settings.preload.is_empty(), &mut out),
+        "run" => super::run::run_probe(&model, &binary, root, &settings, &mut out),
+        "state" => super::run::state_probe(&model, &binary, root, &settings, &mut out),
         other => match other.strip_prefix("illegal:") {
-            Some(name) => super::run::illegal_probe(name, &md, &binary, root, &settings, &mut out),
+            Some(name) => super::run::illegal_probe(name, &model, &binary, root, &settings, &mut out),
             None => out.error("mgfmu", format!("probe {probe}"), "unknown probe"),
         },
     }
@@ -244,13 +338,14 @@ pub fn child_main(probe: &str, root: &Path, settings: RunSettings) -> i32 {
     0
 }
 
+/// The CoSimulation binary for this machine's platform, if the FMU has it.
 pub fn binary_path(md: &ModelDescription, root: &Path) -> Option<PathBuf> {
-    let id = md.co_simulation.as_ref()?.model_identifier.as_deref()?;
-    let p = root.join("binaries").join(super::archive::PLATFORM).join(format!("{id}.so"));
+    let id = md.co_simulation.as_ref().map(|k| k.model_identifier.as_str()).filter(|id| !id.is_empty())?;
+    let p = root.join(Platform::host()?.binary_path(id));
     p.is_file().then_some(p)
 }
 
-#[cfg(test)]
+#[cfg(all(test, unix))]
 mod tests {
     use super::*;
     use std::os::unix::fs::PermissionsExt;

@@ -4,29 +4,9 @@
 //! The exit code of `mgfmu check` is the number of errors over all files,
 //! capped at 255 (warnings do not count), so CI can gate on it.
 
+pub use mgfmu_fmi2::{Finding, Severity};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Severity {
-    /// The standard is violated, or the FMU does not work as declared.
-    Error,
-    /// Legal but fragile: a robustness problem, or a rule the standard
-    /// states as "should".
-    Warning,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Finding {
-    pub severity: Severity,
-    /// The rule, citing the standard: `FMI2 2.2.7`.
-    pub rule: String,
-    /// Where: an element path, `ScalarVariable "x"`, an archive entry, a probe.
-    #[serde(rename = "where")]
-    pub location: String,
-    pub message: String,
-}
 
 /// The result of checking one FMU.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -47,12 +27,7 @@ impl Report {
     }
 
     pub fn add(&mut self, severity: Severity, rule: &str, location: impl Into<String>, message: impl Into<String>) {
-        self.findings.push(Finding {
-            severity,
-            rule: rule.to_string(),
-            location: location.into(),
-            message: message.into(),
-        });
+        self.findings.push(Finding { severity, rule: rule.to_string(), location: location.into(), message: message.into() });
     }
 
     pub fn error(&mut self, rule: &str, location: impl Into<String>, message: impl Into<String>) {

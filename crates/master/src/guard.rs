@@ -7,54 +7,44 @@
 //!   with `TMPDIR` pointing into a folder the parent owns. Whatever kills
 //!   the child, the parent removes that folder (the unpacked FMUs) and
 //!   reports. `MGFMU_NO_GUARD=1` runs in one process.
-//! * **Flight recorder.** Before every fmi2 call the loader notes (instance,
-//!   call, time) in three atomics ([`note_call`]). In the child, a handler
-//!   for SIGABRT, SIGSEGV, SIGBUS, SIGFPE and SIGILL writes them (numbers
-//!   only, with `write(2)`: async-signal-safe) to a record file the parent
-//!   reads, then re-raises the signal. Instance names go into the record
-//!   when instances are made ([`register_instance`]).
-//! * **Ctrl-C / SIGTERM.** The first one takes a snapshot of the recorder
-//!   and sets a flag; the run stops after the step in progress
-//!   ([`interrupted`]), the rows up to it are on disk (each row is flushed as
-//!   it completes), the temporary folders are removed by the normal drops,
-//!   and the exit code is 130. A second one (an FMU that never returns)
-//!   writes the record and exits at once; the parent then reports and cleans.
-//!   The parent forwards SIGINT/SIGTERM to the child, so `kill -INT` on
-//!   either works; a terminal's Ctrl-C reaches both, so signals less than
-//!   0.3 s apart count once.
+//! * **Flight recorder.** Each execution has its own
+//!   [`CallRecorder`](mgfmu_import::CallRecorder), noted before every fmi2
+//!   call; [`watch`] makes it the current thread's. In the child, a handler
+//!   for SIGABRT, SIGSEGV, SIGBUS, SIGFPE and SIGILL writes the faulting
+//!   thread's record (numbers only, with `write(2)`: async-signal-safe) to
+//!   a record file the parent reads, then re-raises the signal. Instance
+//!   names go into the record when instances are made. Executions on other
+//!   threads (a sweep) keep their own records, so a report names the
+//!   instance, call and time of the thread that crashed.
+//! * **Ctrl-C / SIGTERM.** The first one marks where the current thread's
+//!   execution was and sets a flag; every execution stops after the step in
+//!   progress ([`interrupted`]), the rows up to it are on disk (each row is
+//!   flushed as it completes), the temporary folders are removed by the
+//!   normal drops, and the exit code is 130. A second one (an FMU that never
+//!   returns) writes the record and exits at once; the parent then reports
+//!   and cleans. The parent forwards SIGINT/SIGTERM to the child, so
+//!   `kill -INT` on either works; a terminal's Ctrl-C reaches both, so
+//!   signals less than 0.3 s apart count once.
 //!
-//! Linux only (the master loads `binaries/linux64`); the few libc functions
-//! are declared here rather than adding a crate.
+//! What stays process-wide is what a signal is: the interrupt flag, the
+//! record file's descriptor and the child's pid. The few libc functions are
+//! declared here rather than adding a crate.
 
+use crate::execution::Interruption;
+use mgfmu_fmi2::Call;
+use mgfmu_import::CallRecorder;
+use std::cell::Cell;
 use std::ffi::c_int;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicI32, AtomicU64, AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 pub const CHILD_ENV: &str = "MGFMU_GUARD_CHILD";
 pub const RECORD_ENV: &str = "MGFMU_GUARD_RECORD";
 pub const NO_GUARD_ENV: &str = "MGFMU_NO_GUARD";
 /// Exit code of an interrupted run (128 + SIGINT, as shells report it).
 pub const EXIT_INTERRUPTED: i32 = 130;
-
-/// The fmi2 calls the master makes, by index in the record.
-pub const CALLS: [&str; 14] = [
-    "fmi2Instantiate",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2DoStep",
-    "fmi2Terminate",
-    "fmi2GetReal",
-    "fmi2SetReal",
-    "fmi2GetInteger",
-    "fmi2SetInteger",
-    "fmi2GetBoolean",
-    "fmi2SetBoolean",
-    "fmi2FreeInstance",
-    "(another call)",
-];
 
 const SIGINT: c_int = 2;
 const SIGILL: c_int = 4;
@@ -96,100 +86,17 @@ fn now_ms() -> u64 {
 /// forwards its copy: signals closer together than this count once.
 const SAME_INTERRUPT_MS: u64 = 300;
 static FIRST_INTERRUPT_MS: AtomicU64 = AtomicU64::new(0);
-
-const NONE: usize = usize::MAX;
-static INSTANCE: AtomicUsize = AtomicUsize::new(NONE);
-static CALL: AtomicUsize = AtomicUsize::new(NONE);
-static IN_CALL: AtomicBool = AtomicBool::new(false);
-static SNAP_IN_CALL: AtomicBool = AtomicBool::new(false);
-static TIME: AtomicU64 = AtomicU64::new(0);
 static INTERRUPTS: AtomicUsize = AtomicUsize::new(0);
-static SNAP_INSTANCE: AtomicUsize = AtomicUsize::new(NONE);
-static SNAP_CALL: AtomicUsize = AtomicUsize::new(NONE);
-static SNAP_TIME: AtomicU64 = AtomicU64::new(0);
-static SNAP_SIGNAL: AtomicI32 = AtomicI32::new(0);
+static INTERRUPT_SIGNAL: AtomicI32 = AtomicI32::new(0);
 static RECORD_FD: AtomicI32 = AtomicI32::new(-1);
 static CHILD_PID: AtomicI32 = AtomicI32::new(0);
 static HANDLERS_ON: AtomicBool = AtomicBool::new(false);
-static NAMES: Mutex<Vec<String>> = Mutex::new(Vec::new());
 /// The record file, kept open for the handler's fd.
 static RECORD_FILE: Mutex<Option<std::fs::File>> = Mutex::new(None);
 
-/// A new instance's index for [`note_call`]; written to the record.
-pub fn register_instance(name: &str) -> usize {
-    let mut names = NAMES.lock().unwrap_or_else(|p| p.into_inner());
-    names.push(name.to_string());
-    let idx = names.len() - 1;
-    record_line(&format!("instance {idx} {name}"));
-    idx
-}
-
-/// Before an fmi2 call: which instance, which call, at which time.
-#[inline]
-pub fn note_call(instance: usize, call: &str, time: f64) {
-    // A match (length, then bytes) rather than a search: this runs before every call.
-    let c = match call {
-        "fmi2DoStep" => 4,
-        "fmi2GetReal" => 6,
-        "fmi2SetReal" => 7,
-        "fmi2GetInteger" => 8,
-        "fmi2SetInteger" => 9,
-        "fmi2GetBoolean" => 10,
-        "fmi2SetBoolean" => 11,
-        other => CALLS.iter().position(|&k| k == other).unwrap_or(CALLS.len() - 1),
-    };
-    INSTANCE.store(instance, Ordering::Relaxed);
-    CALL.store(c, Ordering::Relaxed);
-    TIME.store(time.to_bits(), Ordering::Relaxed);
-    IN_CALL.store(true, Ordering::Relaxed);
-}
-
-/// After the call returned.
-#[inline]
-pub fn note_return() {
-    IN_CALL.store(false, Ordering::Relaxed);
-}
-
-/// Where the run was when the signal came.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Interruption {
-    pub signal: &'static str,
-    pub instance: Option<String>,
-    /// The call in progress, or the last one made.
-    pub call: Option<&'static str>,
-    /// Was `call` in progress (false: it had returned)?
-    pub in_call: bool,
-    pub time: f64,
-}
-
-impl std::fmt::Display for Interruption {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "interrupted by {}", self.signal)?;
-        match (&self.instance, self.call) {
-            (Some(i), Some(c)) if self.in_call => write!(f, " during {i}: {c} at t = {} s", self.time),
-            (Some(i), Some(c)) => write!(f, " between fmi2 calls, after {i}: {c} at t = {} s", self.time),
-            _ => write!(f, " before any fmi2 call"),
-        }
-    }
-}
-
-fn name_of(idx: usize) -> Option<String> {
-    NAMES.lock().unwrap_or_else(|p| p.into_inner()).get(idx).cloned()
-}
-
-/// Some(..) once SIGINT or SIGTERM arrived (with the guard's handlers on).
-pub fn interrupted() -> Option<Interruption> {
-    if INTERRUPTS.load(Ordering::SeqCst) == 0 {
-        return None;
-    }
-    let call = SNAP_CALL.load(Ordering::SeqCst);
-    Some(Interruption {
-        signal: if SNAP_SIGNAL.load(Ordering::SeqCst) == SIGTERM { "SIGTERM" } else { "SIGINT (Ctrl-C)" },
-        instance: name_of(SNAP_INSTANCE.load(Ordering::SeqCst)),
-        call: CALLS.get(call).copied(),
-        in_call: SNAP_IN_CALL.load(Ordering::SeqCst),
-        time: f64::from_bits(SNAP_TIME.load(Ordering::SeqCst)),
-    })
+thread_local! {
+    /// The recorder of the execution this thread runs, for the handlers.
+    static CURRENT: Cell<*const CallRecorder> = const { Cell::new(std::ptr::null()) };
 }
 
 fn record_line(line: &str) {
@@ -204,12 +111,62 @@ pub fn record_csv(path: &Path) {
     record_line(&format!("csv {}", path.display()));
 }
 
-/// Async-signal-safe line "<tag> <sig> <instance> <call> <in call 0/1> <time bits hex>".
+/// A recorder whose instance names go into the record file.
+pub fn recorder() -> Arc<CallRecorder> {
+    Arc::new(CallRecorder::new(Some(Box::new(|rec, idx, name| record_line(&format!("instance {rec} {idx} {name}"))))))
+}
+
+/// While the returned value lives, `recorder` is this thread's for the
+/// crash and interrupt handlers.
+pub fn watch(recorder: &Arc<CallRecorder>) -> Watch {
+    let previous = CURRENT.with(|c| c.replace(Arc::as_ptr(recorder)));
+    Watch { _recorder: Arc::clone(recorder), previous }
+}
+
+pub struct Watch {
+    _recorder: Arc<CallRecorder>,
+    previous: *const CallRecorder,
+}
+
+impl Drop for Watch {
+    fn drop(&mut self) {
+        CURRENT.with(|c| c.set(self.previous));
+    }
+}
+
+/// The current thread's recorder (async-signal-safe: a thread-local read).
+fn current() -> Option<&'static CallRecorder> {
+    let p = CURRENT.with(|c| c.get());
+    // SAFETY: the pointer is set by `watch`, whose `Watch` holds an Arc to
+    // the recorder until it resets the pointer.
+    unsafe { p.as_ref() }
+}
+
+/// Some(..) once SIGINT or SIGTERM arrived (with the guard's handlers on):
+/// where `recorder`'s execution was when it came (or now, if the signal
+/// reached another thread).
+pub fn interrupted(recorder: Option<&CallRecorder>) -> Option<Interruption> {
+    if INTERRUPTS.load(Ordering::SeqCst) == 0 {
+        return None;
+    }
+    let signal = if INTERRUPT_SIGNAL.load(Ordering::SeqCst) == SIGTERM { "SIGTERM" } else { "SIGINT (Ctrl-C)" };
+    let at = match recorder {
+        Some(r) => r.interrupt_snapshot().unwrap_or_else(|| r.snapshot()),
+        None => mgfmu_import::Snapshot { instance: None, call: None, in_call: false, time: 0.0 },
+    };
+    Some(Interruption { signal, at })
+}
+
+/// Async-signal-safe line "<tag> <sig> <recorder> <instance> <call> <in call 0/1> <time bits hex>".
 fn write_record(tag: &[u8], sig: c_int) {
     let fd = RECORD_FD.load(Ordering::SeqCst);
     if fd < 0 {
         return;
     }
+    let (rec, raw) = match current() {
+        Some(r) => (r.id(), r.raw()),
+        None => (0, mgfmu_import::recorder::RawRecord { instance: usize::MAX, call: usize::MAX, in_call: false, time_bits: 0 }),
+    };
     let mut buf = [0u8; 160];
     let mut n = 0;
     let mut put = |bytes: &[u8], n: &mut usize| {
@@ -241,10 +198,11 @@ fn write_record(tag: &[u8], sig: c_int) {
     put(tag, &mut n);
     for (v, radix) in [
         (sig as u64, 10),
-        (INSTANCE.load(Ordering::Relaxed) as u64, 10),
-        (CALL.load(Ordering::Relaxed) as u64, 10),
-        (u64::from(IN_CALL.load(Ordering::Relaxed)), 10),
-        (TIME.load(Ordering::Relaxed), 16),
+        (rec, 10),
+        (raw.instance as u64, 10),
+        (raw.call as u64, 10),
+        (u64::from(raw.in_call), 10),
+        (raw.time_bits, 16),
     ] {
         put(b" ", &mut n);
         let k = digits(v, radix, &mut d);
@@ -269,16 +227,17 @@ extern "C" fn on_crash(sig: c_int) {
 
 extern "C" fn on_interrupt(sig: c_int) {
     let now = now_ms();
-    if INTERRUPTS.load(Ordering::SeqCst) > 0 && now.saturating_sub(FIRST_INTERRUPT_MS.load(Ordering::SeqCst)) < SAME_INTERRUPT_MS {
+    if INTERRUPTS.load(Ordering::SeqCst) > 0
+        && now.saturating_sub(FIRST_INTERRUPT_MS.load(Ordering::SeqCst)) < SAME_INTERRUPT_MS
+    {
         return;
     }
     if INTERRUPTS.fetch_add(1, Ordering::SeqCst) == 0 {
         FIRST_INTERRUPT_MS.store(now, Ordering::SeqCst);
-        SNAP_INSTANCE.store(INSTANCE.load(Ordering::Relaxed), Ordering::SeqCst);
-        SNAP_CALL.store(CALL.load(Ordering::Relaxed), Ordering::SeqCst);
-        SNAP_IN_CALL.store(IN_CALL.load(Ordering::Relaxed), Ordering::SeqCst);
-        SNAP_TIME.store(TIME.load(Ordering::Relaxed), Ordering::SeqCst);
-        SNAP_SIGNAL.store(sig, Ordering::SeqCst);
+        INTERRUPT_SIGNAL.store(sig, Ordering::SeqCst);
+        if let Some(r) = current() {
+            r.mark_interrupt();
+        }
         return;
     }
     // A second one: the FMU has not returned from its call; give up now.
@@ -300,8 +259,8 @@ pub fn install_child_handlers() {
             *RECORD_FILE.lock().unwrap_or_else(|p| p.into_inner()) = Some(f);
         }
     }
-    // SAFETY: installing handlers that only touch atomics and call
-    // async-signal-safe functions.
+    // SAFETY: installing handlers that only touch atomics and a
+    // thread-local, and call async-signal-safe functions.
     unsafe {
         for sig in [SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL] {
             signal(sig, on_crash as extern "C" fn(c_int) as usize);
@@ -344,10 +303,21 @@ fn signal_name(sig: i32) -> &'static str {
 /// What the child left in the record.
 #[derive(Debug, Default)]
 struct Record {
-    names: Vec<String>,
+    /// (recorder, instance) -> name.
+    names: std::collections::HashMap<(u64, usize), String>,
     csv: Option<PathBuf>,
-    /// (tag, signal, instance, call, in call, time).
-    last: Option<(String, i32, usize, usize, bool, f64)>,
+    last: Option<Last>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Last {
+    tag: String,
+    signal: i32,
+    recorder: u64,
+    instance: usize,
+    call: usize,
+    in_call: bool,
+    time: f64,
 }
 
 fn read_record(path: &Path) -> Record {
@@ -357,24 +327,26 @@ fn read_record(path: &Path) -> Record {
         let mut it = line.splitn(2, ' ');
         match (it.next(), it.next()) {
             (Some("instance"), Some(rest)) => {
-                if let Some((idx, name)) = rest.split_once(' ') {
-                    if let Ok(i) = idx.parse::<usize>() {
-                        if r.names.len() <= i {
-                            r.names.resize(i + 1, String::new());
-                        }
-                        r.names[i] = name.to_string();
+                let mut f = rest.splitn(3, ' ');
+                if let (Some(rec), Some(idx), Some(name)) = (f.next(), f.next(), f.next()) {
+                    if let (Ok(rec), Ok(idx)) = (rec.parse(), idx.parse()) {
+                        r.names.insert((rec, idx), name.to_string());
                     }
                 }
             }
             (Some("csv"), Some(p)) => r.csv = Some(PathBuf::from(p)),
             (Some(tag @ ("crash" | "interrupt")), Some(rest)) => {
                 let f: Vec<&str> = rest.split(' ').collect();
-                if f.len() == 5 {
-                    let sig = f[0].parse().unwrap_or(0);
-                    let inst = f[1].parse().unwrap_or(usize::MAX);
-                    let call = f[2].parse().unwrap_or(usize::MAX);
-                    let time = u64::from_str_radix(f[4], 16).map(f64::from_bits).unwrap_or(f64::NAN);
-                    r.last = Some((tag.to_string(), sig, inst, call, f[3] == "1", time));
+                if f.len() == 6 {
+                    r.last = Some(Last {
+                        tag: tag.to_string(),
+                        signal: f[0].parse().unwrap_or(0),
+                        recorder: f[1].parse().unwrap_or(0),
+                        instance: f[2].parse().unwrap_or(usize::MAX),
+                        call: f[3].parse().unwrap_or(usize::MAX),
+                        in_call: f[4] == "1",
+                        time: u64::from_str_radix(f[5], 16).map(f64::from_bits).unwrap_or(f64::NAN),
+                    });
                 }
             }
             _ => {}
@@ -452,14 +424,15 @@ pub fn supervise() -> i32 {
     use std::os::unix::process::ExitStatusExt;
     let rec = read_record(&record);
     let code = match (status.code(), status.signal()) {
-        (Some(c), _) if !(c == EXIT_INTERRUPTED && rec.last.as_ref().is_some_and(|l| l.0 == "interrupt")) => c,
+        (Some(c), _) if !(c == EXIT_INTERRUPTED && rec.last.as_ref().is_some_and(|l| l.tag == "interrupt")) => c,
         (code, sig) => {
-            let sig = sig.or_else(|| rec.last.as_ref().map(|l| l.1)).unwrap_or(0);
+            let sig = sig.or_else(|| rec.last.as_ref().map(|l| l.signal)).unwrap_or(0);
             let place = match &rec.last {
-                Some((_, _, inst, call, in_call, time)) if *inst < rec.names.len() => {
-                    let call = CALLS.get(*call).copied().unwrap_or("(unknown call)");
-                    let name = &rec.names[*inst];
-                    if *in_call {
+                Some(l) if rec.names.contains_key(&(l.recorder, l.instance)) => {
+                    let call = Call::ALL.get(l.call).map_or("(unknown call)", |c| c.name());
+                    let name = &rec.names[&(l.recorder, l.instance)];
+                    let time = l.time;
+                    if l.in_call {
                         format!("in {name}: {call} at t = {time} s")
                     } else {
                         format!("between fmi2 calls, after {name}: {call} at t = {time} s")
@@ -495,16 +468,17 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("r");
         let t = 0.25f64;
-        std::fs::write(&p, format!("instance 0 plant\ninstance 1 crasher\ncsv /x/results.csv\ncrash 6 1 4 1 {:x}\n", t.to_bits())).unwrap();
+        let call = Call::DoStep.index();
+        std::fs::write(
+            &p,
+            format!("instance 3 0 plant\ninstance 3 1 crasher\ncsv /x/results.csv\ncrash 6 3 1 {call} 1 {:x}\n", t.to_bits()),
+        )
+        .unwrap();
         let r = read_record(&p);
-        assert_eq!(r.names, ["plant", "crasher"]);
+        assert_eq!(r.names[&(3, 1)], "crasher");
         assert_eq!(r.csv.as_deref(), Some(Path::new("/x/results.csv")));
-        assert_eq!(r.last, Some(("crash".into(), 6, 1, 4, true, 0.25)));
-        for (i, c) in CALLS.iter().enumerate().take(CALLS.len() - 1) {
-            note_call(0, c, 0.0);
-            assert_eq!(CALL.load(Ordering::Relaxed), i, "{c}");
-        }
-        note_return();
+        let last = r.last.unwrap();
+        assert_eq!((last.tag.as_str(), last.signal, last.recorder, last.instance, last.call, last.in_call, last.time), ("crash", 6, 3, 1, call, true, 0.25));
     }
 
     #[test]
@@ -513,5 +487,20 @@ mod tests {
         let p = dir.path().join("r.csv");
         std::fs::write(&p, "time,a\n0,1\n0.5,2\n1.0,").unwrap();
         assert_eq!(completed_rows(&p), (2, Some(0.5)));
+    }
+
+    #[test]
+    fn each_thread_has_its_own_current_recorder() {
+        let a = Arc::new(CallRecorder::default());
+        let _w = watch(&a);
+        let b = Arc::new(CallRecorder::default());
+        let seen = std::thread::spawn(move || {
+            let _w = watch(&b);
+            current().map(|r| r.id())
+        })
+        .join()
+        .unwrap();
+        assert_ne!(seen, current().map(|r| r.id()));
+        assert_eq!(current().map(|r| r.id()), Some(a.id()));
     }
 }

@@ -1,38 +1,41 @@
 //! The co-simulation master: runs FMI 2.0 Co-Simulation FMUs (ours and
-//! other tools') coupled by an SSP 1.0 system structure. The seams follow
-//! libcosim's:
+//! other tools') coupled by an SSP 1.0 system structure, or mgfmu's own
+//! models in this process. The seams are libcosim's:
 //!
-//! * [`loader`]: FMUs through the `fmi` crate, with safe unpacking, a
-//!   `Send` slave that keeps its FMU alive, checked slice lengths.
-//! * [`ssp`] / [`system`]: the SSP file, and the system checked against the
-//!   FMUs before anything runs.
-//! * [`algorithm`]: fixed macro step, Gauss-Seidel or Jacobi.
+//! * [`slave`]: the [`Slave`](slave::Slave) trait, implemented by an
+//!   imported FMU and by a model behind the export layer in this process.
+//! * [`system`]: the system checked against the model descriptions before
+//!   anything runs; from an SSP ([`system::load`]) or in process
+//!   ([`system::in_process`]).
+//! * [`algorithm`]: the [`Algorithm`](algorithm::Algorithm) trait,
+//!   Gauss-Seidel and Jacobi over one exchange plan.
+//! * [`execution`]: the [`Execution`](execution::Execution) that owns the
+//!   slaves, the algorithm, the scenario's timed changes and the observers.
+//! * [`observer`]: the [`Observer`](observer::Observer) trait; the CSV, the
+//!   rows in memory.
 //! * [`scenario`]: timed events from TOML; the paper's four cases built in.
-//! * [`observer`]: the CSV, written and flushed row by row.
-//! * [`plot`], [`summary`]: the paper's figures and the comparison table.
-//! * [`reference`]: the reference system written as an `.ssp`.
-//!
-//! * [`guard`]: `mgfmu run` in a child process; crashes, Ctrl-C and
+//! * [`summary`]: the paper's figures measured on the rows.
+//! * [`guard`] (unix): runs in a guarded child process; crashes, Ctrl-C and
 //!   SIGTERM are reported with the instance, call and time, the rows up to
 //!   the last completed step kept and the temporary files removed.
 //!
 //! [`run`] ties them together for `mgfmu run` and `mgfmu demo`.
 
 pub mod algorithm;
-pub mod cli;
+pub mod execution;
+#[cfg(unix)]
 pub mod guard;
-pub mod loader;
-pub mod log;
 pub mod observer;
-pub mod plot;
-pub mod reference;
 pub mod scenario;
-pub mod ssp;
+pub mod slave;
 pub mod summary;
 pub mod system;
 
-use algorithm::{Algorithm, Failure, Hooks, InitialInputs, RunStats, Settings, Simulation, TimedSet};
-use observer::Recorder;
+pub use algorithm::AlgorithmKind;
+pub use execution::{Execution, Failure, Hooks, InitialInputs, NoHooks, RunError, RunStats, Settings, TimedSet};
+pub use slave::{Message, Slave};
+
+use observer::{CsvWriter, Observer, Observers, Recorder};
 use scenario::Scenario;
 use std::path::{Path, PathBuf};
 use system::CheckedSystem;
@@ -46,7 +49,7 @@ pub struct RunOptions {
     pub step: Option<f64>,
     /// Seconds between CSV rows; default every macro step.
     pub output_interval: Option<f64>,
-    pub algorithm: Algorithm,
+    pub algorithm: AlgorithmKind,
     pub initial_inputs: InitialInputs,
     /// `--outputs` patterns; empty = every output.
     pub outputs: Vec<String>,
@@ -99,27 +102,33 @@ pub fn resolve_events(system: &CheckedSystem, scenario: &Scenario, start: f64) -
         })?;
         let comp = &system.components[ci];
         let var = comp
-            .fmu
             .variable(var_name)
-            .ok_or_else(|| err(format!("component `{}` has no variable `{var_name}`{}", comp.name, system::suggest(&comp.fmu, var_name))))?;
+            .ok_or_else(|| err(format!("component `{}` has no variable `{var_name}`{}", comp.name, system::suggest(comp, var_name))))?;
         let at_start = e.time <= start;
-        if at_start && !var.settable_before_init {
-            return Err(err(format!("`{}` ({}, {}) cannot be set before initialization", var.name, var.causality, var.variability)));
+        if at_start && !var.settable_before_init() {
+            return Err(err(format!("`{}` ({}, {}) cannot be set before initialization", var.name, var.causality(), var.variability())));
         }
         if !at_start && !var.settable_during_run() {
             return Err(err(format!(
                 "`{}` is a {} {} variable; only inputs and tunable parameters can change during a run (set it at t <= {start} instead)",
-                var.name, var.variability, var.causality
+                var.name,
+                var.variability(),
+                var.causality()
             )));
         }
-        if let Some(c) = system.connections.iter().find(|c| c.to_component == ci && c.to.vr == var.vr) {
+        if let Some(c) = system.connections.iter().find(|c| c.to_component == ci && c.to.value_reference == var.value_reference) {
             return Err(err(format!("`{}` is fed by the connection {}; an event would be overwritten", var.name, c.def)));
         }
         let value = e.value.as_f64();
-        if var.var_type == loader::VarType::Boolean && !matches!(e.value, scenario::EventValue::Bool(_)) && value != 0.0 && value != 1.0 {
+        let ty = var.base_type();
+        if ty == Some(mgfmu_fmi2::BaseType::Boolean)
+            && !matches!(e.value, scenario::EventValue::Bool(_))
+            && value != 0.0
+            && value != 1.0
+        {
             return Err(err(format!("`{}` is Boolean; the value must be true or false", var.name)));
         }
-        if matches!(var.var_type, loader::VarType::Integer | loader::VarType::Enumeration) && value != value.trunc() {
+        if matches!(ty, Some(mgfmu_fmi2::BaseType::Integer | mgfmu_fmi2::BaseType::Enumeration)) && value != value.trunc() {
             return Err(err(format!("`{}` is an Integer; {value} is not", var.name)));
         }
         out.push(TimedSet { time: e.time, component: ci, var: var.clone(), value, label: e.set.clone() });
@@ -168,26 +177,44 @@ pub fn settings(system: &CheckedSystem, scenario: &Scenario, opts: &RunOptions) 
 }
 
 /// Load, check and run a system, writing rows as they complete.
-pub fn run(system_path: &Path, scenario: &Scenario, opts: &RunOptions, hooks: &mut dyn Hooks) -> Result<Outcome, MasterError> {
+pub fn run(
+    system_path: &Path,
+    scenario: &Scenario,
+    opts: &RunOptions,
+    progress: &mut dyn Observer,
+    hooks: &mut dyn Hooks,
+) -> Result<Outcome, MasterError> {
     let system = system::load(system_path)?;
-    run_checked(&system, scenario, opts, hooks)
+    run_checked(&system, scenario, opts, progress, hooks, None)
 }
 
-pub fn run_checked(system: &CheckedSystem, scenario: &Scenario, opts: &RunOptions, hooks: &mut dyn Hooks) -> Result<Outcome, MasterError> {
+/// Run a checked system: the rows go to memory, to `opts.csv` if given,
+/// and to `progress`; `recorder` notes every fmi2 call (the crash guard).
+pub fn run_checked(
+    system: &CheckedSystem,
+    scenario: &Scenario,
+    opts: &RunOptions,
+    progress: &mut dyn Observer,
+    hooks: &mut dyn Hooks,
+    recorder: Option<std::sync::Arc<mgfmu_import::CallRecorder>>,
+) -> Result<Outcome, MasterError> {
     let settings = settings(system, scenario, opts)?;
     let events = resolve_events(system, scenario, settings.start)?;
     let columns = observer::select_columns(system, &opts.outputs)?;
-    if let Some(csv) = &opts.csv {
-        guard::record_csv(csv);
+    let mut memory = Recorder::default();
+    let mut csv = opts.csv.as_deref().map(CsvWriter::new);
+    let mut observers = Observers::new().with(&mut memory).with(progress);
+    if let Some(c) = csv.as_mut() {
+        observers.push(c);
     }
-    let mut recorder = Recorder::new(columns.iter().map(|c| c.name.clone()).collect(), opts.csv.as_deref(), true)?;
-    let failed = |error: algorithm::RunError, at: f64, rows: usize| MasterError::Failed {
+    let failed = |error: RunError, at: f64, rows: usize| MasterError::Failed {
         failure: Failure { error, stopped_at: at, rows },
         csv: opts.csv.clone(),
     };
-    let mut sim = Simulation::new(system, settings.clone(), events, &columns).map_err(|e| failed(e, settings.start, 0))?;
-    sim.initialize(&mut recorder, hooks).map_err(|e| failed(e, settings.start, recorder.rows()))?;
-    let stats = sim.run(&mut recorder, hooks).map_err(|failure| MasterError::Failed { failure, csv: opts.csv.clone() })?;
-    drop(sim);
-    Ok(Outcome { recorder, stats, settings, system_name: system.name.clone() })
+    let mut ex = Execution::new(system, settings.clone(), events, &columns, recorder).map_err(|e| failed(e, settings.start, 0))?;
+    ex.initialize(&mut observers, hooks).map_err(|e| failed(e, settings.start, 0))?;
+    let stats = ex.run(&mut observers, hooks).map_err(|failure| MasterError::Failed { failure, csv: opts.csv.clone() })?;
+    drop(ex);
+    drop(observers);
+    Ok(Outcome { recorder: memory, stats, settings, system_name: system.name.clone() })
 }

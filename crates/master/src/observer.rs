@@ -1,4 +1,11 @@
-//! Results: which variables are recorded, and the CSV they go to.
+//! Observers (libcosim's `observer`): what an execution reports its rows
+//! to. The execution reads the recorded columns at every output point and
+//! hands the row to each observer; [`Observer::step_complete`] hears every
+//! communication point (progress, interruption).
+//!
+//! * [`CsvWriter`]: `results.csv`, written and flushed row by row.
+//! * [`Recorder`]: the rows in memory (plots, summaries, tests).
+//! * [`Observers`]: several at once.
 //!
 //! Columns are `time` and then `instance.variable`, the names FMPy's
 //! `simulate_ssp` gives its result fields (component name, a dot, the FMU
@@ -13,9 +20,9 @@
 //! written in Rust's shortest round-trip form, so the CSV holds the FMUs'
 //! values exactly.
 
-use super::loader::VarInfo;
-use super::system::CheckedSystem;
-use fmi::fmi2::schema::Causality;
+use crate::system::CheckedSystem;
+use mgfmu_fmi2::md::ScalarVariable;
+use mgfmu_fmi2::{BaseType, Causality};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -23,7 +30,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone)]
 pub struct Column {
     pub component: usize,
-    pub var: VarInfo,
+    pub var: ScalarVariable,
     /// `instance.variable`.
     pub name: String,
 }
@@ -70,13 +77,13 @@ pub fn select_columns(system: &CheckedSystem, patterns: &[String]) -> Result<Vec
     let mut cols = Vec::new();
     let mut used = vec![false; patterns.len()];
     for (ci, c) in system.components.iter().enumerate() {
-        for v in c.fmu.variables() {
-            if matches!(v.var_type, super::loader::VarType::String) {
+        for v in c.variables() {
+            if matches!(v.base_type(), Some(BaseType::String) | None) {
                 continue;
             }
             let full = format!("{}.{}", c.name, v.name);
             let take = if patterns.is_empty() {
-                v.causality == Causality::Output
+                v.causality() == Causality::Output
             } else {
                 let mut any = false;
                 for (k, p) in patterns.iter().enumerate() {
@@ -99,75 +106,78 @@ pub fn select_columns(system: &CheckedSystem, patterns: &[String]) -> Result<Vec
     Ok(cols)
 }
 
-/// Rows in memory (for plots and the summary) and on disk.
+/// What an execution reports to.
+pub trait Observer {
+    /// Before the first row: the recorded columns' names.
+    fn start(&mut self, _names: &[String]) -> Result<(), ObserverError> {
+        Ok(())
+    }
+    /// One recorded row: the time and a value per column.
+    fn row(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError>;
+    /// After every communication point (recorded or not).
+    fn step_complete(&mut self, _t: f64) {}
+}
+
+/// Several observers, each told in turn.
+#[derive(Default)]
+pub struct Observers<'a> {
+    list: Vec<&'a mut dyn Observer>,
+}
+
+impl<'a> Observers<'a> {
+    pub fn new() -> Self {
+        Observers { list: Vec::new() }
+    }
+
+    pub fn with(mut self, o: &'a mut dyn Observer) -> Self {
+        self.list.push(o);
+        self
+    }
+
+    pub fn push(&mut self, o: &'a mut dyn Observer) {
+        self.list.push(o);
+    }
+}
+
+impl Observer for Observers<'_> {
+    fn start(&mut self, names: &[String]) -> Result<(), ObserverError> {
+        self.list.iter_mut().try_for_each(|o| o.start(names))
+    }
+    fn row(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError> {
+        self.list.iter_mut().try_for_each(|o| o.row(t, values))
+    }
+    fn step_complete(&mut self, t: f64) {
+        self.list.iter_mut().for_each(|o| o.step_complete(t))
+    }
+}
+
+/// The rows in memory.
+#[derive(Debug, Clone, Default)]
 pub struct Recorder {
     pub names: Vec<String>,
     pub time: Vec<f64>,
     /// One vector per column, aligned with `time`.
     pub data: Vec<Vec<f64>>,
-    csv: Option<(PathBuf, std::io::BufWriter<std::fs::File>)>,
-    keep_in_memory: bool,
-    /// The CSV line being formatted (reused: no allocation per row).
-    line: String,
 }
 
-fn fmt_num(out: &mut String, x: f64) {
-    use std::fmt::Write as _;
-    // Writing into a String cannot fail.
-    let _ = if x.is_finite() && x == x.trunc() && x.abs() < 1e15 { write!(out, "{}", x as i64) } else { write!(out, "{x:?}") };
-}
-
-impl Recorder {
-    pub fn new(names: Vec<String>, csv: Option<&Path>, keep_in_memory: bool) -> Result<Recorder, ObserverError> {
-        let csv = match csv {
-            None => None,
-            Some(path) => {
-                let io = |source| ObserverError::Io { path: path.display().to_string(), source };
-                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                    std::fs::create_dir_all(dir).map_err(io)?;
-                }
-                let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
-                let header: Vec<String> = std::iter::once("time".to_string()).chain(names.iter().map(|n| csv_field(n))).collect();
-                writeln!(w, "{}", header.join(",")).and_then(|_| w.flush()).map_err(io)?;
-                Some((path.to_path_buf(), w))
-            }
-        };
-        let n = names.len();
-        Ok(Recorder {
-            names,
-            time: Vec::new(),
-            data: vec![Vec::new(); n],
-            csv,
-            keep_in_memory,
-            line: String::new(),
-        })
-    }
-
-    /// Append one row and flush it to disk (a write(2) per row, about 5 us
-    /// here: the price of losing no completed row if the process dies).
-    pub fn push(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError> {
-        if let Some((path, w)) = &mut self.csv {
-            use std::fmt::Write as _;
-            let line = &mut self.line;
-            line.clear();
-            let _ = write!(line, "{t:?}");
-            for &v in values {
-                line.push(',');
-                fmt_num(line, v);
-            }
-            line.push('\n');
-            let io = |source| ObserverError::Io { path: path.display().to_string(), source };
-            w.write_all(line.as_bytes()).and_then(|_| w.flush()).map_err(io)?;
-        }
-        if self.keep_in_memory {
-            self.time.push(t);
-            for (col, &v) in self.data.iter_mut().zip(values) {
-                col.push(v);
-            }
-        }
+impl Observer for Recorder {
+    fn start(&mut self, names: &[String]) -> Result<(), ObserverError> {
+        self.names = names.to_vec();
+        self.time.clear();
+        self.data = vec![Vec::new(); names.len()];
         Ok(())
     }
 
+    fn row(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError> {
+        self.time.push(t);
+        for (col, &v) in self.data.iter_mut().zip(values) {
+            col.push(v);
+        }
+        Ok(())
+    }
+}
+
+impl Recorder {
     pub fn rows(&self) -> usize {
         self.time.len()
     }
@@ -184,6 +194,75 @@ impl Recorder {
             .filter(|(n, _)| glob_match(pattern, n))
             .map(|(n, d)| (n.as_str(), d.as_slice()))
             .collect()
+    }
+}
+
+/// `results.csv`, each row flushed as it completes.
+pub struct CsvWriter {
+    path: PathBuf,
+    out: Option<std::io::BufWriter<std::fs::File>>,
+    /// The line being formatted (reused: no allocation per row).
+    line: String,
+    rows: usize,
+}
+
+fn fmt_num(out: &mut String, x: f64) {
+    use std::fmt::Write as _;
+    // Writing into a String cannot fail.
+    let _ = if x.is_finite() && x == x.trunc() && x.abs() < 1e15 { write!(out, "{}", x as i64) } else { write!(out, "{x:?}") };
+}
+
+impl CsvWriter {
+    /// The file is created (with its folder) when the execution starts.
+    pub fn new(path: &Path) -> CsvWriter {
+        CsvWriter { path: path.to_path_buf(), out: None, line: String::new(), rows: 0 }
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    fn io(&self) -> impl Fn(std::io::Error) -> ObserverError + '_ {
+        |source| ObserverError::Io { path: self.path.display().to_string(), source }
+    }
+}
+
+impl Observer for CsvWriter {
+    fn start(&mut self, names: &[String]) -> Result<(), ObserverError> {
+        if let Some(dir) = self.path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(self.io())?;
+        }
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&self.path).map_err(self.io())?);
+        let header: Vec<String> = std::iter::once("time".to_string()).chain(names.iter().map(|n| csv_field(n))).collect();
+        writeln!(w, "{}", header.join(",")).and_then(|_| w.flush()).map_err(self.io())?;
+        self.out = Some(w);
+        Ok(())
+    }
+
+    /// Append one row and flush it to disk (a write(2) per row: the price of
+    /// losing no completed row if the process dies).
+    fn row(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError> {
+        use std::fmt::Write as _;
+        let line = &mut self.line;
+        line.clear();
+        let _ = write!(line, "{t:?}");
+        for &v in values {
+            line.push(',');
+            fmt_num(line, v);
+        }
+        line.push('\n');
+        let path = &self.path;
+        let io = |source| ObserverError::Io { path: path.display().to_string(), source };
+        match &mut self.out {
+            Some(w) => w.write_all(line.as_bytes()).and_then(|_| w.flush()).map_err(io)?,
+            None => return Err(io(std::io::Error::other("the CSV was not started"))),
+        }
+        self.rows += 1;
+        Ok(())
     }
 }
 
@@ -206,14 +285,15 @@ pub fn read_csv(path: &Path) -> Result<Recorder, String> {
         return Err(format!("{}: the first column is not `time`", path.display()));
     }
     let names: Vec<String> = fields[1..].to_vec();
-    let mut rec = Recorder::new(names, None, true).map_err(|e| e.to_string())?;
+    let mut rec = Recorder::default();
+    rec.start(&names).map_err(|e| e.to_string())?;
     for (k, line) in lines.enumerate() {
         let vals: Result<Vec<f64>, _> = line.split(',').map(|x| x.trim().parse::<f64>()).collect();
         let vals = vals.map_err(|e| format!("{} line {}: {e}", path.display(), k + 2))?;
         if vals.len() != rec.names.len() + 1 {
             return Err(format!("{} line {}: {} fields, expected {}", path.display(), k + 2, vals.len(), rec.names.len() + 1));
         }
-        rec.push(vals[0], &vals[1..]).map_err(|e| e.to_string())?;
+        rec.row(vals[0], &vals[1..]).map_err(|e| e.to_string())?;
     }
     Ok(rec)
 }
@@ -258,9 +338,14 @@ mod tests {
     fn csv_round_trips_exactly_and_quotes_commas() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("r.csv");
-        let mut r = Recorder::new(vec!["a.rx[1,4].omega".into(), "a.y".into()], Some(&path), true).unwrap();
-        r.push(0.0, &[314.0, 0.1 + 0.2]).unwrap();
-        r.push(1e-3, &[-1.25e-12, 3.0]).unwrap();
+        let names = vec!["a.rx[1,4].omega".to_string(), "a.y".to_string()];
+        let mut r = Recorder::default();
+        let mut csv = CsvWriter::new(&path);
+        let mut both = Observers::new().with(&mut r).with(&mut csv);
+        both.start(&names).unwrap();
+        both.row(0.0, &[314.0, 0.1 + 0.2]).unwrap();
+        both.row(1e-3, &[-1.25e-12, 3.0]).unwrap();
+        drop(both);
         // Flushed: readable before the recorder is dropped.
         let back = read_csv(&path).unwrap();
         assert_eq!(back.names, r.names);

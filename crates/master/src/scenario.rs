@@ -22,7 +22,7 @@
 //! The paper's four case studies ship under `scenarios/` and are embedded,
 //! so `--scenario case2-aux` works from any folder.
 
-use super::summary::PaperCheck;
+use crate::summary::PaperCheck;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -98,16 +98,16 @@ pub enum ScenarioError {
 
 /// The paper's case studies, as shipped under `scenarios/`.
 pub const BUILT_IN: [(&str, &str); 4] = [
-    ("case1-no-aux", include_str!("../../scenarios/case1-no-aux.toml")),
-    ("case2-aux", include_str!("../../scenarios/case2-aux.toml")),
-    ("case3-load-steps", include_str!("../../scenarios/case3-load-steps.toml")),
-    ("case4-detection", include_str!("../../scenarios/case4-detection.toml")),
+    ("case1-no-aux", include_str!("../../../scenarios/case1-no-aux.toml")),
+    ("case2-aux", include_str!("../../../scenarios/case2-aux.toml")),
+    ("case3-load-steps", include_str!("../../../scenarios/case3-load-steps.toml")),
+    ("case4-detection", include_str!("../../../scenarios/case4-detection.toml")),
 ];
 
 impl Scenario {
     pub fn from_toml(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         let mut s: Scenario = toml::from_str(text)
-            .map_err(|e| ScenarioError::Parse { path: origin.to_string(), message: crate::toml_error::describe(text, &e) })?;
+            .map_err(|e| ScenarioError::Parse { path: origin.to_string(), message: mgfmu_system::toml_error::describe(text, &e) })?;
         let headers: Vec<usize> =
             text.lines().enumerate().filter(|(_, l)| l.trim_start().starts_with("[[event]]")).map(|(i, _)| i + 1).collect();
         // The line of a key inside the k-th [[event]] block (its header if absent).

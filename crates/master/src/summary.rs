@@ -27,7 +27,7 @@
 //! * `alarms`: the matching signals that exceed `threshold` (default 0.5)
 //!   anywhere in the window, as text ("none" if none).
 
-use super::observer::Recorder;
+use crate::observer::Recorder;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -236,13 +236,16 @@ mod tests {
     use super::*;
 
     fn rec() -> Recorder {
-        let mut r = Recorder::new(vec!["p.dg[1].omega".into(), "p.dg[2].omega".into(), "c.alarm[1,4]".into(), "c.alarm[1,2]".into()], None, true).unwrap();
+        use crate::observer::Observer;
+        let mut r = Recorder::default();
+        let names: Vec<String> = ["p.dg[1].omega", "p.dg[2].omega", "c.alarm[1,4]", "c.alarm[1,2]"].map(String::from).into();
+        r.start(&names).unwrap();
         for k in 0..=100 {
             let t = k as f64 * 0.1;
             // Steps to 300 at t = 2, back to 314 from t = 6 on.
             let w = if (2.0..6.0).contains(&t) { 300.0 } else { 314.0 };
             let alarm = if t >= 2.0 { 1.0 } else { 0.0 };
-            r.push(t, &[w, w + 2.0, alarm, 0.0]).unwrap();
+            r.row(t, &[w, w + 2.0, alarm, 0.0]).unwrap();
         }
         r
     }

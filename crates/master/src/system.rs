@@ -1,18 +1,22 @@
-//! The system as the master runs it: an SSP package whose FMUs are opened
-//! and whose every connector, connection and parameter binding has been
-//! checked against the FMUs' model descriptions, before anything is
-//! instantiated.
+//! The system as the master runs it: components (each a model description
+//! and how to make a slave of it), connections and parameter bindings,
+//! every one checked against the model descriptions before anything is
+//! instantiated. [`load`] reads an SSP and opens its FMUs; [`in_process`]
+//! builds the same system from mgfmu's own models in this process.
 
-use super::loader::{Fmu, VarInfo, VarType};
-use super::ssp::{ConnectionDef, Experiment, ParamValue, SspPackage};
-use fmi::fmi2::schema::Causality;
+use crate::slave::{in_process_logger, FmuSlave, InProcessSlave, Slave};
+use mgfmu_fmi2::md::ScalarVariable;
+use mgfmu_fmi2::{BaseType as VarType, Call, Causality, ModelDescription};
+use mgfmu_import::ssp::{ConnectionDef, Experiment, ParamValue, SsdLines, SspError, SspPackage};
+use mgfmu_import::{CallRecorder, Fmu, Limits, Options};
+use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
 
 #[derive(Debug, thiserror::Error)]
 pub enum SystemError {
     #[error(transparent)]
-    Ssp(#[from] super::ssp::SspError),
+    Ssp(#[from] SspError),
     #[error("component `{component}` (source `{file}`): {message}")]
     Component { component: String, file: String, message: String },
     #[error("component `{component}`, connector `{connector}`: {message}")]
@@ -27,18 +31,96 @@ pub enum SystemError {
 }
 
 /// `e` located at `line` of the SSD (0: unknown, left as it is).
-fn at(lines: &super::ssp::SsdLines, line: Option<&usize>, e: SystemError) -> SystemError {
+fn at(lines: &SsdLines, line: Option<&usize>, e: SystemError) -> SystemError {
     match line {
         Some(&line) if line > 0 => SystemError::At { file: lines.file.clone(), line, inner: Box::new(e) },
         _ => e,
     }
 }
 
+/// The functions an execution calls.
+const MASTER_CALLS: [Call; 13] = [
+    Call::Instantiate,
+    Call::FreeInstance,
+    Call::SetupExperiment,
+    Call::EnterInitializationMode,
+    Call::ExitInitializationMode,
+    Call::Terminate,
+    Call::DoStep,
+    Call::GetReal,
+    Call::SetReal,
+    Call::GetInteger,
+    Call::SetInteger,
+    Call::GetBoolean,
+    Call::SetBoolean,
+];
+
+/// Makes a model of this process an instance of the export layer.
+pub type InProcessFactory = Arc<dyn Fn(&str, mgfmu_export::Logger) -> Result<mgfmu_export::Instance, String> + Send + Sync>;
+
+/// How a component's slaves are made.
+#[derive(Clone)]
+pub enum Source {
+    /// An imported FMU.
+    Fmu(Arc<Fmu>),
+    /// A model of this process.
+    InProcess(InProcessFactory),
+}
+
+#[derive(Clone)]
 pub struct Component {
     pub name: String,
-    pub fmu: Arc<Fmu>,
+    pub md: Arc<ModelDescription>,
+    by_name: HashMap<String, usize>,
+    pub source: Source,
     /// SSP parameter bindings, applied before initialization.
-    pub parameters: Vec<(VarInfo, ParamValue)>,
+    pub parameters: Vec<(ScalarVariable, ParamValue)>,
+}
+
+impl Component {
+    pub fn new(name: &str, md: Arc<ModelDescription>, source: Source) -> Component {
+        let by_name = md.variables().iter().enumerate().map(|(i, v)| (v.name.clone(), i)).collect();
+        Component { name: name.to_string(), md, by_name, source, parameters: Vec::new() }
+    }
+
+    pub fn variables(&self) -> &[ScalarVariable] {
+        self.md.variables()
+    }
+
+    pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
+        self.by_name.get(name).map(|&i| &self.md.variables()[i])
+    }
+
+    pub fn model_name(&self) -> &str {
+        &self.md.model_name
+    }
+
+    /// Make a slave of this component.
+    pub fn instantiate(&self, logging_on: bool, recorder: Option<&Arc<CallRecorder>>) -> Result<Box<dyn Slave>, String> {
+        match &self.source {
+            Source::Fmu(fmu) => {
+                let library = fmu.library().map_err(|e| e.to_string())?;
+                let missing: Vec<&str> = MASTER_CALLS.iter().filter(|c| !library.has(**c)).map(|c| c.name()).collect();
+                if !missing.is_empty() {
+                    return Err(format!(
+                        "cannot instantiate `{}` from {}: the binary does not export {}",
+                        self.name,
+                        fmu.path.display(),
+                        missing.join(", ")
+                    ));
+                }
+                let options = Options { logging_on, recorder: recorder.cloned(), ..Default::default() };
+                let instance = mgfmu_import::Instance::new(&library, &self.name, &self.md.guid, &fmu.resource_uri(), &options)
+                    .map_err(|e| format!("cannot instantiate `{}` from {}: {e}", self.name, fmu.path.display()))?;
+                Ok(Box::new(FmuSlave::new(instance)))
+            }
+            Source::InProcess(make) => {
+                let (logger, inbox) = in_process_logger(&self.name, logging_on);
+                let instance = make(&self.name, logger).map_err(|e| format!("cannot instantiate `{}`: {e}", self.name))?;
+                Ok(Box::new(InProcessSlave::new(instance, inbox, recorder.cloned())))
+            }
+        }
+    }
 }
 
 /// A checked connection: output `from` of component `from_component`
@@ -47,9 +129,9 @@ pub struct Component {
 pub struct Connection {
     pub def: ConnectionDef,
     pub from_component: usize,
-    pub from: VarInfo,
+    pub from: ScalarVariable,
     pub to_component: usize,
-    pub to: VarInfo,
+    pub to: ScalarVariable,
 }
 
 pub struct CheckedSystem {
@@ -58,7 +140,7 @@ pub struct CheckedSystem {
     pub connections: Vec<Connection>,
     pub experiment: Experiment,
     /// Keeps an unpacked `.ssp` alive while its FMUs are used.
-    pub package: SspPackage,
+    pub package: Option<SspPackage>,
 }
 
 impl CheckedSystem {
@@ -101,18 +183,19 @@ impl CheckedSystem {
     }
 }
 
-fn kind_matches(kind: &str, causality: &Causality) -> bool {
+fn kind_matches(kind: &str, causality: Causality) -> bool {
     match kind {
-        "input" => *causality == Causality::Input,
-        "output" => *causality == Causality::Output,
-        "parameter" => *causality == Causality::Parameter,
-        "calculatedParameter" => *causality == Causality::CalculatedParameter,
+        "input" => causality == Causality::Input,
+        "output" => causality == Causality::Output,
+        "parameter" => causality == Causality::Parameter,
+        "calculatedParameter" => causality == Causality::CalculatedParameter,
         // FMI 2.0 has no inout causality.
         _ => false,
     }
 }
 
-fn value_fits(value: &ParamValue, t: VarType) -> bool {
+fn value_fits(value: &ParamValue, t: Option<VarType>) -> bool {
+    let Some(t) = t else { return false };
     matches!(
         (value, t),
         (ParamValue::Real(_), VarType::Real)
@@ -124,11 +207,11 @@ fn value_fits(value: &ParamValue, t: VarType) -> bool {
 
 /// Open an SSP (`.ssp`, folder or `.ssd`), open its FMUs and check it.
 pub fn load(path: &Path) -> Result<CheckedSystem, SystemError> {
-    load_with(path, &super::loader::Limits::from_env())
+    load_with(path, &Limits::from_env())
 }
 
 /// [`load`] with the given archive limits for the `.ssp` and its FMUs.
-pub fn load_with(path: &Path, limits: &super::loader::Limits) -> Result<CheckedSystem, SystemError> {
+pub fn load_with(path: &Path, limits: &Limits) -> Result<CheckedSystem, SystemError> {
     let package = SspPackage::open_with(path, limits)?;
     check(package)
 }
@@ -146,18 +229,24 @@ pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
             return Err(cerr(format!("the FMU {} does not exist", path.display())));
         }
         let fmu = Fmu::open_with(&path, &package.limits).map_err(|e| cerr(e.to_string()))?;
+        let md = Arc::new(fmu.model_description().clone());
+        let mut component = Component::new(&c.name, md, Source::Fmu(fmu));
         for (ki, k) in c.connectors.iter().enumerate() {
             let kline = lines.connectors.get(ci).and_then(|l| l.get(ki));
             let kerr = |message: String| at(lines, kline, SystemError::Connector { component: c.name.clone(), connector: k.name.clone(), message });
-            let v = fmu.variable(&k.name).ok_or_else(|| {
-                kerr(format!("the FMU `{}` has no variable of that name{}", fmu.model_name(), suggest(&fmu, &k.name)))
+            let v = component.variable(&k.name).ok_or_else(|| {
+                kerr(format!(
+                    "the FMU `{}` has no variable of that name{}",
+                    component.model_name(),
+                    suggest(&component, &k.name)
+                ))
             })?;
-            if !kind_matches(&k.kind, &v.causality) {
-                return Err(kerr(format!("connector kind `{}` does not match the variable's causality `{}`", k.kind, v.causality)));
+            if !kind_matches(&k.kind, v.causality()) {
+                return Err(kerr(format!("connector kind `{}` does not match the variable's causality `{}`", k.kind, v.causality())));
             }
             if let Some(t) = k.var_type {
-                if t != v.var_type {
-                    return Err(kerr(format!("connector type {} does not match the variable's type {}", t.name(), v.var_type.name())));
+                if Some(t) != v.base_type() {
+                    return Err(kerr(format!("connector type {} does not match the variable's type {}", t.name(), type_name(v))));
                 }
             }
         }
@@ -165,62 +254,63 @@ pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
         for (pi, p) in c.parameters.iter().enumerate() {
             let pline = lines.parameters.get(ci).and_then(|l| l.get(pi));
             let perr = |message: String| at(lines, pline, SystemError::Parameter { component: c.name.clone(), parameter: p.name.clone(), message });
-            let v = fmu
+            let v = component
                 .variable(&p.name)
-                .ok_or_else(|| perr(format!("the FMU has no variable of that name{}", suggest(&fmu, &p.name))))?;
-            if !v.settable_before_init {
-                return Err(perr(format!("`{}` ({}, {}) cannot be set before initialization", v.name, v.causality, v.variability)));
+                .ok_or_else(|| perr(format!("the FMU has no variable of that name{}", suggest(&component, &p.name))))?;
+            if !v.settable_before_init() {
+                return Err(perr(format!("`{}` ({}, {}) cannot be set before initialization", v.name, v.causality(), v.variability())));
             }
-            if !value_fits(&p.value, v.var_type) {
-                return Err(perr(format!("a {} value for a {} variable", p.value.type_name(), v.var_type.name())));
+            if !value_fits(&p.value, v.base_type()) {
+                return Err(perr(format!("a {} value for a {} variable", p.value.type_name(), type_name(v))));
             }
             parameters.push((v.clone(), p.value.clone()));
         }
-        components.push(Component { name: c.name.clone(), fmu, parameters });
+        component.parameters = parameters;
+        components.push(component);
     }
 
     let mut connections: Vec<Connection> = Vec::new();
     for (di, def) in ssd.connections.iter().enumerate() {
         let shown = def.to_string();
         let err = |message: String| at(lines, lines.connections.get(di), SystemError::Connection { connection: shown.clone(), message });
-        let find = |element: &str, connector: &str, role: &str| -> Result<(usize, VarInfo), SystemError> {
+        let find = |element: &str, connector: &str, role: &str| -> Result<(usize, ScalarVariable), SystemError> {
             let ci = ssd
                 .components
                 .iter()
                 .position(|c| c.name == element)
                 .ok_or_else(|| err(format!("there is no component `{element}` (the {role})")))?;
             let declared = ssd.components[ci].connectors.iter().any(|k| k.name == connector);
-            let fmu = &components[ci].fmu;
-            match (declared, fmu.variable(connector)) {
+            let comp = &components[ci];
+            match (declared, comp.variable(connector)) {
                 (true, Some(v)) => Ok((ci, v.clone())),
                 (false, Some(_)) => Err(err(format!("component `{element}` declares no connector `{connector}` (the FMU has the variable; add an ssd:Connector)"))),
                 (_, None) => Err(err(format!(
                     "component `{element}` has no connector `{connector}`{}",
-                    suggest(fmu, connector)
+                    suggest(comp, connector)
                 ))),
             }
         };
         let (fi, from) = find(&def.start_element, &def.start_connector, "start")?;
         let (ti, to) = find(&def.end_element, &def.end_connector, "end")?;
-        if from.causality != Causality::Output {
-            return Err(err(format!("the start `{}` is a {} , not an output", from.name, from.causality)));
+        if from.causality() != Causality::Output {
+            return Err(err(format!("the start `{}` is a {} , not an output", from.name, from.causality())));
         }
-        if to.causality != Causality::Input {
-            return Err(err(format!("the end `{}` is a {}, not an input", to.name, to.causality)));
+        if to.causality() != Causality::Input {
+            return Err(err(format!("the end `{}` is a {}, not an input", to.name, to.causality())));
         }
-        if from.var_type != to.var_type {
+        if from.base_type() != to.base_type() {
             return Err(err(format!(
                 "type mismatch: `{}` is {} but `{}` is {}",
                 from.name,
-                from.var_type.name(),
+                type_name(&from),
                 to.name,
-                to.var_type.name()
+                type_name(&to)
             )));
         }
-        if matches!(from.var_type, VarType::String) {
+        if matches!(from.base_type(), Some(VarType::String) | None) {
             return Err(err("String connections are not supported".into()));
         }
-        if let Some(other) = connections.iter().find(|c| c.to_component == ti && c.to.vr == to.vr) {
+        if let Some(other) = connections.iter().find(|c| c.to_component == ti && c.to.value_reference == to.value_reference) {
             return Err(err(format!("the input is already fed by {}", other.def)));
         }
         connections.push(Connection { def: def.clone(), from_component: fi, from, to_component: ti, to });
@@ -230,13 +320,75 @@ pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
         components,
         connections,
         experiment: ssd.experiment.clone(),
-        package,
+        package: Some(package),
     })
 }
 
+/// mgfmu's own three models for `system`, in this process, coupled by the
+/// port convention ([`mgfmu_system::ports`]) as the reference SSP couples
+/// their FMUs: the same components, in the same order, with the same names.
+pub fn in_process(system: &mgfmu_system::System) -> Result<CheckedSystem, String> {
+    use mgfmu_system::{Kind, ModelConfig};
+    let order = [Kind::Plant, Kind::Attack, Kind::Controller];
+    let configs = mgfmu_system::resolve::resolve(system, &order).map_err(|e| e.to_string())?;
+    let mut components = Vec::new();
+    let mut tables = Vec::new();
+    for config in configs {
+        let kind = config.kind();
+        let (info, table) = config.describe().map_err(|e| format!("{} model: {e}", kind.name()))?;
+        let md = Arc::new(mgfmu_model::model_description(&info, &table));
+        let make: InProcessFactory = match config {
+            ModelConfig::Attack(c) => Arc::new(move |name, logger| {
+                mgfmu_export::Instance::in_process::<mgfmu_attack::AttackModel>(name, &c, logger).map_err(|e| e.0)
+            }),
+            ModelConfig::Controller(c) => Arc::new(move |name, logger| {
+                mgfmu_export::Instance::in_process::<mgfmu_controller::Controller>(name, &c, logger).map_err(|e| e.0)
+            }),
+            ModelConfig::Plant(c) => Arc::new(move |name, logger| {
+                mgfmu_export::Instance::in_process::<mgfmu_plant::Plant>(name, &c, logger).map_err(|e| e.0)
+            }),
+        };
+        components.push(Component::new(kind.name(), md, Source::InProcess(make)));
+        tables.push(table);
+    }
+    let links = mgfmu_system::ports::connections(system, &tables[0], &tables[1], &tables[2])?;
+    let index = |k: Kind| order.iter().position(|o| *o == k).unwrap_or(0);
+    let mut connections = Vec::new();
+    for l in links {
+        let (fi, ti) = (index(l.from), index(l.to));
+        let var = |ci: usize, name: &str| {
+            components[ci].variable(name).cloned().ok_or_else(|| format!("`{}` has no variable `{name}`", components[ci].name))
+        };
+        connections.push(Connection {
+            def: ConnectionDef {
+                start_element: l.from.name().into(),
+                start_connector: l.from_var.clone(),
+                end_element: l.to.name().into(),
+                end_connector: l.to_var.clone(),
+            },
+            from_component: fi,
+            from: var(fi, &l.from_var)?,
+            to_component: ti,
+            to: var(ti, &l.to_var)?,
+        });
+    }
+    let step = components.iter().filter_map(|c| c.md.default_experiment.and_then(|d| d.step_size)).fold(0.0_f64, f64::max);
+    Ok(CheckedSystem {
+        name: system.name.clone(),
+        components,
+        connections,
+        experiment: Experiment { start: Some(0.0), stop: Some(10.0), step: Some(step) },
+        package: None,
+    })
+}
+
+fn type_name(v: &ScalarVariable) -> &'static str {
+    v.base_type().map_or("untyped", VarType::name)
+}
+
 /// " (did you mean `x`?)" for the closest variable name, if any is close.
-pub fn suggest(fmu: &Fmu, name: &str) -> String {
-    let best = fmu
+pub fn suggest(component: &Component, name: &str) -> String {
+    let best = component
         .variables()
         .iter()
         .map(|v| (edit_distance(&v.name, name), &v.name))
