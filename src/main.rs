@@ -1,10 +1,19 @@
 //! `mgfmu`: export the FMUs, run the paper's case studies, check FMUs.
+//!
+//! A thin binary over the workspace's crates: argument parsing and the
+//! commands' console output live here, the work in `mgfmu-package`
+//! (export), `mgfmu-master` (run, demo), `mgfmu-check` (check); `bench`,
+//! `sweep` and the detection Monte Carlo are the research harness.
+
+mod bench;
+mod detection_mc;
+mod plot;
+mod run;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use mgfmu::models::Kind;
-use mgfmu::package;
-use mgfmu::system::System;
+use mgfmu_package::Binaries;
+use mgfmu_system::{Kind, System};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -28,9 +37,9 @@ enum Command {
         /// Only these models (attack, controller, plant); default: all.
         #[arg(long = "kind", value_parser = parse_kind)]
         kinds: Vec<Kind>,
-        /// The FMU shared library (default: libmgfmu.so beside this program).
-        #[arg(long)]
-        lib: Option<PathBuf>,
+        /// Folder of the FMU binaries (default: beside this program).
+        #[arg(long = "lib-dir")]
+        lib_dir: Option<PathBuf>,
     },
     /// Spectral quantities of the communication graph and the steady-state
     /// bounds eps_w, eps_P of the paper's Theorems 1 and 2.
@@ -77,12 +86,12 @@ enum Command {
         #[arg(long)]
         step: Option<f64>,
         /// Co-simulation algorithm.
-        #[arg(long, default_value = "gauss-seidel", value_parser = mgfmu::master::cli::parse_algorithm)]
-        algorithm: mgfmu::master::algorithm::Algorithm,
+        #[arg(long, default_value = "gauss-seidel", value_parser = run::parse_algorithm)]
+        algorithm: mgfmu_master::AlgorithmKind,
         /// `outputs`: exchange outputs to inputs in initialization mode;
         /// `zero`: connected inputs are 0.0 for the first step (FMPy's simulate_ssp).
-        #[arg(long, default_value = "outputs", value_parser = mgfmu::master::cli::parse_initial_inputs)]
-        initial_inputs: mgfmu::master::algorithm::InitialInputs,
+        #[arg(long, default_value = "outputs", value_parser = run::parse_initial_inputs)]
+        initial_inputs: mgfmu_master::InitialInputs,
         /// Seconds between CSV rows (a multiple of the step); default: every step.
         #[arg(long)]
         output_interval: Option<f64>,
@@ -101,9 +110,9 @@ enum Command {
     Demo {
         #[arg(long, default_value = "out")]
         out: PathBuf,
-        /// The FMU shared library (default: libmgfmu.so beside this program).
-        #[arg(long)]
-        lib: Option<PathBuf>,
+        /// Folder of the FMU binaries (default: beside this program).
+        #[arg(long = "lib-dir")]
+        lib_dir: Option<PathBuf>,
         /// Stop every case early (s), for a quick look.
         #[arg(long)]
         stop: Option<f64>,
@@ -151,8 +160,9 @@ enum Command {
         /// Also write the tables (markdown) to this file.
         #[arg(long)]
         markdown: Option<PathBuf>,
-        #[arg(long)]
-        lib: Option<PathBuf>,
+        /// Folder of the FMU binaries (default: beside this program).
+        #[arg(long = "lib-dir")]
+        lib_dir: Option<PathBuf>,
     },
     /// Run a grid or Monte Carlo set of scenarios on an SSP system in
     /// parallel; one CSV row per run (see src/bench/sweep.rs for the file).
@@ -169,7 +179,7 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
         /// Only the runs of shard K of N (run number = K-1 mod N).
-        #[arg(long, value_parser = mgfmu::bench::sweep::parse_shard)]
+        #[arg(long, value_parser = bench::sweep::parse_shard)]
         shard: Option<(usize, usize)>,
         #[arg(long)]
         quiet: bool,
@@ -185,8 +195,36 @@ enum Command {
         step: f64,
         #[arg(long)]
         dir: PathBuf,
+        #[arg(long = "lib-dir")]
+        lib_dir: Option<PathBuf>,
+    },
+    /// The detection Monte Carlo of docs/detection.md: random attacks on
+    /// the reference system, in-process, with measurement and channel noise.
+    #[command(name = "detection-mc")]
+    DetectionMc {
+        /// Runs of the paper's threat model (Sigma attacked).
+        #[arg(long, default_value_t = 1000)]
+        runs: usize,
+        /// Simulated seconds per run.
+        #[arg(long, default_value_t = 20.0)]
+        horizon: f64,
+        /// Worker threads.
+        #[arg(long, default_value_t = 2)]
+        threads: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Pairs of the evasion experiment (Sigma and Pi corrupted, and its control).
+        #[arg(long, default_value_t = 60)]
+        evasion: usize,
+        /// Bound of the uniform measurement noise on omega and m_P P (rad/s).
+        #[arg(long = "sensor-noise", default_value_t = 0.05)]
+        sensor_noise: f64,
+        /// Bound of the Sigma channel noise on every sender (rad/s).
+        #[arg(long = "channel-noise", default_value_t = 0.02)]
+        channel_noise: f64,
+        /// One line per run.
         #[arg(long)]
-        lib: Option<PathBuf>,
+        csv: Option<PathBuf>,
     },
     /// Internal: one probe of `mgfmu check`, run in a child process.
     #[command(name = "__check-probe", hide = true)]
@@ -235,23 +273,23 @@ fn main() -> std::process::ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Export { system, out, kinds, lib } => {
+        Command::Export { system, out, kinds, lib_dir } => {
             let system = load_system(system.as_deref())?;
-            let library = package::find_library(lib.as_deref())?;
             let start = Instant::now();
             let kinds = kinds_or_all(kinds);
-            let written = package::export(&system, &kinds, &library, &out)?;
+            let binaries = Binaries::host(&kinds, lib_dir.as_deref())?;
+            let written = mgfmu_package::export(&system, &kinds, &binaries, &out)?;
             for path in &written {
                 let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
                 println!("wrote {} ({:.1} kB)", path.display(), size as f64 / 1e3);
             }
-            if let Some(ssp) = mgfmu::master::cli::write_reference_ssp_if_complete(&system, &kinds, &out)? {
+            if let Some(ssp) = run::write_reference_ssp_if_complete(&system, &kinds, &out)? {
                 println!("wrote {} (the system as SSP 1.0)", ssp.display());
             }
             println!("exported {} FMU(s) of system `{}` in {:.2} s", written.len(), system.name, start.elapsed().as_secs_f64());
         }
         Command::Run { system, scenario, out, start, stop, step, algorithm, initial_inputs, output_interval, outputs, quiet, no_plots } => {
-            use mgfmu::master::{cli, guard, scenario::Scenario, RunOptions};
+            use mgfmu_master::{guard, scenario::Scenario, RunOptions};
             // FMUs may crash the process: run in a guarded child (src/master/guard.rs).
             if guard::should_supervise() {
                 std::process::exit(guard::supervise());
@@ -262,56 +300,56 @@ fn run(cli: Cli) -> Result<()> {
                 None => Scenario::default(),
             };
             let opts = RunOptions { start, stop, step, output_interval, algorithm, initial_inputs, outputs, csv: None, fmu_logging: true };
-            let report = match cli::run_into(&system, &scenario, opts, &out, !no_plots, quiet) {
+            let report = match run::run_into(&system, &scenario, opts, &out, !no_plots, quiet) {
                 Ok(r) => r,
-                Err(e) if guard::interrupted().is_some() => {
-                    eprintln!("error: {}", cli::explain(&e));
+                Err(e) if guard::interrupted(None).is_some() => {
+                    eprintln!("error: {}", run::explain(&e));
                     std::process::exit(guard::EXIT_INTERRUPTED);
                 }
-                Err(e) => return Err(anyhow::anyhow!(cli::explain(&e))),
+                Err(e) => return Err(anyhow::anyhow!(run::explain(&e))),
             };
             if let Some((_, text)) = &report.summary {
                 println!("{text}");
             } else if !quiet {
-                print!("{}", cli::run_stats_line(&report.outcome));
+                print!("{}", run::run_stats_line(&report.outcome));
             }
             if !quiet {
                 println!("wrote {} ({} rows) and {} figure file(s) in {}", report.csv.display(), report.outcome.stats.rows, report.figures.len(), out.display());
             }
         }
-        Command::Demo { out, lib, stop, quiet } => {
-            mgfmu::master::cli::demo(&out, lib.as_deref(), quiet, stop)?;
+        Command::Demo { out, lib_dir, stop, quiet } => {
+            run::demo(&out, lib_dir.as_deref(), quiet, stop)?;
         }
         Command::Bounds { system, beta, d_omega, d_p } => {
             let system = load_system(system.as_deref())?;
-            println!("{}", mgfmu::models::controller::bounds(&system, beta, d_omega, d_p)?);
+            println!("{}", mgfmu_controller::bounds(system.n_dg(), &system.communication, beta, d_omega, d_p)?);
         }
         Command::Xml { system, out, kinds } => {
             let system = load_system(system.as_deref())?;
             std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-            for (name, text) in package::model_descriptions(&system, &kinds_or_all(kinds))? {
+            for (name, text) in mgfmu_package::model_descriptions(&system, &kinds_or_all(kinds))? {
                 let path = out.join(name);
                 std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
                 println!("wrote {}", path.display());
             }
         }
         Command::Check { files, json, stop, step, timeout, preload } => {
-            let options = mgfmu::check::Options {
-                run: mgfmu::check::RunSettings { stop, step, preload },
+            let options = mgfmu_check::Options {
+                run: mgfmu_check::RunSettings { stop, step, preload },
                 timeout: std::time::Duration::from_secs_f64(timeout.max(0.1)),
                 ..Default::default()
             };
-            std::process::exit(mgfmu::check::cli(&files, json, &options));
+            std::process::exit(mgfmu_check::cli(&files, json, &options));
         }
-        Command::Bench { dir, tables, python, max_dg, markdown, lib } => {
-            let opts = mgfmu::bench::BenchOptions { dir, python, library: lib, tables, max_dg };
-            let text = mgfmu::bench::run(&opts)?;
+        Command::Bench { dir, tables, python, max_dg, markdown, lib_dir } => {
+            let opts = bench::BenchOptions { dir, python, lib_dir, tables, max_dg };
+            let text = bench::run(&opts)?;
             if let Some(path) = markdown {
                 std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
             }
         }
         Command::Sweep { system, sweep, out, threads, shard, quiet } => {
-            use mgfmu::bench::sweep;
+            use bench::sweep;
             let file = sweep::SweepFile::from_file(&sweep)?;
             let specs: Vec<_> = file.runs().into_iter().filter(|r| shard.is_none_or(|s| sweep::in_shard(r.index, s))).collect();
             let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -319,11 +357,25 @@ fn run(cli: Cli) -> Result<()> {
             let o = sweep::run_sweep(&system, &file, &specs, threads, &mut csv, !quiet)?;
             println!("{} runs ({} failed) on {} threads in {:.2} s ({:.1} runs/s); wrote {}", o.runs, o.failed, o.threads, o.wall_s, o.runs as f64 / o.wall_s, out.display());
         }
-        Command::BenchScale { n, stop, step, dir, lib } => {
-            println!("{}", mgfmu::bench::scale_child(n, stop, step, &dir, lib.as_deref())?);
+        Command::BenchScale { n, stop, step, dir, lib_dir } => {
+            println!("{}", bench::scale_child(n, stop, step, &dir, lib_dir.as_deref())?);
+        }
+        Command::DetectionMc { runs, horizon, threads, seed, evasion, sensor_noise, channel_noise, csv } => {
+            let config = detection_mc::Config {
+                runs,
+                horizon,
+                threads,
+                seed,
+                evasion_runs: evasion,
+                sensor_noise_omega: sensor_noise,
+                sensor_noise_mp_p: sensor_noise,
+                channel_noise,
+                ..Default::default()
+            };
+            print!("{}", detection_mc::cli(&config, csv.as_deref())?);
         }
         Command::CheckProbe { probe, dir, stop, step, preload } => {
-            std::process::exit(mgfmu::check::probe::child_main(&probe, &dir, mgfmu::check::RunSettings { stop, step, preload }));
+            std::process::exit(mgfmu_check::probe::child_main(&probe, &dir, mgfmu_check::RunSettings { stop, step, preload }));
         }
     }
     Ok(())

@@ -12,13 +12,13 @@
 //! signal omega_rx_14 against omega_hat_14 (Fig. detection_figure). A
 //! figure whose columns were not recorded is skipped and reported.
 
-use super::observer::Recorder;
+use mgfmu_master::observer::Recorder;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
-static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
 fn register_font() {

@@ -1,19 +1,21 @@
 //! `mgfmu run` and `mgfmu demo`: progress, FMU messages, results, plots
 //! and the summary. main.rs only parses the arguments.
 
-use super::algorithm::{Algorithm, Hooks, InitialInputs};
-use super::log::FmuMessage;
-use super::scenario::Scenario;
-use super::{plot, reference, summary, MasterError, Outcome, RunOptions};
-use crate::models::Kind;
-use crate::package;
-use crate::system::System;
+use crate::plot;
 use indicatif::{ProgressBar, ProgressStyle};
+use mgfmu_import::CallRecorder;
+use mgfmu_master::execution::Interruption;
+use mgfmu_master::observer::{Observer, ObserverError};
+use mgfmu_master::scenario::Scenario;
+use mgfmu_master::{summary, AlgorithmKind, Hooks, InitialInputs, MasterError, Message, Outcome, RunOptions};
+use mgfmu_package::{reference, Binaries, PackageError};
+use mgfmu_system::{Kind, System};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-pub fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
-    Algorithm::from_name(s).ok_or_else(|| format!("unknown algorithm `{s}` (gauss-seidel or jacobi)"))
+pub fn parse_algorithm(s: &str) -> Result<AlgorithmKind, String> {
+    AlgorithmKind::from_name(s).ok_or_else(|| format!("unknown algorithm `{s}` (gauss-seidel or jacobi)"))
 }
 
 pub fn parse_initial_inputs(s: &str) -> Result<InitialInputs, String> {
@@ -25,58 +27,96 @@ pub fn parse_initial_inputs(s: &str) -> Result<InitialInputs, String> {
 }
 
 /// Progress bar (only for runs longer than a second) and FMU messages,
-/// printed with the instance name.
+/// printed with the instance name. The execution sees it twice: as an
+/// observer ([`Console::progress`]) and as its hooks ([`Console::hooks`]);
+/// both print through the one bar.
 pub struct Console {
     quiet: bool,
     label: String,
     started: Instant,
     start: f64,
     stop: f64,
-    bar: Option<ProgressBar>,
+    bar: std::cell::RefCell<Option<ProgressBar>>,
 }
 
 impl Console {
     pub fn new(label: &str, start: f64, stop: f64, quiet: bool) -> Console {
-        Console { quiet, label: label.to_string(), started: Instant::now(), start, stop, bar: None }
+        Console { quiet, label: label.to_string(), started: Instant::now(), start, stop, bar: Default::default() }
     }
 
-    pub fn finish(&mut self) {
-        if let Some(bar) = self.bar.take() {
+    pub fn finish(&self) {
+        if let Some(bar) = self.bar.borrow_mut().take() {
             bar.finish_and_clear();
         }
     }
+
+    pub fn progress(&self) -> ConsoleProgress<'_> {
+        ConsoleProgress(self)
+    }
+
+    pub fn hooks(&self) -> ConsoleHooks<'_> {
+        ConsoleHooks(self)
+    }
 }
 
-impl Hooks for Console {
-    fn message(&mut self, m: &FmuMessage) {
+/// The console's messages and the guard's interruption, as the hooks.
+pub struct ConsoleHooks<'a>(&'a Console);
+
+impl Hooks for ConsoleHooks<'_> {
+    fn message(&mut self, m: &Message) {
         // Errors and warnings always; the FMUs' info messages unless --quiet.
-        if self.quiet && m.level > log::Level::Warn {
+        if self.0.quiet && !m.is_problem() {
             return;
         }
         let line = m.to_string();
-        match &self.bar {
+        match self.0.bar.borrow().as_ref() {
             Some(bar) => bar.println(line),
             None => eprintln!("{line}"),
         }
     }
 
-    fn progress(&mut self, t: f64) {
-        if self.quiet {
+    fn interrupted(&mut self, recorder: Option<&CallRecorder>) -> Option<Interruption> {
+        interrupted(recorder)
+    }
+}
+
+#[cfg(unix)]
+fn interrupted(recorder: Option<&CallRecorder>) -> Option<Interruption> {
+    mgfmu_master::guard::interrupted(recorder)
+}
+
+#[cfg(not(unix))]
+fn interrupted(_recorder: Option<&CallRecorder>) -> Option<Interruption> {
+    None
+}
+
+/// The console's progress bar, as an observer.
+pub struct ConsoleProgress<'a>(&'a Console);
+
+impl Observer for ConsoleProgress<'_> {
+    fn row(&mut self, _t: f64, _values: &[f64]) -> Result<(), ObserverError> {
+        Ok(())
+    }
+
+    fn step_complete(&mut self, t: f64) {
+        let c = self.0;
+        if c.quiet {
             return;
         }
         const SCALE: f64 = 1000.0;
-        if self.bar.is_none() && self.started.elapsed() > Duration::from_secs(1) {
-            let bar = ProgressBar::new(((self.stop - self.start) * SCALE) as u64);
+        let mut bar = c.bar.borrow_mut();
+        if bar.is_none() && c.started.elapsed() > Duration::from_secs(1) {
+            let b = ProgressBar::new(((c.stop - c.start) * SCALE) as u64);
             let style = ProgressStyle::with_template("{prefix} [{bar:40}] {msg} ({elapsed}, eta {eta})")
                 .unwrap_or_else(|_| ProgressStyle::default_bar())
                 .progress_chars("=> ");
-            bar.set_style(style);
-            bar.set_prefix(self.label.clone());
-            self.bar = Some(bar);
+            b.set_style(style);
+            b.set_prefix(c.label.clone());
+            *bar = Some(b);
         }
-        if let Some(bar) = &self.bar {
-            bar.set_position(((t - self.start) * SCALE) as u64);
-            bar.set_message(format!("t = {t:.2} s"));
+        if let Some(b) = bar.as_ref() {
+            b.set_position(((t - c.start) * SCALE) as u64);
+            b.set_message(format!("t = {t:.2} s"));
         }
     }
 }
@@ -95,10 +135,19 @@ pub fn run_into(system: &Path, scenario: &Scenario, mut opts: RunOptions, out: &
     let csv = out.join("results.csv");
     opts.csv = Some(csv.clone());
     let label = if scenario.name.is_empty() { "run".to_string() } else { scenario.name.clone() };
-    let checked = super::system::load(system)?;
-    let settings = super::settings(&checked, scenario, &opts)?;
-    let mut console = Console::new(&label, settings.start, settings.stop, quiet);
-    let result = super::run_checked(&checked, scenario, &opts, &mut console);
+    let checked = mgfmu_master::system::load(system)?;
+    let settings = mgfmu_master::settings(&checked, scenario, &opts)?;
+    let console = Console::new(&label, settings.start, settings.stop, quiet);
+    let recorder = guarded_recorder(&csv);
+    let _watch = watch(&recorder);
+    let result = mgfmu_master::run_checked(
+        &checked,
+        scenario,
+        &opts,
+        &mut console.progress(),
+        &mut console.hooks(),
+        Some(Arc::clone(&recorder)),
+    );
     console.finish();
     let outcome = result?;
     let (figures, skipped_figures) = if plots {
@@ -114,7 +163,7 @@ pub fn run_into(system: &Path, scenario: &Scenario, mut opts: RunOptions, out: &
         text.push_str(&run_stats_line(&outcome));
         let path = out.join("summary.txt");
         std::fs::write(&path, &text).map_err(|source| {
-            MasterError::Observer(super::observer::ObserverError::Io { path: path.display().to_string(), source })
+            MasterError::Observer(ObserverError::Io { path: path.display().to_string(), source })
         })?;
         Some((results, text))
     };
@@ -135,19 +184,24 @@ pub fn run_stats_line(o: &Outcome) -> String {
     )
 }
 
-/// The message for a failed run: what failed, and where the rows are.
+/// The message for a failed run: what failed, and where the rows are (or
+/// that none were written, when it failed before the first).
 pub fn explain(e: &MasterError) -> String {
     match e {
-        MasterError::Failed { failure, csv: Some(csv) } => {
+        MasterError::Failed { failure, csv: Some(csv) } if csv.is_file() && failure.rows > 0 => {
             format!("{}\nthe rows up to the last completed step are in {}", failure, csv.display())
         }
+        MasterError::Failed { failure, csv: Some(csv) } if csv.is_file() => {
+            format!("{failure}\nno row was completed; {} holds the header only", csv.display())
+        }
+        MasterError::Failed { failure, .. } => format!("{failure}\nno results were written"),
         other => other.to_string(),
     }
 }
 
 /// `mgfmu export` also writes the reference system as an SSP when all
 /// three FMUs were exported.
-pub fn write_reference_ssp_if_complete(system: &System, kinds: &[Kind], dir: &Path) -> Result<Option<PathBuf>, package::PackageError> {
+pub fn write_reference_ssp_if_complete(system: &System, kinds: &[Kind], dir: &Path) -> Result<Option<PathBuf>, PackageError> {
     if Kind::ALL.iter().all(|k| kinds.contains(k)) {
         reference::write_ssp(system, dir).map(Some)
     } else {
@@ -157,11 +211,11 @@ pub fn write_reference_ssp_if_complete(system: &System, kinds: &[Kind], dir: &Pa
 
 /// `mgfmu demo`: export the reference FMUs and SSP into `out/fmus`, run
 /// the four cases into `out/<case>/`, print and write the summary table.
-pub fn demo(out: &Path, library: Option<&Path>, quiet: bool, stop: Option<f64>) -> anyhow::Result<()> {
+pub fn demo(out: &Path, lib_dir: Option<&Path>, quiet: bool, stop: Option<f64>) -> anyhow::Result<()> {
     let system = System::reference();
-    let library = package::find_library(library)?;
+    let binaries = Binaries::host(&Kind::ALL, lib_dir)?;
     let fmus = out.join("fmus");
-    let written = package::export(&system, &Kind::ALL, &library, &fmus)?;
+    let written = mgfmu_package::export(&system, &Kind::ALL, &binaries, &fmus)?;
     let ssp = reference::write_ssp(&system, &fmus)?;
     if !quiet {
         for p in &written {
@@ -171,7 +225,7 @@ pub fn demo(out: &Path, library: Option<&Path>, quiet: bool, stop: Option<f64>) 
     }
     let mut markdown = String::from("# mgfmu demo: the paper's four case studies\n\n");
     let mut all_text = String::new();
-    for (name, _) in super::scenario::BUILT_IN {
+    for (name, _) in mgfmu_master::scenario::BUILT_IN {
         let scenario = Scenario::built_in(name).ok_or_else(|| anyhow::anyhow!("built-in scenario {name} is missing"))?;
         let dir = out.join(name);
         let opts = RunOptions { stop, ..Default::default() };
@@ -201,3 +255,24 @@ pub fn demo(out: &Path, library: Option<&Path>, quiet: bool, stop: Option<f64>) 
     }
     Ok(())
 }
+
+/// The run's flight recorder; in the guarded child its instance names and
+/// the CSV's path go to the record the parent reads.
+#[cfg(unix)]
+fn guarded_recorder(csv: &Path) -> Arc<CallRecorder> {
+    mgfmu_master::guard::record_csv(csv);
+    mgfmu_master::guard::recorder()
+}
+
+#[cfg(not(unix))]
+fn guarded_recorder(_csv: &Path) -> Arc<CallRecorder> {
+    Arc::new(CallRecorder::default())
+}
+
+#[cfg(unix)]
+fn watch(recorder: &Arc<CallRecorder>) -> mgfmu_master::guard::Watch {
+    mgfmu_master::guard::watch(recorder)
+}
+
+#[cfg(not(unix))]
+fn watch(_recorder: &Arc<CallRecorder>) {}

@@ -17,13 +17,12 @@
 
 pub mod sweep;
 
-use crate::master::algorithm::NoHooks;
-use crate::master::scenario::{Event, EventValue, Scenario};
-use crate::master::ssp::{ComponentDef, Connector, Experiment, Ssd};
-use crate::master::{reference, RunOptions};
-use crate::models::Kind;
-use crate::package;
-use crate::system::System;
+use mgfmu_import::ssp::{self, ComponentDef, Connector, Experiment, Ssd};
+use mgfmu_master::observer::Recorder;
+use mgfmu_master::scenario::{Event, EventValue, Scenario};
+use mgfmu_master::{NoHooks, RunOptions};
+use mgfmu_package::{reference, Binaries};
+use mgfmu_system::{Kind, System};
 use anyhow::{anyhow, Context, Result};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -37,7 +36,7 @@ pub struct BenchOptions {
     /// Python with fmpy and libcosimpy for the peers; None: MGFMU_PYTHON,
     /// then .venv/bin/python, then python3.
     pub python: Option<PathBuf>,
-    pub library: Option<PathBuf>,
+    pub lib_dir: Option<PathBuf>,
     /// Which tables (1..=4); empty = all.
     pub tables: Vec<u8>,
     /// Largest generated system of table 3.
@@ -91,27 +90,22 @@ fn peers_script() -> PathBuf {
 }
 
 /// Export the three FMUs of `system` and its SSP into `dir`.
-pub fn export_system(system: &System, library: Option<&Path>, dir: &Path) -> Result<PathBuf> {
-    let lib = package::find_library(library)?;
-    package::export(system, &Kind::ALL, &lib, dir)?;
+pub fn export_system(system: &System, lib_dir: Option<&Path>, dir: &Path) -> Result<PathBuf> {
+    let binaries = Binaries::host(&Kind::ALL, lib_dir)?;
+    mgfmu_package::export(system, &Kind::ALL, &binaries, dir)?;
     Ok(reference::write_ssp(system, dir)?)
 }
 
 /// An SSP with the attack FMU of `dir` alone (its outputs declared, no
 /// connections): the master's cost around one cheap FMU.
 fn attack_only_ssp(system: &System, dir: &Path) -> Result<PathBuf> {
-    let attack = package::build_model(Kind::Attack, system)?;
-    let connectors = attack
-        .table
+    let (_, table) = mgfmu_package::describe(Kind::Attack, system)?;
+    let connectors = table
         .iter()
         // Outputs only: FMPy's runner requires every declared input to be
         // connected.
-        .filter(|v| v.causality == crate::fmu::Causality::Output)
-        .map(|v| Connector {
-            name: v.name.clone(),
-            kind: "output".into(),
-            var_type: Some(crate::master::loader::VarType::Real),
-        })
+        .filter(|v| v.causality == mgfmu_fmi2::Causality::Output)
+        .map(|v| Connector { name: v.name.clone(), kind: "output".into(), var_type: Some(mgfmu_fmi2::BaseType::Real) })
         .collect();
     let ssd = Ssd {
         name: "attack_only".into(),
@@ -127,10 +121,10 @@ fn attack_only_ssp(system: &System, dir: &Path) -> Result<PathBuf> {
     };
     let fmu = std::fs::read(dir.join(reference::fmu_file(Kind::Attack)))?;
     let out = dir.join("attack_only.ssp");
-    package::write_zip(
+    mgfmu_package::write_zip(
         &out,
         &[
-            (crate::master::ssp::SSD_FILE.to_string(), crate::master::ssp::write_ssd(&ssd).into_bytes()),
+            (ssp::SSD_FILE.to_string(), ssp::write_ssd(&ssd).into_bytes()),
             (format!("resources/{}", reference::fmu_file(Kind::Attack)), fmu),
         ],
     )?;
@@ -142,12 +136,13 @@ struct Timed {
     wall: f64,
     in_do_step: f64,
     steps: usize,
-    recorder: crate::master::observer::Recorder,
+    recorder: Recorder,
 }
 
 fn run_mgfmu(ssp: &Path, scenario: &Scenario, opts: RunOptions) -> Result<Timed> {
-    let system = crate::master::system::load(ssp)?;
-    let o = crate::master::run_checked(&system, scenario, &opts, &mut NoHooks).map_err(|e| anyhow!("{e}"))?;
+    let system = mgfmu_master::system::load(ssp)?;
+    let o = mgfmu_master::run_checked(&system, scenario, &opts, &mut Recorder::default(), &mut NoHooks, None)
+        .map_err(|e| anyhow!("{e}"))?;
     Ok(Timed { wall: o.stats.wall.as_secs_f64(), in_do_step: o.stats.in_do_step.as_secs_f64(), steps: o.stats.steps, recorder: o.recorder })
 }
 
@@ -186,7 +181,7 @@ fn quiet_opts(stop: f64, step: f64, column: &str) -> RunOptions {
 pub fn table_overhead(opts: &BenchOptions, fmus: &Path, system: &System) -> Result<String> {
     let attack_ssp = attack_only_ssp(system, fmus)?;
     let full_ssp = fmus.join(format!("{}.ssp", system.name));
-    let n_conn = crate::master::system::load(&full_ssp)?.connections.len();
+    let n_conn = mgfmu_master::system::load(&full_ssp)?.connections.len();
     let mut t = String::new();
     writeln!(t, "### 1. Master overhead per macro step (h = 1 ms, Gauss-Seidel for mgfmu, Jacobi for the peers)\n")?;
     writeln!(t, "Machine: {}\n", machine())?;
@@ -265,7 +260,7 @@ fn event(set: &str, value: EventValue) -> Event {
 }
 
 /// Means of the recorded columns matching `pattern` over [a, b].
-fn window_mean(rec: &crate::master::observer::Recorder, pattern: &str, a: f64, b: f64) -> f64 {
+fn window_mean(rec: &Recorder, pattern: &str, a: f64, b: f64) -> f64 {
     let (mut sum, mut n) = (0.0, 0usize);
     for (_, col) in rec.matching(pattern) {
         for (k, &t) in rec.time.iter().enumerate() {
@@ -365,7 +360,7 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
 /// attack cut to its first 8 components (see docs/performance.md: the
 /// attack FMU declares F and G densely, m^2 + m n parameters each).
 pub fn scale_system(n: usize) -> System {
-    let mut s = crate::models::plant::generated_system(n, 7);
+    let mut s = mgfmu_system::generated_system(n, 7);
     s.name = format!("generated_{n}");
     if n >= 16 {
         for i in (1..=n).step_by(8) {
@@ -404,10 +399,11 @@ pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&
     let ssp = export_system(&system, library, dir)?;
     let export_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let checked = crate::master::system::load(&ssp)?;
+    let checked = mgfmu_master::system::load(&ssp)?;
     let links = system.communication.directed_links().len();
     let opts = quiet_opts(stop, step, "plant.dg[1].omega");
-    let o = crate::master::run_checked(&checked, &Scenario::default(), &opts, &mut NoHooks).map_err(|e| anyhow!("{e}"))?;
+    let o = mgfmu_master::run_checked(&checked, &Scenario::default(), &opts, &mut Recorder::default(), &mut NoHooks, None)
+        .map_err(|e| anyhow!("{e}"))?;
     let total = t1.elapsed().as_secs_f64();
     let run_s = o.stats.wall.as_secs_f64();
     Ok(serde_json::json!({
@@ -438,8 +434,8 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
         let dir = opts.dir.join(format!("scale_{n}"));
         let mut cmd = std::process::Command::new(&exe);
         cmd.args(["__bench-scale", "--n", &n.to_string(), "--stop", "10", "--step", "0.01", "--dir", &dir.display().to_string()]);
-        if let Some(l) = &opts.library {
-            cmd.arg("--lib").arg(l);
+        if let Some(l) = &opts.lib_dir {
+            cmd.arg("--lib-dir").arg(l);
         }
         let out = cmd.output().with_context(|| format!("cannot run {}", exe.display()))?;
         let text = String::from_utf8_lossy(&out.stdout);
@@ -514,7 +510,7 @@ pub fn run(opts: &BenchOptions) -> Result<String> {
     let system = System::reference();
     let fmus = opts.dir.join("fmus");
     std::fs::create_dir_all(&fmus)?;
-    export_system(&system, opts.library.as_deref(), &fmus)?;
+    export_system(&system, opts.lib_dir.as_deref(), &fmus)?;
     let mut all = format!("## mgfmu bench\n\nMachine: {}\n\n", machine());
     let mut emit = |s: String| {
         println!("{s}");

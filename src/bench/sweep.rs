@@ -34,10 +34,10 @@
 //! libraries) and runs its share one after another, so no two runs share
 //! an instance.
 
-use crate::master::algorithm::NoHooks;
-use crate::master::scenario::{Event, EventValue, Scenario};
-use crate::master::system::{self, CheckedSystem};
-use crate::master::RunOptions;
+use mgfmu_master::observer::Recorder;
+use mgfmu_master::scenario::{Event, EventValue, Scenario};
+use mgfmu_master::system::{self, CheckedSystem};
+use mgfmu_master::{NoHooks, RunOptions};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -333,10 +333,9 @@ fn resolve_lti(system: &CheckedSystem, sig: &str, mut sc: Scenario) -> Result<Sc
         let on_prefix = format!("lti.{sig}.on[");
         let needle = format!("(link {link},");
         let k = system.components[ci]
-            .fmu
             .variables()
             .iter()
-            .find(|v| v.name.starts_with(&on_prefix) && v.description.contains(&needle))
+            .find(|v| v.name.starts_with(&on_prefix) && v.description.as_deref().unwrap_or("").contains(&needle))
             .map(|v| v.name[on_prefix.len()..].trim_end_matches(']').to_string())
             .ok_or_else(|| format!("the LTI attack of the attack FMU has no component on link {link}"))?;
         e.set = format!("{}[{k}]{}", &e.set[..start], &e.set[end + 1..]);
@@ -366,12 +365,13 @@ pub fn run_one(system: &CheckedSystem, file: &SweepFile, spec: &RunSpec) -> RunS
             fmu_logging: false,
             ..Default::default()
         };
-        let outcome = crate::master::run_checked(system, &scenario, &opts, &mut NoHooks).map_err(|e| e.to_string())?;
+        let outcome = mgfmu_master::run_checked(system, &scenario, &opts, &mut Recorder::default(), &mut NoHooks, None)
+            .map_err(|e| e.to_string())?;
         let rec = &outcome.recorder;
         let omega_star = system
             .component_index("controller")
-            .and_then(|c| system.components[c].fmu.variable("omega_star"))
-            .and_then(|v| v.start)
+            .and_then(|c| system.components[c].variable("omega_star"))
+            .and_then(|v| v.ty().start_f64())
             .unwrap_or(314.0);
         let omegas = rec.matching("plant.dg[*].omega");
         summary.max_freq_dev = omegas.iter().flat_map(|(_, c)| c.iter()).fold(0.0, |m: f64, w| m.max((w - omega_star).abs()));

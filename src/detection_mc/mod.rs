@@ -2,10 +2,12 @@
 //! an attack is detected, how fast, and how often a clean link alarms, as a
 //! function of the attack's size relative to the detection threshold.
 //!
-//! Each run closes the three models in-process (the `SimModel`s behind our
-//! FMUs, no FMI layer): plant (phasor fidelity) -> attack (Sigma) ->
-//! controller (Sigma + Pi, detection), stepped Gauss-Seidel with the
-//! reference macro step, as `mgfmu run` does. Drawn per run: the attacked
+//! Each run is an execution of the master over the three models in this
+//! process (behind the export layer, so under the FMUs' rules), coupled by
+//! the port convention: plant (phasor fidelity) -> sensors -> attack
+//! (Sigma) -> controller (Sigma + Pi, detection), stepped Gauss-Seidel
+//! with the reference macro step, as `mgfmu run` does; a metrics observer
+//! reads the alarms, the attacked link's corruption and the frequencies. Drawn per run: the attacked
 //! directed link and signal (omega or m_P P), the attack kind (bias, ramp,
 //! sinusoid, noise, the paper's LTI attack, replay, DoS, delay), its
 //! magnitude as a multiple r of the threshold (log-uniform), its onset, and
@@ -35,11 +37,18 @@
 //! residual is zero. The same corruption on Sigma only is run as the
 //! control.
 
-use crate::fmu::{BuiltModel, VecLog, Vr};
-use crate::models::{self, Kind};
-use crate::system::System;
+mod sensor;
+
+use mgfmu_import::ssp::ConnectionDef;
+use mgfmu_master::observer::{Observer, ObserverError};
+use mgfmu_master::scenario::{Event, EventValue, Scenario};
+use mgfmu_master::system::{CheckedSystem, Component, Connection, InProcessFactory, Source};
+use mgfmu_master::{NoHooks, RunOptions};
+use mgfmu_model::SimModel;
+use mgfmu_system::System;
+use sensor::{Corruption, SensorConfig, Sensor, Shape};
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 /// The attack kinds drawn, in table order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -83,16 +92,16 @@ impl AttackKind {
         !matches!(self, AttackKind::Replay | AttackKind::Dos | AttackKind::Delay)
     }
     /// The attack model's `kind` code (docs/attack-ports.md).
-    fn code(self) -> f64 {
+    fn code(self) -> i64 {
         match self {
-            AttackKind::Bias => 1.0,
-            AttackKind::Ramp => 2.0,
-            AttackKind::Sinusoid => 3.0,
-            AttackKind::Noise => 4.0,
-            AttackKind::Replay => 5.0,
-            AttackKind::Dos => 6.0,
-            AttackKind::Delay => 7.0,
-            AttackKind::Lti => 0.0,
+            AttackKind::Bias => 1,
+            AttackKind::Ramp => 2,
+            AttackKind::Sinusoid => 3,
+            AttackKind::Noise => 4,
+            AttackKind::Replay => 5,
+            AttackKind::Dos => 6,
+            AttackKind::Delay => 7,
+            AttackKind::Lti => 0,
         }
     }
 }
@@ -190,6 +199,8 @@ pub struct Attack {
 #[derive(Debug, Clone)]
 pub struct RunSpec {
     pub index: usize,
+    /// Every directed Sigma link (receiver, sender), in port order.
+    pub links: Vec<(usize, usize)>,
     pub experiment: Experiment,
     pub attack: Option<Attack>,
     /// (time, load index 0-based, scale).
@@ -249,7 +260,7 @@ impl Rng {
     }
 }
 
-pub const THRESHOLD: f64 = crate::models::controller::detection::DEFAULT.threshold_omega;
+pub const THRESHOLD: f64 = mgfmu_controller::detection::DEFAULT.threshold_omega;
 
 /// Draw run `index` (deterministic in (seed, index)).
 pub fn draw(system: &System, config: &Config, index: usize, experiment: Experiment) -> RunSpec {
@@ -306,265 +317,320 @@ pub fn draw(system: &System, config: &Config, index: usize, experiment: Experime
             lti_component,
         })
     };
-    RunSpec { index, experiment, attack, loads, seed }
+    RunSpec { index, links, experiment, attack, loads, seed }
 }
 
-/// One model, its values and its log.
-struct Part {
-    built: BuiltModel,
-    v: crate::fmu::Values,
-    log: VecLog,
+/// The system one run executes: the reference system's three models in
+/// process, coupled by the port convention, with the sensor model put
+/// between the plant's measurements and their two consumers.
+fn run_system(base: &CheckedSystem, system: &System, config: &Config, spec: &RunSpec) -> Result<CheckedSystem, String> {
+    let corruption = match (&spec.attack, spec.experiment) {
+        (Some(a), Experiment::Evasion | Experiment::SenderSigmaOnly) => harness(a, spec.experiment),
+        _ => None,
+    };
+    let sensor = SensorConfig {
+        n_dg: system.n_dg(),
+        noise_omega: config.sensor_noise_omega,
+        noise_mp_p: config.sensor_noise_mp_p,
+        seed: spec.seed,
+        corruption,
+    };
+    let built = <Sensor as SimModel>::build(&sensor).map_err(|e| e.to_string())?;
+    let md = Arc::new(mgfmu_model::model_description(&built.info, &built.table));
+    let make: InProcessFactory = Arc::new(move |name, logger| {
+        mgfmu_export::Instance::in_process::<Sensor>(name, &sensor, logger).map_err(|e| e.0)
+    });
+    let mut components = base.components.clone();
+    components.push(Component::new("sensor", md, Source::InProcess(make)));
+    let sensor_at = components.len() - 1;
+    let index = |name: &str| components.iter().position(|c| c.name == name).ok_or_else(|| format!("no component `{name}`"));
+    let (plant, attack, controller) = (index("plant")?, index("attack")?, index("controller")?);
+    let var = |c: usize, name: &str| {
+        components[c].variable(name).cloned().ok_or_else(|| format!("`{}` has no variable `{name}`", components[c].name))
+    };
+    let connect = |from: usize, fv: &str, to: usize, tv: &str| -> Result<Connection, String> {
+        Ok(Connection {
+            def: ConnectionDef {
+                start_element: components[from].name.clone(),
+                start_connector: fv.into(),
+                end_element: components[to].name.clone(),
+                end_connector: tv.into(),
+            },
+            from_component: from,
+            from: var(from, fv)?,
+            to_component: to,
+            to: var(to, tv)?,
+        })
+    };
+    // The port convention's connections, with every measurement of the
+    // plant routed through the sensors; the plant's own first, so the
+    // Gauss-Seidel order is plant, sensors, attack, controller.
+    let mut measured = Vec::new();
+    let mut rest = Vec::new();
+    for c in &base.connections {
+        let (from, to) = (c.from_component, c.to_component);
+        if from == plant && (to == attack || to == controller) {
+            let signal = c.def.start_connector.rsplit('.').next().unwrap_or("");
+            let k = c.def.start_connector.trim_start_matches("dg[").split(']').next().unwrap_or("");
+            let into_sensor = connect(plant, &c.def.start_connector, sensor_at, &c.def.start_connector)?;
+            if !measured.iter().any(|m: &Connection| m.def == into_sensor.def) {
+                measured.push(into_sensor);
+            }
+            let out = if to == attack { format!("dg[{k}].tx_{signal}") } else { format!("dg[{k}].pi_{signal}") };
+            rest.push(connect(sensor_at, &out, to, &c.def.end_connector)?);
+        } else {
+            rest.push(c.clone());
+        }
+    }
+    measured.extend(rest);
+    Ok(CheckedSystem {
+        name: base.name.clone(),
+        components,
+        connections: measured,
+        experiment: base.experiment.clone(),
+        package: None,
+    })
 }
 
-impl Part {
-    fn new(kind: Kind, system: &System) -> Result<Part, String> {
-        let built = models::build(kind, system).map_err(|e| format!("{}: {e}", kind.name()))?;
-        let v = built.table.start_values();
-        Ok(Part { built, v, log: VecLog::default() })
-    }
-    fn vr(&self, name: &str) -> Result<Vr, String> {
-        self.built.table.by_name(name).map(|v| v.vr).ok_or_else(|| format!("{}: no variable `{name}`", self.built.info.kind))
-    }
-    fn set(&mut self, name: &str, x: f64) -> Result<(), String> {
-        let vr = self.vr(name)?;
-        self.v.set(vr, x);
-        Ok(())
-    }
-    fn init(&mut self, t: f64) -> Result<(), String> {
-        self.built.model.initialize(&mut self.v, t, &mut self.log).map_err(|e| format!("{} initialize: {e}", self.built.info.kind))
-    }
-    fn step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        // Keep the log small: only the detector's warnings and infos pile up.
-        self.log.0.clear();
-        self.built.model.do_step(&mut self.v, t, h, &mut self.log).map_err(|e| format!("{} at t = {t}: {e}", self.built.info.kind))
-    }
+fn event(set: String, value: EventValue) -> Event {
+    Event { time: 0.0, set, value, note: String::new() }
 }
 
-fn vrs(p: &Part, names: impl Iterator<Item = String>) -> Result<Vec<Vr>, String> {
-    names.map(|n| p.vr(&n)).collect()
-}
-
-/// Run one drawn case.
-pub fn run_one(system: &System, config: &Config, spec: &RunSpec) -> Result<RunResult, String> {
-    let n = system.n_dg();
-    let links = system.communication.directed_links();
+/// The run's parameters and timed changes, as a scenario.
+fn run_scenario(config: &Config, spec: &RunSpec, n: usize) -> Scenario {
     let h = config.step;
-    let mut plant = Part::new(Kind::Plant, system)?;
-    let mut attack = Part::new(Kind::Attack, system)?;
-    let mut ctl = Part::new(Kind::Controller, system)?;
-    plant.set("fidelity", 1.0)?;
-    ctl.set("aux_layer", 1.0)?;
-    ctl.set("isolate", 0.0)?;
-    let dg = |s: &'static str| (1..=n).map(move |i| format!("dg[{i}].{s}"));
-    let lk = |p: &'static str, s: &'static str| links.iter().map(move |(i, j)| format!("{p}[{i},{j}].{s}")).collect::<Vec<_>>().into_iter();
-    let p_omega_n = vrs(&plant, dg("omega_n"))?;
-    let p_omega = vrs(&plant, dg("omega"))?;
-    let p_x = vrs(&plant, dg("mP_P"))?;
-    let p_load = vrs(&plant, (1..=system.electrical.load.len()).map(|k| format!("load[{k}].scale")))?;
-    let a_tx_omega = vrs(&attack, (1..=n).map(|j| format!("tx[{j}].omega")))?;
-    let a_tx_x = vrs(&attack, (1..=n).map(|j| format!("tx[{j}].mP_P")))?;
-    let a_rx_omega = vrs(&attack, lk("rx", "omega"))?;
-    let a_rx_x = vrs(&attack, lk("rx", "mP_P"))?;
-    let c_omega = vrs(&ctl, dg("omega"))?;
-    let c_x = vrs(&ctl, dg("mP_P"))?;
-    let c_rx_omega = vrs(&ctl, lk("rx", "omega"))?;
-    let c_rx_x = vrs(&ctl, lk("rx", "mP_P"))?;
-    let c_omega_n = vrs(&ctl, dg("omega_n"))?;
-    let c_omega_n0 = vrs(&ctl, dg("omega_n0"))?;
-    let c_alarm = vrs(&ctl, lk("rx", "alarm"))?;
-
+    let mut events = vec![
+        event("plant.fidelity".into(), EventValue::Int(1)),
+        event("controller.aux_layer".into(), EventValue::Bool(true)),
+        event("controller.isolate".into(), EventValue::Bool(false)),
+    ];
     // Channel noise on Sigma: every sender, both signals.
     if config.channel_noise > 0.0 {
         for j in 1..=n {
             for (s, sig) in ["omega", "mP_P"].iter().enumerate() {
-                let slot = format!("sender[{j}].{sig}");
-                attack.set(&format!("{slot}.kind"), 4.0)?;
-                attack.set(&format!("{slot}.magnitude"), config.channel_noise)?;
-                attack.set(&format!("{slot}.period"), h)?;
-                attack.set(&format!("{slot}.seed"), ((spec.seed >> 8) % 1_000_000 * 16 + (2 * j + s) as u64) as f64)?;
+                let slot = format!("attack.sender[{j}].{sig}");
+                events.push(event(format!("{slot}.kind"), EventValue::Int(4)));
+                events.push(event(format!("{slot}.magnitude"), EventValue::Real(config.channel_noise)));
+                events.push(event(format!("{slot}.period"), EventValue::Real(h)));
+                let seed = (spec.seed >> 8) % 1_000_000 * 16 + (2 * j + s) as u64;
+                events.push(event(format!("{slot}.seed"), EventValue::Int(seed as i64)));
             }
         }
     }
-    let mut delta_vr = None;
-    // Sender-side corruption applied by the harness (evasion and its control).
-    let mut harness_attack: Option<(usize, Attack)> = None;
-    if let Some(a) = &spec.attack {
+    if let (Some(a), Experiment::Sigma) = (&spec.attack, spec.experiment) {
         let (i, j) = a.receiver_sender;
-        match spec.experiment {
-            Experiment::Sigma => {
-                delta_vr = Some(attack.vr(&format!("link[{i},{j}].{}.delta", a.signal.name()))?);
-                if a.kind == AttackKind::Lti {
-                    let k = a.lti_component + 1;
-                    let l = format!("lti.{}", a.signal.name());
-                    attack.set(&format!("{l}.t_start"), a.onset)?;
-                    attack.set(&format!("{l}.on[{k}]"), 1.0)?;
-                    attack.set(&format!("{l}.d0[{k}]"), a.magnitude)?;
+        if a.kind == AttackKind::Lti {
+            let k = a.lti_component + 1;
+            let l = format!("attack.lti.{}", a.signal.name());
+            events.push(event(format!("{l}.t_start"), EventValue::Real(a.onset)));
+            events.push(event(format!("{l}.on[{k}]"), EventValue::Bool(true)));
+            events.push(event(format!("{l}.d0[{k}]"), EventValue::Real(a.magnitude)));
+        } else {
+            let slot = format!("attack.link[{i},{j}].{}", a.signal.name());
+            let mut set = |field: &str, value: EventValue| events.push(event(format!("{slot}.{field}"), value));
+            set("kind", EventValue::Int(a.kind.code()));
+            set("t_start", EventValue::Real(a.onset));
+            match a.kind {
+                AttackKind::Bias => set("magnitude", EventValue::Real(a.magnitude)),
+                AttackKind::Noise => set("magnitude", EventValue::Real(a.magnitude.abs())),
+                AttackKind::Ramp => set("rate", EventValue::Real(a.magnitude)),
+                AttackKind::Sinusoid => {
+                    set("magnitude", EventValue::Real(a.magnitude.abs()));
+                    set("frequency", EventValue::Real(a.frequency));
+                    set("phase", EventValue::Real(a.phase));
+                }
+                _ => {}
+            }
+            if a.kind == AttackKind::Noise {
+                set("period", EventValue::Real(a.period));
+                set("seed", EventValue::Int((spec.seed % 1_000_000) as i64));
+            }
+            if a.kind == AttackKind::Delay {
+                set("delay", EventValue::Real(a.delay));
+            }
+            if a.kind == AttackKind::Replay {
+                set("t_rec", EventValue::Real(a.t_rec));
+                set("window", EventValue::Real(a.window));
+            }
+        }
+    }
+    for &(time, load, scale) in &spec.loads {
+        events.push(Event {
+            time,
+            set: format!("plant.load[{}].scale", load + 1),
+            value: EventValue::Real(scale),
+            note: String::new(),
+        });
+    }
+    Scenario { name: format!("detection-mc-{}", spec.index), events, ..Default::default() }
+}
+
+/// What one run measures, row by row: alarm rises (on the attacked link
+/// after the onset: detection; elsewhere: false alarms), the corruption the
+/// attacked link carries, the frequency error at the end.
+struct Metrics<'a> {
+    config: &'a Config,
+    spec: &'a RunSpec,
+    omega_star: f64,
+    /// Column indices.
+    alarm_cols: Vec<usize>,
+    delta_col: Option<usize>,
+    omega_cols: Vec<usize>,
+    attacked_links: Vec<usize>,
+    dwell_steps: usize,
+    rows: usize,
+    alarm: Vec<bool>,
+    t_detect: Option<f64>,
+    false_alarms: usize,
+    window: std::collections::VecDeque<f64>,
+    peak: f64,
+    sustained: f64,
+    freq_dev_end: f64,
+}
+
+impl Observer for Metrics<'_> {
+    fn start(&mut self, names: &[String]) -> Result<(), ObserverError> {
+        let find = |name: &str| names.iter().position(|n| n == name);
+        let links = &self.spec.links;
+        self.alarm_cols = links.iter().filter_map(|(i, j)| find(&format!("controller.rx[{i},{j}].alarm"))).collect();
+        self.omega_cols = names.iter().enumerate().filter(|(_, n)| n.starts_with("plant.dg[")).map(|(k, _)| k).collect();
+        self.delta_col = match (&self.spec.attack, self.spec.experiment) {
+            (Some(a), Experiment::Sigma) => {
+                let (i, j) = a.receiver_sender;
+                find(&format!("attack.link[{i},{j}].{}.delta", a.signal.name()))
+            }
+            _ => None,
+        };
+        self.alarm = vec![false; self.alarm_cols.len()];
+        Ok(())
+    }
+
+    fn row(&mut self, t1: f64, values: &[f64]) -> Result<(), ObserverError> {
+        self.rows += 1;
+        // The first row is the start: no step has been taken.
+        if self.rows == 1 {
+            return Ok(());
+        }
+        let onset = self.spec.attack.as_ref().map(|a| a.onset);
+        for (l, &col) in self.alarm_cols.iter().enumerate() {
+            let a = values[col] > 0.5;
+            if a && !self.alarm[l] {
+                let is_attacked = self.attacked_links.contains(&l) && onset.is_some_and(|o| t1 >= o - 1e-9);
+                if is_attacked {
+                    if self.t_detect.is_none() {
+                        self.t_detect = Some(t1);
+                    }
                 } else {
-                    let slot = format!("link[{i},{j}].{}", a.signal.name());
-                    attack.set(&format!("{slot}.kind"), a.kind.code())?;
-                    attack.set(&format!("{slot}.t_start"), a.onset)?;
-                    match a.kind {
-                        AttackKind::Bias => attack.set(&format!("{slot}.magnitude"), a.magnitude)?,
-                        AttackKind::Noise => attack.set(&format!("{slot}.magnitude"), a.magnitude.abs())?,
-                        AttackKind::Ramp => attack.set(&format!("{slot}.rate"), a.magnitude)?,
-                        AttackKind::Sinusoid => {
-                            attack.set(&format!("{slot}.magnitude"), a.magnitude.abs())?;
-                            attack.set(&format!("{slot}.frequency"), a.frequency)?;
-                            attack.set(&format!("{slot}.phase"), a.phase)?;
-                        }
-                        _ => {}
-                    }
-                    if a.kind == AttackKind::Noise {
-                        attack.set(&format!("{slot}.period"), a.period)?;
-                        attack.set(&format!("{slot}.seed"), (spec.seed % 1_000_000) as f64)?;
-                    }
-                    if a.kind == AttackKind::Delay {
-                        attack.set(&format!("{slot}.delay"), a.delay)?;
-                    }
-                    if a.kind == AttackKind::Replay {
-                        attack.set(&format!("{slot}.t_rec"), a.t_rec)?;
-                        attack.set(&format!("{slot}.window"), a.window)?;
-                    }
+                    self.false_alarms += 1;
                 }
             }
-            Experiment::Evasion | Experiment::SenderSigmaOnly => harness_attack = Some((j - 1, a.clone())),
-            Experiment::Quiet => {}
+            self.alarm[l] = a;
         }
-    }
-    let corruption = |a: &Attack, t: f64| -> f64 {
-        if t < a.onset {
-            return 0.0;
-        }
-        let s = t - a.onset;
-        match a.kind {
-            AttackKind::Bias => a.magnitude,
-            AttackKind::Ramp => a.magnitude * s,
-            AttackKind::Sinusoid => a.magnitude * (std::f64::consts::TAU * a.frequency * s + a.phase).sin(),
-            _ => 0.0,
-        }
-    };
-
-    // Initialization, as the master's initial exchange: the plant from the
-    // controller's start set-points, then Sigma and the controller from the plant.
-    let mut rng = Rng(spec.seed ^ 0xA5A5_5A5A_1234_5678);
-    let mut meas = vec![0.0; 2 * n];
-    let measure = |plant: &Part, rng: &mut Rng, meas: &mut Vec<f64>| {
-        for i in 0..n {
-            meas[i] = plant.v.get(p_omega[i]) + config.sensor_noise_omega * (2.0 * rng.uniform() - 1.0);
-            meas[n + i] = plant.v.get(p_x[i]) + config.sensor_noise_mp_p * (2.0 * rng.uniform() - 1.0);
-        }
-    };
-    for i in 0..n {
-        let w0 = ctl.v.get(c_omega_n0[i]);
-        plant.v.set(p_omega_n[i], w0);
-    }
-    plant.init(0.0)?;
-    let feed = |plant: &Part, attack: &mut Part, ctl: &mut Part, meas: &[f64], t: f64| {
-        for j in 0..n {
-            let (mut w_tx, mut w_pi) = (meas[j], meas[j]);
-            if let Some((sender, a)) = &harness_attack {
-                if *sender == j {
-                    let d = corruption(a, t);
-                    w_tx += d;
-                    if spec.experiment == Experiment::Evasion {
-                        w_pi += d;
-                    }
+        // The corruption the attacked link carries: its peak, and the
+        // largest value held for a whole dwell.
+        let corruption = match (self.delta_col, onset) {
+            (Some(col), Some(o)) if t1 >= o => Some(values[col].abs()),
+            _ => match (&self.spec.attack, self.spec.experiment) {
+                (Some(a), Experiment::Evasion | Experiment::SenderSigmaOnly) if t1 >= a.onset => {
+                    harness_corruption(a, self.spec.experiment, t1).map(f64::abs)
                 }
+                _ => None,
+            },
+        };
+        if let Some(d) = corruption {
+            self.peak = self.peak.max(d);
+            self.window.push_back(d);
+            if self.window.len() > self.dwell_steps {
+                self.window.pop_front();
             }
-            attack.v.set(a_tx_omega[j], w_tx);
-            attack.v.set(a_tx_x[j], meas[n + j]);
-            ctl.v.set(c_omega[j], w_pi);
-            ctl.v.set(c_x[j], meas[n + j]);
+            if self.window.len() == self.dwell_steps {
+                self.sustained = self.sustained.max(self.window.iter().cloned().fold(f64::INFINITY, f64::min));
+            }
         }
-        let _ = plant;
-    };
-    let to_ctl = |attack: &Part, ctl: &mut Part| {
-        for l in 0..links.len() {
-            ctl.v.set(c_rx_omega[l], attack.v.get(a_rx_omega[l]));
-            ctl.v.set(c_rx_x[l], attack.v.get(a_rx_x[l]));
+        if t1 >= self.config.horizon - 5.0 {
+            for &col in &self.omega_cols {
+                self.freq_dev_end = self.freq_dev_end.max((values[col] - self.omega_star).abs());
+            }
         }
-    };
-    measure(&plant, &mut rng, &mut meas);
-    feed(&plant, &mut attack, &mut ctl, &meas, 0.0);
-    attack.init(0.0)?;
-    to_ctl(&attack, &mut ctl);
-    ctl.init(0.0)?;
+        Ok(())
+    }
+}
 
-    let steps = (config.horizon / h).round() as usize;
-    let dwell_steps = (crate::models::controller::detection::DEFAULT.dwell / h).round().max(1.0) as usize;
-    let mut alarm = vec![false; links.len()];
-    let mut t_detect = None;
-    let mut false_alarms = 0;
-    let mut window: std::collections::VecDeque<f64> = std::collections::VecDeque::new();
-    let (mut peak, mut sustained) = (0.0f64, 0.0f64);
-    let mut freq_dev_end = 0.0f64;
-    let mut loads = spec.loads.clone();
-    loads.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut next_load = 0;
-    let onset = spec.attack.as_ref().map(|a| a.onset);
+/// The corruption of DG j's frequency measurement for the experiments
+/// beyond the paper's threat model (the draws use bias, ramp, sinusoid).
+fn harness(a: &Attack, experiment: Experiment) -> Option<Corruption> {
+    let shape = match a.kind {
+        AttackKind::Ramp => Shape::Ramp,
+        AttackKind::Sinusoid => Shape::Sinusoid,
+        AttackKind::Bias => Shape::Bias,
+        _ => return None,
+    };
+    Some(Corruption {
+        sender: a.receiver_sender.1 - 1,
+        shape,
+        magnitude: a.magnitude,
+        frequency: a.frequency,
+        phase: a.phase,
+        onset: a.onset,
+        on_pi: experiment == Experiment::Evasion,
+    })
+}
+
+/// What the sensor model adds at time t.
+fn harness_corruption(a: &Attack, experiment: Experiment, t: f64) -> Option<f64> {
+    Some(harness(a, experiment).map_or(0.0, |c| c.at(t)))
+}
+
+/// Run one drawn case: an execution of the run's system with the metrics
+/// observer.
+pub fn run_one(system: &System, config: &Config, spec: &RunSpec) -> Result<RunResult, String> {
+    let base = mgfmu_master::system::in_process(system)?;
+    run_one_on(&base, system, config, spec)
+}
+
+fn run_one_on(base: &CheckedSystem, system: &System, config: &Config, spec: &RunSpec) -> Result<RunResult, String> {
+    let links = system.communication.directed_links();
+    let checked = run_system(base, system, config, spec)?;
+    let mut outputs: Vec<String> = vec!["controller.rx[*].alarm".into(), "plant.dg[*].omega".into()];
+    if let (Some(a), Experiment::Sigma) = (&spec.attack, spec.experiment) {
+        let (i, j) = a.receiver_sender;
+        outputs.push(format!("attack.link[{i},{j}].{}.delta", a.signal.name()));
+    }
+    let opts = RunOptions {
+        start: Some(0.0),
+        stop: Some(config.horizon),
+        step: Some(config.step),
+        outputs,
+        fmu_logging: false,
+        ..Default::default()
+    };
     let attacked_links: Vec<usize> = match (&spec.attack, spec.experiment) {
         (None, _) => vec![],
         (Some(a), Experiment::Sigma) => vec![a.link],
         (Some(a), _) => (0..links.len()).filter(|&l| links[l].1 == a.receiver_sender.1).collect(),
     };
-    for k in 0..steps {
-        let t = k as f64 * h;
-        while next_load < loads.len() && loads[next_load].0 <= t + 1e-9 {
-            plant.v.set(p_load[loads[next_load].1], loads[next_load].2);
-            next_load += 1;
-        }
-        for i in 0..n {
-            plant.v.set(p_omega_n[i], ctl.v.get(c_omega_n[i]));
-        }
-        plant.step(t, h)?;
-        let t1 = (k + 1) as f64 * h;
-        measure(&plant, &mut rng, &mut meas);
-        feed(&plant, &mut attack, &mut ctl, &meas, t1);
-        attack.step(t, h)?;
-        to_ctl(&attack, &mut ctl);
-        ctl.step(t, h)?;
-        for l in 0..links.len() {
-            let a = ctl.v.get(c_alarm[l]) > 0.5;
-            if a && !alarm[l] {
-                let is_attacked = attacked_links.contains(&l) && onset.is_some_and(|o| t1 >= o - 1e-9);
-                if is_attacked {
-                    if t_detect.is_none() {
-                        t_detect = Some(t1);
-                    }
-                } else {
-                    false_alarms += 1;
-                }
-            }
-            alarm[l] = a;
-        }
-        // The corruption the attacked link carries: its peak, and the
-        // largest value held for a whole dwell.
-        let mut observe = |d: f64| {
-            peak = peak.max(d);
-            window.push_back(d);
-            if window.len() > dwell_steps {
-                window.pop_front();
-            }
-            if window.len() == dwell_steps {
-                sustained = sustained.max(window.iter().cloned().fold(f64::INFINITY, f64::min));
-            }
-        };
-        if let (Some(vr), Some(o)) = (delta_vr, onset) {
-            if t1 >= o {
-                observe(attack.v.get(vr).abs());
-            }
-        }
-        if let Some((_, a)) = &harness_attack {
-            if t1 >= a.onset {
-                observe(corruption(a, t1).abs());
-            }
-        }
-        if t1 >= config.horizon - 5.0 {
-            for &vr in &p_omega {
-                freq_dev_end = freq_dev_end.max((plant.v.get(vr) - system.omega_star).abs());
-            }
-        }
-    }
+    let dwell = mgfmu_controller::detection::DEFAULT.dwell;
+    let mut metrics = Metrics {
+        config,
+        spec,
+        omega_star: system.omega_star,
+        alarm_cols: Vec::new(),
+        delta_col: None,
+        omega_cols: Vec::new(),
+        attacked_links: attacked_links.clone(),
+        dwell_steps: (dwell / config.step).round().max(1.0) as usize,
+        rows: 0,
+        alarm: Vec::new(),
+        t_detect: None,
+        false_alarms: 0,
+        window: Default::default(),
+        peak: 0.0,
+        sustained: 0.0,
+        freq_dev_end: 0.0,
+    };
+    let scenario = run_scenario(config, spec, system.n_dg());
+    mgfmu_master::run_checked(&checked, &scenario, &opts, &mut metrics, &mut NoHooks, None).map_err(|e| e.to_string())?;
+    let onset = spec.attack.as_ref().map(|a| a.onset);
     let clean = links.len() as f64 * config.horizon
         - match (&spec.attack, onset) {
             (Some(_), Some(o)) => attacked_links.len() as f64 * (config.horizon - o),
@@ -572,17 +638,18 @@ pub fn run_one(system: &System, config: &Config, spec: &RunSpec) -> Result<RunRe
         };
     Ok(RunResult {
         spec: spec.clone(),
-        t_detect,
-        false_alarms,
+        t_detect: metrics.t_detect,
+        false_alarms: metrics.false_alarms,
         clean_link_seconds: clean,
-        peak_corruption: peak,
-        sustained_corruption: sustained,
-        freq_dev_end,
+        peak_corruption: metrics.peak,
+        sustained_corruption: metrics.sustained,
+        freq_dev_end: metrics.freq_dev_end,
     })
 }
 
 /// Run `specs` on `threads` threads; results in spec order.
 pub fn run_all(system: &System, config: &Config, specs: &[RunSpec]) -> Result<Vec<RunResult>, String> {
+    let base = mgfmu_master::system::in_process(system)?;
     let next = AtomicUsize::new(0);
     let out: Mutex<Vec<Option<Result<RunResult, String>>>> = Mutex::new(vec![None; specs.len()]);
     std::thread::scope(|s| {
@@ -592,7 +659,7 @@ pub fn run_all(system: &System, config: &Config, specs: &[RunSpec]) -> Result<Ve
                 if i >= specs.len() {
                     break;
                 }
-                let r = run_one(system, config, &specs[i]);
+                let r = run_one_on(&base, system, config, &specs[i]);
                 out.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(r);
             });
         }
@@ -752,8 +819,8 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
         s.runs,
         config.horizon,
         config.step,
-        crate::models::controller::detection::DEFAULT.dwell,
-        crate::models::controller::detection::DEFAULT.lag_steps,
+        mgfmu_controller::detection::DEFAULT.dwell,
+        mgfmu_controller::detection::DEFAULT.lag_steps,
         config.sensor_noise_omega,
         config.sensor_noise_mp_p,
         config.channel_noise,
@@ -888,4 +955,50 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
         out.push('\n');
     }
     out
+}
+
+/// `mgfmu detection-mc`: the study's tables, the throughput, and a CSV of
+/// every run if asked.
+pub fn cli(config: &Config, csv: Option<&std::path::Path>) -> anyhow::Result<String> {
+    let system = System::reference();
+    let specs = specs(&system, config);
+    let start = std::time::Instant::now();
+    let results = run_all(&system, config, &specs).map_err(|e| anyhow::anyhow!(e))?;
+    let wall = start.elapsed().as_secs_f64();
+    let mut out = report(&results, config);
+    let sim: f64 = specs.len() as f64 * config.horizon;
+    out.push_str(&format!(
+        "{} runs ({} s simulated) in {wall:.1} s wall on {} threads ({:.0} simulated s per wall s)\n",
+        specs.len(),
+        sim,
+        config.threads,
+        sim / wall
+    ));
+    if let Some(path) = csv {
+        let mut text = String::from("index,experiment,kind,signal,receiver,sender,ratio,onset,t_detect,latency_ms,false_alarms,peak_corruption,sustained_corruption,freq_dev_end,loads\n");
+        for r in &results {
+            let a = r.spec.attack.as_ref();
+            text.push_str(&format!(
+                "{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                r.spec.index,
+                r.spec.experiment,
+                a.map(|a| a.kind.name()).unwrap_or("none"),
+                a.map(|a| format!("{:?}", a.signal)).unwrap_or_default(),
+                a.map(|a| a.receiver_sender.0.to_string()).unwrap_or_default(),
+                a.map(|a| a.receiver_sender.1.to_string()).unwrap_or_default(),
+                a.map(|a| a.ratio.to_string()).unwrap_or_default(),
+                a.map(|a| a.onset.to_string()).unwrap_or_default(),
+                r.t_detect.map(|t| t.to_string()).unwrap_or_default(),
+                r.t_detect.zip(a).map(|(t, a)| ((t - a.onset) * 1e3).to_string()).unwrap_or_default(),
+                r.false_alarms,
+                r.peak_corruption,
+                r.sustained_corruption,
+                r.freq_dev_end,
+                r.spec.loads.len()
+            ));
+        }
+        std::fs::write(path, text).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+        out.push_str(&format!("wrote {}\n", path.display()));
+    }
+    Ok(out)
 }
