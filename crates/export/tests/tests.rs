@@ -1,0 +1,6 @@
+//! The export layer's contract, tested on the three real FMU binaries
+//! (the mgfmu-*-fmu cdylibs) through their C functions.
+
+mod fmi_export;
+mod fuzz;
+mod parameters_changed;

@@ -1,0 +1,4 @@
+//! The master library: loading and checking systems, running them, the
+//! coupling algorithms, failures that name what failed.
+
+mod master;

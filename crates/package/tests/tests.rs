@@ -1,0 +1,5 @@
+//! What mgfmu export writes: the checked-in model descriptions, and FMUs that
+//! fmpy validates and simulates.
+
+mod fmpy;
+mod model_description;

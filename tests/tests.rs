@@ -1,0 +1,9 @@
+//! The mgfmu command line, end to end: check, run and its failure modes,
+//! hostile archives, Python FMUs, sweeps, configuration errors.
+
+mod check;
+mod config_errors;
+mod faults;
+mod hostile;
+mod python;
+mod sweep;
