@@ -171,18 +171,25 @@ pub fn write_figures(figures: &[Figure], rec: &Recorder, dir: &Path) -> Result<(
     let mut written = Vec::new();
     let mut skipped = Vec::new();
     for fig in figures {
-        let missing: Vec<&str> =
-            fig.panels.iter().flat_map(|p| &p.patterns).filter(|pat| rec.matching(pat).is_empty()).map(String::as_str).collect();
+        let missing: Vec<&str> = fig
+            .panels
+            .iter()
+            .flat_map(|p| &p.patterns)
+            .filter(|pat| rec.matching(pat).is_empty())
+            .map(String::as_str)
+            .collect();
         if !missing.is_empty() {
             skipped.push(format!("{}: no recorded column matches {}", fig.stem, missing.join(", ")));
             continue;
         }
         let size = (1100, 360 * fig.panels.len() as u32 + 40);
         let png = dir.join(format!("{}.png", fig.stem));
-        draw(BitMapBackend::new(&png, size).into_drawing_area(), fig, rec).map_err(|m| format!("{}: {m}", png.display()))?;
+        draw(BitMapBackend::new(&png, size).into_drawing_area(), fig, rec)
+            .map_err(|m| format!("{}: {m}", png.display()))?;
         written.push(png);
         let svg = dir.join(format!("{}.svg", fig.stem));
-        draw(SVGBackend::new(&svg, size).into_drawing_area(), fig, rec).map_err(|m| format!("{}: {m}", svg.display()))?;
+        draw(SVGBackend::new(&svg, size).into_drawing_area(), fig, rec)
+            .map_err(|m| format!("{}: {m}", svg.display()))?;
         written.push(svg);
     }
     Ok((written, skipped))
@@ -191,13 +198,15 @@ pub fn write_figures(figures: &[Figure], rec: &Recorder, dir: &Path) -> Result<(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use mgfmu_master::observer::Observer;
 
     #[test]
     fn figures_are_written_and_missing_columns_reported() {
-        let mut rec = Recorder::new(vec!["plant.dg[1].omega".into(), "plant.dg[2].omega".into()], None, true).unwrap();
+        let mut rec = Recorder::default();
+        rec.start(&["plant.dg[1].omega".into(), "plant.dg[2].omega".into()]).unwrap();
         for k in 0..50 {
             let t = k as f64 * 0.1;
-            rec.push(t, &[314.0 - t, 314.0 + (t * 3.0).sin()]).unwrap();
+            rec.row(t, &[314.0 - t, 314.0 + (t * 3.0).sin()]).unwrap();
         }
         let dir = tempfile::tempdir().unwrap();
         let (written, skipped) = write_figures(&paper_figures("test"), &rec, dir.path()).unwrap();

@@ -1,9 +1,8 @@
 //! `mgfmu check` on our exported FMUs, on deliberately broken copies of
 //! them (each must be flagged with the right rule), and on a pythonfmu FMU.
 
-mod common;
-
-use mgfmu::models::Kind;
+use mgfmu_system::Kind;
+use mgfmu_testkit as testkit;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -14,8 +13,9 @@ const MGFMU: &str = env!("CARGO_BIN_EXE_mgfmu");
 fn check(fmu: &Path, extra: &[&str]) -> (i32, serde_json::Value) {
     let out = Command::new(MGFMU).arg("check").arg("--json").args(extra).arg(fmu).output().expect("run mgfmu check");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    let json: serde_json::Value = serde_json::from_str(&stdout)
-        .unwrap_or_else(|e| panic!("mgfmu check did not print JSON ({e}):\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr)));
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap_or_else(|e| {
+        panic!("mgfmu check did not print JSON ({e}):\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr))
+    });
     (out.status.code().expect("exit code"), json)
 }
 
@@ -38,7 +38,7 @@ fn show(json: &serde_json::Value) -> String {
 /// A few steps are enough to exercise stepping; the full default run is
 /// the CI step's job (`mgfmu check` on every exported FMU).
 fn short_run(xml: &str) -> Vec<String> {
-    let step: f64 = common::xml_attr(xml, "stepSize").parse().expect("stepSize");
+    let step: f64 = testkit::xml_attr(xml, "stepSize").parse().expect("stepSize");
     vec!["--stop".into(), format!("{}", 20.0 * step)]
 }
 
@@ -76,7 +76,7 @@ impl Fmu {
     }
 
     fn write(&self, path: &Path) -> PathBuf {
-        mgfmu::package::write_zip(path, &self.entries).expect("write zip");
+        mgfmu_package::write_zip(path, &self.entries).expect("write zip");
         path.to_path_buf()
     }
 }
@@ -127,13 +127,16 @@ fn without_symbol(so: &[u8], name: &str) -> Vec<u8> {
 fn append_variable(xml: &str, attrs: &str, ty: &str) -> (String, usize) {
     let n = variable_names(xml).len();
     let vr = 1_000_000 + n;
-    let var = format!("  <ScalarVariable name=\"extra_var\" valueReference=\"{vr}\" {attrs}>\n      {ty}\n    </ScalarVariable>\n  </ModelVariables>");
+    let var = format!(
+        "  <ScalarVariable name=\"extra_var\" valueReference=\"{vr}\" {attrs}>\n      {ty}\n    \
+         </ScalarVariable>\n  </ModelVariables>"
+    );
     (replace_first(xml, "</ModelVariables>", &var), n + 1)
 }
 
 #[test]
 fn our_fmus_pass_with_zero_findings() {
-    let (dir, fmus) = common::export(&Kind::ALL);
+    let (dir, fmus) = testkit::export(&Kind::ALL);
     assert_eq!(fmus.len(), 3);
     // The three checks run side by side: each mostly waits on its probes.
     let results: Vec<_> = std::thread::scope(|s| {
@@ -153,8 +156,19 @@ fn our_fmus_pass_with_zero_findings() {
         assert!(findings(&json).is_empty(), "{}:\n{}", f.display(), show(&json));
         assert_eq!(json["reports"][0]["skipped"], serde_json::json!([]), "{}: nothing may be skipped", f.display());
         assert_eq!(code, 0, "{}", f.display());
-        let checks: Vec<&str> = json["reports"][0]["checks"].as_array().unwrap().iter().filter_map(|c| c.as_str()).collect();
-        for group in ["archive", "model description", "exported functions", "instantiation", "logger", "initialization", "reset", "FMU state get/set", "FMU state serialization"] {
+        let checks: Vec<&str> =
+            json["reports"][0]["checks"].as_array().unwrap().iter().filter_map(|c| c.as_str()).collect();
+        for group in [
+            "archive",
+            "model description",
+            "exported functions",
+            "instantiation",
+            "logger",
+            "initialization",
+            "reset",
+            "FMU state get/set",
+            "FMU state serialization",
+        ] {
             assert!(checks.contains(&group), "{}: `{group}` did not run: {checks:?}", f.display());
         }
         assert!(checks.iter().any(|c| c.starts_with("run 0 -> ")), "{checks:?}");
@@ -174,66 +188,167 @@ struct Case {
 fn broken_cases(original: &Fmu) -> Vec<Case> {
     let xml = original.xml();
     let names = variable_names(&xml);
-    let id = common::xml_attr(&xml, "modelIdentifier");
+    let id = testkit::xml_attr(&xml, "modelIdentifier");
     let so_name = format!("binaries/linux64/{id}.so");
     let so = original.entries.iter().find(|(n, _)| *n == so_name).expect("binary").1.clone();
-    let first_output_index = xml.split("<ScalarVariable ").skip(1).position(|v| v.contains("causality=\"output\"")).expect("an output") + 1;
+    let first_output_index =
+        xml.split("<ScalarVariable ").skip(1).position(|v| v.contains("causality=\"output\"")).expect("an output") + 1;
     let first_output = names[first_output_index - 1].clone();
     let outputs_block = &xml[xml.find("<Outputs>").expect("Outputs")..];
     let first_unknown = format!("<Unknown index=\"{first_output_index}\"/>");
-    assert!(outputs_block.starts_with(&format!("<Outputs>\n      {first_unknown}")), "Outputs starts with the first output");
+    assert!(
+        outputs_block.starts_with(&format!("<Outputs>\n      {first_unknown}")),
+        "Outputs starts with the first output"
+    );
     let with_binary = |bytes: Vec<u8>| Fmu {
-        entries: original.entries.iter().map(|(n, d)| (n.clone(), if *n == so_name { bytes.clone() } else { d.clone() })).collect(),
+        entries: original
+            .entries
+            .iter()
+            .map(|(n, d)| (n.clone(), if *n == so_name { bytes.clone() } else { d.clone() }))
+            .collect(),
     };
     let mut cases = Vec::new();
     let mut add = |name, fmu, rule, needle: String| cases.push(Case { name, fmu, rule, needle });
 
-    let guid = common::xml_attr(&xml, "guid");
-    add("GUID in the XML differs from the binary's", original.with_xml(replace_first(&xml, &guid, "{11111111-2222-3333-4444-555555555555}")), "FMI2 2.1.5", "failed with the modelDescription.xml guid".into());
-    add("Outputs missing an output", original.with_xml(replace_first(&xml, &format!("<Outputs>\n      {first_unknown}"), "<Outputs>")), "FMI2 2.2.8", format!("<Outputs> does not list the output(s) {first_output}"));
-    let (with_local, local_index) = append_variable(&xml, "causality=\"local\" variability=\"continuous\" initial=\"exact\"", "<Real start=\"0.0\"/>");
-    add("an Outputs index pointing at a local", original.with_xml(replace_first(&with_local, &format!("<Outputs>\n      {first_unknown}"), &format!("<Outputs>\n      <Unknown index=\"{local_index}\"/>"))), "FMI2 2.2.8", format!("index {local_index} points at \"extra_var\", whose causality is local"));
-    add("InitialUnknowns missing", original.with_xml(cut(&xml, "<InitialUnknowns>", "</InitialUnknowns>")), "FMI2 2.2.8", "<InitialUnknowns> is missing".into());
-    add("a parameter with initial=\"calculated\"", original.with_xml(replace_first(&xml, "causality=\"parameter\"", "causality=\"parameter\" initial=\"calculated\"")), "FMI2 2.2.7", "initial=\"calculated\" is not allowed for causality=\"parameter\"".into());
+    let guid = testkit::xml_attr(&xml, "guid");
+    add(
+        "GUID in the XML differs from the binary's",
+        original.with_xml(replace_first(&xml, &guid, "{11111111-2222-3333-4444-555555555555}")),
+        "FMI2 2.1.5",
+        "failed with the modelDescription.xml guid".into(),
+    );
+    add(
+        "Outputs missing an output",
+        original.with_xml(replace_first(&xml, &format!("<Outputs>\n      {first_unknown}"), "<Outputs>")),
+        "FMI2 2.2.8",
+        format!("<Outputs> does not list the output(s) {first_output}"),
+    );
+    let (with_local, local_index) = append_variable(
+        &xml,
+        "causality=\"local\" variability=\"continuous\" initial=\"exact\"",
+        "<Real start=\"0.0\"/>",
+    );
+    add(
+        "an Outputs index pointing at a local",
+        original.with_xml(replace_first(
+            &with_local,
+            &format!("<Outputs>\n      {first_unknown}"),
+            &format!("<Outputs>\n      <Unknown index=\"{local_index}\"/>"),
+        )),
+        "FMI2 2.2.8",
+        format!("index {local_index} points at \"extra_var\", whose causality is local"),
+    );
+    add(
+        "InitialUnknowns missing",
+        original.with_xml(cut(&xml, "<InitialUnknowns>", "</InitialUnknowns>")),
+        "FMI2 2.2.8",
+        "<InitialUnknowns> is missing".into(),
+    );
+    add(
+        "a parameter with initial=\"calculated\"",
+        original.with_xml(replace_first(
+            &xml,
+            "causality=\"parameter\"",
+            "causality=\"parameter\" initial=\"calculated\"",
+        )),
+        "FMI2 2.2.7",
+        "initial=\"calculated\" is not allowed for causality=\"parameter\"".into(),
+    );
     let output_tag = format!("name=\"{first_output}\"");
     let exact = {
         let at = xml.find(&output_tag).expect("output");
         let c = xml[at..].find("causality=\"output\"").expect("causality") + at;
         format!("{}causality=\"output\" initial=\"exact\"{}", &xml[..c], &xml[c + "causality=\"output\"".len()..])
     };
-    add("an exact output without start", original.with_xml(exact), "FMI2 2.2.7", "a start value is required (causality=\"output\", initial=\"exact\")".into());
+    add(
+        "an exact output without start",
+        original.with_xml(exact),
+        "FMI2 2.2.7",
+        "a start value is required (causality=\"output\", initial=\"exact\")".into(),
+    );
     let with_start = {
         let at = xml.find(&output_tag).expect("output");
         let r = xml[at..].find("<Real").expect("Real") + at + "<Real".len();
         format!("{} start=\"1.5\"{}", &xml[..r], &xml[r..])
     };
-    add("a calculated variable with a start", original.with_xml(with_start), "FMI2 2.2.7", "start=\"1.5\" is not allowed (causality=\"output\", initial=\"calculated\" (default))".into());
-    let (continuous_parameter, _) = append_variable(&xml, "causality=\"parameter\" variability=\"continuous\"", "<Real start=\"0.0\"/>");
-    add("a local continuous variable declared as parameter", original.with_xml(continuous_parameter), "FMI2 2.2.7", "causality=\"parameter\" with variability=\"continuous\" is not allowed".into());
-    add("a duplicate name", original.with_xml(replace_first(&xml, &format!("name=\"{}\"", names[1]), &format!("name=\"{}\"", names[0]))), "FMI2 2.2.7", "the name is not unique".into());
-    add("an unknown capability attribute", original.with_xml(replace_first(&xml, "<CoSimulation ", "<CoSimulation canTimeTravel=\"true\" ")), "FMI2 2.2 (fmi2ModelDescription.xsd)", "unknown attribute canTimeTravel".into());
-    add("no ModelStructure", original.with_xml(cut(&xml, "<ModelStructure>", "</ModelStructure>")), "FMI2 2.2.8", "required element <ModelStructure> is missing".into());
-    add("a binary named differently from the modelIdentifier", Fmu {
-        entries: original.entries.iter().map(|(n, d)| (if *n == so_name { "binaries/linux64/renamed.so".into() } else { n.clone() }, d.clone())).collect(),
-    }, "FMI2 2.3", "the binary must be named after the modelIdentifier".into());
-    add("a missing fmi2GetTypesPlatform", with_binary(without_symbol(&so, "fmi2GetTypesPlatform")), "FMI2 2.1", "fmi2GetTypesPlatform is not exported".into());
-    add("a missing fmi2GetDirectionalDerivative", with_binary(without_symbol(&so, "fmi2GetDirectionalDerivative")), "FMI2 2.1", "fmi2GetDirectionalDerivative is not exported".into());
+    add(
+        "a calculated variable with a start",
+        original.with_xml(with_start),
+        "FMI2 2.2.7",
+        "start=\"1.5\" is not allowed (causality=\"output\", initial=\"calculated\" (default))".into(),
+    );
+    let (continuous_parameter, _) =
+        append_variable(&xml, "causality=\"parameter\" variability=\"continuous\"", "<Real start=\"0.0\"/>");
+    add(
+        "a local continuous variable declared as parameter",
+        original.with_xml(continuous_parameter),
+        "FMI2 2.2.7",
+        "causality=\"parameter\" with variability=\"continuous\" is not allowed".into(),
+    );
+    add(
+        "a duplicate name",
+        original.with_xml(replace_first(&xml, &format!("name=\"{}\"", names[1]), &format!("name=\"{}\"", names[0]))),
+        "FMI2 2.2.7",
+        "the name is not unique".into(),
+    );
+    add(
+        "an unknown capability attribute",
+        original.with_xml(replace_first(&xml, "<CoSimulation ", "<CoSimulation canTimeTravel=\"true\" ")),
+        "FMI2 2.2 (fmi2ModelDescription.xsd)",
+        "unknown attribute canTimeTravel".into(),
+    );
+    add(
+        "no ModelStructure",
+        original.with_xml(cut(&xml, "<ModelStructure>", "</ModelStructure>")),
+        "FMI2 2.2.8",
+        "required element <ModelStructure> is missing".into(),
+    );
+    add(
+        "a binary named differently from the modelIdentifier",
+        Fmu {
+            entries: original
+                .entries
+                .iter()
+                .map(|(n, d)| (if *n == so_name { "binaries/linux64/renamed.so".into() } else { n.clone() }, d.clone()))
+                .collect(),
+        },
+        "FMI2 2.3",
+        "the binary must be named after the modelIdentifier".into(),
+    );
+    add(
+        "a missing fmi2GetTypesPlatform",
+        with_binary(without_symbol(&so, "fmi2GetTypesPlatform")),
+        "FMI2 2.1",
+        "fmi2GetTypesPlatform is not exported".into(),
+    );
+    add(
+        "a missing fmi2GetDirectionalDerivative",
+        with_binary(without_symbol(&so, "fmi2GetDirectionalDerivative")),
+        "FMI2 2.1",
+        "fmi2GetDirectionalDerivative is not exported".into(),
+    );
     let mut backslash = Fmu { entries: original.entries.clone() };
     backslash.entries.push(("documentation\\notes.txt".into(), b"written on Windows".to_vec()));
     add("a backslash entry name", backslash, "FMI2 2.3", "contains a backslash".into());
-    add("a wrong fmiVersion", original.with_xml(replace_first(&xml, "fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"")), "FMI2 2.2.1", "fmiVersion=\"1.0\"".into());
+    add(
+        "a wrong fmiVersion",
+        original.with_xml(replace_first(&xml, "fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"")),
+        "FMI2 2.2.1",
+        "fmiVersion=\"1.0\"".into(),
+    );
     cases
 }
 
 /// Check every broken copy of the FMU of `kind`; all must be flagged.
 fn broken_copies_of(kind: Kind) {
-    let (dir, fmus) = common::export(&[kind]);
+    let (dir, fmus) = testkit::export(&[kind]);
     let original = Fmu::read(&fmus[0]);
     let args = short_run(&original.xml());
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let cases = broken_cases(&original);
     assert_eq!(cases.len(), 16);
-    let paths: Vec<PathBuf> = cases.iter().enumerate().map(|(i, c)| c.fmu.write(&dir.path().join(format!("broken{i}.fmu")))).collect();
+    let paths: Vec<PathBuf> =
+        cases.iter().enumerate().map(|(i, c)| c.fmu.write(&dir.path().join(format!("broken{i}.fmu")))).collect();
     // Side by side in a few threads: each check mostly waits on its probes.
     let results: Vec<(i32, serde_json::Value)> = std::thread::scope(|s| {
         let chunks: Vec<_> = paths
@@ -245,12 +360,18 @@ fn broken_copies_of(kind: Kind) {
     let mut missed = Vec::new();
     for (case, (code, json)) in cases.iter().zip(&results) {
         eprintln!("{} {} (exit {code}):\n{}", kind.name(), case.name, show(json));
-        let hit = findings(json)
-            .iter()
-            .any(|(sev, rule, w, m)| sev == "error" && rule == case.rule && (m.contains(&case.needle) || w.contains(&case.needle)));
+        let hit = findings(json).iter().any(|(sev, rule, w, m)| {
+            sev == "error" && rule == case.rule && (m.contains(&case.needle) || w.contains(&case.needle))
+        });
         let errors = json["errors"].as_u64().unwrap_or(0) as i32;
         if !hit || *code == 0 || *code != errors.min(255) {
-            missed.push(format!("{} (expected error [{}] `{}`, exit {code}):\n{}", case.name, case.rule, case.needle, show(json)));
+            missed.push(format!(
+                "{} (expected error [{}] `{}`, exit {code}):\n{}",
+                case.name,
+                case.rule,
+                case.needle,
+                show(json)
+            ));
         }
     }
     assert!(missed.is_empty(), "{} FMU: not flagged as expected:\n{}", kind.name(), missed.join("\n"));
@@ -296,7 +417,7 @@ class Adder(Fmi2Slave):
 
 #[test]
 fn a_pythonfmu_fmu_is_checked() {
-    let python = common::python();
+    let python = testkit::python();
     let dir = tempfile::tempdir().expect("temp dir");
     let script = dir.path().join("Adder.py");
     std::fs::write(&script, ADDER).expect("write script");
@@ -310,9 +431,10 @@ fn a_pythonfmu_fmu_is_checked() {
     assert!(out.status.success(), "pythonfmu build failed: {}", String::from_utf8_lossy(&out.stderr));
     let fmu = dir.path().join("Adder.fmu");
     // pythonfmu's binary takes libpython's symbols from the host process.
-    let (ok, libpython) = common::run_python(
+    let (ok, libpython) = testkit::run_python(
         &python,
-        "import sysconfig, os; print(os.path.join(sysconfig.get_config_var('LIBDIR'), sysconfig.get_config_var('LDLIBRARY')))",
+        "import sysconfig, os; \
+         print(os.path.join(sysconfig.get_config_var('LIBDIR'), sysconfig.get_config_var('LDLIBRARY')))",
         &[],
     );
     assert!(ok, "{libpython}");
@@ -320,11 +442,8 @@ fn a_pythonfmu_fmu_is_checked() {
 
     let (code, plain) = check(&fmu, &[]);
     eprintln!("pythonfmu FMU, plain process:\n{}", show(&plain));
-    let (code_pre, json) = if Path::new(&libpython).is_file() {
-        check(&fmu, &["--preload", &libpython])
-    } else {
-        (code, plain.clone())
-    };
+    let (code_pre, json) =
+        if Path::new(&libpython).is_file() { check(&fmu, &["--preload", &libpython]) } else { (code, plain.clone()) };
     eprintln!("pythonfmu FMU with --preload {libpython}:\n{}skipped: {}", show(&json), json["reports"][0]["skipped"]);
     for (c, j) in [(code, &plain), (code_pre, &json)] {
         assert_eq!(c as u64, j["errors"].as_u64().unwrap().min(255), "exit code = number of errors");
@@ -333,7 +452,10 @@ fn a_pythonfmu_fmu_is_checked() {
     // pythonfmu declares y (causality output, initial calculated by default)
     // in Outputs but writes no InitialUnknowns: FMI 2.0 section 2.2.8.
     assert!(
-        f.iter().any(|(s, r, _, m)| s == "error" && r == "FMI2 2.2.8" && m.contains("<InitialUnknowns> is missing") && m.contains("y (index 3)")),
+        f.iter().any(|(s, r, _, m)| s == "error"
+            && r == "FMI2 2.2.8"
+            && m.contains("<InitialUnknowns> is missing")
+            && m.contains("y (index 3)")),
         "{}",
         show(&json)
     );
@@ -345,5 +467,8 @@ fn a_pythonfmu_fmu_is_checked() {
         show(&plain)
     );
     let checks = json["reports"][0]["checks"].to_string();
-    assert!(checks.contains("exported functions") && checks.contains("initialization"), "the binary checks ran: {checks}");
+    assert!(
+        checks.contains("exported functions") && checks.contains("initialization"),
+        "the binary checks ran: {checks}"
+    );
 }

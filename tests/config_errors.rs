@@ -3,12 +3,13 @@
 //! structures (XML: syntax, attribute values, and the checks against the
 //! FMUs). Expected lines are found in the broken text, not hard-coded.
 
-mod common;
-
-use mgfmu::master::scenario::Scenario;
-use mgfmu::master::{reference, ssp};
-use mgfmu::models::Kind;
-use mgfmu::system::{System, REFERENCE_TOML};
+use mgfmu_import::ssp;
+use mgfmu_master::observer::Recorder;
+use mgfmu_master::scenario::Scenario;
+use mgfmu_master::NoHooks;
+use mgfmu_package::reference;
+use mgfmu_system::{Kind, System, REFERENCE_TOML};
+use mgfmu_testkit as testkit;
 use std::path::Path;
 
 /// 1-based line of the first line containing `needle`.
@@ -26,9 +27,27 @@ fn system_error(dir: &Path, name: &str, text: &str) -> String {
 fn system_file_errors_name_file_line_and_field() {
     let dir = tempfile::tempdir().unwrap();
     let cases = [
-        ("type.toml", REFERENCE_TOML.replace("beta = 2.0", "beta = \"two\""), "beta = \"two\"", "controller.beta", "invalid type"),
-        ("syntax.toml", REFERENCE_TOML.replace("v_ref = 338.8", "v_ref = 338.8.1"), "v_ref = 338.8.1", "electrical.v_ref", "invalid"),
-        ("unknown.toml", REFERENCE_TOML.replace("c_p = 1.0", "c_p = 1.0\ngamma = 3"), "gamma = 3", "controller.gamma", "unknown field `gamma`"),
+        (
+            "type.toml",
+            REFERENCE_TOML.replace("beta = 2.0", "beta = \"two\""),
+            "beta = \"two\"",
+            "controller.beta",
+            "invalid type",
+        ),
+        (
+            "syntax.toml",
+            REFERENCE_TOML.replace("v_ref = 338.8", "v_ref = 338.8.1"),
+            "v_ref = 338.8.1",
+            "electrical.v_ref",
+            "invalid",
+        ),
+        (
+            "unknown.toml",
+            REFERENCE_TOML.replace("c_p = 1.0", "c_p = 1.0\ngamma = 3"),
+            "gamma = 3",
+            "controller.gamma",
+            "unknown field `gamma`",
+        ),
         (
             "dg.toml",
             REFERENCE_TOML.replacen("m_p = 3e-3", "m_p = \"fast\"", 2).replacen("m_p = \"fast\"", "m_p = 3e-3", 1),
@@ -37,8 +56,21 @@ fn system_file_errors_name_file_line_and_field() {
             "invalid type",
         ),
         // Checks after parsing name their field too.
-        ("pinning.toml", REFERENCE_TOML.replace("pinning = [1.0, 0.0, 0.0, 0.0]", "pinning = [1.0, 0.0, 0.0]"), "pinning = [1.0, 0.0, 0.0]", "communication.pinning", "3 entries for 4 DGs"),
-        ("edges.toml", REFERENCE_TOML.replace("edges = [[1, 2], [2, 3], [3, 4], [4, 1]]", "edges = [[1, 2], [2, 3], [3, 4], [4, 7]]"), "[4, 7]", "communication.edges[3]", "outside 1..=4"),
+        (
+            "pinning.toml",
+            REFERENCE_TOML.replace("pinning = [1.0, 0.0, 0.0, 0.0]", "pinning = [1.0, 0.0, 0.0]"),
+            "pinning = [1.0, 0.0, 0.0]",
+            "communication.pinning",
+            "3 entries for 4 DGs",
+        ),
+        (
+            "edges.toml",
+            REFERENCE_TOML
+                .replace("edges = [[1, 2], [2, 3], [3, 4], [4, 1]]", "edges = [[1, 2], [2, 3], [3, 4], [4, 7]]"),
+            "[4, 7]",
+            "communication.edges[3]",
+            "outside 1..=4",
+        ),
     ];
     for (name, text, at, field, what) in cases {
         let e = system_error(dir.path(), name, &text);
@@ -63,7 +95,8 @@ fn system_file_errors_name_file_line_and_field() {
 #[test]
 fn scenario_errors_name_file_line_and_field() {
     let dir = tempfile::tempdir().unwrap();
-    let base = "name = \"s\"\n[experiment]\nstop = 1.0\n\n[[event]]\ntime = 0.5\nset = \"plant.load[2].scale\"\nvalue = 1.5\n";
+    let base =
+        "name = \"s\"\n[experiment]\nstop = 1.0\n\n[[event]]\ntime = 0.5\nset = \"plant.load[2].scale\"\nvalue = 1.5\n";
     let cases = [
         (base.replace("time = 0.5", "time = \"soon\""), "time = \"soon\"", "event[0].time", "invalid type"),
         (base.replace("value = 1.5", "valu = 1.5"), "valu = 1.5", "event[0].valu", "unknown field `valu`"),
@@ -81,14 +114,15 @@ fn scenario_errors_name_file_line_and_field() {
 
     // An event the system cannot take, found only against the FMUs: the
     // message names the file, the line of its `set`, the field and the variable.
-    let (fmus, _) = common::export(&Kind::ALL);
+    let (fmus, _) = testkit::export(&Kind::ALL);
     let ssp_path = reference::write_ssp(&System::reference(), fmus.path()).unwrap();
     let text = format!("{base}\n[[event]]\ntime = 0.7\nset = \"plant.load[9].scale\"\nvalue = 1.0\n");
     let p = dir.path().join("bad-target.toml");
     std::fs::write(&p, &text).unwrap();
     let scenario = Scenario::from_file(&p).unwrap();
-    let opts = mgfmu::master::RunOptions { stop: Some(0.01), ..Default::default() };
-    let e = match mgfmu::master::run(&ssp_path, &scenario, &opts, &mut mgfmu::master::algorithm::NoHooks) {
+    let opts = mgfmu_master::RunOptions { stop: Some(0.01), ..Default::default() };
+    let e = // The rows stay in the outcome (none are expected); no progress shown.
+    match mgfmu_master::run(&ssp_path, &scenario, &opts, &mut Recorder::default(), &mut NoHooks) {
         Ok(_) => panic!("accepted"),
         Err(e) => e.to_string(),
     };
@@ -99,7 +133,7 @@ fn scenario_errors_name_file_line_and_field() {
 
 #[test]
 fn ssp_errors_name_file_line_and_field() {
-    let (fmus, _) = common::export(&Kind::ALL);
+    let (fmus, _) = testkit::export(&Kind::ALL);
     let good = ssp::write_ssd(&reference::reference_ssd(&System::reference(), 0.05).unwrap());
     let load = |text: &str| -> String {
         let dir = tempfile::tempdir().unwrap();
@@ -109,7 +143,7 @@ fn ssp_errors_name_file_line_and_field() {
             std::fs::copy(fmus.path().join(&f), dir.path().join("resources").join(&f)).unwrap();
         }
         std::fs::write(dir.path().join(ssp::SSD_FILE), text).unwrap();
-        match mgfmu::master::system::load(dir.path()) {
+        match mgfmu_master::system::load(dir.path()) {
             Ok(_) => panic!("accepted"),
             Err(e) => e.to_string(),
         }
@@ -132,11 +166,29 @@ fn ssp_errors_name_file_line_and_field() {
     check(&broken, "<ssd:Connector name=", &["ssd:Connector without a kind"]);
     // Checks against the FMUs: a connection, a connector, a parameter binding.
     let broken = good.replacen("endConnector=\"tx[1].omega\"", "endConnector=\"tx[1].omegaa\"", 1);
-    check(&broken, "tx[1].omegaa", &["connection plant.dg[1].omega -> attack.tx[1].omegaa", "did you mean `tx[1].omega`"]);
-    let broken = good.replacen("<ssd:Connector name=\"dg[1].omega_n\" kind=\"input\"", "<ssd:Connector name=\"dg[1].omega_n\" kind=\"output\"", 1);
-    check(&broken, "name=\"dg[1].omega_n\" kind=\"output\"", &["component `plant`, connector `dg[1].omega_n`", "causality `input`"]);
+    check(
+        &broken,
+        "tx[1].omegaa",
+        &["connection plant.dg[1].omega -> attack.tx[1].omegaa", "did you mean `tx[1].omega`"],
+    );
+    let broken = good.replacen(
+        "<ssd:Connector name=\"dg[1].omega_n\" kind=\"input\"",
+        "<ssd:Connector name=\"dg[1].omega_n\" kind=\"output\"",
+        1,
+    );
+    check(
+        &broken,
+        "name=\"dg[1].omega_n\" kind=\"output\"",
+        &["component `plant`, connector `dg[1].omega_n`", "causality `input`"],
+    );
     let mut with_param = reference::reference_ssd(&System::reference(), 0.05).unwrap();
-    with_param.components[0].parameters.push(ssp::Parameter { name: "solver.h_max_phasor".into(), value: ssp::ParamValue::Boolean(true) });
+    with_param.components[0]
+        .parameters
+        .push(ssp::Parameter { name: "solver.h_max_phasor".into(), value: ssp::ParamValue::Boolean(true) });
     let text = ssp::write_ssd(&with_param);
-    check(&text, "<ssv:Parameter name=\"solver.h_max_phasor\"", &["parameter binding `solver.h_max_phasor`", "a Boolean value for a Real variable"]);
+    check(
+        &text,
+        "<ssv:Parameter name=\"solver.h_max_phasor\"",
+        &["parameter binding `solver.h_max_phasor`", "a Boolean value for a Real variable"],
+    );
 }

@@ -9,10 +9,11 @@
 //! system C compiler: y = t, and from t >= `at` it aborts (mode 1),
 //! dereferences NULL (2), sleeps per step (3) or hangs (4).
 
-mod common;
-
-use mgfmu::master::observer::read_csv;
-use mgfmu::master::ssp::{self, ComponentDef, Connector, Experiment, ParamValue, Parameter, Ssd};
+use mgfmu_import::ssp::{self, ComponentDef, Connector, Experiment, ParamValue, Parameter, Ssd};
+use mgfmu_master::observer::read_csv;
+use mgfmu_package::reference;
+use mgfmu_system::{Kind, System};
+use mgfmu_testkit as testkit;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -36,7 +37,7 @@ fn crasher_fmu() -> &'static [u8] {
             ("modelDescription.xml".to_string(), std::fs::read(data.join("crasher_md.xml")).unwrap()),
             ("binaries/linux64/crasher.so".to_string(), std::fs::read(&so).unwrap()),
         ];
-        mgfmu::package::write_zip(&fmu, &entries).unwrap();
+        mgfmu_package::write_zip(&fmu, &entries).unwrap();
         std::fs::read(&fmu).unwrap()
     })
 }
@@ -46,12 +47,18 @@ struct Work {
 }
 
 impl Work {
+    /// A work folder with an empty `tmp/` (the run's TMPDIR).
+    fn new() -> Work {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir_all(dir.path().join("tmp")).unwrap();
+        Work { dir }
+    }
+
     /// A folder system with one crasher instance (mode, at, sleep), 10 ms steps.
     fn crasher(mode: i64, at: f64, sleep: f64, stop: f64) -> Work {
-        let dir = tempfile::tempdir().unwrap();
+        let Work { dir } = Work::new();
         let sys = dir.path().join("system");
         std::fs::create_dir_all(&sys).unwrap();
-        std::fs::create_dir_all(dir.path().join("tmp")).unwrap();
         std::fs::write(sys.join("crasher.fmu"), crasher_fmu()).unwrap();
         let ssd = Ssd {
             name: "faults".into(),
@@ -138,7 +145,10 @@ fn an_abort_inside_do_step_is_reported_with_instance_call_and_time() {
         assert_eq!(code, Some(128 + sig), "{err}");
         assert!(err.contains(&format!("died with signal {sig} ({name}) in crasher: fmi2DoStep at t = 0.2 s")), "{err}");
         // Rows at t = 0, 0.01, ..., 0.2: the step from 0.2 never completed.
-        assert!(err.contains("the rows up to the last completed step are in") && err.contains("(21 rows, up to t = 0.2 s)"), "{err}");
+        assert!(
+            err.contains("the rows up to the last completed step are in") && err.contains("(21 rows, up to t = 0.2 s)"),
+            "{err}"
+        );
         assert_eq!(rows_on_disk(&w.csv()), (21, 0.2));
         assert!(w.tmp_is_empty(), "{name}: the dead child's temporary files are left");
     }
@@ -146,18 +156,44 @@ fn an_abort_inside_do_step_is_reported_with_instance_call_and_time() {
 
 #[test]
 fn an_fmi2_error_stops_the_run_naming_instance_call_and_time() {
-    // tests/master.rs checks the library side (rows kept, the FMU's own
-    // message); here the CLI: exit code 1, the same message, clean TMPDIR.
-    let (dir, _) = common::export(&mgfmu::models::Kind::ALL);
-    let ssp = mgfmu::master::reference::write_ssp(&mgfmu::system::System::reference(), dir.path()).unwrap();
-    let w = Work::crasher(0, 0.0, 0.0, 1.0);
+    // The next test checks the rows kept and the FMU's own message; this
+    // one the exit code 1, the same message and a clean TMPDIR.
+    let (dir, _) = testkit::export(&Kind::ALL);
+    let ssp = reference::write_ssp(&System::reference(), dir.path()).unwrap();
+    let w = Work::new();
     let scenario = w.dir.path().join("fail.toml");
     std::fs::write(&scenario, "[[event]]\ntime = 0.25\nset = \"plant.load[2].scale\"\nvalue = -1.0\n").unwrap();
     let (code, err) = finish(w.spawn(&ssp, &["--stop", "1", "--scenario", scenario.to_str().unwrap()]));
     assert_eq!(code, Some(1), "{err}");
-    assert!(err.contains("plant: fmi2SetReal at t = 0.25 s returned fmi2Error") && err.contains("251 completed rows"), "{err}");
+    assert!(
+        err.contains("plant: fmi2SetReal at t = 0.25 s returned fmi2Error") && err.contains("251 completed rows"),
+        "{err}"
+    );
     assert_eq!(rows_on_disk(&w.csv()), (251, 0.25));
     assert!(w.tmp_is_empty());
+}
+
+/// Moved from the master crate's tests (it asserted on the message the
+/// old `mgfmu::master::cli::explain` composed, now the binary's): the rows
+/// up to the failure are kept, and the user is told the instance, call and
+/// time, the FMU's own message, how many rows are on disk and where.
+#[test]
+fn a_failing_fmu_stops_the_run_naming_instance_call_and_time_and_keeps_the_rows() {
+    let (dir, _) = testkit::export(&Kind::ALL);
+    let ssp = reference::write_ssp(&System::reference(), dir.path()).expect("write reference.ssp");
+    let w = Work::new();
+    // load[2].scale has min = 0: the plant refuses -1 with fmi2Error.
+    let scenario = w.dir.path().join("fail.toml");
+    std::fs::write(&scenario, "[[event]]\ntime = 0.25\nset = \"plant.load[2].scale\"\nvalue = -1.0\n").unwrap();
+    let (code, msg) = finish(w.spawn(&ssp, &["--stop", "1", "--scenario", scenario.to_str().unwrap()]));
+    assert_ne!(code, Some(0), "the run went through: {msg}");
+    assert!(msg.contains("plant: fmi2SetReal at t = 0.25 s returned fmi2Error"), "{msg}");
+    assert!(msg.contains("load[2].scale") || msg.contains("below"), "the FMU's own message is shown: {msg}");
+    assert!(msg.contains("251 completed rows") && msg.contains("results.csv"), "{msg}");
+    let back = read_csv(&w.csv()).unwrap();
+    assert_eq!(back.rows(), 251);
+    assert_eq!(*back.time.last().unwrap(), 0.25);
+    assert!(back.data.iter().all(|c| c.iter().all(|v| v.is_finite())));
 }
 
 #[test]
@@ -220,7 +256,10 @@ fn an_fmu_that_never_returns_is_ended_by_a_second_ctrl_c() {
     send(&child, "INT");
     let (code, err) = finish(child);
     assert_eq!(code, Some(130), "{err}");
-    assert!(err.contains("stopped by a second SIGINT while an FMU did not return (in crasher: fmi2DoStep at t = 0.05 s)"), "{err}");
+    assert!(
+        err.contains("stopped by a second SIGINT while an FMU did not return (in crasher: fmi2DoStep at t = 0.05 s)"),
+        "{err}"
+    );
     assert!(err.contains("(6 rows, up to t = 0.05 s)"), "{err}");
     assert_eq!(rows_on_disk(&w.csv()), (6, 0.05));
     assert!(w.tmp_is_empty());

@@ -8,11 +8,10 @@
 //! only the inputs afterwards, and absolute targets do not exist), and
 //! leave TMPDIR empty.
 
-mod common;
-
-use mgfmu::master::{reference, ssp};
-use mgfmu::models::Kind;
-use mgfmu::system::System;
+use mgfmu_import::ssp;
+use mgfmu_package::reference;
+use mgfmu_system::{Kind, System};
+use mgfmu_testkit as testkit;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -23,8 +22,11 @@ type Entries = Vec<(String, Vec<u8>)>;
 fn exported() -> &'static (tempfile::TempDir, Entries) {
     static E: OnceLock<(tempfile::TempDir, Entries)> = OnceLock::new();
     E.get_or_init(|| {
-        let (dir, fmus) = common::export(&Kind::ALL);
-        let files = fmus.iter().map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(p).unwrap())).collect();
+        let (dir, fmus) = testkit::export(&Kind::ALL);
+        let files = fmus
+            .iter()
+            .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(p).unwrap()))
+            .collect();
         (dir, files)
     })
 }
@@ -49,7 +51,7 @@ fn entries_of(zip_bytes: &[u8]) -> Vec<(String, Vec<u8>)> {
 fn zip_of(entries: &[(String, Vec<u8>)]) -> Vec<u8> {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("x.zip");
-    mgfmu::package::write_zip(&p, entries).unwrap();
+    mgfmu_package::write_zip(&p, entries).unwrap();
     std::fs::read(p).unwrap()
 }
 
@@ -83,10 +85,12 @@ impl Work {
     /// A folder system: the reference SSD and FMUs, the attack FMU replaced.
     fn folder_system(&self, attack: Option<Vec<u8>>, ssd_text: Option<String>) -> PathBuf {
         for kind in Kind::ALL {
-            let bytes = if kind == Kind::Attack { attack.clone().unwrap_or_else(|| fmu_bytes(kind)) } else { fmu_bytes(kind) };
+            let bytes =
+                if kind == Kind::Attack { attack.clone().unwrap_or_else(|| fmu_bytes(kind)) } else { fmu_bytes(kind) };
             std::fs::write(self.input().join("resources").join(reference::fmu_file(kind)), bytes).unwrap();
         }
-        let ssd = ssd_text.unwrap_or_else(|| ssp::write_ssd(&reference::reference_ssd(&System::reference(), 0.05).unwrap()));
+        let ssd =
+            ssd_text.unwrap_or_else(|| ssp::write_ssd(&reference::reference_ssd(&System::reference(), 0.05).unwrap()));
         std::fs::write(self.input().join(ssp::SSD_FILE), ssd).unwrap();
         self.input()
     }
@@ -99,7 +103,12 @@ impl Work {
     /// `mgfmu run SYSTEM` with TMPDIR = tmp/: (exit code, stderr).
     fn run(&self, system: &Path, env: &[(&str, &str)]) -> (Option<i32>, String) {
         let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_mgfmu"));
-        cmd.arg("run").arg(system).arg("--out").arg(self.dir.path().join("out")).args(["--stop", "0.02", "--quiet", "--no-plots"]);
+        cmd.arg("run").arg(system).arg("--out").arg(self.dir.path().join("out")).args([
+            "--stop",
+            "0.02",
+            "--quiet",
+            "--no-plots",
+        ]);
         cmd.env("TMPDIR", self.dir.path().join("tmp")).env_remove("MGFMU_NO_GUARD");
         for (k, v) in env {
             cmd.env(k, v);
@@ -124,7 +133,9 @@ impl Work {
         // the run was told to write (a run that fails at instantiation
         // leaves its CSV header there, and nothing else).
         let (keep, out) = ([self.input(), self.dir.path().join("tmp")], self.dir.path().join("out"));
-        all.into_iter().filter(|p| !keep.iter().any(|k| p.starts_with(k)) && *p != out && *p != out.join("results.csv")).collect()
+        all.into_iter()
+            .filter(|p| !keep.iter().any(|k| p.starts_with(k)) && *p != out && *p != out.join("results.csv"))
+            .collect()
     }
     fn tmp_is_empty(&self) -> bool {
         std::fs::read_dir(self.dir.path().join("tmp")).unwrap().next().is_none()
@@ -138,7 +149,11 @@ fn refused(work: &Work, system: &Path, env: &[(&str, &str)], expect: &[&str]) ->
     for e in expect {
         assert!(err.contains(e), "expected `{e}` in: {err}");
     }
-    assert!(work.tmp_is_empty(), "TMPDIR not empty after the run: {:?}", std::fs::read_dir(work.dir.path().join("tmp")).unwrap().collect::<Vec<_>>());
+    assert!(
+        work.tmp_is_empty(),
+        "TMPDIR not empty after the run: {:?}",
+        std::fs::read_dir(work.dir.path().join("tmp")).unwrap().collect::<Vec<_>>()
+    );
     assert_eq!(work.strays(), Vec::<PathBuf>::new(), "files written outside the master's temporary folder");
     err
 }
@@ -212,7 +227,13 @@ fn lie_about_size(zip: &mut [u8], entry: &str) {
     let mut i = 0;
     while i + 46 < zip.len() {
         let sig = &zip[i..i + 4];
-        let (name_at, size_at) = if sig == b"PK\x03\x04" { (30, 22) } else if sig == b"PK\x01\x02" { (46, 24) } else { (0, 0) };
+        let (name_at, size_at) = if sig == b"PK\x03\x04" {
+            (30, 22)
+        } else if sig == b"PK\x01\x02" {
+            (46, 24)
+        } else {
+            (0, 0)
+        };
         if name_at > 0 && zip[i + name_at..].starts_with(name) {
             zip[i + size_at..i + size_at + 4].copy_from_slice(&1000u32.to_le_bytes());
         }
@@ -232,7 +253,12 @@ fn a_zip_bomb_is_stopped_at_the_size_limit() {
     let fmu = attack_fmu_edited(|e| e.push(("resources/bomb.bin".into(), zeros.clone())));
     assert!(fmu.len() < 2 << 20, "the bomb compresses ({} bytes)", fmu.len());
     let sys = w.folder_system(Some(fmu.clone()), None);
-    refused(&w, &sys, &env, &["resources/bomb.bin", "declares 67108864 bytes unpacked (limit 8388608)", "refusing to unpack"]);
+    refused(
+        &w,
+        &sys,
+        &env,
+        &["resources/bomb.bin", "declares 67108864 bytes unpacked (limit 8388608)", "refusing to unpack"],
+    );
     // Headers that lie (1000 bytes): counted while inflating and stopped.
     let w = Work::new();
     let mut lying = fmu;
@@ -248,11 +274,16 @@ fn a_zip_bomb_is_stopped_at_the_size_limit() {
     refused(&w, &w.input().join("system.ssp"), &env, &["system.ssp", "unpacks to more than the size limit"]);
 }
 
-const LAUGHS: &str = "<!DOCTYPE lolz [\n <!ENTITY lol \"lol\">\n <!ENTITY lol2 \"&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;\">\n \
- <!ENTITY lol3 \"&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;\">\n <!ENTITY lol4 \"&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;\">\n \
- <!ENTITY lol5 \"&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;\">\n <!ENTITY lol6 \"&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;\">\n \
- <!ENTITY lol7 \"&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;\">\n <!ENTITY lol8 \"&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;\">\n \
- <!ENTITY lol9 \"&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;\">\n]>\n";
+const LAUGHS: &str = "<!DOCTYPE lolz [\n \
+    <!ENTITY lol \"lol\">\n \
+    <!ENTITY lol2 \"&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;&lol;\">\n \
+    <!ENTITY lol3 \"&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;&lol2;\">\n \
+    <!ENTITY lol4 \"&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;&lol3;\">\n \
+    <!ENTITY lol5 \"&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;&lol4;\">\n \
+    <!ENTITY lol6 \"&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;&lol5;\">\n \
+    <!ENTITY lol7 \"&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;&lol6;\">\n \
+    <!ENTITY lol8 \"&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;&lol7;\">\n \
+    <!ENTITY lol9 \"&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;&lol8;\">\n]>\n";
 
 /// Insert the billion laughs after the XML declaration and use `&lol9;` in
 /// the first `description` / `name` attribute.
@@ -268,7 +299,12 @@ fn xml_entity_bombs_are_refused_before_parsing() {
     let w = Work::new();
     let fmu = attack_fmu_edited(|e| edit_md(e, |x| with_laughs(x, "description")));
     let sys = w.folder_system(Some(fmu), None);
-    refused(&w, &sys, &[], &["component `attack`", "modelDescription.xml line 2", "document type declaration", "entity bomb"]);
+    refused(
+        &w,
+        &sys,
+        &[],
+        &["component `attack`", "modelDescription.xml line 2", "document type declaration", "entity bomb"],
+    );
     // SystemStructure.ssd in a folder and in a .ssp.
     let ssd = ssp::write_ssd(&reference::reference_ssd(&System::reference(), 0.05).unwrap());
     let w = Work::new();
@@ -285,17 +321,31 @@ fn missing_and_foreign_binaries_guid_and_fmi_version() {
     // No binary at all.
     let w = Work::new();
     let fmu = attack_fmu_edited(|e| e.retain(|(n, _)| !n.starts_with("binaries/")));
-    refused(&w, &w.folder_system(Some(fmu), None), &[], &["component `attack`", "no binary for this platform", so, "no binaries/ folder"]);
+    refused(
+        &w,
+        &w.folder_system(Some(fmu), None),
+        &[],
+        &["component `attack`", "no binary for this platform", so, "no binaries/ folder"],
+    );
     // Only a Windows binary.
     let w = Work::new();
     let fmu = attack_fmu_edited(|e| {
         e.retain(|(n, _)| !n.starts_with("binaries/"));
         e.push(("binaries/win64/mgfmu_attack.dll".into(), b"MZ\x90\0 a PE file".to_vec()));
     });
-    refused(&w, &w.folder_system(Some(fmu), None), &[], &["no binary for this platform", "binaries/win64/{mgfmu_attack.dll}"]);
+    refused(
+        &w,
+        &w.folder_system(Some(fmu), None),
+        &[],
+        &["no binary for this platform", "binaries/win64/{mgfmu_attack.dll}"],
+    );
     // A Windows DLL renamed into linux64, and a 32-bit ELF.
     let w = Work::new();
-    let fmu = attack_fmu_edited(|e| e.iter_mut().filter(|(n, _)| n == so).for_each(|(_, d)| *d = b"MZ\x90\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0".to_vec()));
+    let fmu = attack_fmu_edited(|e| {
+        e.iter_mut()
+            .filter(|(n, _)| n == so)
+            .for_each(|(_, d)| *d = b"MZ\x90\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0".to_vec())
+    });
     refused(&w, &w.folder_system(Some(fmu), None), &[], &[so, "cannot be loaded here", "Windows PE"]);
     let w = Work::new();
     let fmu = attack_fmu_edited(|e| {
@@ -307,16 +357,27 @@ fn missing_and_foreign_binaries_guid_and_fmi_version() {
     let w = Work::new();
     let fmu = attack_fmu_edited(|e| {
         edit_md(e, |x| {
-            let g = common::xml_attr(x, "guid");
+            let g = testkit::xml_attr(x, "guid");
             x.replacen(&format!("guid=\"{g}\""), "guid=\"{00000000-0000-0000-0000-000000000000}\"", 1)
         })
     });
-    refused(&w, &w.folder_system(Some(fmu), None), &[], &["cannot instantiate `attack`", "fmi2Instantiate returned NULL", "does not match"]);
+    refused(
+        &w,
+        &w.folder_system(Some(fmu), None),
+        &[],
+        &["cannot instantiate `attack`", "fmi2Instantiate returned NULL", "does not match"],
+    );
     // FMI 3.0 and 1.0 model descriptions.
     for v in ["3.0", "1.0"] {
         let w = Work::new();
-        let fmu = attack_fmu_edited(|e| edit_md(e, |x| x.replacen("fmiVersion=\"2.0\"", &format!("fmiVersion=\"{v}\""), 1)));
-        refused(&w, &w.folder_system(Some(fmu), None), &[], &["component `attack`", &format!("fmiVersion=\"{v}\""), "not an FMI 2.0 FMU"]);
+        let fmu =
+            attack_fmu_edited(|e| edit_md(e, |x| x.replacen("fmiVersion=\"2.0\"", &format!("fmiVersion=\"{v}\""), 1)));
+        refused(
+            &w,
+            &w.folder_system(Some(fmu), None),
+            &[],
+            &["component `attack`", &format!("fmiVersion=\"{v}\""), "not an FMI 2.0 FMU"],
+        );
     }
 }
 
@@ -326,13 +387,22 @@ fn missing_and_foreign_binaries_guid_and_fmi_version() {
 fn the_checker_refuses_the_same_archives() {
     let dir = tempfile::tempdir().unwrap();
     let cases = [
-        ("climb.fmu", attack_fmu_edited(|e| e.push(("../../evil.txt".into(), b"x".to_vec()))), "contains a `..` component"),
+        (
+            "climb.fmu",
+            attack_fmu_edited(|e| e.push(("../../evil.txt".into(), b"x".to_vec()))),
+            "contains a `..` component",
+        ),
         ("laughs.fmu", attack_fmu_edited(|e| edit_md(e, |x| with_laughs(x, "description"))), "entity bomb"),
     ];
     for (name, bytes, expect) in cases {
         let p = dir.path().join(name);
         std::fs::write(&p, bytes).unwrap();
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_mgfmu")).arg("check").arg(&p).env("TMPDIR", dir.path()).output().unwrap();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_mgfmu"))
+            .arg("check")
+            .arg(&p)
+            .env("TMPDIR", dir.path())
+            .output()
+            .unwrap();
         let text = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.code().is_some_and(|c| c >= 1), "{name}: {text}");
         assert!(text.contains(expect), "{name}: {text}");

@@ -8,15 +8,13 @@
 //! runs go through the `mgfmu` binary with `LD_PRELOAD` set to the
 //! libpython of that Python, as a user would run them.
 
-mod common;
-
-use mgfmu::master::algorithm::{Algorithm, InitialInputs, NoHooks};
-use mgfmu::master::observer::read_csv;
-use mgfmu::master::scenario::Scenario;
-use mgfmu::master::ssp::{self, ComponentDef, Connector, Ssd};
-use mgfmu::master::{reference, RunOptions};
-use mgfmu::models::Kind;
-use mgfmu::system::System;
+use mgfmu_import::ssp::{self, ComponentDef, Connector, Ssd};
+use mgfmu_master::observer::{read_csv, Recorder};
+use mgfmu_master::scenario::Scenario;
+use mgfmu_master::{AlgorithmKind, InitialInputs, NoHooks, RunOptions};
+use mgfmu_package::reference;
+use mgfmu_system::{Kind, System};
+use mgfmu_testkit as testkit;
 use std::path::{Path, PathBuf};
 
 fn data(name: &str) -> PathBuf {
@@ -32,7 +30,12 @@ fn pythonfmu_build(python: &Path, script: &str, dir: &Path) -> PathBuf {
         .arg(dir)
         .output()
         .expect("run pythonfmu");
-    assert!(out.status.success(), "pythonfmu build failed: {}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "pythonfmu build failed: {}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
     let class = match script {
         "pyattack.py" => "PyAttack",
         _ => "PyFail",
@@ -42,11 +45,16 @@ fn pythonfmu_build(python: &Path, script: &str, dir: &Path) -> PathBuf {
 
 /// The libpython of `python` (pythonfmu FMUs need it loaded in the master).
 fn libpython(python: &Path) -> PathBuf {
-    let code = "import sysconfig, os; print(os.path.join(sysconfig.get_config_var('LIBDIR'), sysconfig.get_config_var('LDLIBRARY')))";
-    let (ok, text) = common::run_python(python, code, &[]);
+    let code = "import sysconfig, os; \
+                print(os.path.join(sysconfig.get_config_var('LIBDIR'), sysconfig.get_config_var('LDLIBRARY')))";
+    let (ok, text) = testkit::run_python(python, code, &[]);
     assert!(ok, "{text}");
     let path = PathBuf::from(text.trim());
-    assert!(path.is_file(), "{} is not a shared libpython (a Python built with --enable-shared is needed for pythonfmu FMUs)", path.display());
+    assert!(
+        path.is_file(),
+        "{} is not a shared libpython (a Python built with --enable-shared is needed for pythonfmu FMUs)",
+        path.display()
+    );
     path
 }
 
@@ -58,7 +66,10 @@ fn mgfmu_run(python: &Path, args: &[&std::ffi::OsStr]) -> (i32, String) {
         .env("LD_PRELOAD", libpython(python))
         .output()
         .expect("run mgfmu");
-    (out.status.code().unwrap_or(-1), format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr)))
+    (
+        out.status.code().unwrap_or(-1),
+        format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr)),
+    )
 }
 
 const FMPY_SSP: &str = r#"
@@ -82,12 +93,12 @@ with open(out, "w") as f:
 /// (time (k+1) h); the agreement asked for is 1e-9 relative.
 #[test]
 fn mgfmu_and_fmpy_simulate_ssp_agree_on_the_reference_ssp() {
-    let python = common::python();
-    let (dir, _) = common::export(&Kind::ALL);
+    let python = testkit::python();
+    let (dir, _) = testkit::export(&Kind::ALL);
     let ssp_path = reference::write_ssp(&System::reference(), dir.path()).unwrap();
     let (stop, step) = (0.4, 1e-3);
     let fmpy_csv = dir.path().join("fmpy.csv");
-    let (ok, text) = common::run_python(
+    let (ok, text) = testkit::run_python(
         &python,
         FMPY_SSP,
         &[ssp_path.to_str().unwrap(), &stop.to_string(), &step.to_string(), fmpy_csv.to_str().unwrap()],
@@ -98,11 +109,14 @@ fn mgfmu_and_fmpy_simulate_ssp_agree_on_the_reference_ssp() {
     let opts = RunOptions {
         stop: Some(stop),
         step: Some(step),
-        algorithm: Algorithm::Jacobi,
+        algorithm: AlgorithmKind::Jacobi,
         initial_inputs: InitialInputs::Zero,
         ..Default::default()
     };
-    let ours = mgfmu::master::run(&ssp_path, &Scenario::default(), &opts, &mut NoHooks).unwrap().recorder;
+    // The rows are in the outcome's recorder; no progress shown.
+    let ours = mgfmu_master::run(&ssp_path, &Scenario::default(), &opts, &mut Recorder::default(), &mut NoHooks)
+        .unwrap()
+        .recorder;
     assert!(fmpy.rows() >= 400 && fmpy.rows() <= 401, "{} FMPy rows", fmpy.rows());
     let rows = fmpy.rows().min(ours.rows() - 1);
     let mut compared = 0;
@@ -131,8 +145,8 @@ fn mgfmu_and_fmpy_simulate_ssp_agree_on_the_reference_ssp() {
 /// auxiliary layer flags exactly that link.
 #[test]
 fn a_pythonfmu_attack_fmu_runs_in_place_of_ours() {
-    let python = common::python();
-    let (dir, _) = common::export(&[Kind::Plant, Kind::Controller]);
+    let python = testkit::python();
+    let (dir, _) = testkit::export(&[Kind::Plant, Kind::Controller]);
     let res = dir.path().join("resources");
     std::fs::create_dir_all(&res).unwrap();
     let py = pythonfmu_build(&python, "pyattack.py", &res);
@@ -152,7 +166,17 @@ fn a_pythonfmu_attack_fmu_runs_in_place_of_ours() {
     let out_dir = dir.path().join("out");
     let (code, text) = mgfmu_run(
         &python,
-        &[dir.path().as_os_str(), "--scenario".as_ref(), scenario.as_os_str(), "--stop".as_ref(), "1".as_ref(), "--out".as_ref(), out_dir.as_os_str(), "--no-plots".as_ref(), "--quiet".as_ref()],
+        &[
+            dir.path().as_os_str(),
+            "--scenario".as_ref(),
+            scenario.as_os_str(),
+            "--stop".as_ref(),
+            "1".as_ref(),
+            "--out".as_ref(),
+            out_dir.as_os_str(),
+            "--no-plots".as_ref(),
+            "--quiet".as_ref(),
+        ],
     );
     assert_eq!(code, 0, "{text}");
     let out = read_csv(&out_dir.join("results.csv")).unwrap();
@@ -164,8 +188,12 @@ fn a_pythonfmu_attack_fmu_runs_in_place_of_ours() {
         assert!((rx14[k] - w4[k] - expected).abs() < 1e-9, "t = {t}: rx[1,4] - omega_4 = {}", rx14[k] - w4[k]);
         assert_eq!(rx12[k], w2[k], "t = {t}: an unattacked link passes through");
     }
-    let alarmed: Vec<&str> =
-        out.matching("controller.rx[*].alarm").into_iter().filter(|(_, d)| d.iter().any(|&v| v > 0.5)).map(|(n, _)| n).collect();
+    let alarmed: Vec<&str> = out
+        .matching("controller.rx[*].alarm")
+        .into_iter()
+        .filter(|(_, d)| d.iter().any(|&v| v > 0.5))
+        .map(|(n, _)| n)
+        .collect();
     assert_eq!(alarmed, ["controller.rx[1,4].alarm"]);
 }
 
@@ -175,7 +203,7 @@ fn a_pythonfmu_attack_fmu_runs_in_place_of_ours() {
 /// before it on disk.
 #[test]
 fn a_crash_in_do_step_mid_run_loses_no_completed_row() {
-    let python = common::python();
+    let python = testkit::python();
     let dir = tempfile::tempdir().unwrap();
     let fmu = pythonfmu_build(&python, "pyfail.py", dir.path());
     let ssd = Ssd {
@@ -193,7 +221,8 @@ fn a_crash_in_do_step_mid_run_loses_no_completed_row() {
     std::fs::write(dir.path().join(ssp::SSD_FILE), ssp::write_ssd(&ssd)).unwrap();
     let out_dir = dir.path().join("out");
     let csv = out_dir.join("results.csv");
-    let (code, e) = mgfmu_run(&python, &[dir.path().as_os_str(), "--out".as_ref(), out_dir.as_os_str(), "--no-plots".as_ref()]);
+    let (code, e) =
+        mgfmu_run(&python, &[dir.path().as_os_str(), "--out".as_ref(), out_dir.as_os_str(), "--no-plots".as_ref()]);
     assert_eq!(code, 1, "a failed run exits non-zero (and does not crash): {e}");
     assert!(e.contains("error: pyfail: fmi2DoStep at t = 0.2 s returned"), "{e}");
     assert!(e.contains("deliberate failure"), "the FMU's own message is shown: {e}");

@@ -2,13 +2,16 @@
 //! order whatever the thread count, shards that partition the sweep, the
 //! LTI attack resolved to its link's component, detection on the attacked
 //! link only.
+//!
+//! The sweep runs through the binary (the root package has no library):
+//! `--threads` and `--shard` are the CLI's, and the run and failure counts
+//! are read from the line it prints when done.
 
-mod common;
-
-use mgfmu::bench::sweep::{in_shard, run_sweep, SweepFile};
-use mgfmu::master::reference;
-use mgfmu::models::Kind;
-use mgfmu::system::System;
+use mgfmu_package::reference;
+use mgfmu_system::{Kind, System};
+use mgfmu_testkit as testkit;
+use std::path::Path;
+use std::process::Command;
 
 const SWEEP: &str = r#"
 stop = 3.0
@@ -24,20 +27,55 @@ fn rows(csv: &[u8]) -> Vec<Vec<String>> {
     String::from_utf8_lossy(csv).lines().skip(1).map(|l| l.split(',').map(str::to_string).collect()).collect()
 }
 
+/// What one `mgfmu sweep` did: the CSV it wrote and its (runs, failed).
+struct Swept {
+    csv: Vec<u8>,
+    runs: usize,
+    failed: usize,
+}
+
+/// `mgfmu sweep SSP --sweep SWEEP_FILE --threads N [--shard K/M] --quiet`
+/// into a CSV in `dir` named after `label`.
+fn sweep(
+    ssp: &Path,
+    sweep_file: &Path,
+    threads: usize,
+    shard: Option<(usize, usize)>,
+    dir: &Path,
+    label: &str,
+) -> Swept {
+    let out = dir.join(format!("{label}.csv"));
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_mgfmu"));
+    cmd.arg("sweep").arg(ssp).arg("--sweep").arg(sweep_file).arg("--out").arg(&out);
+    cmd.args(["--threads", &threads.to_string(), "--quiet"]);
+    if let Some((k, n)) = shard {
+        cmd.args(["--shard", &format!("{k}/{n}")]);
+    }
+    let run = cmd.output().expect("run mgfmu sweep");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "mgfmu sweep {label} failed:\n{stdout}{stderr}");
+    // "N runs (F failed) on T threads in ..."
+    let count = |before: &str| -> usize {
+        let at = stdout.find(before).unwrap_or_else(|| panic!("no `{before}` in: {stdout}"));
+        let digits = stdout[..at].rsplit(|c: char| !c.is_ascii_digit()).next().unwrap_or_default();
+        digits.parse().unwrap_or_else(|_| panic!("no count before `{before}` in: {stdout}"))
+    };
+    let (runs, failed) = (count(" runs ("), count(" failed)"));
+    Swept { csv: std::fs::read(&out).expect("the sweep CSV"), runs, failed }
+}
+
 #[test]
 fn a_sweep_runs_every_scenario_in_order_on_any_thread_count_and_splits_into_shards() {
-    let (dir, _) = common::export(&Kind::ALL);
+    let (dir, _) = testkit::export(&Kind::ALL);
     let ssp = reference::write_ssp(&System::reference(), dir.path()).expect("reference.ssp");
-    let file = SweepFile::from_toml(SWEEP, "test").unwrap();
-    let specs = file.runs();
-    assert_eq!(specs.len(), 4);
+    let file = dir.path().join("sweep.toml");
+    std::fs::write(&file, SWEEP).unwrap();
 
-    let mut one = Vec::new();
-    let o = run_sweep(&ssp, &file, &specs, 1, &mut one, false).unwrap();
-    assert_eq!((o.runs, o.failed), (4, 0));
-    let mut two = Vec::new();
-    run_sweep(&ssp, &file, &specs, 2, &mut two, false).unwrap();
-    let (r1, r2) = (rows(&one), rows(&two));
+    let one = sweep(&ssp, &file, 1, None, dir.path(), "one");
+    assert_eq!((one.runs, one.failed), (4, 0));
+    let two = sweep(&ssp, &file, 2, None, dir.path(), "two");
+    let (r1, r2) = (rows(&one.csv), rows(&two.csv));
     assert_eq!(r1.len(), 4);
     // Same rows apart from the wall time column.
     let strip = |r: &[Vec<String>]| r.iter().map(|row| [&row[..11], &row[12..]].concat()).collect::<Vec<_>>();
@@ -58,10 +96,8 @@ fn a_sweep_runs_every_scenario_in_order_on_any_thread_count_and_splits_into_shar
     // Shards 1/2 and 2/2 together are the whole sweep, each run once.
     let mut merged = Vec::new();
     for k in 1..=2 {
-        let part: Vec<_> = specs.iter().filter(|r| in_shard(r.index, (k, 2))).cloned().collect();
-        let mut csv = Vec::new();
-        run_sweep(&ssp, &file, &part, 2, &mut csv, false).unwrap();
-        merged.extend(rows(&csv));
+        let part = sweep(&ssp, &file, 2, Some((k, 2)), dir.path(), &format!("shard{k}"));
+        merged.extend(rows(&part.csv));
     }
     merged.sort_by_key(|r| r[0].parse::<usize>().unwrap());
     assert_eq!(strip(&merged), strip(&r1));
@@ -69,14 +105,14 @@ fn a_sweep_runs_every_scenario_in_order_on_any_thread_count_and_splits_into_shar
 
 #[test]
 fn an_lti_attack_on_a_link_without_a_component_fails_that_run_only() {
-    let (dir, _) = common::export(&Kind::ALL);
+    let (dir, _) = testkit::export(&Kind::ALL);
     let ssp = reference::write_ssp(&System::reference(), dir.path()).expect("reference.ssp");
     // The reference LTI attack has components on 1->2, 2->3, 3->4, 4->1 only.
-    let file = SweepFile::from_toml(&SWEEP.replace("\"2->3\"", "\"1->4\"").replace("stop = 3.0", "stop = 1.5"), "test").unwrap();
-    let mut csv = Vec::new();
-    let o = run_sweep(&ssp, &file, &file.runs(), 2, &mut csv, false).unwrap();
+    let file = dir.path().join("sweep.toml");
+    std::fs::write(&file, SWEEP.replace("\"2->3\"", "\"1->4\"").replace("stop = 3.0", "stop = 1.5")).unwrap();
+    let o = sweep(&ssp, &file, 2, None, dir.path(), "lti");
     assert_eq!((o.runs, o.failed), (4, 1));
-    let r = rows(&csv);
+    let r = rows(&o.csv);
     let bad: Vec<_> = r.iter().filter(|row| row[12] != "\"\"").collect();
     assert_eq!(bad.len(), 1);
     assert_eq!((bad[0][2].as_str(), bad[0][4].as_str()), ("lti", "1->4"));

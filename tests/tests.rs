@@ -3,6 +3,7 @@
 
 mod check;
 mod config_errors;
+mod demo;
 mod faults;
 mod hostile;
 mod python;

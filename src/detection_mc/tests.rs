@@ -1,11 +1,11 @@
-//! The detection Monte Carlo (src/detection_mc.rs) on a small scale, for
-//! CI: hand-picked cases with a known answer, then a batch of random draws
-//! checked against invariants. The full study (1000 runs) is
-//! `cargo run --release --example detection_mc -- --runs 1000`, see
-//! docs/detection.md.
+//! The detection Monte Carlo on a small scale, for CI: hand-picked cases
+//! with a known answer, then a batch of random draws checked against
+//! invariants. The full study (1000 runs) is
+//! `cargo run --release -- detection-mc --runs 1000`, see docs/detection.md.
 
-use mgfmu::detection_mc::{self, Attack, AttackKind, Config, Experiment, RunSpec, Signal, THRESHOLD};
-use mgfmu::system::System;
+use super as detection_mc;
+use super::{Attack, AttackKind, Config, Experiment, RunSpec, Signal, THRESHOLD};
+use mgfmu_system::System;
 
 fn config() -> Config {
     Config { runs: 16, horizon: 5.0, evasion_runs: 2, ..Config::default() }
@@ -32,7 +32,8 @@ fn attack(kind: AttackKind, receiver: usize, sender: usize, signal: Signal, rati
 }
 
 fn spec(index: usize, experiment: Experiment, attack: Option<Attack>, loads: Vec<(f64, usize, f64)>) -> RunSpec {
-    RunSpec { index, experiment, attack, loads, seed: 1000 + index as u64 }
+    let links = System::reference().communication.directed_links();
+    RunSpec { index, links, experiment, attack, loads, seed: 1000 + index as u64 }
 }
 
 fn latency(r: &detection_mc::RunResult) -> Option<f64> {
@@ -43,24 +44,93 @@ fn latency(r: &detection_mc::RunResult) -> Option<f64> {
 fn known_cases() {
     let system = System::reference();
     let c = config();
-    let dwell = mgfmu::models::controller::detection::DEFAULT.dwell;
+    let dwell = mgfmu_controller::detection::DEFAULT.dwell;
     let load_step = vec![(1.0, 1, 1.5), (3.0, 3, 0.6)];
     let cases: Vec<(&str, RunSpec, bool)> = vec![
         ("no attack, two load steps", spec(0, Experiment::Sigma, None, load_step.clone()), false),
         // |bias| + channel noise = 0.07 < 0.1 rad/s: can never alarm.
-        ("bias at half the threshold", spec(1, Experiment::Sigma, Some(attack(AttackKind::Bias, 1, 4, Signal::Omega, 0.5, 2.0)), load_step.clone()), false),
-        ("bias at 3 x threshold on power", spec(2, Experiment::Sigma, Some(attack(AttackKind::Bias, 3, 2, Signal::MpP, 3.0, 2.0)), vec![]), true),
-        ("ramp", spec(3, Experiment::Sigma, Some(attack(AttackKind::Ramp, 2, 1, Signal::Omega, 1.0, 2.0)), vec![]), true),
-        ("sinusoid at 10 x", spec(4, Experiment::Sigma, Some(attack(AttackKind::Sinusoid, 2, 3, Signal::Omega, 10.0, 2.0)), vec![]), true),
-        ("noise at 10 x", spec(5, Experiment::Sigma, Some(attack(AttackKind::Noise, 4, 1, Signal::MpP, 10.0, 2.0)), vec![]), true),
-        ("the paper's LTI attack on 4->1", spec(6, Experiment::Sigma, Some(attack(AttackKind::Lti, 1, 4, Signal::Omega, 20.0, 2.0)), vec![]), true),
+        (
+            "bias at half the threshold",
+            spec(
+                1,
+                Experiment::Sigma,
+                Some(attack(AttackKind::Bias, 1, 4, Signal::Omega, 0.5, 2.0)),
+                load_step.clone(),
+            ),
+            false,
+        ),
+        (
+            "bias at 3 x threshold on power",
+            spec(2, Experiment::Sigma, Some(attack(AttackKind::Bias, 3, 2, Signal::MpP, 3.0, 2.0)), vec![]),
+            true,
+        ),
+        (
+            "ramp",
+            spec(3, Experiment::Sigma, Some(attack(AttackKind::Ramp, 2, 1, Signal::Omega, 1.0, 2.0)), vec![]),
+            true,
+        ),
+        (
+            "sinusoid at 10 x",
+            spec(4, Experiment::Sigma, Some(attack(AttackKind::Sinusoid, 2, 3, Signal::Omega, 10.0, 2.0)), vec![]),
+            true,
+        ),
+        (
+            "noise at 10 x",
+            spec(5, Experiment::Sigma, Some(attack(AttackKind::Noise, 4, 1, Signal::MpP, 10.0, 2.0)), vec![]),
+            true,
+        ),
+        (
+            "the paper's LTI attack on 4->1",
+            spec(6, Experiment::Sigma, Some(attack(AttackKind::Lti, 1, 4, Signal::Omega, 20.0, 2.0)), vec![]),
+            true,
+        ),
         // Time-shift attacks bite when the signal moves: a load step after the onset.
-        ("replay of power across a load step", spec(7, Experiment::Sigma, Some(attack(AttackKind::Replay, 1, 2, Signal::MpP, f64::NAN, 2.0)), vec![(3.0, 1, 1.5)]), true),
-        ("DoS of power across a load step", spec(8, Experiment::Sigma, Some(attack(AttackKind::Dos, 4, 3, Signal::MpP, f64::NAN, 2.0)), vec![(3.0, 1, 1.5)]), true),
-        ("delay of power across a load step", spec(9, Experiment::Sigma, Some(attack(AttackKind::Delay, 3, 4, Signal::MpP, f64::NAN, 2.0)), vec![(3.0, 1, 1.5)]), true),
+        (
+            "replay of power across a load step",
+            spec(
+                7,
+                Experiment::Sigma,
+                Some(attack(AttackKind::Replay, 1, 2, Signal::MpP, f64::NAN, 2.0)),
+                vec![(3.0, 1, 1.5)],
+            ),
+            true,
+        ),
+        (
+            "DoS of power across a load step",
+            spec(
+                8,
+                Experiment::Sigma,
+                Some(attack(AttackKind::Dos, 4, 3, Signal::MpP, f64::NAN, 2.0)),
+                vec![(3.0, 1, 1.5)],
+            ),
+            true,
+        ),
+        (
+            "delay of power across a load step",
+            spec(
+                9,
+                Experiment::Sigma,
+                Some(attack(AttackKind::Delay, 3, 4, Signal::MpP, f64::NAN, 2.0)),
+                vec![(3.0, 1, 1.5)],
+            ),
+            true,
+        ),
         // Beyond the paper's assumption: Sigma and Pi corrupted alike.
-        ("omega_2 corrupted on Sigma only", spec(10, Experiment::SenderSigmaOnly, Some(attack(AttackKind::Bias, 1, 2, Signal::Omega, 5.0, 2.0)), vec![]), true),
-        ("omega_2 corrupted on Sigma and Pi", spec(11, Experiment::Evasion, Some(attack(AttackKind::Bias, 1, 2, Signal::Omega, 5.0, 2.0)), vec![]), false),
+        (
+            "omega_2 corrupted on Sigma only",
+            spec(
+                10,
+                Experiment::SenderSigmaOnly,
+                Some(attack(AttackKind::Bias, 1, 2, Signal::Omega, 5.0, 2.0)),
+                vec![],
+            ),
+            true,
+        ),
+        (
+            "omega_2 corrupted on Sigma and Pi",
+            spec(11, Experiment::Evasion, Some(attack(AttackKind::Bias, 1, 2, Signal::Omega, 5.0, 2.0)), vec![]),
+            false,
+        ),
     ];
     let specs: Vec<RunSpec> = cases.iter().map(|c| c.1.clone()).collect();
     let results = detection_mc::run_all(&system, &c, &specs).expect("runs");
@@ -91,7 +161,11 @@ fn random_draws_keep_the_invariants() {
     let s = detection_mc::summarize(&results, &c);
     assert_eq!(s.runs, 16);
     assert_eq!(s.clean_link_false_alarms, 0, "no link without an attack alarms");
-    assert_eq!((s.evasion_detected, s.control_detected), (0, s.control_runs), "Sigma-only corruption is caught, consistent one is not");
+    assert_eq!(
+        (s.evasion_detected, s.control_detected),
+        (0, s.control_runs),
+        "Sigma-only corruption is caught, consistent one is not"
+    );
     for r in &results {
         let Some(a) = &r.spec.attack else { continue };
         if r.spec.experiment == Experiment::Sigma && a.kind.has_magnitude() && a.ratio >= 5.0 {
@@ -101,7 +175,12 @@ fn random_draws_keep_the_invariants() {
         // corruption that never held above the threshold for the dwell
         // cannot alarm (the statistic is at most |rx - tx|).
         if r.spec.experiment == Experiment::Sigma && r.sustained_corruption <= THRESHOLD {
-            assert!(r.t_detect.is_none(), "run {}: alarm with sustained corruption {}", r.spec.index, r.sustained_corruption);
+            assert!(
+                r.t_detect.is_none(),
+                "run {}: alarm with sustained corruption {}",
+                r.spec.index,
+                r.sustained_corruption
+            );
         }
     }
     let report = detection_mc::report(&results, &c);

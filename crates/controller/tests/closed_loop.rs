@@ -5,36 +5,83 @@
 //! is mimicked: Jacobi coupling delays what Sigma delivers by one macro step
 //! (rx(t_k) = tx(t_{k-1}) + d(t_k)); `lag = 0` is the exact coupling.
 //!
-//! Run with `cargo test --test controller -- --nocapture` to see the figures.
+//! Run with `cargo test -p mgfmu-controller --test tests -- --nocapture` to
+//! see the figures.
 
-use mgfmu::fmu::{BuiltModel, Level, Values, VecLog, Vr};
-use mgfmu::models::controller;
-use mgfmu::system::System;
+use mgfmu_controller::{Controller, ControllerConfig};
+use mgfmu_model::fmi2::{BaseType, Causality};
+use mgfmu_model::{Built, Level, ModelError, SimModel, ValueType, Values, Variable, VecLog, Vr};
+use mgfmu_system::resolve::{resolve_one, Kind, ModelConfig};
+use mgfmu_system::System;
 use nalgebra::{DMatrix, DVector};
 
 // ---------------------------------------------------------------- harness
 
+/// The controller's configuration for `system`, as an export resolves it.
+fn controller_config(system: &System) -> ControllerConfig {
+    match resolve_one(system, Kind::Controller).expect("the controller configuration resolves") {
+        ModelConfig::Controller(config) => config,
+        other => panic!("resolved a {:?} configuration for the controller", other.kind()),
+    }
+}
+
+fn build(system: &System) -> Result<Built<Controller>, ModelError> {
+    Controller::build(&controller_config(system))
+}
+
+/// The controller model with its values and log, driven through `SimModel`.
 struct Ctl {
-    built: BuiltModel,
+    built: Built<Controller>,
     v: Values,
     log: VecLog,
 }
 
 impl Ctl {
     fn new(system: &System) -> Ctl {
-        let built = controller::build(system).expect("controller builds");
+        let built = build(system).expect("controller builds");
         let v = built.table.start_values();
         Ctl { built, v, log: VecLog::default() }
     }
-    fn vr(&self, name: &str) -> Vr {
-        self.built.table.by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
+    fn vr<T: ValueType>(&self, name: &str) -> Vr<T> {
+        self.built.table.vr::<T>(name).unwrap_or_else(|| panic!("no {:?} variable {name}", T::BASE))
     }
+    fn variable(&self, name: &str) -> &Variable {
+        self.built.table.by_name(name).unwrap_or_else(|| panic!("no variable {name}"))
+    }
+    fn base_type(&self, name: &str) -> BaseType {
+        self.variable(name).ty
+    }
+    /// Set any numeric variable from a number (Booleans: nonzero is true),
+    /// telling the model when a parameter changed, as the export layer does.
     fn set(&mut self, name: &str, x: f64) {
-        let vr = self.vr(name);
-        self.v.set(vr, x);
+        match self.base_type(name) {
+            BaseType::Real => {
+                let vr = self.vr::<f64>(name);
+                self.v[vr] = x;
+            }
+            BaseType::Integer => {
+                assert_eq!(x.fract(), 0.0, "{name} is an Integer");
+                let vr = self.vr::<i32>(name);
+                self.v[vr] = x as i32;
+            }
+            BaseType::Boolean => {
+                let vr = self.vr::<bool>(name);
+                self.v[vr] = x != 0.0;
+            }
+            other => panic!("{name} is a {other:?}"),
+        }
+        if self.variable(name).causality == Causality::Parameter {
+            self.built.model.parameters_changed();
+        }
     }
+    /// Any numeric variable as a number (Booleans read 0 or 1).
     fn get(&self, name: &str) -> f64 {
-        self.v.get(self.vr(name))
+        match self.base_type(name) {
+            BaseType::Real => self.v[self.vr::<f64>(name)],
+            BaseType::Integer => f64::from(self.v[self.vr::<i32>(name)]),
+            BaseType::Boolean => f64::from(u8::from(self.v[self.vr::<bool>(name)])),
+            other => panic!("{name} is a {other:?}"),
+        }
     }
     fn warnings(&self) -> Vec<&str> {
         self.log.0.iter().filter(|(l, _)| *l == Level::Warning).map(|(_, m)| m.as_str()).collect()
@@ -88,12 +135,12 @@ struct Loop {
     attacks: Vec<LinkAttack>,
     node_attack: Option<NodeAttack>,
     omega_star: f64,
-    vr_omega: Vec<Vr>,
-    vr_x: Vec<Vr>,
-    vr_rx_omega: Vec<Vr>,
-    vr_rx_x: Vec<Vr>,
-    vr_omega_n: Vec<Vr>,
-    vr_alarm: Vec<Vr>,
+    vr_omega: Vec<Vr<f64>>,
+    vr_x: Vec<Vr<f64>>,
+    vr_rx_omega: Vec<Vr<f64>>,
+    vr_rx_x: Vec<Vr<f64>>,
+    vr_omega_n: Vec<Vr<f64>>,
+    vr_alarm: Vec<Vr<bool>>,
     prev: Option<(Vec<f64>, Vec<f64>)>,
 }
 
@@ -102,15 +149,15 @@ impl Loop {
         let links: Vec<(usize, usize)> =
             system.communication.directed_links().iter().map(|&(i, j)| (i - 1, j - 1)).collect();
         let n = system.n_dg();
-        let names = |f: &dyn Fn(usize) -> String, k: usize| -> Vec<Vr> { (0..k).map(|i| ctl.vr(&f(i))).collect() };
+        let reals = |f: &dyn Fn(usize) -> String, k: usize| -> Vec<Vr<f64>> { (0..k).map(|i| ctl.vr(&f(i))).collect() };
         let lr = &links;
         let ln = |s: &'static str| move |l: usize| format!("rx[{},{}].{s}", lr[l].0 + 1, lr[l].1 + 1);
-        let vr_omega = names(&|i| format!("dg[{}].omega", i + 1), n);
-        let vr_x = names(&|i| format!("dg[{}].mP_P", i + 1), n);
-        let vr_omega_n = names(&|i| format!("dg[{}].omega_n", i + 1), n);
-        let vr_rx_omega = names(&ln("omega"), links.len());
-        let vr_rx_x = names(&ln("mP_P"), links.len());
-        let vr_alarm = names(&ln("alarm"), links.len());
+        let vr_omega = reals(&|i| format!("dg[{}].omega", i + 1), n);
+        let vr_x = reals(&|i| format!("dg[{}].mP_P", i + 1), n);
+        let vr_omega_n = reals(&|i| format!("dg[{}].omega_n", i + 1), n);
+        let vr_rx_omega = reals(&ln("omega"), links.len());
+        let vr_rx_x = reals(&ln("mP_P"), links.len());
+        let vr_alarm: Vec<Vr<bool>> = (0..links.len()).map(|l| ctl.vr(&ln("alarm")(l))).collect();
         Loop {
             ctl,
             links,
@@ -160,7 +207,7 @@ impl Loop {
     }
 
     fn omega_n(&self) -> Vec<f64> {
-        self.vr_omega_n.iter().map(|&vr| self.ctl.v.get(vr)).collect()
+        self.vr_omega_n.iter().map(|&vr| self.ctl.v[vr]).collect()
     }
 
     /// The plant's outputs (omega, m_P P) at the current communication point.
@@ -218,12 +265,12 @@ impl Loop {
             }
             let n = w.len();
             for i in 0..n {
-                self.ctl.v.set(self.vr_omega[i], w[i]);
-                self.ctl.v.set(self.vr_x[i], x[i]);
+                self.ctl.v[self.vr_omega[i]] = w[i];
+                self.ctl.v[self.vr_x[i]] = x[i];
             }
             for l in 0..self.links.len() {
-                self.ctl.v.set(self.vr_rx_omega[l], rx_w[l]);
-                self.ctl.v.set(self.vr_rx_x[l], rx_x[l]);
+                self.ctl.v[self.vr_rx_omega[l]] = rx_w[l];
+                self.ctl.v[self.vr_rx_x[l]] = rx_x[l];
             }
             if k == 0 {
                 let c = &mut self.ctl;
@@ -349,7 +396,7 @@ fn frequency_steady_state_matches_closed_form_and_stays_within_eps_w() {
             let ew = max_abs_diff(&w, &w_cf);
             let ez = max_abs_diff(&z, &z_cf);
             let dev = norm(&w.iter().map(|w| w - ws).collect::<Vec<_>>());
-            let bnd = controller::bounds(&system, bb, norm(&d_cf), 0.0).unwrap();
+            let bnd = mgfmu_controller::bounds(n, &system.communication, bb, norm(&d_cf), 0.0).unwrap();
             println!("{beta:4} {aux:5} {ew:12.3e} {ez:18.3e} {dev:14.6} {:9.4} {:8.5}", bnd.eps_omega, norm(&d_cf));
             assert!(ew < 1e-6, "beta {beta} aux {aux}: omega differs from the closed form by {ew}");
             assert!(ez < 1e-6, "beta {beta} aux {aux}: z differs from the closed form by {ez}");
@@ -427,7 +474,7 @@ fn power_steady_state_matches_closed_form_and_stays_within_eps_p() {
             let ex = max_abs_diff(&x, &x_cf);
             let drift = (x.iter().sum::<f64>() / n as f64 - delta_p).abs();
             let dev = norm(&x.iter().map(|x| x - delta_p).collect::<Vec<_>>());
-            let bnd = controller::bounds(&system, bb, 0.0, norm(&d_cf)).unwrap();
+            let bnd = mgfmu_controller::bounds(n, &system.communication, bb, 0.0, norm(&d_cf)).unwrap();
             println!("{beta:4} {aux:5} {ex:12.3e} {drift:18.3e} {dev:14.6} {:9.5} {:8.5}", bnd.eps_p, norm(&d_cf));
             assert!(ex < 1e-6, "beta {beta} aux {aux}: m_P P differs from the closed form by {ex}");
             assert!(drift < 1e-9, "the L d injection conserves the mean: drift {drift}");
@@ -472,7 +519,7 @@ struct Record {
 
 fn record(lp: &mut Loop, t_end: f64, h: f64, from: f64) -> Record {
     let nl = lp.links.len();
-    let names: Vec<(Vr, Vr)> = lp
+    let names: Vec<(Vr<f64>, Vr<f64>)> = lp
         .links
         .iter()
         .map(|&(i, j)| {
@@ -486,14 +533,14 @@ fn record(lp: &mut Loop, t_end: f64, h: f64, from: f64) -> Record {
     let mut rec = Record { rises: Vec::new(), max_r_omega: 0.0, max_r_x: 0.0, last: vec![false; nl] };
     lp.run(t_end, h, |t, c| {
         for l in 0..nl {
-            let a = c.v.bool(alarms[l]);
+            let a = c.v[alarms[l]];
             if a && !rec.last[l] {
                 rec.rises.push((l, t));
             }
             rec.last[l] = a;
             if t > from {
-                rec.max_r_omega = rec.max_r_omega.max(c.v.get(names[l].0).abs());
-                rec.max_r_x = rec.max_r_x.max(c.v.get(names[l].1).abs());
+                rec.max_r_omega = rec.max_r_omega.max(c.v[names[l].0].abs());
+                rec.max_r_x = rec.max_r_x.max(c.v[names[l].1].abs());
             }
         }
     });
@@ -570,12 +617,12 @@ fn without_the_auxiliary_layer_detection_is_off() {
     lp.ctl.set("aux_layer", 1.0);
     let t0 = 3.0;
     let mut rises = Vec::new();
-    let alarm = lp.ctl.vr("rx[1,4].alarm");
+    let alarm: Vr<bool> = lp.ctl.vr("rx[1,4].alarm");
     for k in 0..100 {
         let t = t0 + k as f64 * 1e-3;
         let c = &mut lp.ctl;
         c.built.model.do_step(&mut c.v, t, 1e-3, &mut c.log).unwrap();
-        if c.v.bool(alarm) {
+        if c.v[alarm] {
             rises.push(t + 1e-3);
             break;
         }
@@ -654,7 +701,7 @@ fn bad_configurations_are_rejected() {
     let err = |f: &dyn Fn(&mut System)| {
         let mut s = System::reference();
         f(&mut s);
-        match controller::build(&s) {
+        match build(&s) {
             Ok(_) => panic!("accepted"),
             Err(e) => e.to_string(),
         }
@@ -690,17 +737,17 @@ fn variables_info_and_reproducible_start_values() {
     assert_eq!((info.default_experiment.stop_time, info.default_experiment.step_size), (10.0, 1e-3));
     for v in c.built.table.iter() {
         assert!(!v.description.is_empty(), "{}", v.name);
-        if v.ty == mgfmu::fmu::VarType::Real {
+        if v.ty == BaseType::Real {
             assert!(v.unit.is_some(), "{} has no unit", v.name);
         }
     }
     for (i, j) in system.communication.directed_links() {
         for s in ["omega", "mP_P", "omega_hat", "r_omega", "mP_P_hat", "r_mP_P", "alarm", "t_alarm", "isolated"] {
-            c.vr(&format!("rx[{i},{j}].{s}"));
+            c.variable(&format!("rx[{i},{j}].{s}"));
         }
     }
     for p in ["beta", "omega_star", "c_omega", "c_P", "aux_layer", "isolate", "seed", "detection.dwell"] {
-        c.vr(p);
+        c.variable(p);
     }
     // Start values of z0 come from the seed: equal on rebuild, different for another seed.
     let z0 = |c: &Ctl| (1..=4).map(|i| c.get(&format!("dg[{i}].z0"))).collect::<Vec<_>>();
@@ -721,7 +768,10 @@ fn variables_info_and_reproducible_start_values() {
     let want = z0(&c7);
     assert_eq!((z[0], z[1], z[2], z[3]), (want[0], want[1], 0.25, want[3]));
     // At rest (omega = omega*, equal m_P P, no attack) only z drives u_omega.
-    assert_eq!(c1.get("dg[1].omega_n"), controller::default_omega_n0(&system)[0]);
+    // The set-points start at the plant's secondary-controlled operating point.
+    let steady =
+        mgfmu_plant::steady_state(system.omega_star, &system.electrical).expect("the reference system has one");
+    assert_eq!(c1.get("dg[1].omega_n"), steady.omega_n[0]);
     assert_eq!(c1.get("rx[1,2].t_alarm"), -1.0);
 }
 

@@ -1,5 +1,5 @@
 //! Random fmi2 call sequences against each of our FMUs, in process, through
-//! the C functions (proptest). Any function, in any state, with random
+//! the C functions of its loaded binary (proptest). Any function, in any state, with random
 //! arguments: NULL pointers, unknown and wrong-type value references, NaN,
 //! infinite and huge values, zero, negative, huge and tiny steps, wrong
 //! communication points, FMU states that are stale, freed, corrupted or
@@ -28,19 +28,13 @@
 //! CI runs a few dozen sequences per FMU. Many more, with a summary:
 //!
 //! ```text
-//! FUZZ_CASES=20000 cargo test --test fmi_fuzz -- --ignored --nocapture
+//! FUZZ_CASES=20000 cargo test -p mgfmu-export --test tests fuzz -- --ignored --nocapture
 //! ```
 //!
 //! (`FUZZ_CI_CASES` changes the CI run's count.) proptest stops at the
 //! first failure and prints the shrunk sequence.
 
-mod common;
-
-use common::fmi::*;
-use fmi_sys::fmi2::*;
-use mgfmu::export::ffi::*;
-use mgfmu::fmu::{Causality, VarType, Variable};
-use mgfmu::import_log::{LogEnv, LogRecord};
+use mgfmu_testkit::fmi::*;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestError, TestRunner};
 use std::ffi::c_char;
@@ -145,7 +139,8 @@ const REAL_SPECIALS: [f64; 14] = [
     1e6,
 ];
 const INT_SPECIALS: [i32; 13] = [0, 1, 2, 3, 4, 5, 6, 7, -1, i32::MIN, i32::MAX, 8, 100];
-const CATEGORIES: [&str; 7] = ["logStatusWarning", "logStatusError", "logStatusFatal", "logEvents", "logCalls", "logAll", "noSuchCategory"];
+const CATEGORIES: [&str; 7] =
+    ["logStatusWarning", "logStatusError", "logStatusFatal", "logEvents", "logCalls", "logAll", "noSuchCategory"];
 const UNSUPPORTED: usize = 14;
 const BAD_CALLS: usize = 10;
 
@@ -205,18 +200,35 @@ fn state_pick() -> impl Strategy<Value = StatePick> {
 }
 
 fn maybe_time() -> impl Strategy<Value = f64> {
-    prop_oneof![8 => Just(0.0), 1 => Just(1.5), 1 => Just(-1.0), 1 => Just(f64::NAN), 1 => Just(f64::INFINITY), 1 => Just(1e300)]
+    prop_oneof![
+        8 => Just(0.0),
+        1 => Just(1.5),
+        1 => Just(-1.0),
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+        1 => Just(1e300),
+    ]
 }
 
 fn op(huge_weight: u32) -> impl Strategy<Value = Op> {
     let rare = any::<bool>().prop_map(|b| b); // a coin for NULL flags, weighted below
     let null = prop_oneof![15 => Just(false), 1 => Just(true)];
     prop_oneof![
-        1 => (any::<bool>(), prop::collection::vec(0..CATEGORIES.len() + 1, 0..3), prop_oneof![9 => Just(false), 1 => Just(true)])
+        1 => (
+            any::<bool>(),
+            prop::collection::vec(0..CATEGORIES.len() + 1, 0..3),
+            prop_oneof![9 => Just(false), 1 => Just(true)],
+        )
             .prop_map(|(on, cats, null_array)| Op::DebugLogging { on, cats, null_array }),
-        2 => (prop::option::weighted(0.2, prop_oneof![Just(1e-6), Just(-1.0), Just(f64::NAN)]), maybe_time(),
-              prop::option::weighted(0.3, prop_oneof![Just(1.0), Just(100.0), Just(-5.0), Just(f64::NAN), Just(0.0)]))
-            .prop_map(|(tol, start, stop)| Op::Setup { tol, start, stop: stop.map(|s| if s.is_finite() && s > 0.0 { start + s } else { s }) }),
+        2 => (
+            prop::option::weighted(0.2, prop_oneof![Just(1e-6), Just(-1.0), Just(f64::NAN)]),
+            maybe_time(),
+            prop::option::weighted(0.3, prop_oneof![Just(1.0), Just(100.0), Just(-5.0), Just(f64::NAN), Just(0.0)]),
+        )
+            .prop_map(|(tol, start, stop)| {
+                let stop = stop.map(|s| if s.is_finite() && s > 0.0 { start + s } else { s });
+                Op::Setup { tol, start, stop }
+            }),
         4 => Just(Op::EnterInit),
         4 => Just(Op::ExitInit),
         1 => Just(Op::Terminate),
@@ -238,7 +250,10 @@ fn op(huge_weight: u32) -> impl Strategy<Value = Op> {
         1 => (0..UNSUPPORTED).prop_map(Op::Unsupported),
         1 => (0usize..5, prop_oneof![4 => 0i32..4, 1 => any::<i32>()], null.clone())
             .prop_map(|(which, kind, null_value)| Op::Status { which, kind, null_value }),
-        1 => (prop_oneof![Just(BadHandle::Null), Just(BadHandle::Stale), any::<usize>().prop_map(BadHandle::Garbage)], 0..BAD_CALLS)
+        1 => (
+            prop_oneof![Just(BadHandle::Null), Just(BadHandle::Stale), any::<usize>().prop_map(BadHandle::Garbage)],
+            0..BAD_CALLS,
+        )
             .prop_map(|(handle, call)| Op::Bad { handle, call }),
         1 => rare.prop_filter_map("rare", |b| b.then_some(Op::Reinstantiate)),
     ]
@@ -267,9 +282,14 @@ fn is_known(v: &Variable) -> bool {
     matches!(v.causality, Causality::Parameter | Causality::Input)
 }
 
+/// A variable's start value as a number (0 without one).
+fn start_of(v: &Variable) -> f64 {
+    v.start.as_ref().and_then(Start::as_f64).unwrap_or(0.0)
+}
+
 impl Oracle {
     fn new(fmu: &Fmu) -> Oracle {
-        let known = fmu.table.iter().map(|v| if is_known(v) { v.start.unwrap_or(0.0) } else { f64::NAN }).collect();
+        let known = fmu.table.iter().map(|v| if is_known(v) { start_of(v) } else { f64::NAN }).collect();
         Oracle { st: St::Instantiated, time: 0.0, start: 0.0, known, slots: Default::default() }
     }
 
@@ -279,17 +299,27 @@ impl Oracle {
 }
 
 /// FMI 2.0 section 4.2.4 for a synchronous co-simulation slave, by the
-/// letters of `St::letter` (as in tests/fmi_export.rs's table).
+/// letters of `St::letter` (as in fmi_export.rs's table).
 fn allowed(function: &str, st: St) -> bool {
     let letters = match function {
-        "fmi2SetDebugLogging" | "fmi2Reset" | "fmi2GetFMUstate" | "fmi2SetFMUstate" | "fmi2FreeFMUstate"
-        | "fmi2SerializedFMUstateSize" | "fmi2SerializeFMUstate" | "fmi2DeSerializeFMUstate" => "INSTE",
+        "fmi2SetDebugLogging"
+        | "fmi2Reset"
+        | "fmi2GetFMUstate"
+        | "fmi2SetFMUstate"
+        | "fmi2FreeFMUstate"
+        | "fmi2SerializedFMUstateSize"
+        | "fmi2SerializeFMUstate"
+        | "fmi2DeSerializeFMUstate" => "INSTE",
         "fmi2SetupExperiment" | "fmi2EnterInitializationMode" => "I",
         "fmi2ExitInitializationMode" => "N",
         "fmi2Terminate" | "fmi2DoStep" => "S",
         "fmi2GetReal" | "fmi2GetInteger" | "fmi2GetBoolean" | "fmi2GetString" => "NSTE",
         "fmi2SetReal" | "fmi2SetInteger" | "fmi2SetBoolean" | "fmi2SetString" => "INS",
-        "fmi2GetStatus" | "fmi2GetRealStatus" | "fmi2GetIntegerStatus" | "fmi2GetBooleanStatus" | "fmi2GetStringStatus" => "ST",
+        "fmi2GetStatus"
+        | "fmi2GetRealStatus"
+        | "fmi2GetIntegerStatus"
+        | "fmi2GetBooleanStatus"
+        | "fmi2GetStringStatus" => "ST",
         _ => "",
     };
     letters.contains(st.letter())
@@ -302,30 +332,32 @@ fn readable(st: St) -> bool {
 /// Every value of the instance, by value reference (None if a getter fails,
 /// as it may in Initialization Mode when the model's start-up fails).
 fn read_all(fmu: &Fmu, c: fmi2Component) -> Option<Vec<f64>> {
+    let f = fmu.c();
     let mut all = vec![f64::NAN; fmu.table.len()];
-    for ty in [VarType::Real, VarType::Integer, VarType::Boolean] {
+    for ty in [BaseType::Real, BaseType::Integer, BaseType::Boolean] {
         let vrs = fmu.vars_of(ty);
         let n = vrs.len();
         let s = unsafe {
             match ty {
-                VarType::Real => {
+                BaseType::Real => {
                     let mut v = vec![0.0; n];
-                    let s = fmi2GetReal(c, vrs.as_ptr(), n, v.as_mut_ptr());
+                    let s = f.fmi2GetReal(c, vrs.as_ptr(), n, v.as_mut_ptr());
                     vrs.iter().zip(v).for_each(|(&vr, x)| all[vr as usize] = x);
                     s
                 }
-                VarType::Integer => {
+                BaseType::Integer => {
                     let mut v = vec![0; n];
-                    let s = fmi2GetInteger(c, vrs.as_ptr(), n, v.as_mut_ptr());
+                    let s = f.fmi2GetInteger(c, vrs.as_ptr(), n, v.as_mut_ptr());
                     vrs.iter().zip(v).for_each(|(&vr, x)| all[vr as usize] = x as f64);
                     s
                 }
-                VarType::Boolean => {
+                BaseType::Boolean => {
                     let mut v = vec![0; n];
-                    let s = fmi2GetBoolean(c, vrs.as_ptr(), n, v.as_mut_ptr());
+                    let s = f.fmi2GetBoolean(c, vrs.as_ptr(), n, v.as_mut_ptr());
                     vrs.iter().zip(v).for_each(|(&vr, x)| all[vr as usize] = (x != 0) as i32 as f64);
                     s
                 }
+                other => unreachable!("read_all reads no {other:?} variables"),
             }
         };
         if s != OK {
@@ -370,9 +402,9 @@ fn resolve(fmu: &Fmu, ty: Ty, pick: &VrPick) -> u32 {
     match *pick {
         VrPick::OfType(i) => {
             let of = match ty {
-                Ty::Real => fmu.vars_of(VarType::Real),
-                Ty::Integer => fmu.vars_of(VarType::Integer),
-                Ty::Boolean => fmu.vars_of(VarType::Boolean),
+                Ty::Real => fmu.vars_of(BaseType::Real),
+                Ty::Integer => fmu.vars_of(BaseType::Integer),
+                Ty::Boolean => fmu.vars_of(BaseType::Boolean),
                 Ty::String => vec![],
             };
             if of.is_empty() {
@@ -390,7 +422,7 @@ fn resolve(fmu: &Fmu, ty: Ty, pick: &VrPick) -> u32 {
 fn real_value(v: Option<&Variable>, pick: &ValPick) -> f64 {
     match *pick {
         ValPick::Near(x) => {
-            let start = v.and_then(|v| v.start).unwrap_or(0.0);
+            let start = v.map_or(0.0, start_of);
             start * (1.0 + x) + x
         }
         ValPick::Special(i) => REAL_SPECIALS[i % REAL_SPECIALS.len()],
@@ -400,7 +432,7 @@ fn real_value(v: Option<&Variable>, pick: &ValPick) -> f64 {
 
 fn int_value(v: Option<&Variable>, pick: &ValPick) -> i32 {
     match *pick {
-        ValPick::Near(x) => (v.and_then(|v| v.start).unwrap_or(0.0) as i32).saturating_add((x * 40.0) as i32),
+        ValPick::Near(x) => (v.map_or(0.0, start_of) as i32).saturating_add((x * 40.0) as i32),
         ValPick::Special(i) => INT_SPECIALS[i % INT_SPECIALS.len()],
         ValPick::Bits(b) => b as i32,
     }
@@ -408,7 +440,7 @@ fn int_value(v: Option<&Variable>, pick: &ValPick) -> i32 {
 
 fn bool_value(v: Option<&Variable>, pick: &ValPick) -> i32 {
     match *pick {
-        ValPick::Near(x) => (v.and_then(|v| v.start).unwrap_or(0.0) != 0.0) as i32 ^ (x > 0.03) as i32,
+        ValPick::Near(x) => (v.map_or(0.0, start_of) != 0.0) as i32 ^ (x > 0.03) as i32,
         ValPick::Special(i) => [0, 1, 2, -1][i % 4],
         ValPick::Bits(b) => b as i32,
     }
@@ -417,8 +449,8 @@ fn bool_value(v: Option<&Variable>, pick: &ValPick) -> i32 {
 fn settable(v: &Variable, st: St) -> bool {
     match st {
         St::Instantiated => v.settable_before_init(),
-        St::Init => v.settable_in_init(),
-        St::Step => v.settable_in_step(),
+        St::Init => v.settable_before_init(),
+        St::Step => v.settable_during_run(),
         _ => false,
     }
 }
@@ -443,266 +475,304 @@ impl Ctx<'_> {
     /// Run one op; returns (function name, status) of its main call, with
     /// the oracle updated for what the call did.
     unsafe fn exec(&mut self, op: &Op) -> Result<(&'static str, fmi2Status), TestCaseError> {
-        let c = self.c;
-        let fmu = self.fmu;
-        let st = self.o.st;
-        Ok(match op {
-            Op::DebugLogging { on, cats, null_array } => {
-                let owned: Vec<Option<std::ffi::CString>> =
-                    cats.iter().map(|&i| CATEGORIES.get(i).map(|s| cstr(s))).collect();
-                let ptrs: Vec<*const c_char> = owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
-                let p = if *null_array { null() } else { ptrs.as_ptr() };
-                ("fmi2SetDebugLogging", fmi2SetDebugLogging(c, *on as fmi2Boolean, ptrs.len(), p))
-            }
-            Op::Setup { tol, start, stop } => {
-                let s = fmi2SetupExperiment(c, tol.is_some() as i32, tol.unwrap_or(0.0), *start, stop.is_some() as i32, stop.unwrap_or(0.0));
-                if s == OK {
-                    self.o.start = *start;
-                    self.o.time = *start;
+        unsafe {
+            let c = self.c;
+            let fmu = self.fmu;
+            let f = fmu.c();
+            let st = self.o.st;
+            // SAFETY: `c` is this sequence's live instance of `fmu`, or a handle
+            // the FMU must refuse; every pointer passed is NULL or valid.
+            Ok(match op {
+                Op::DebugLogging { on, cats, null_array } => {
+                    let owned: Vec<Option<std::ffi::CString>> =
+                        cats.iter().map(|&i| CATEGORIES.get(i).map(|s| cstr(s))).collect();
+                    let ptrs: Vec<*const c_char> =
+                        owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
+                    let p = if *null_array { null() } else { ptrs.as_ptr() };
+                    ("fmi2SetDebugLogging", f.fmi2SetDebugLogging(c, *on as fmi2Boolean, ptrs.len(), p))
                 }
-                ("fmi2SetupExperiment", s)
-            }
-            Op::EnterInit => {
-                let s = fmi2EnterInitializationMode(c);
-                if s == OK {
-                    self.o.st = St::Init;
-                }
-                ("fmi2EnterInitializationMode", s)
-            }
-            Op::ExitInit => {
-                let s = fmi2ExitInitializationMode(c);
-                if s == OK {
-                    self.o.st = St::Step;
-                    self.o.time = self.o.start;
-                }
-                ("fmi2ExitInitializationMode", s)
-            }
-            Op::Terminate => {
-                let s = fmi2Terminate(c);
-                if s == OK {
-                    self.o.st = St::Terminated;
-                }
-                ("fmi2Terminate", s)
-            }
-            Op::Reset => {
-                let s = fmi2Reset(c);
-                if s == OK {
-                    let slots = std::mem::take(&mut self.o.slots);
-                    self.o = Oracle::new(fmu);
-                    self.o.slots = slots; // FMU states survive a reset
-                }
-                ("fmi2Reset", s)
-            }
-            Op::Get { ty, vrs, null_vr, null_value } => {
-                let vr: Vec<u32> = vrs.iter().map(|p| resolve(fmu, *ty, p)).collect();
-                let n = vr.len();
-                let vp = if *null_vr { null() } else { vr.as_ptr() };
-                let (name, s) = match ty {
-                    Ty::Real => {
-                        let mut v = vec![0.0; n];
-                        let p = if *null_value { null_mut() } else { v.as_mut_ptr() };
-                        ("fmi2GetReal", fmi2GetReal(c, vp, n, p))
-                    }
-                    Ty::Integer => {
-                        let mut v = vec![0; n];
-                        let p = if *null_value { null_mut() } else { v.as_mut_ptr() };
-                        ("fmi2GetInteger", fmi2GetInteger(c, vp, n, p))
-                    }
-                    Ty::Boolean => {
-                        let mut v = vec![0; n];
-                        let p = if *null_value { null_mut() } else { v.as_mut_ptr() };
-                        ("fmi2GetBoolean", fmi2GetBoolean(c, vp, n, p))
-                    }
-                    Ty::String => {
-                        let mut v: Vec<fmi2String> = vec![null(); n];
-                        let p = if *null_value { null_mut() } else { v.as_mut_ptr() };
-                        ("fmi2GetString", fmi2GetString(c, vp, n, p))
-                    }
-                };
-                let legal = allowed(name, st)
-                    && (n == 0 || (!null_vr && !null_value))
-                    && vr.iter().all(|&r| fmu.table.get(r).is_some_and(|v| ty_of(v) == *ty));
-                if legal && s != OK {
-                    let log = self.env.take();
-                    let init_failed = st == St::Init && errors(&log).iter().all(|m| m.contains("initialization failed"));
-                    check!(init_failed, "{}: legal {name} of {vr:?} in {st:?} refused: {log:?}", self.kind());
-                    self.stash(log);
-                }
-                (name, s)
-            }
-            Op::Set { ty, vrs, null_vr, null_value } => {
-                let vr: Vec<u32> = vrs.iter().map(|(p, _)| resolve(fmu, *ty, p)).collect();
-                let vars: Vec<Option<&Variable>> = vr.iter().map(|&r| fmu.table.get(r)).collect();
-                let n = vr.len();
-                let vp = if *null_vr { null() } else { vr.as_ptr() };
-                // What the FMU should store for each value, if accepted.
-                let (name, s, stored): (&str, fmi2Status, Vec<f64>) = match ty {
-                    Ty::Real => {
-                        let v: Vec<f64> = vrs.iter().zip(&vars).map(|((_, x), var)| real_value(*var, x)).collect();
-                        let p = if *null_value { null() } else { v.as_ptr() };
-                        ("fmi2SetReal", fmi2SetReal(c, vp, n, p), v)
-                    }
-                    Ty::Integer => {
-                        let v: Vec<i32> = vrs.iter().zip(&vars).map(|((_, x), var)| int_value(*var, x)).collect();
-                        let p = if *null_value { null() } else { v.as_ptr() };
-                        ("fmi2SetInteger", fmi2SetInteger(c, vp, n, p), v.iter().map(|&i| i as f64).collect())
-                    }
-                    Ty::Boolean => {
-                        let v: Vec<i32> = vrs.iter().zip(&vars).map(|((_, x), var)| bool_value(*var, x)).collect();
-                        let p = if *null_value { null() } else { v.as_ptr() };
-                        ("fmi2SetBoolean", fmi2SetBoolean(c, vp, n, p), v.iter().map(|&b| (b != 0) as i32 as f64).collect())
-                    }
-                    Ty::String => {
-                        let strings: Vec<fmi2String> = vec![c"x".as_ptr(); n];
-                        let p = if *null_value { null() } else { strings.as_ptr() };
-                        ("fmi2SetString", fmi2SetString(c, vp, n, p), vec![])
-                    }
-                };
-                let legal = allowed(name, st)
-                    && (n == 0 || (!null_vr && !null_value && *ty != Ty::String))
-                    && vars.iter().zip(&stored).all(|(v, &x)| {
-                        v.is_some_and(|v| {
-                            ty_of(v) == *ty
-                                && settable(v, st)
-                                && x.is_finite()
-                                && v.min.is_none_or(|m| x >= m)
-                                && v.max.is_none_or(|m| x <= m)
-                        })
-                    });
-                if legal {
-                    check!(s == OK, "{}: legal {name} {vr:?} = {stored:?} in {st:?} refused: {:?}", self.kind(), self.env.take());
-                }
-                if s == OK {
-                    for (&r, &x) in vr.iter().zip(&stored) {
-                        self.o.known[r as usize] = x;
-                    }
-                }
-                (name, s)
-            }
-            Op::Step { t, h } => {
-                let now = self.o.time;
-                let t = match t {
-                    TimePick::Current => now,
-                    TimePick::Rounded => now + now.abs() * 4.0 * f64::EPSILON,
-                    TimePick::Ahead => now + 0.5,
-                    TimePick::Behind => now - 0.5,
-                    TimePick::Nan => f64::NAN,
-                    TimePick::Inf => f64::INFINITY,
-                };
-                let s = fmi2DoStep(c, t, *h, 1);
-                if st == St::Step {
+                Op::Setup { tol, start, stop } => {
+                    let s = f.fmi2SetupExperiment(
+                        c,
+                        tol.is_some() as i32,
+                        tol.unwrap_or(0.0),
+                        *start,
+                        stop.is_some() as i32,
+                        stop.unwrap_or(0.0),
+                    );
                     if s == OK {
-                        self.o.time = t + h;
-                        self.stats.steps_ok += 1;
-                    } else if last_time(c).is_none() {
-                        // The model failed the step: the Error state.
-                        self.o.st = St::Error;
+                        self.o.start = *start;
+                        self.o.time = *start;
                     }
+                    ("fmi2SetupExperiment", s)
                 }
-                ("fmi2DoStep", s)
-            }
-            Op::GetState { slot, reuse, null } => {
-                let existing = self.o.slots[*slot].as_ref().map(|(h, _)| *h);
-                let mut handle: fmi2FMUstate = if *reuse { existing.unwrap_or(null_mut()) } else { null_mut() };
-                let p = if *null { null_mut() } else { &mut handle as *mut fmi2FMUstate };
-                let s = fmi2GetFMUstate(c, p);
-                if s == OK {
-                    if !reuse {
-                        if let Some(old) = existing {
-                            free_state(c, old);
+                Op::EnterInit => {
+                    let s = f.fmi2EnterInitializationMode(c);
+                    if s == OK {
+                        self.o.st = St::Init;
+                    }
+                    ("fmi2EnterInitializationMode", s)
+                }
+                Op::ExitInit => {
+                    let s = f.fmi2ExitInitializationMode(c);
+                    if s == OK {
+                        self.o.st = St::Step;
+                        self.o.time = self.o.start;
+                    }
+                    ("fmi2ExitInitializationMode", s)
+                }
+                Op::Terminate => {
+                    let s = f.fmi2Terminate(c);
+                    if s == OK {
+                        self.o.st = St::Terminated;
+                    }
+                    ("fmi2Terminate", s)
+                }
+                Op::Reset => {
+                    let s = f.fmi2Reset(c);
+                    if s == OK {
+                        let slots = std::mem::take(&mut self.o.slots);
+                        self.o = Oracle::new(fmu);
+                        self.o.slots = slots; // FMU states survive a reset
+                    }
+                    ("fmi2Reset", s)
+                }
+                Op::Get { ty, vrs, null_vr, null_value } => {
+                    let vr: Vec<u32> = vrs.iter().map(|p| resolve(fmu, *ty, p)).collect();
+                    let n = vr.len();
+                    let vp = if *null_vr { null() } else { vr.as_ptr() };
+                    let (name, s) = match ty {
+                        Ty::Real => {
+                            let mut v = vec![0.0; n];
+                            let p = if *null_value { null_mut() } else { v.as_mut_ptr() };
+                            ("fmi2GetReal", f.fmi2GetReal(c, vp, n, p))
+                        }
+                        Ty::Integer => {
+                            let mut v = vec![0; n];
+                            let p = if *null_value { null_mut() } else { v.as_mut_ptr() };
+                            ("fmi2GetInteger", f.fmi2GetInteger(c, vp, n, p))
+                        }
+                        Ty::Boolean => {
+                            let mut v = vec![0; n];
+                            let p = if *null_value { null_mut() } else { v.as_mut_ptr() };
+                            ("fmi2GetBoolean", f.fmi2GetBoolean(c, vp, n, p))
+                        }
+                        Ty::String => {
+                            let mut v: Vec<fmi2String> = vec![null(); n];
+                            let p = if *null_value { null_mut() } else { v.as_mut_ptr() };
+                            ("fmi2GetString", f.fmi2GetString(c, vp, n, p))
+                        }
+                    };
+                    let legal = allowed(name, st)
+                        && (n == 0 || (!null_vr && !null_value))
+                        && vr.iter().all(|&r| fmu.table.get(r).is_some_and(|v| ty_of(v) == *ty));
+                    if legal && s != OK {
+                        let log = self.env.take();
+                        let init_failed =
+                            st == St::Init && errors(&log).iter().all(|m| m.contains("initialization failed"));
+                        check!(init_failed, "{}: legal {name} of {vr:?} in {st:?} refused: {log:?}", self.kind());
+                        self.stash(log);
+                    }
+                    (name, s)
+                }
+                Op::Set { ty, vrs, null_vr, null_value } => {
+                    let vr: Vec<u32> = vrs.iter().map(|(p, _)| resolve(fmu, *ty, p)).collect();
+                    let vars: Vec<Option<&Variable>> = vr.iter().map(|&r| fmu.table.get(r)).collect();
+                    let n = vr.len();
+                    let vp = if *null_vr { null() } else { vr.as_ptr() };
+                    // What the FMU should store for each value, if accepted.
+                    let (name, s, stored): (&str, fmi2Status, Vec<f64>) = match ty {
+                        Ty::Real => {
+                            let v: Vec<f64> = vrs.iter().zip(&vars).map(|((_, x), var)| real_value(*var, x)).collect();
+                            let p = if *null_value { null() } else { v.as_ptr() };
+                            ("fmi2SetReal", f.fmi2SetReal(c, vp, n, p), v)
+                        }
+                        Ty::Integer => {
+                            let v: Vec<i32> = vrs.iter().zip(&vars).map(|((_, x), var)| int_value(*var, x)).collect();
+                            let p = if *null_value { null() } else { v.as_ptr() };
+                            ("fmi2SetInteger", f.fmi2SetInteger(c, vp, n, p), v.iter().map(|&i| i as f64).collect())
+                        }
+                        Ty::Boolean => {
+                            let v: Vec<i32> = vrs.iter().zip(&vars).map(|((_, x), var)| bool_value(*var, x)).collect();
+                            let p = if *null_value { null() } else { v.as_ptr() };
+                            (
+                                "fmi2SetBoolean",
+                                f.fmi2SetBoolean(c, vp, n, p),
+                                v.iter().map(|&b| (b != 0) as i32 as f64).collect(),
+                            )
+                        }
+                        Ty::String => {
+                            let strings: Vec<fmi2String> = vec![c"x".as_ptr(); n];
+                            let p = if *null_value { null() } else { strings.as_ptr() };
+                            ("fmi2SetString", f.fmi2SetString(c, vp, n, p), vec![])
+                        }
+                    };
+                    let legal = allowed(name, st)
+                        && (n == 0 || (!null_vr && !null_value && *ty != Ty::String))
+                        && vars.iter().zip(&stored).all(|(v, &x)| {
+                            v.is_some_and(|v| {
+                                ty_of(v) == *ty
+                                    && settable(v, st)
+                                    && x.is_finite()
+                                    && v.min.is_none_or(|m| x >= m)
+                                    && v.max.is_none_or(|m| x <= m)
+                            })
+                        });
+                    if legal {
+                        check!(
+                            s == OK,
+                            "{}: legal {name} {vr:?} = {stored:?} in {st:?} refused: {:?}",
+                            self.kind(),
+                            self.env.take()
+                        );
+                    }
+                    if s == OK {
+                        for (&r, &x) in vr.iter().zip(&stored) {
+                            self.o.known[r as usize] = x;
                         }
                     }
-                    self.o.slots[*slot] = Some((handle, self.o.snapshot()));
+                    (name, s)
                 }
-                ("fmi2GetFMUstate", s)
-            }
-            Op::SetState(pick) => {
-                let (handle, snap) = self.pick(pick);
-                let s = fmi2SetFMUstate(c, handle);
-                if s == OK {
-                    let snap = snap.ok_or_else(|| fail(format!("{}: SetFMUstate accepted {handle:?}", self.kind())))?;
-                    self.o.st = snap.st;
-                    self.o.time = snap.time;
-                    self.o.start = snap.start;
-                    self.o.known = snap.known;
-                }
-                ("fmi2SetFMUstate", s)
-            }
-            Op::FreeState(pick) => {
-                let (mut handle, _) = self.pick(pick);
-                let s = fmi2FreeFMUstate(c, &mut handle);
-                if s == OK {
-                    check!(handle.is_null(), "{}: FreeFMUstate left the handle", self.kind());
-                    if let StatePick::Slot(i) = pick {
-                        self.o.slots[*i] = None;
-                    }
-                }
-                ("fmi2FreeFMUstate", s)
-            }
-            Op::Serialize { slot, corrupt } => self.serialize(*slot, corrupt)?,
-            Op::Unsupported(i) => unsupported(c, *i),
-            Op::Status { which, kind, null_value } => {
-                let k = *kind as fmi2StatusKind;
-                let (name, s) = match which {
-                    0 => {
-                        let mut v = 0;
-                        ("fmi2GetStatus", fmi2GetStatus(c, k, if *null_value { null_mut() } else { &mut v }))
-                    }
-                    1 => {
-                        let mut v = 0.0;
-                        let s = fmi2GetRealStatus(c, k, if *null_value { null_mut() } else { &mut v });
-                        if s == OK && k == fmi2StatusKind_fmi2LastSuccessfulTime {
-                            check!(same_bits(v, self.o.time), "{}: LastSuccessfulTime {v} != {}", self.kind(), self.o.time);
+                Op::Step { t, h } => {
+                    let now = self.o.time;
+                    let t = match t {
+                        TimePick::Current => now,
+                        TimePick::Rounded => now + now.abs() * 4.0 * f64::EPSILON,
+                        TimePick::Ahead => now + 0.5,
+                        TimePick::Behind => now - 0.5,
+                        TimePick::Nan => f64::NAN,
+                        TimePick::Inf => f64::INFINITY,
+                    };
+                    let s = f.fmi2DoStep(c, t, *h, 1);
+                    if st == St::Step {
+                        if s == OK {
+                            self.o.time = t + h;
+                            self.stats.steps_ok += 1;
+                        } else if last_time(fmu, c).is_none() {
+                            // The model failed the step: the Error state.
+                            self.o.st = St::Error;
                         }
-                        ("fmi2GetRealStatus", s)
                     }
-                    2 => {
-                        let mut v = 0;
-                        ("fmi2GetIntegerStatus", fmi2GetIntegerStatus(c, k, if *null_value { null_mut() } else { &mut v }))
-                    }
-                    3 => {
-                        let mut v = 0;
-                        ("fmi2GetBooleanStatus", fmi2GetBooleanStatus(c, k, if *null_value { null_mut() } else { &mut v }))
-                    }
-                    _ => {
-                        let mut v: fmi2String = null();
-                        ("fmi2GetStringStatus", fmi2GetStringStatus(c, k, if *null_value { null_mut() } else { &mut v }))
-                    }
-                };
-                (name, s)
-            }
-            Op::Bad { handle, call } => {
-                let h = match handle {
-                    BadHandle::Null => null_mut(),
-                    BadHandle::Stale => match self.stale.last() {
-                        Some(&h) => h,
-                        None => {
-                            let h = ready(fmu, self.env);
-                            fmi2FreeInstance(h);
-                            self.env.take();
-                            self.stale.push(h);
-                            h
+                    ("fmi2DoStep", s)
+                }
+                Op::GetState { slot, reuse, null } => {
+                    let existing = self.o.slots[*slot].as_ref().map(|(h, _)| *h);
+                    let mut handle: fmi2FMUstate = if *reuse { existing.unwrap_or(null_mut()) } else { null_mut() };
+                    let p = if *null { null_mut() } else { &mut handle as *mut fmi2FMUstate };
+                    let s = f.fmi2GetFMUstate(c, p);
+                    if s == OK {
+                        if !reuse {
+                            if let Some(old) = existing {
+                                free_state(fmu, c, old);
+                            }
                         }
-                    },
-                    // Never 16-aligned past 0x1000 with a live generation:
-                    // odd, or below the handle base.
-                    BadHandle::Garbage(g) => (if g % 2 == 0 { g % 0x1000 } else { *g | 1 }) as fmi2Component,
-                };
-                let s = bad_call(h, *call);
-                check!(s == ERROR, "{}: bad handle {h:?}, call {call}: status {s}", self.kind());
-                let log = self.env.take();
-                check!(log.is_empty(), "{}: a bad handle logged {log:?}", self.kind());
-                ("(bad handle)", OK)
-            }
-            Op::Reinstantiate => {
-                fmi2FreeInstance(c);
-                self.stale.push(c);
-                self.env.take();
-                self.c = ready(fmu, self.env);
-                self.o = Oracle::new(fmu);
-                ("fmi2Instantiate", OK)
-            }
-        })
+                        self.o.slots[*slot] = Some((handle, self.o.snapshot()));
+                    }
+                    ("fmi2GetFMUstate", s)
+                }
+                Op::SetState(pick) => {
+                    let (handle, snap) = self.pick(pick);
+                    let s = f.fmi2SetFMUstate(c, handle);
+                    if s == OK {
+                        let snap =
+                            snap.ok_or_else(|| fail(format!("{}: SetFMUstate accepted {handle:?}", self.kind())))?;
+                        self.o.st = snap.st;
+                        self.o.time = snap.time;
+                        self.o.start = snap.start;
+                        self.o.known = snap.known;
+                    }
+                    ("fmi2SetFMUstate", s)
+                }
+                Op::FreeState(pick) => {
+                    let (mut handle, _) = self.pick(pick);
+                    let s = f.fmi2FreeFMUstate(c, &mut handle);
+                    if s == OK {
+                        check!(handle.is_null(), "{}: FreeFMUstate left the handle", self.kind());
+                        if let StatePick::Slot(i) = pick {
+                            self.o.slots[*i] = None;
+                        }
+                    }
+                    ("fmi2FreeFMUstate", s)
+                }
+                Op::Serialize { slot, corrupt } => self.serialize(*slot, corrupt)?,
+                Op::Unsupported(i) => unsupported(f, c, *i),
+                Op::Status { which, kind, null_value } => {
+                    let k = *kind as fmi2StatusKind;
+                    let (name, s) = match which {
+                        0 => {
+                            let mut v = 0;
+                            ("fmi2GetStatus", f.fmi2GetStatus(c, k, if *null_value { null_mut() } else { &mut v }))
+                        }
+                        1 => {
+                            let mut v = 0.0;
+                            let s = f.fmi2GetRealStatus(c, k, if *null_value { null_mut() } else { &mut v });
+                            if s == OK && k == fmi2StatusKind_fmi2LastSuccessfulTime {
+                                check!(
+                                    same_bits(v, self.o.time),
+                                    "{}: LastSuccessfulTime {v} != {}",
+                                    self.kind(),
+                                    self.o.time
+                                );
+                            }
+                            ("fmi2GetRealStatus", s)
+                        }
+                        2 => {
+                            let mut v = 0;
+                            (
+                                "fmi2GetIntegerStatus",
+                                f.fmi2GetIntegerStatus(c, k, if *null_value { null_mut() } else { &mut v }),
+                            )
+                        }
+                        3 => {
+                            let mut v = 0;
+                            (
+                                "fmi2GetBooleanStatus",
+                                f.fmi2GetBooleanStatus(c, k, if *null_value { null_mut() } else { &mut v }),
+                            )
+                        }
+                        _ => {
+                            let mut v: fmi2String = null();
+                            (
+                                "fmi2GetStringStatus",
+                                f.fmi2GetStringStatus(c, k, if *null_value { null_mut() } else { &mut v }),
+                            )
+                        }
+                    };
+                    (name, s)
+                }
+                Op::Bad { handle, call } => {
+                    let h = match handle {
+                        BadHandle::Null => null_mut(),
+                        BadHandle::Stale => match self.stale.last() {
+                            Some(&h) => h,
+                            None => {
+                                let h = ready(fmu, self.env);
+                                f.fmi2FreeInstance(h);
+                                self.env.take();
+                                self.stale.push(h);
+                                h
+                            }
+                        },
+                        // Never 16-aligned past 0x1000 with a live generation:
+                        // odd, or below the handle base.
+                        BadHandle::Garbage(g) => (if g % 2 == 0 { g % 0x1000 } else { *g | 1 }) as fmi2Component,
+                    };
+                    let s = bad_call(f, h, *call);
+                    check!(s == ERROR, "{}: bad handle {h:?}, call {call}: status {s}", self.kind());
+                    let log = self.env.take();
+                    check!(log.is_empty(), "{}: a bad handle logged {log:?}", self.kind());
+                    ("(bad handle)", OK)
+                }
+                Op::Reinstantiate => {
+                    f.fmi2FreeInstance(c);
+                    self.stale.push(c);
+                    self.env.take();
+                    self.c = ready(fmu, self.env);
+                    self.o = Oracle::new(fmu);
+                    ("fmi2Instantiate", OK)
+                }
+            })
+        }
     }
 
     fn pick(&self, pick: &StatePick) -> (fmi2FMUstate, Option<Snapshot>) {
@@ -716,59 +786,79 @@ impl Ctx<'_> {
         }
     }
 
-    unsafe fn serialize(&mut self, slot: usize, corrupt: &Corrupt) -> Result<(&'static str, fmi2Status), TestCaseError> {
-        let c = self.c;
-        let Some((handle, snap)) = self.o.slots[slot].clone() else {
+    unsafe fn serialize(
+        &mut self,
+        slot: usize,
+        corrupt: &Corrupt,
+    ) -> Result<(&'static str, fmi2Status), TestCaseError> {
+        unsafe {
+            let c = self.c;
+            let f = self.fmu.c();
+            let Some((handle, snap)) = self.o.slots[slot].clone() else {
+                let mut size = 0usize;
+                return Ok((
+                    "fmi2SerializedFMUstateSize",
+                    f.fmi2SerializedFMUstateSize(c, 0x7777_0001usize as fmi2FMUstate, &mut size),
+                ));
+            };
             let mut size = 0usize;
-            return Ok(("fmi2SerializedFMUstateSize", fmi2SerializedFMUstateSize(c, 0x7777_0001usize as fmi2FMUstate, &mut size)));
-        };
-        let mut size = 0usize;
-        let s = fmi2SerializedFMUstateSize(c, handle, &mut size);
-        if s != OK {
-            return Ok(("fmi2SerializedFMUstateSize", s));
-        }
-        let mut bytes = vec![0 as fmi2Byte; size];
-        let claimed = if matches!(corrupt, Corrupt::WrongSize) { size + 1 } else { size };
-        if matches!(corrupt, Corrupt::WrongSize) {
-            bytes.push(0);
-        }
-        let s = fmi2SerializeFMUstate(c, handle, bytes.as_mut_ptr(), claimed);
-        if s != OK {
-            check!(matches!(corrupt, Corrupt::WrongSize), "{}: SerializeFMUstate refused: {:?}", self.kind(), self.env.take());
-            return Ok(("fmi2SerializeFMUstate", s));
-        }
-        // Serialization has no side effect on the instance; log cleanly.
-        let log = self.env.take();
-        check!(errors(&log).is_empty(), "{}: {log:?}", self.kind());
-        let mut data = bytes.clone();
-        match corrupt {
-            Corrupt::Truncate(n) => data.truncate(n % size.max(1)),
-            Corrupt::Flip(i, b) => {
-                let i = i % size.max(1);
-                data[i] ^= (*b).max(1) as fmi2Byte;
+            let s = f.fmi2SerializedFMUstateSize(c, handle, &mut size);
+            if s != OK {
+                return Ok(("fmi2SerializedFMUstateSize", s));
             }
-            _ => {}
-        }
-        let mut restored: fmi2FMUstate = null_mut();
-        let s = fmi2DeSerializeFMUstate(c, data.as_ptr(), data.len(), &mut restored);
-        if s == OK {
-            if matches!(corrupt, Corrupt::Intact) {
-                // Into a free slot, with the source's expectations.
-                match self.o.slots.iter().position(|s| s.is_none()) {
-                    Some(free) => self.o.slots[free] = Some((restored, snap)),
-                    None => free_state(c, restored),
+            let mut bytes = vec![0 as fmi2Byte; size];
+            let claimed = if matches!(corrupt, Corrupt::WrongSize) { size + 1 } else { size };
+            if matches!(corrupt, Corrupt::WrongSize) {
+                bytes.push(0);
+            }
+            let s = f.fmi2SerializeFMUstate(c, handle, bytes.as_mut_ptr(), claimed);
+            if s != OK {
+                check!(
+                    matches!(corrupt, Corrupt::WrongSize),
+                    "{}: SerializeFMUstate refused: {:?}",
+                    self.kind(),
+                    self.env.take()
+                );
+                return Ok(("fmi2SerializeFMUstate", s));
+            }
+            // Serialization has no side effect on the instance; log cleanly.
+            let log = self.env.take();
+            check!(errors(&log).is_empty(), "{}: {log:?}", self.kind());
+            let mut data = bytes.clone();
+            match corrupt {
+                Corrupt::Truncate(n) => data.truncate(n % size.max(1)),
+                Corrupt::Flip(i, b) => {
+                    let i = i % size.max(1);
+                    data[i] ^= (*b).max(1) as fmi2Byte;
+                }
+                _ => {}
+            }
+            let mut restored: fmi2FMUstate = null_mut();
+            let s = f.fmi2DeSerializeFMUstate(c, data.as_ptr(), data.len(), &mut restored);
+            if s == OK {
+                if matches!(corrupt, Corrupt::Intact) {
+                    // Into a free slot, with the source's expectations.
+                    match self.o.slots.iter().position(|s| s.is_none()) {
+                        Some(free) => self.o.slots[free] = Some((restored, snap)),
+                        None => free_state(self.fmu, c, restored),
+                    }
+                } else {
+                    // A flipped digit can still parse: a different, valid state
+                    // the oracle knows nothing of. Counted, and freed.
+                    self.stats.corrupt_accepted += 1;
+                    free_state(self.fmu, c, restored);
                 }
             } else {
-                // A flipped digit can still parse: a different, valid state
-                // the oracle knows nothing of. Counted, and freed.
-                self.stats.corrupt_accepted += 1;
-                free_state(c, restored);
+                check!(restored.is_null(), "{}: a refused deserialization returned a handle", self.kind());
+                check!(
+                    !matches!(corrupt, Corrupt::Intact),
+                    "{}: own bytes refused: {:?}",
+                    self.kind(),
+                    self.env.take()
+                );
             }
-        } else {
-            check!(restored.is_null(), "{}: a refused deserialization returned a handle", self.kind());
-            check!(!matches!(corrupt, Corrupt::Intact), "{}: own bytes refused: {:?}", self.kind(), self.env.take());
+            Ok(("fmi2DeSerializeFMUstate", s))
         }
-        Ok(("fmi2DeSerializeFMUstate", s))
     }
 
     /// Log records already examined by an op, for the common checks.
@@ -779,62 +869,71 @@ impl Ctx<'_> {
 
 fn ty_of(v: &Variable) -> Ty {
     match v.ty {
-        VarType::Real => Ty::Real,
-        VarType::Integer => Ty::Integer,
-        VarType::Boolean => Ty::Boolean,
+        BaseType::Real => Ty::Real,
+        BaseType::Integer | BaseType::Enumeration => Ty::Integer,
+        BaseType::Boolean => Ty::Boolean,
+        BaseType::String => Ty::String,
     }
 }
 
-unsafe fn unsupported(c: fmi2Component, i: usize) -> (&'static str, fmi2Status) {
-    match i {
-        0 => ("fmi2GetDirectionalDerivative", fmi2GetDirectionalDerivative(c, null(), 0, null(), 0, null(), null_mut())),
-        1 => ("fmi2SetRealInputDerivatives", fmi2SetRealInputDerivatives(c, null(), 0, null(), null())),
-        2 => ("fmi2GetRealOutputDerivatives", fmi2GetRealOutputDerivatives(c, null(), 0, null(), null_mut())),
-        3 => ("fmi2CancelStep", fmi2CancelStep(c)),
-        4 => ("fmi2EnterEventMode", fmi2EnterEventMode(c)),
-        5 => ("fmi2NewDiscreteStates", fmi2NewDiscreteStates(c, null_mut())),
-        6 => ("fmi2EnterContinuousTimeMode", fmi2EnterContinuousTimeMode(c)),
-        7 => ("fmi2CompletedIntegratorStep", fmi2CompletedIntegratorStep(c, 1, null_mut(), null_mut())),
-        8 => ("fmi2SetTime", fmi2SetTime(c, 0.0)),
-        9 => ("fmi2SetContinuousStates", fmi2SetContinuousStates(c, null(), 0)),
-        10 => ("fmi2GetDerivatives", fmi2GetDerivatives(c, null_mut(), 0)),
-        11 => ("fmi2GetEventIndicators", fmi2GetEventIndicators(c, null_mut(), 0)),
-        12 => ("fmi2GetContinuousStates", fmi2GetContinuousStates(c, null_mut(), 0)),
-        _ => ("fmi2GetNominalsOfContinuousStates", fmi2GetNominalsOfContinuousStates(c, null_mut(), 0)),
+unsafe fn unsupported(f: &Fmi2Binding, c: fmi2Component, i: usize) -> (&'static str, fmi2Status) {
+    unsafe {
+        match i {
+            0 => (
+                "fmi2GetDirectionalDerivative",
+                f.fmi2GetDirectionalDerivative(c, null(), 0, null(), 0, null(), null_mut()),
+            ),
+            1 => ("fmi2SetRealInputDerivatives", f.fmi2SetRealInputDerivatives(c, null(), 0, null(), null())),
+            2 => ("fmi2GetRealOutputDerivatives", f.fmi2GetRealOutputDerivatives(c, null(), 0, null(), null_mut())),
+            3 => ("fmi2CancelStep", f.fmi2CancelStep(c)),
+            4 => ("fmi2EnterEventMode", f.fmi2EnterEventMode(c)),
+            5 => ("fmi2NewDiscreteStates", f.fmi2NewDiscreteStates(c, null_mut())),
+            6 => ("fmi2EnterContinuousTimeMode", f.fmi2EnterContinuousTimeMode(c)),
+            7 => ("fmi2CompletedIntegratorStep", f.fmi2CompletedIntegratorStep(c, 1, null_mut(), null_mut())),
+            8 => ("fmi2SetTime", f.fmi2SetTime(c, 0.0)),
+            9 => ("fmi2SetContinuousStates", f.fmi2SetContinuousStates(c, null(), 0)),
+            10 => ("fmi2GetDerivatives", f.fmi2GetDerivatives(c, null_mut(), 0)),
+            11 => ("fmi2GetEventIndicators", f.fmi2GetEventIndicators(c, null_mut(), 0)),
+            12 => ("fmi2GetContinuousStates", f.fmi2GetContinuousStates(c, null_mut(), 0)),
+            _ => ("fmi2GetNominalsOfContinuousStates", f.fmi2GetNominalsOfContinuousStates(c, null_mut(), 0)),
+        }
     }
 }
 
-unsafe fn bad_call(h: fmi2Component, i: usize) -> fmi2Status {
-    let vr = 0u32;
-    let mut x = 0.0;
-    match i {
-        0 => fmi2DoStep(h, 0.0, 1e-3, 1),
-        1 => fmi2GetReal(h, &vr, 1, &mut x),
-        2 => fmi2SetReal(h, &vr, 1, &x),
-        3 => fmi2Reset(h),
-        4 => {
-            fmi2FreeInstance(h);
-            ERROR
+unsafe fn bad_call(f: &Fmi2Binding, h: fmi2Component, i: usize) -> fmi2Status {
+    unsafe {
+        let vr = 0u32;
+        let mut x = 0.0;
+        match i {
+            0 => f.fmi2DoStep(h, 0.0, 1e-3, 1),
+            1 => f.fmi2GetReal(h, &vr, 1, &mut x),
+            2 => f.fmi2SetReal(h, &vr, 1, &x),
+            3 => f.fmi2Reset(h),
+            4 => {
+                f.fmi2FreeInstance(h);
+                ERROR
+            }
+            5 => {
+                let mut s: fmi2FMUstate = null_mut();
+                f.fmi2GetFMUstate(h, &mut s)
+            }
+            6 => f.fmi2Terminate(h),
+            7 => f.fmi2SetDebugLogging(h, 1, 0, null()),
+            8 => f.fmi2GetRealStatus(h, fmi2StatusKind_fmi2LastSuccessfulTime, &mut x),
+            _ => f.fmi2EnterInitializationMode(h),
         }
-        5 => {
-            let mut s: fmi2FMUstate = null_mut();
-            fmi2GetFMUstate(h, &mut s)
-        }
-        6 => fmi2Terminate(h),
-        7 => fmi2SetDebugLogging(h, 1, 0, null()),
-        8 => fmi2GetRealStatus(h, fmi2StatusKind_fmi2LastSuccessfulTime, &mut x),
-        _ => fmi2EnterInitializationMode(h),
     }
 }
 
 /// The values after a fresh, legal run: instantiate, initialize, 3 steps.
 fn fresh_run(fmu: &Fmu, c: fmi2Component) -> Vec<f64> {
+    let f = fmu.c();
     unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(fmi2EnterInitializationMode(c), OK);
-        assert_eq!(fmi2ExitInitializationMode(c), OK);
+        assert_eq!(f.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(f.fmi2EnterInitializationMode(c), OK);
+        assert_eq!(f.fmi2ExitInitializationMode(c), OK);
         for k in 0..3 {
-            assert_eq!(fmi2DoStep(c, k as f64 * 1e-3, 1e-3, 1), OK);
+            assert_eq!(f.fmi2DoStep(c, k as f64 * 1e-3, 1e-3, 1), OK);
         }
     }
     read_all(fmu, c).expect("readable after steps")
@@ -844,9 +943,10 @@ fn run_sequence(fmu: &Fmu, reference: &[f64], ops: &[Op], stats: &mut Stats) -> 
     let env = LogEnv::new(None);
     let c = ready(fmu, &env);
     env.take();
-    let mut ctx = Ctx { fmu, env: &env, c, o: Oracle::new(fmu), stale: vec![], stats: Stats::default(), pending: vec![] };
+    let mut ctx =
+        Ctx { fmu, env: &env, c, o: Oracle::new(fmu), stale: vec![], stats: Stats::default(), pending: vec![] };
     let result = ctx.run(ops, reference);
-    unsafe { fmi2FreeInstance(ctx.c) };
+    unsafe { fmu.c().fmi2FreeInstance(ctx.c) };
     ctx.stats.sequences = 1;
     stats.add(&ctx.stats);
     result
@@ -899,11 +999,12 @@ impl Ctx<'_> {
                 check!(self.o.st == st, "{at}: oracle moved on a refused call");
             }
             // The state the oracle expects: probe what tells it cheaply.
-            let probe_time = last_time(self.c);
+            let probe_time = last_time(self.fmu, self.c);
             self.env.take();
             match self.o.st {
                 St::Step | St::Terminated => {
-                    let t = probe_time.ok_or_else(|| fail(format!("{at}: expected {:?}, but no step status", self.o.st)))?;
+                    let t = probe_time
+                        .ok_or_else(|| fail(format!("{at}: expected {:?}, but no step status", self.o.st)))?;
                     check!(same_bits(t, self.o.time), "{at}: time {t:?}, expected {:?}", self.o.time);
                 }
                 other => check!(probe_time.is_none(), "{at}: expected {other:?}, but the step status answers"),
@@ -915,12 +1016,17 @@ impl Ctx<'_> {
             if readable(self.o.st) {
                 if let Some(now) = read_all(self.fmu, self.c) {
                     for v in self.fmu.table.iter().filter(|v| is_known(v)) {
-                        let (got, want) = (now[v.vr.0 as usize], self.o.known[v.vr.0 as usize]);
+                        let (got, want) = (now[v.vr as usize], self.o.known[v.vr as usize]);
                         check!(same_bits(got, want), "{at}: `{}` = {got:?}, expected {want:?}", v.name);
                     }
                     if let Some(before) = before.filter(|_| s != OK && self.o.st == st && st != St::Init) {
-                        let changed = self.fmu.table.iter().find(|v| !same_bits(before[v.vr.0 as usize], now[v.vr.0 as usize]));
-                        check!(changed.is_none(), "{at}: a refused call changed `{}`", changed.map_or("", |v| v.name.as_str()));
+                        let changed =
+                            self.fmu.table.iter().find(|v| !same_bits(before[v.vr as usize], now[v.vr as usize]));
+                        check!(
+                            changed.is_none(),
+                            "{at}: a refused call changed `{}`",
+                            changed.map_or("", |v| v.name.as_str())
+                        );
                     }
                 }
                 self.env.take();
@@ -929,11 +1035,15 @@ impl Ctx<'_> {
         self.stats.reached_step += saw_step as u64;
         self.stats.reached_error += saw_error as u64;
         // Still usable: reset, and a legal run matches a new instance's.
-        let s = unsafe { fmi2Reset(self.c) };
+        let s = unsafe { self.fmu.c().fmi2Reset(self.c) };
         check!(s == OK, "{kind}: fmi2Reset after the sequence: {:?}", self.env.take());
         let after = fresh_run(self.fmu, self.c);
-        let differs = self.fmu.table.iter().find(|v| !same_bits(after[v.vr.0 as usize], reference[v.vr.0 as usize]));
-        check!(differs.is_none(), "{kind}: after reset, `{}` differs from a new instance's", differs.map_or("", |v| v.name.as_str()));
+        let differs = self.fmu.table.iter().find(|v| !same_bits(after[v.vr as usize], reference[v.vr as usize]));
+        check!(
+            differs.is_none(),
+            "{kind}: after reset, `{}` differs from a new instance's",
+            differs.map_or("", |v| v.name.as_str())
+        );
         Ok(())
     }
 }
@@ -957,13 +1067,14 @@ fn fuzz(fmu: &Fmu, cases: u32, huge_weight: u32, max_len: usize) -> (Stats, Opti
         let env = LogEnv::new(None);
         let c = ready(fmu, &env);
         let r = fresh_run(fmu, c);
-        unsafe { fmi2FreeInstance(c) };
+        unsafe { fmu.c().fmi2FreeInstance(c) };
         r
     };
     let config = Config { cases, failure_persistence: None, max_shrink_iters: 2000, ..Config::default() };
     let mut runner = TestRunner::new(config);
     let stats = std::cell::RefCell::new(Stats::default());
-    let result = runner.run(&sequences(huge_weight, max_len), |ops| run_sequence(fmu, &reference, &ops, &mut stats.borrow_mut()));
+    let result = runner
+        .run(&sequences(huge_weight, max_len), |ops| run_sequence(fmu, &reference, &ops, &mut stats.borrow_mut()));
     let failure = match result {
         Ok(()) => None,
         Err(TestError::Fail(why, ops)) => Some(format!("{why}\nminimal sequence: {ops:#?}")),
@@ -983,7 +1094,7 @@ fn random_call_sequences_keep_every_invariant() {
     for fmu in Fmu::all() {
         let (stats, failure) = fuzz(&fmu, cases, 1, 30);
         assert!(failure.is_none(), "{}: {}", fmu.kind.name(), failure.unwrap());
-        assert_eq!(stats.sequences as u32 >= cases, true, "{stats:?}");
+        assert!(stats.sequences as u32 >= cases, "{stats:?}");
         // The sequences do reach the interesting states.
         assert!(stats.reached_step > 0 && stats.steps_ok > 0, "{}: {stats:?}", fmu.kind.name());
     }
@@ -1000,7 +1111,8 @@ fn many_random_call_sequences() {
         let (stats, failure) = fuzz(&fmu, cases, 1, 60);
         println!(
             "{:10} sequences tried {:6} calls {:8} (OK {}, Error {}, Discard {}), accepted steps {}, \
-             sequences reaching StepComplete {}, Error {}, corrupted states that still parsed {}, failures {} ({:.1} s)",
+             sequences reaching StepComplete {}, Error {}, corrupted states that still parsed {}, \
+             failures {} ({:.1} s)",
             fmu.kind.name(),
             stats.sequences,
             stats.calls,

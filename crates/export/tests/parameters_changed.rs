@@ -3,11 +3,11 @@
 //! the next step, a bad one still fails that step, an input set does not
 //! call the hook, and a restored FMU state re-reads what it holds.
 
-use mgfmu::export::instance::Call;
-use mgfmu::export::{Instance, Logger, Status};
-use mgfmu::fmu::{Log, ModelError, SimModel, VarSpec, VarType, Values, VariableTable, Vr};
-use mgfmu::models::{build, Kind};
-use mgfmu::system::System;
+use mgfmu_export::{Instance, Logger, Status};
+use mgfmu_fmi2::BaseType;
+use mgfmu_model::{Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable};
+use mgfmu_system::resolve::{resolve_one, ModelConfig};
+use mgfmu_system::{Kind, System};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -26,6 +26,25 @@ static CALLS: AtomicUsize = AtomicUsize::new(0);
 struct Counter;
 
 impl SimModel for Counter {
+    type Config = ();
+    const KIND: &'static str = "counter";
+
+    /// An input, a tunable and a fixed parameter.
+    fn build(_: &()) -> Result<Built<Counter>, ModelError> {
+        let mut table = VariableTable::new();
+        let mut d = Declare::new(&mut table);
+        d.real("u", "an input (1)").input(0.0).add()?;
+        d.real("k", "a tunable gain (1)").tunable(1.0).add()?;
+        d.real("p", "a fixed parameter (1)").parameter(1.0).add()?;
+        let info = ModelInfo {
+            kind: "counter",
+            model_name: "counter".into(),
+            model_identifier: "counter".into(),
+            description: "counts parameters_changed calls".into(),
+            default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None },
+        };
+        Ok(Built { model: Counter, table, info })
+    }
     fn initialize(&mut self, _v: &mut Values, _t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         Ok(())
     }
@@ -39,20 +58,18 @@ impl SimModel for Counter {
 
 #[test]
 fn the_hook_follows_parameter_sets_only() {
-    let mut t = VariableTable::new();
-    let u = t.add(VarSpec::real("u", "an input (1)").input(0.0)).unwrap();
-    let k = t.add(VarSpec::real("k", "a tunable gain (1)").tunable(1.0)).unwrap();
-    let p = t.add(VarSpec::real("p", "a fixed parameter (1)").parameter(1.0)).unwrap();
     let lines = Lines::default();
-    let mut inst = Instance::new("c".into(), "{g}".into(), Box::new(Counter), t, logger(&lines));
-    let set = |inst: &mut Instance, vr: Vr, x: f64| inst.set(Call::SetReal, VarType::Real, &[vr.0], &[x], |v| v);
+    let mut inst = Instance::in_process::<Counter>("c", &(), logger(&lines)).unwrap();
+    let vr = |name: &str| inst.table().by_name(name).unwrap().vr;
+    let (u, k, p) = (vr("u"), vr("k"), vr("p"));
+    let set = |inst: &mut Instance, vr: u32, x: f64| inst.set(&[vr], &[x]);
     assert_eq!(set(&mut inst, p, 2.0), Status::Ok);
     assert_eq!(CALLS.load(Ordering::SeqCst), 1, "a fixed parameter before initialization");
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
     assert_eq!(inst.exit_initialization_mode(), Status::Ok);
     assert_eq!(set(&mut inst, u, 3.0), Status::Ok);
     assert_eq!(CALLS.load(Ordering::SeqCst), 1, "an input is not a parameter");
-    assert_eq!(inst.set(Call::SetReal, VarType::Real, &[u.0, k.0], &[1.0, 5.0], |v| v), Status::Ok);
+    assert_eq!(inst.set(&[u, k], &[1.0, 5.0]), Status::Ok);
     assert_eq!(CALLS.load(Ordering::SeqCst), 2, "one call per fmi2Set* that wrote a parameter");
     assert_eq!(set(&mut inst, p, 3.0), Status::Error, "a fixed parameter in step mode is refused");
     assert_eq!(CALLS.load(Ordering::SeqCst), 2, "a refused set changes nothing and calls nothing");
@@ -67,22 +84,26 @@ struct Attack {
 
 impl Attack {
     fn new() -> Attack {
-        let system = System::reference();
-        let built = build(Kind::Attack, &system).unwrap();
-        let table = mgfmu::models::build(Kind::Attack, &system).unwrap().table;
+        let Ok(ModelConfig::Attack(config)) = resolve_one(&System::reference(), Kind::Attack) else {
+            panic!("the reference system resolves into an attack configuration");
+        };
         let lines = Lines::default();
-        let mut inst = Instance::new("attack".into(), "{g}".into(), built.model, built.table, logger(&lines));
+        let mut inst = Instance::in_process::<mgfmu_attack::AttackModel>("attack", &config, logger(&lines)).unwrap();
+        let table = inst.table().clone();
         assert_eq!(inst.enter_initialization_mode(), Status::Ok);
         assert_eq!(inst.exit_initialization_mode(), Status::Ok);
         Attack { inst, table, lines, t: 0.0 }
     }
     fn vr(&self, name: &str) -> u32 {
-        self.table.by_name(name).unwrap().vr.0
+        self.table.by_name(name).unwrap().vr
     }
     fn set(&mut self, name: &str, x: f64) -> Status {
         let var = self.table.by_name(name).unwrap();
-        let ty = var.ty;
-        self.inst.set(if ty == VarType::Real { Call::SetReal } else { Call::SetInteger }, ty, &[var.vr.0], &[x], |v| v)
+        match var.ty {
+            BaseType::Real => self.inst.set(&[var.vr], &[x]),
+            BaseType::Integer | BaseType::Enumeration => self.inst.set(&[var.vr], &[x as i32]),
+            other => panic!("{name}: no {other:?} variables are set here"),
+        }
     }
     fn step(&mut self) -> Status {
         let s = self.inst.do_step(self.t, 0.01);
@@ -93,7 +114,8 @@ impl Attack {
     }
     fn get(&mut self, name: &str) -> f64 {
         let mut out = [f64::NAN];
-        assert_eq!(self.inst.get(Call::GetReal, VarType::Real, &[self.vr(name)], &mut out, |v| v), Status::Ok);
+        let vr = self.vr(name);
+        assert_eq!(self.inst.get(&[vr], &mut out), Status::Ok);
         out[0]
     }
 }

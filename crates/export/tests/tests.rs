@@ -1,6 +1,8 @@
 //! The export layer's contract, tested on the three real FMU binaries
-//! (the mgfmu-*-fmu cdylibs) through their C functions.
+//! (the mgfmu-*-fmu cdylibs) through their C functions, and its C types
+//! against the standard's headers.
 
+mod abi;
 mod fmi_export;
 mod fuzz;
 mod parameters_changed;

@@ -1,17 +1,16 @@
 //! The Rust master end to end, through FMUs exported in the test: SSP
-//! checks with clear errors, Gauss-Seidel against Jacobi, a failing FMU
-//! mid-run (no completed row lost), the reference system and the paper's
-//! detection case.
+//! checks with clear errors, Gauss-Seidel against Jacobi, the reference
+//! system and the paper's detection case. A failing FMU mid-run (no
+//! completed row lost, the message the user sees) is checked through the
+//! CLI, in the root package's tests/faults.rs.
 
-mod common;
-
-use mgfmu::master::algorithm::{Algorithm, NoHooks};
-use mgfmu::master::observer::read_csv;
-use mgfmu::master::scenario::Scenario;
-use mgfmu::master::ssp::{self, ConnectionDef, Connector, ParamValue, Parameter, Ssd};
-use mgfmu::master::{reference, MasterError, RunOptions};
-use mgfmu::models::Kind;
-use mgfmu::system::System;
+use mgfmu_import::ssp::{self, ConnectionDef, Connector, ParamValue, Parameter, Ssd};
+use mgfmu_master::observer::{read_csv, Observer, ObserverError, Recorder};
+use mgfmu_master::scenario::Scenario;
+use mgfmu_master::{AlgorithmKind, MasterError, NoHooks, Outcome, RunOptions};
+use mgfmu_package::reference;
+use mgfmu_system::{Kind, System};
+use mgfmu_testkit as testkit;
 use std::path::{Path, PathBuf};
 
 /// The three FMUs and the reference SSP in a temp folder.
@@ -21,7 +20,7 @@ struct Exported {
 }
 
 fn export_reference() -> Exported {
-    let (dir, _) = common::export(&Kind::ALL);
+    let (dir, _) = testkit::export(&Kind::ALL);
     let ssp = reference::write_ssp(&System::reference(), dir.path()).expect("write reference.ssp");
     Exported { dir, ssp }
 }
@@ -44,7 +43,7 @@ fn reference_ssd() -> Ssd {
 
 fn load_err(exported: &Exported, ssd: &Ssd) -> String {
     let dir = folder_system(exported, ssd);
-    match mgfmu::master::system::load(dir.path()) {
+    match mgfmu_master::system::load(dir.path()) {
         Ok(_) => panic!("the broken system loaded"),
         Err(e) => e.to_string(),
     }
@@ -60,7 +59,7 @@ fn broken_systems_get_errors_that_name_the_culprit() {
 
     // The reference system itself is fine.
     let dir = folder_system(&ex, &reference_ssd());
-    let sys = mgfmu::master::system::load(dir.path()).expect("reference system");
+    let sys = mgfmu_master::system::load(dir.path()).expect("reference system");
     assert_eq!(sys.components.len(), 3);
     assert_eq!(sys.connections.len(), 4 * 2 * 2 + 8 * 2 + 4);
     let order: Vec<&str> = sys.connection_order().iter().map(|&i| sys.components[i].name.as_str()).collect();
@@ -70,7 +69,10 @@ fn broken_systems_get_errors_that_name_the_culprit() {
     let mut s = reference_ssd();
     s.components[1].source = "resources/no_such_attack.fmu".into();
     let e = load_err(&ex, &s);
-    assert!(e.contains("component `attack`") && e.contains("no_such_attack.fmu") && e.contains("does not exist"), "{e}");
+    assert!(
+        e.contains("component `attack`") && e.contains("no_such_attack.fmu") && e.contains("does not exist"),
+        "{e}"
+    );
 
     // A wrong connector name in a connection (declared nowhere, not in the FMU).
     let mut s = reference_ssd();
@@ -127,8 +129,8 @@ fn unsafe_ssp_archives_are_refused_without_writing_outside() {
     for name in [format!("../{marker}"), format!("/tmp/{marker}"), format!("resources/../../{marker}")] {
         let path = dir.path().join("evil.ssp");
         let entries = vec![(ssp::SSD_FILE.to_string(), b"<x/>".to_vec()), (name.clone(), b"gotcha".to_vec())];
-        mgfmu::package::write_zip(&path, &entries).unwrap();
-        let e = match mgfmu::master::system::load(&path) {
+        mgfmu_package::write_zip(&path, &entries).unwrap();
+        let e = match mgfmu_master::system::load(&path) {
             Ok(_) => panic!("loaded"),
             Err(e) => e.to_string(),
         };
@@ -137,8 +139,17 @@ fn unsafe_ssp_archives_are_refused_without_writing_outside() {
     }
 }
 
-fn run(ssp: &Path, scenario: &Scenario, opts: &RunOptions) -> Result<mgfmu::master::Outcome, MasterError> {
-    mgfmu::master::run(ssp, scenario, opts, &mut NoHooks)
+/// The run's rows are in the outcome's recorder; no progress to show.
+struct NoProgress;
+
+impl Observer for NoProgress {
+    fn row(&mut self, _t: f64, _values: &[f64]) -> Result<(), ObserverError> {
+        Ok(())
+    }
+}
+
+fn run(ssp: &Path, scenario: &Scenario, opts: &RunOptions) -> Result<Outcome, MasterError> {
+    mgfmu_master::run(ssp, scenario, opts, &mut NoProgress, &mut NoHooks)
 }
 
 #[test]
@@ -154,7 +165,9 @@ fn reference_system_runs_and_writes_every_output() {
     assert_eq!(back.time[0], 0.0);
     assert_eq!(*back.time.last().unwrap(), 0.5);
     assert_eq!(back.data, out.recorder.data, "the CSV holds the values exactly");
-    for name in ["plant.dg[1].omega", "attack.rx[1,4].omega", "controller.rx[1,4].omega_hat", "controller.dg[4].omega_n"] {
+    for name in
+        ["plant.dg[1].omega", "attack.rx[1,4].omega", "controller.rx[1,4].omega_hat", "controller.dg[4].omega_n"]
+    {
         let col = back.column(name).unwrap_or_else(|| panic!("no column {name}"));
         assert!(col.iter().all(|v| v.is_finite()), "{name}");
     }
@@ -165,7 +178,11 @@ fn reference_system_runs_and_writes_every_output() {
     assert_eq!(rx, w4);
 
     // --outputs selects; a pattern that matches nothing is an error.
-    let opts = RunOptions { stop: Some(0.1), outputs: vec!["plant.dg[*].omega".into(), "rx[1,4].omega_hat".into()], ..Default::default() };
+    let opts = RunOptions {
+        stop: Some(0.1),
+        outputs: vec!["plant.dg[*].omega".into(), "rx[1,4].omega_hat".into()],
+        ..Default::default()
+    };
     let out = run(&ex.ssp, &Scenario::default(), &opts).unwrap();
     assert_eq!(out.recorder.names.len(), 5, "{:?}", out.recorder.names);
     let opts = RunOptions { stop: Some(0.1), outputs: vec!["plant.nothing*".into()], ..Default::default() };
@@ -179,7 +196,7 @@ fn reference_system_runs_and_writes_every_output() {
 /// row, or one row later.
 #[test]
 fn gauss_seidel_and_jacobi_differ_by_exactly_one_step_on_a_chain() {
-    let (dir, fmus) = common::export(&[Kind::Attack]);
+    let (dir, fmus) = testkit::export(&[Kind::Attack]);
     let source = fmus[0].file_name().unwrap().to_string_lossy().into_owned();
     let params = |on: bool| {
         vec![
@@ -193,7 +210,12 @@ fn gauss_seidel_and_jacobi_differ_by_exactly_one_step_on_a_chain() {
         name: "chain".into(),
         system_name: "chain".into(),
         components: vec![
-            ssp::ComponentDef { name: "a1".into(), source: source.clone(), connectors: vec![conn("rx[2,1].omega", "output")], parameters: params(true) },
+            ssp::ComponentDef {
+                name: "a1".into(),
+                source: source.clone(),
+                connectors: vec![conn("rx[2,1].omega", "output")],
+                parameters: params(true),
+            },
             ssp::ComponentDef {
                 name: "a2".into(),
                 source,
@@ -211,38 +233,18 @@ fn gauss_seidel_and_jacobi_differ_by_exactly_one_step_on_a_chain() {
     };
     std::fs::write(dir.path().join(ssp::SSD_FILE), ssp::write_ssd(&ssd)).unwrap();
     let opts = |algorithm| RunOptions { algorithm, outputs: vec!["rx[2,1].omega".into()], ..Default::default() };
-    let gs = run(dir.path(), &Scenario::default(), &opts(Algorithm::GaussSeidel)).unwrap().recorder;
-    let ja = run(dir.path(), &Scenario::default(), &opts(Algorithm::Jacobi)).unwrap().recorder;
+    let gs = run(dir.path(), &Scenario::default(), &opts(AlgorithmKind::GaussSeidel)).unwrap().recorder;
+    let ja = run(dir.path(), &Scenario::default(), &opts(AlgorithmKind::Jacobi)).unwrap().recorder;
     let (a1_gs, a2_gs) = (gs.column("a1.rx[2,1].omega").unwrap(), gs.column("a2.rx[2,1].omega").unwrap());
     let (a1_ja, a2_ja) = (ja.column("a1.rx[2,1].omega").unwrap(), ja.column("a2.rx[2,1].omega").unwrap());
     assert_eq!(a1_gs, a1_ja, "a1 has no inputs: both algorithms give the same");
     // The attack really moves the signal, so the comparison means something.
-    let spread = a1_gs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - a1_gs.iter().cloned().fold(f64::INFINITY, f64::min);
+    let spread =
+        a1_gs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - a1_gs.iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(spread > 1.0, "a1's attack did not act (spread {spread})");
     assert_eq!(a2_gs, a1_gs, "Gauss-Seidel: a2 sees a1 at t + h");
     assert_eq!(a2_ja[0], a1_ja[0], "both: the inputs are exchanged in initialization mode");
     assert_eq!(&a2_ja[1..], &a1_ja[..a1_ja.len() - 1], "Jacobi: a2 sees a1 at t");
-}
-
-#[test]
-fn a_failing_fmu_stops_the_run_naming_instance_call_and_time_and_keeps_the_rows() {
-    let ex = export_reference();
-    let csv = ex.dir.path().join("fail/results.csv");
-    // load[2].scale has min = 0: the plant refuses -1 with fmi2Error.
-    let scenario = Scenario::from_toml("[[event]]\ntime = 0.25\nset = \"plant.load[2].scale\"\nvalue = -1.0\n", "fail.toml").unwrap();
-    let opts = RunOptions { stop: Some(1.0), csv: Some(csv.clone()), ..Default::default() };
-    let e = match run(&ex.ssp, &scenario, &opts) {
-        Ok(_) => panic!("the run went through"),
-        Err(e) => e,
-    };
-    let msg = mgfmu::master::cli::explain(&e);
-    assert!(msg.contains("plant: fmi2SetReal at t = 0.25 s returned fmi2Error"), "{msg}");
-    assert!(msg.contains("load[2].scale") || msg.contains("below"), "the FMU's own message is shown: {msg}");
-    assert!(msg.contains("251 completed rows") && msg.contains("results.csv"), "{msg}");
-    let back = read_csv(&csv).unwrap();
-    assert_eq!(back.rows(), 251);
-    assert_eq!(*back.time.last().unwrap(), 0.25);
-    assert!(back.data.iter().all(|c| c.iter().all(|v| v.is_finite())));
 }
 
 #[test]
@@ -252,7 +254,10 @@ fn scenario_events_are_checked_before_the_run() {
     let cases = [
         ("time = 0.05\nset = \"plant.load[9].scale\"\nvalue = 1.0", "has no variable `load[9].scale`"),
         ("time = 0.05\nset = \"plnt.load[2].scale\"\nvalue = 1.0", "no component of that name"),
-        ("time = 0.05\nset = \"plant.dg[1].omega_n\"\nvalue = 300.0", "fed by the connection controller.dg[1].omega_n -> plant.dg[1].omega_n"),
+        (
+            "time = 0.05\nset = \"plant.dg[1].omega_n\"\nvalue = 300.0",
+            "fed by the connection controller.dg[1].omega_n -> plant.dg[1].omega_n",
+        ),
         ("time = 0.05\nset = \"plant.dg[1].P\"\nvalue = 1.0", "only inputs and tunable parameters"),
     ];
     for (event, expected) in cases {
@@ -262,15 +267,22 @@ fn scenario_events_are_checked_before_the_run() {
     }
 }
 
-fn case(ex: &Exported, name: &str, edit: impl Fn(&mut Scenario)) -> mgfmu::master::Outcome {
+fn case(ex: &Exported, name: &str, edit: impl Fn(&mut Scenario)) -> Outcome {
     let mut s = Scenario::built_in(name).unwrap();
     edit(&mut s);
-    let opts = RunOptions { outputs: vec!["controller.rx[*].alarm".into(), "controller.rx[*].isolated".into(), "plant.dg[*].omega".into()], ..Default::default() };
-    run(&ex.ssp, &s, &opts).unwrap_or_else(|e| panic!("{name}: {}", mgfmu::master::cli::explain(&e)))
+    let opts = RunOptions {
+        outputs: vec!["controller.rx[*].alarm".into(), "controller.rx[*].isolated".into(), "plant.dg[*].omega".into()],
+        ..Default::default()
+    };
+    run(&ex.ssp, &s, &opts).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
-fn alarmed(rec: &mgfmu::master::observer::Recorder) -> Vec<String> {
-    rec.matching("controller.rx[*].alarm").into_iter().filter(|(_, d)| d.iter().any(|&v| v > 0.5)).map(|(n, _)| n.to_string()).collect()
+fn alarmed(rec: &Recorder) -> Vec<String> {
+    rec.matching("controller.rx[*].alarm")
+        .into_iter()
+        .filter(|(_, d)| d.iter().any(|&v| v > 0.5))
+        .map(|(n, _)| n.to_string())
+        .collect()
 }
 
 /// The paper's detection case (Section VI-B): only link 4->1 attacked, so

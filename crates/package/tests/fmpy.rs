@@ -1,9 +1,8 @@
 //! Our FMUs in FMPy: `fmpy validate` reports no problem and
 //! `simulate_fmu` runs each in co-simulation with its defaults.
 
-mod common;
-
-use mgfmu::models::Kind;
+use mgfmu_system::Kind;
+use mgfmu_testkit as common;
 
 #[test]
 fn fmpy_validates_every_fmu_with_zero_problems() {

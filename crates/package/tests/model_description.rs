@@ -3,22 +3,41 @@
 //! independent parser (fmi-schema, from rust-fmi).
 
 use fmi_schema::fmi2::Fmi2ModelDescription;
-use mgfmu::fmu::{xml, Causality};
-use mgfmu::models::Kind;
-use mgfmu::package;
-use mgfmu::system::System;
-use std::path::Path;
+use mgfmu_fmi2::variables::is_initial_unknown;
+use mgfmu_fmi2::Causality;
+use mgfmu_package as package;
+use mgfmu_system::{Kind, System};
+
+/// Where two texts first differ: the 1-based line and both versions of it.
+fn first_difference(checked_in: &str, generated: &str) -> String {
+    let mut old = checked_in.lines();
+    let mut new = generated.lines();
+    for line in 1.. {
+        match (old.next(), new.next()) {
+            (Some(a), Some(b)) if a == b => continue,
+            (None, None) => return "the texts differ only in line endings or a final newline".into(),
+            (a, b) => {
+                let show =
+                    |l: Option<&str>| l.map_or_else(|| "<end of file>".to_string(), |l| format!("`{}`", l.trim()));
+                return format!("line {line}: checked in {}, generated {}", show(a), show(b));
+            }
+        }
+    }
+    unreachable!("the loop returns at the end of the shorter text")
+}
 
 #[test]
 fn checked_in_xml_matches_the_code() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
+    let dir = mgfmu_testkit::workspace_root().join("modelDescription");
     for (name, generated) in package::model_descriptions(&System::reference(), &Kind::ALL).unwrap() {
         let path = dir.join(&name);
         let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
         assert!(
             checked_in == generated,
-            "{} drifted from the code; regenerate with `cargo run -- xml` and review the diff",
-            path.display()
+            "{} drifted from the code ({}); regenerate with `cargo run -- xml --out modelDescription` \
+             from the workspace root and review the diff",
+            path.display(),
+            first_difference(&checked_in, &generated)
         );
     }
 }
@@ -27,29 +46,29 @@ fn checked_in_xml_matches_the_code() {
 fn xml_parses_back_with_fmi_schema() {
     let system = System::reference();
     for kind in Kind::ALL {
-        let built = package::build_model(kind, &system).unwrap();
-        let text = xml::model_description(&built.info, &built.table);
+        let (info, table) = package::describe(kind, &system).unwrap();
+        let text = mgfmu_model::model_description(&info, &table).to_xml();
         let md: Fmi2ModelDescription = fmi_schema::deserialize(&text).unwrap_or_else(|e| panic!("{kind:?}: {e}"));
         assert_eq!(md.fmi_version, "2.0");
-        assert_eq!(md.guid, xml::guid(&built.info, &built.table));
-        assert_eq!(md.num_variables(), built.table.len(), "{kind:?}");
+        assert_eq!(md.guid, mgfmu_model::guid(&info, &table));
+        assert_eq!(md.num_variables(), table.len(), "{kind:?}");
         let cs = md.co_simulation.as_ref().expect("CoSimulation element");
         assert_eq!(cs.model_identifier, kind.model_identifier());
         let parsed: Vec<_> = md.get_model_variables().collect();
-        for (v, p) in built.table.iter().zip(&parsed) {
-            assert_eq!((p.name.as_str(), p.value_reference), (v.name.as_str(), v.vr.0));
+        for (v, p) in table.iter().zip(&parsed) {
+            assert_eq!((p.name.as_str(), p.value_reference), (v.name.as_str(), v.vr));
         }
         let outputs = &md.model_structure.outputs.unknowns;
-        let n_out = built.table.iter().filter(|v| v.causality == Causality::Output).count();
+        let n_out = table.iter().filter(|v| v.causality == Causality::Output).count();
         assert_eq!(outputs.len(), n_out, "{kind:?}: every output and only outputs in ModelStructure");
         for unknown in outputs {
             let var = parsed[unknown.index as usize - 1];
-            assert_eq!(built.table.by_name(&var.name).unwrap().causality, Causality::Output);
+            assert_eq!(table.by_name(&var.name).unwrap().causality, Causality::Output);
         }
-        let n_initial = built.table.iter().filter(|v| xml::is_initial_unknown(v)).count();
+        let n_initial = table.iter().filter(|v| is_initial_unknown(v.causality, v.initial)).count();
         assert_eq!(md.model_structure.initial_unknowns.unknowns.len(), n_initial);
         // Every variable has a description; every Real that has a physical unit declares it.
-        for v in built.table.iter() {
+        for v in table.iter() {
             assert!(!v.description.trim().is_empty(), "{kind:?}: `{}` has no description", v.name);
         }
     }

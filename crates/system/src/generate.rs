@@ -99,7 +99,23 @@ pub fn generated_system(n_dg: usize, seed: u64) -> System {
     let links: Vec<[usize; 2]> = if n >= 2 { (1..=n).map(|k| [k, k % n + 1]).collect() } else { vec![] };
     let m = links.len();
     let diag = |a: f64, b: f64| -> Vec<Vec<f64>> {
-        (0..m).map(|k| (0..m).map(|c| if c == k { if k % 2 == 0 { a } else { b } } else { 0.0 }).collect()).collect()
+        (0..m)
+            .map(|k| {
+                (0..m)
+                    .map(|c| {
+                        if c == k {
+                            if k % 2 == 0 {
+                                a
+                            } else {
+                                b
+                            }
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
     };
     let band = |vals: [f64; 4]| -> Vec<Vec<f64>> {
         (0..m)
@@ -112,13 +128,7 @@ pub fn generated_system(n_dg: usize, seed: u64) -> System {
             })
             .collect()
     };
-    let electrical = Electrical {
-        buses: n_bus,
-        dg,
-        line: lines,
-        load: loads,
-        ..reference.electrical.clone()
-    };
+    let electrical = Electrical { buses: n_bus, dg, line: lines, load: loads, ..reference.electrical.clone() };
     System {
         name: format!("generated-{n}dg-seed{seed}"),
         omega_star: reference.omega_star,
@@ -132,5 +142,102 @@ pub fn generated_system(n_dg: usize, seed: u64) -> System {
             g_p: band([-0.035, -0.036, 0.037, 0.038]),
         },
         controller: reference.controller.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Generated systems are valid and their plant starts at rest; the
+    //! plant driven behind the export layer's instance, as an importer would.
+
+    use super::*;
+    use crate::resolve::{resolve, resolve_one, Kind, ModelConfig};
+    use mgfmu_export::{Instance, Logger, State, Status};
+    use mgfmu_plant::{Plant, PlantConfig};
+    use std::sync::{Arc, Mutex};
+
+    fn plant_config(system: &System) -> PlantConfig {
+        match resolve_one(system, Kind::Plant).expect("the plant configuration resolves") {
+            ModelConfig::Plant(config) => config,
+            other => panic!("resolved a {:?} configuration for the plant", other.kind()),
+        }
+    }
+
+    /// The plant of a system at its start values, behind the export layer.
+    struct Rig {
+        inst: Instance,
+        n_dg: usize,
+        n_load: usize,
+        t: f64,
+        log: Arc<Mutex<Vec<String>>>,
+    }
+
+    impl Rig {
+        fn new(system: &System) -> Rig {
+            let log: Arc<Mutex<Vec<String>>> = Default::default();
+            let sink = Arc::clone(&log);
+            let logger =
+                Logger::rust("plant", Box::new(move |_, _, m| sink.lock().unwrap().push(m.to_string())), false);
+            let inst = Instance::in_process::<Plant>("plant", &plant_config(system), logger).expect("the plant builds");
+            Rig { inst, n_dg: system.n_dg(), n_load: system.electrical.load.len(), t: 0.0, log }
+        }
+        fn last_message(&self) -> String {
+            self.log.lock().unwrap().last().cloned().unwrap_or_default()
+        }
+        fn get(&self, name: &str) -> f64 {
+            let vr = self.inst.table().by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr;
+            self.inst.value(vr).unwrap_or(f64::NAN)
+        }
+        fn init(&mut self) {
+            assert_eq!(self.inst.state, State::Instantiated);
+            assert_eq!(self.inst.enter_initialization_mode(), Status::Ok, "{}", self.last_message());
+            assert_eq!(self.inst.exit_initialization_mode(), Status::Ok, "{}", self.last_message());
+        }
+        fn step(&mut self, h: f64) {
+            assert_eq!(self.inst.do_step(self.t, h), Status::Ok, "step at t = {}: {}", self.t, self.last_message());
+            self.t += h;
+        }
+        fn power_balance_error(&self) -> f64 {
+            let gen: f64 = (1..=self.n_dg).map(|i| self.get(&format!("dg[{i}].P"))).sum();
+            let load: f64 = (1..=self.n_load).map(|k| self.get(&format!("load[{k}].P"))).sum();
+            let loss = self.get("network.P_loss");
+            (gen - load - loss).abs() / gen
+        }
+    }
+
+    #[test]
+    fn generated_systems_are_valid_and_start_at_rest() {
+        for (n, seed) in [(1, 1), (2, 5), (16, 7), (64, 11)] {
+            let s = generated_system(n, seed);
+            s.validate().unwrap();
+            assert_eq!(s.n_dg(), n);
+            assert_eq!(s.attack.links.len(), if n >= 2 { n } else { 0 });
+            let again = System::from_toml(&s.to_toml(), "generated").unwrap();
+            assert_eq!(again, s);
+            let wn = mgfmu_plant::steady_state(s.omega_star, &s.electrical).unwrap().omega_n;
+            assert!(wn.iter().all(|w| (w - wn[0]).abs() < 1e-6), "{wn:?}");
+            // Every model builds, under its kind's name and modelIdentifier.
+            for config in resolve(&s, &Kind::ALL).unwrap() {
+                let kind = config.kind();
+                let (info, _) = config.describe().unwrap_or_else(|e| panic!("n = {n}: the {} model: {e}", kind.name()));
+                assert_eq!((info.kind, info.model_identifier.as_str()), (kind.name(), kind.model_identifier()));
+            }
+            let mut rig = Rig::new(&s);
+            rig.init();
+            for _ in 0..20 {
+                rig.step(1e-3);
+            }
+            for i in 1..=n {
+                let w = rig.get(&format!("dg[{i}].omega"));
+                assert!((w - 314.0).abs() < 1e-6, "n = {n}: omega_{i} = {w}");
+            }
+        }
+    }
+
+    #[test]
+    fn power_balance_at_initialization_of_a_generated_system() {
+        let mut rig = Rig::new(&generated_system(16, 3));
+        rig.init();
+        assert!(rig.power_balance_error() < 1e-3);
     }
 }

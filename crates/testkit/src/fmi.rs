@@ -1,6 +1,11 @@
 //! Driving an exported FMU through its C functions: export and unpack one of
 //! our FMUs, load its binary, instantiate it with a capturing logger, walk it
 //! into a state of the co-simulation state machine.
+//!
+//! The helpers take the `fmi2Component` the binary under test returned and
+//! hand it back to that binary; probing what it does with bad ones is the
+//! point of the tests that use them, so they are not `unsafe fn`.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 pub use mgfmu_fmi2::variables::{BaseType, Causality};
 pub use mgfmu_import::binding::*;
@@ -127,7 +132,17 @@ pub fn cstr(s: &str) -> CString {
 pub fn instantiate(fmu: &Fmu, env: &LogEnv, guid: &str, location: &str) -> fmi2Component {
     let callbacks = env.callbacks();
     let (name, guid, location) = (cstr(&format!("{}1", fmu.kind.name())), cstr(guid), cstr(location));
-    unsafe { fmu.c().fmi2Instantiate(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), location.as_ptr(), &callbacks, 0, 0) }
+    unsafe {
+        fmu.c().fmi2Instantiate(
+            name.as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            location.as_ptr(),
+            &callbacks,
+            0,
+            0,
+        )
+    }
 }
 
 pub fn ready(fmu: &Fmu, env: &LogEnv) -> fmi2Component {

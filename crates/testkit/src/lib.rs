@@ -114,13 +114,19 @@ pub fn workspace_root() -> PathBuf {
 /// A missing one fails the test: the compliance checks are never skipped
 /// (`.ci/run` installs it).
 pub fn python() -> PathBuf {
-    let path = std::env::var_os("MGFMU_PYTHON").map(PathBuf::from).unwrap_or_else(|| workspace_root().join(".venv/bin/python"));
+    let path = std::env::var_os("MGFMU_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join(".venv/bin/python"));
     let ok = Command::new(&path)
         .args(["-c", "import fmpy, pythonfmu"])
         .output()
         .map(|o| o.status.success())
         .unwrap_or(false);
-    assert!(ok, "{} cannot import fmpy and pythonfmu; run `bash .ci/run` (it creates .venv) or set MGFMU_PYTHON", path.display());
+    assert!(
+        ok,
+        "{} cannot import fmpy and pythonfmu; run `bash .ci/run` (it creates .venv) or set MGFMU_PYTHON",
+        path.display()
+    );
     path
 }
 
