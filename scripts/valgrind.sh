@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Memcheck of the exported FMUs as an importer loads them (issue 8, item 2):
-# examples/fmu_memcheck.rs dlopens each FMU's shared library from the
+# crates/testkit/examples/fmu_memcheck.rs dlopens each FMU's shared library from the
 # unpacked archive and runs CYCLES x (instantiate, STEPS steps, terminate,
 # free) and STATES rounds of FMU-state get/set/free and
 # serialize/deserialize, under valgrind memcheck. Prints the leak and
@@ -13,7 +13,7 @@ cycles="${1:-100}"
 steps="${2:-1000}"
 states="${3:-200}"
 command -v valgrind >/dev/null || { echo "valgrind is not installed (apt-get install valgrind)" >&2; exit 2; }
-cargo build --quiet --lib --example fmu_memcheck
+cargo build --quiet --workspace && cargo build --quiet -p mgfmu-testkit --example fmu_memcheck
 fmus="$(mktemp -d -t mgfmu-memcheck-fmus.XXXXXX)"
 trap 'rm -rf "$fmus"' EXIT
 target/debug/examples/fmu_memcheck --export "$fmus" >/dev/null

@@ -1,27 +1,41 @@
 //! Cost of one `do_step` of the attack model itself (no FMI layer), for the
 //! pass-through and with every attack kind and both LTI attacks in force:
-//! `cargo run --release --example attack_step_cost`. Prints figures only.
+//! `cargo bench -p mgfmu-attack --bench step_cost`. Prints figures only.
 
-use mgfmu::fmu::{SimModel, Values, VariableTable, VecLog};
-use mgfmu::models::attack::AttackModel;
-use mgfmu::system::System;
+use mgfmu_attack::AttackModel;
+use mgfmu_model::fmi2::BaseType;
+use mgfmu_model::{Built, SimModel, Values, VariableTable, VecLog};
+use mgfmu_system::{Kind, ModelConfig, System};
 use std::time::Instant;
 
+/// Set a Real, Integer or Boolean variable by name from a number.
 fn set(table: &VariableTable, values: &mut Values, name: &str, v: f64) {
     let var = table.by_name(name).unwrap_or_else(|| panic!("no variable {name}"));
-    values.set(var.vr, v);
+    match var.ty {
+        BaseType::Real => values.set(table.vr::<f64>(name).expect(name), v),
+        BaseType::Integer => values.set(table.vr::<i32>(name).expect(name), v as i32),
+        BaseType::Boolean => values.set(table.vr::<bool>(name).expect(name), v != 0.0),
+        other => panic!("{name}: no {other:?} variables are set here"),
+    }
 }
 
 fn per_step(label: &str, configure: impl Fn(&VariableTable, &mut Values)) {
-    let (mut model, table) = AttackModel::new(&System::reference()).expect("attack model");
+    let ModelConfig::Attack(config) =
+        mgfmu_system::resolve::resolve_one(&System::reference(), Kind::Attack).expect("resolve")
+    else {
+        unreachable!("resolve_one(Attack) gives the attack model's configuration")
+    };
+    let Built { mut model, table, .. } = AttackModel::build(&config).expect("attack model");
     let mut values = table.start_values();
     configure(&table, &mut values);
     let mut log = VecLog::default();
     model.initialize(&mut values, 0.0, &mut log).expect("initialize");
     let h = 1e-4;
     let n = 100_000;
-    let inputs: Vec<_> =
-        (1..=4).flat_map(|j| [format!("tx[{j}].omega"), format!("tx[{j}].mP_P")]).map(|s| table.by_name(&s).unwrap().vr).collect();
+    let inputs: Vec<_> = (1..=4)
+        .flat_map(|j| [format!("tx[{j}].omega"), format!("tx[{j}].mP_P")])
+        .map(|s| table.vr::<f64>(&s).expect("a Real input"))
+        .collect();
     let t0 = Instant::now();
     for k in 0..n {
         for (m, &vr) in inputs.iter().enumerate() {

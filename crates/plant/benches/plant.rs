@@ -1,13 +1,14 @@
 //! Speed of the plant model, driven through `SimModel` without the FMI
-//! layer: `cargo bench --bench plant`. Prints figures; asserts nothing.
+//! layer: `cargo bench -p mgfmu-plant --bench plant`. Prints figures;
+//! asserts nothing.
 //!
 //! Each run starts at the secondary equilibrium and steps load 1 by +20 %
 //! at t = 0, so the frequency moves and the network is refactored at every
 //! stage (a run at rest would reuse one factorisation and flatter the model).
 
-use mgfmu::fmu::{SimModel, Values, VariableTable, VecLog};
-use mgfmu::models::plant::{generated_system, Plant};
-use mgfmu::system::System;
+use mgfmu_model::{Built, SimModel, Values, VecLog};
+use mgfmu_plant::Plant;
+use mgfmu_system::{generated_system, Kind, ModelConfig, System};
 use std::time::Instant;
 
 struct Row {
@@ -22,18 +23,23 @@ struct Row {
     steps: usize,
 }
 
-fn run(label: &str, system: &System, fidelity: f64, sim_s: f64, h: f64) -> Row {
+fn run(label: &str, system: &System, fidelity: i32, sim_s: f64, h: f64) -> Row {
     let t0 = Instant::now();
-    let (mut plant, table): (Plant, VariableTable) = Plant::new(system).expect("build");
+    // The secondary operating point is solved when the system is resolved;
+    // it is part of what building the plant costs.
+    let ModelConfig::Plant(config) = mgfmu_system::resolve::resolve_one(system, Kind::Plant).expect("resolve") else {
+        unreachable!("resolve_one(Plant) gives the plant's configuration")
+    };
+    let Built { model: mut plant, table, .. } = Plant::build(&config).expect("build");
     let build_s = t0.elapsed().as_secs_f64();
     let mut values: Values = table.start_values();
-    let vr = |name: &str| table.by_name(name).expect(name).vr;
-    values.set(vr("fidelity"), fidelity);
+    let real = |name: &str| table.vr::<f64>(name).expect(name);
+    values.set(table.vr::<i32>("fidelity").expect("fidelity"), fidelity);
     let mut log = VecLog::default();
     let t1 = Instant::now();
     plant.initialize(&mut values, 0.0, &mut log).expect("initialize");
     let init_s = t1.elapsed().as_secs_f64();
-    values.set(vr("load[1].scale"), 1.2);
+    values.set(real("load[1].scale"), 1.2);
     let steps = (sim_s / h).round() as usize;
     let t2 = Instant::now();
     let mut t = 0.0;
@@ -60,14 +66,14 @@ fn main() {
     let reference = System::reference();
     let h = 1e-3;
     let mut rows = vec![
-        run("reference, phasor", &reference, 1.0, 20.0, h),
-        run("reference, averaged dq (substep 5e-5 s)", &reference, 2.0, 5.0, h),
+        run("reference, phasor", &reference, 1, 20.0, h),
+        run("reference, averaged dq (substep 5e-5 s)", &reference, 2, 5.0, h),
     ];
     for (n, sim) in [(16, 10.0), (64, 5.0), (256, 2.0), (1024, 1.0)] {
-        rows.push(run(&format!("generated, phasor"), &generated_system(n, 1), 1.0, sim, h));
+        rows.push(run("generated, phasor", &generated_system(n, 1), 1, sim, h));
     }
     for (n, sim) in [(16, 1.0), (64, 0.5)] {
-        rows.push(run(&format!("generated, averaged dq"), &generated_system(n, 1), 2.0, sim, h));
+        rows.push(run("generated, averaged dq", &generated_system(n, 1), 2, sim, h));
     }
     println!("plant benchmark, macro step {h} s (release build, one core)");
     println!(
@@ -88,5 +94,5 @@ fn main() {
             r.sim_s / r.wall_s
         );
     }
-    println!("build = variable table + steady_state_setpoints (power flow); init = power flow of the inputs + state.");
+    println!("build = steady state (power flow) + variable table; init = power flow of the inputs + state.");
 }
