@@ -286,9 +286,27 @@ fn run(cli: Cli) -> Result<()> {
             if let Some(ssp) = run::write_reference_ssp_if_complete(&system, &kinds, &out)? {
                 println!("wrote {} (the system as SSP 1.0)", ssp.display());
             }
-            println!("exported {} FMU(s) of system `{}` in {:.2} s", written.len(), system.name, start.elapsed().as_secs_f64());
+            println!(
+                "exported {} FMU(s) of system `{}` in {:.2} s",
+                written.len(),
+                system.name,
+                start.elapsed().as_secs_f64()
+            );
         }
-        Command::Run { system, scenario, out, start, stop, step, algorithm, initial_inputs, output_interval, outputs, quiet, no_plots } => {
+        Command::Run {
+            system,
+            scenario,
+            out,
+            start,
+            stop,
+            step,
+            algorithm,
+            initial_inputs,
+            output_interval,
+            outputs,
+            quiet,
+            no_plots,
+        } => {
             use mgfmu_master::{guard, scenario::Scenario, RunOptions};
             // FMUs may crash the process: run in a guarded child (src/master/guard.rs).
             if guard::should_supervise() {
@@ -299,7 +317,17 @@ fn run(cli: Cli) -> Result<()> {
                 Some(s) => Scenario::find(s)?,
                 None => Scenario::default(),
             };
-            let opts = RunOptions { start, stop, step, output_interval, algorithm, initial_inputs, outputs, csv: None, fmu_logging: true };
+            let opts = RunOptions {
+                start,
+                stop,
+                step,
+                output_interval,
+                algorithm,
+                initial_inputs,
+                outputs,
+                csv: None,
+                fmu_logging: true,
+            };
             let report = match run::run_into(&system, &scenario, opts, &out, !no_plots, quiet) {
                 Ok(r) => r,
                 Err(e) if guard::interrupted(None).is_some() => {
@@ -314,7 +342,13 @@ fn run(cli: Cli) -> Result<()> {
                 print!("{}", run::run_stats_line(&report.outcome));
             }
             if !quiet {
-                println!("wrote {} ({} rows) and {} figure file(s) in {}", report.csv.display(), report.outcome.stats.rows, report.figures.len(), out.display());
+                println!(
+                    "wrote {} ({} rows) and {} figure file(s) in {}",
+                    report.csv.display(),
+                    report.outcome.stats.rows,
+                    report.figures.len(),
+                    out.display()
+                );
             }
         }
         Command::Demo { out, lib_dir, stop, quiet } => {
@@ -351,11 +385,22 @@ fn run(cli: Cli) -> Result<()> {
         Command::Sweep { system, sweep, out, threads, shard, quiet } => {
             use bench::sweep;
             let file = sweep::SweepFile::from_file(&sweep)?;
-            let specs: Vec<_> = file.runs().into_iter().filter(|r| shard.is_none_or(|s| sweep::in_shard(r.index, s))).collect();
+            let specs: Vec<_> =
+                file.runs().into_iter().filter(|r| shard.is_none_or(|s| sweep::in_shard(r.index, s))).collect();
             let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-            let mut csv = std::io::BufWriter::new(std::fs::File::create(&out).with_context(|| format!("cannot create {}", out.display()))?);
+            let mut csv = std::io::BufWriter::new(
+                std::fs::File::create(&out).with_context(|| format!("cannot create {}", out.display()))?,
+            );
             let o = sweep::run_sweep(&system, &file, &specs, threads, &mut csv, !quiet)?;
-            println!("{} runs ({} failed) on {} threads in {:.2} s ({:.1} runs/s); wrote {}", o.runs, o.failed, o.threads, o.wall_s, o.runs as f64 / o.wall_s, out.display());
+            println!(
+                "{} runs ({} failed) on {} threads in {:.2} s ({:.1} runs/s); wrote {}",
+                o.runs,
+                o.failed,
+                o.threads,
+                o.wall_s,
+                o.runs as f64 / o.wall_s,
+                out.display()
+            );
         }
         Command::BenchScale { n, stop, step, dir, lib_dir } => {
             println!("{}", bench::scale_child(n, stop, step, &dir, lib_dir.as_deref())?);
@@ -375,7 +420,11 @@ fn run(cli: Cli) -> Result<()> {
             print!("{}", detection_mc::cli(&config, csv.as_deref())?);
         }
         Command::CheckProbe { probe, dir, stop, step, preload } => {
-            std::process::exit(mgfmu_check::probe::child_main(&probe, &dir, mgfmu_check::RunSettings { stop, step, preload }));
+            std::process::exit(mgfmu_check::probe::child_main(
+                &probe,
+                &dir,
+                mgfmu_check::RunSettings { stop, step, preload },
+            ));
         }
     }
     Ok(())

@@ -131,7 +131,14 @@ pub struct RunReport {
 }
 
 /// Run a system with a scenario into `out` (results.csv, figures, summary.txt).
-pub fn run_into(system: &Path, scenario: &Scenario, mut opts: RunOptions, out: &Path, plots: bool, quiet: bool) -> Result<RunReport, MasterError> {
+pub fn run_into(
+    system: &Path,
+    scenario: &Scenario,
+    mut opts: RunOptions,
+    out: &Path,
+    plots: bool,
+    quiet: bool,
+) -> Result<RunReport, MasterError> {
     let csv = out.join("results.csv");
     opts.csv = Some(csv.clone());
     let label = if scenario.name.is_empty() { "run".to_string() } else { scenario.name.clone() };
@@ -162,9 +169,8 @@ pub fn run_into(system: &Path, scenario: &Scenario, mut opts: RunOptions, out: &
         let mut text = summary::table(&format!("{label}: {}", scenario.description), &results);
         text.push_str(&run_stats_line(&outcome));
         let path = out.join("summary.txt");
-        std::fs::write(&path, &text).map_err(|source| {
-            MasterError::Observer(ObserverError::Io { path: path.display().to_string(), source })
-        })?;
+        std::fs::write(&path, &text)
+            .map_err(|source| MasterError::Observer(ObserverError::Io { path: path.display().to_string(), source }))?;
         Some((results, text))
     };
     Ok(RunReport { outcome, csv, figures, skipped_figures, summary })
@@ -201,7 +207,11 @@ pub fn explain(e: &MasterError) -> String {
 
 /// `mgfmu export` also writes the reference system as an SSP when all
 /// three FMUs were exported.
-pub fn write_reference_ssp_if_complete(system: &System, kinds: &[Kind], dir: &Path) -> Result<Option<PathBuf>, PackageError> {
+pub fn write_reference_ssp_if_complete(
+    system: &System,
+    kinds: &[Kind],
+    dir: &Path,
+) -> Result<Option<PathBuf>, PackageError> {
     if Kind::ALL.iter().all(|k| kinds.contains(k)) {
         reference::write_ssp(system, dir).map(Some)
     } else {
@@ -226,10 +236,12 @@ pub fn demo(out: &Path, lib_dir: Option<&Path>, quiet: bool, stop: Option<f64>) 
     let mut markdown = String::from("# mgfmu demo: the paper's four case studies\n\n");
     let mut all_text = String::new();
     for (name, _) in mgfmu_master::scenario::BUILT_IN {
-        let scenario = Scenario::built_in(name).ok_or_else(|| anyhow::anyhow!("built-in scenario {name} is missing"))?;
+        let scenario =
+            Scenario::built_in(name).ok_or_else(|| anyhow::anyhow!("built-in scenario {name} is missing"))?;
         let dir = out.join(name);
         let opts = RunOptions { stop, ..Default::default() };
-        let report = run_into(&ssp, &scenario, opts, &dir, true, quiet).map_err(|e| anyhow::anyhow!("{name}: {}", explain(&e)))?;
+        let report = run_into(&ssp, &scenario, opts, &dir, true, quiet)
+            .map_err(|e| anyhow::anyhow!("{name}: {}", explain(&e)))?;
         if let Some((results, text)) = &report.summary {
             println!("{text}");
             all_text.push_str(text);

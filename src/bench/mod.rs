@@ -17,13 +17,13 @@
 
 pub mod sweep;
 
+use anyhow::{anyhow, Context, Result};
 use mgfmu_import::ssp::{self, ComponentDef, Connector, Experiment, Ssd};
 use mgfmu_master::observer::Recorder;
 use mgfmu_master::scenario::{Event, EventValue, Scenario};
 use mgfmu_master::{NoHooks, RunOptions};
 use mgfmu_package::{reference, Binaries};
 use mgfmu_system::{Kind, System};
-use anyhow::{anyhow, Context, Result};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -47,7 +47,12 @@ pub struct BenchOptions {
 pub fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|t| t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split_once(':')).map(|(_, m)| m.trim().to_string()))
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, m)| m.trim().to_string())
+        })
         .unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     format!("{cpu}, {cores} cores, {} {}", std::env::consts::OS, std::env::consts::ARCH)
@@ -143,7 +148,12 @@ fn run_mgfmu(ssp: &Path, scenario: &Scenario, opts: RunOptions) -> Result<Timed>
     let system = mgfmu_master::system::load(ssp)?;
     let o = mgfmu_master::run_checked(&system, scenario, &opts, &mut Recorder::default(), &mut NoHooks, None)
         .map_err(|e| anyhow!("{e}"))?;
-    Ok(Timed { wall: o.stats.wall.as_secs_f64(), in_do_step: o.stats.in_do_step.as_secs_f64(), steps: o.stats.steps, recorder: o.recorder })
+    Ok(Timed {
+        wall: o.stats.wall.as_secs_f64(),
+        in_do_step: o.stats.in_do_step.as_secs_f64(),
+        steps: o.stats.steps,
+        recorder: o.recorder,
+    })
 }
 
 fn peer(opts: &BenchOptions, tool: &str, ssp: &Path, stop: f64, step: f64) -> Result<(f64, usize, String), String> {
@@ -154,7 +164,8 @@ fn peer(opts: &BenchOptions, tool: &str, ssp: &Path, stop: f64, step: f64) -> Re
         .output()
         .map_err(|e| format!("cannot run {}: {e}", python(opts).display()))?;
     let text = String::from_utf8_lossy(&out.stdout);
-    let line = text.lines().rev().find(|l| l.starts_with('{')).ok_or_else(|| format!("no result (exit {})", out.status))?;
+    let line =
+        text.lines().rev().find(|l| l.starts_with('{')).ok_or_else(|| format!("no result (exit {})", out.status))?;
     let v: serde_json::Value = serde_json::from_str(line).map_err(|e| e.to_string())?;
     if let Some(e) = v.get("error").and_then(|e| e.as_str()) {
         return Err(e.to_string());
@@ -203,9 +214,19 @@ pub fn table_overhead(opts: &BenchOptions, fmus: &Path, system: &System) -> Resu
         let ours = best.expect("three runs");
         let do_step = ours.in_do_step / ours.steps as f64;
         let master = (ours.wall - ours.in_do_step) / ours.steps as f64;
-        let label = if n_fmu == 3 { format!("reference system (3 FMUs, {n_conn} connections)") } else { label.to_string() };
-        writeln!(t, "| {label} | mgfmu | {} | {:.2} | {:.2} | **{:.3}** | |", ours.steps, do_step * 1e6, master * 1e6, master * 1e6 / n_fmu as f64)?;
-        for (tool, stop, tries, busy) in [("libcosim", stop, 3, false), ("libcosim", stop, 3, true), ("fmpy", fmpy_stop, 2, false)] {
+        let label =
+            if n_fmu == 3 { format!("reference system (3 FMUs, {n_conn} connections)") } else { label.to_string() };
+        writeln!(
+            t,
+            "| {label} | mgfmu | {} | {:.2} | {:.2} | **{:.3}** | |",
+            ours.steps,
+            do_step * 1e6,
+            master * 1e6,
+            master * 1e6 / n_fmu as f64
+        )?;
+        for (tool, stop, tries, busy) in
+            [("libcosim", stop, 3, false), ("libcosim", stop, 3, true), ("fmpy", fmpy_stop, 2, false)]
+        {
             // libcosim steps the FMUs on worker threads; on this VM an idle
             // core wakes slowly, which costs it tens of us per step. The
             // second libcosim row keeps one core busy with a spinning thread
@@ -306,7 +327,11 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
                     stop: Some(stop),
                     step: Some(h),
                     output_interval: Some(0.01),
-                    outputs: if with_csv { Vec::new() } else { vec!["plant.dg[*].P".into(), "plant.dg[*].omega".into(), "controller.rx[*].t_alarm".into()] },
+                    outputs: if with_csv {
+                        Vec::new()
+                    } else {
+                        vec!["plant.dg[*].P".into(), "plant.dg[*].omega".into(), "controller.rx[*].t_alarm".into()]
+                    },
                     csv: with_csv.then(|| csv.clone()),
                     fmu_logging: false,
                     ..Default::default()
@@ -318,8 +343,12 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
                     r = again;
                 }
                 let rec = &r.recorder;
-                let p12 = (window_mean(rec, "plant.dg[1].P", 45.0, 50.0) + window_mean(rec, "plant.dg[2].P", 45.0, 50.0)) / 2e3;
-                let p34 = (window_mean(rec, "plant.dg[3].P", 45.0, 50.0) + window_mean(rec, "plant.dg[4].P", 45.0, 50.0)) / 2e3;
+                let p12 = (window_mean(rec, "plant.dg[1].P", 45.0, 50.0)
+                    + window_mean(rec, "plant.dg[2].P", 45.0, 50.0))
+                    / 2e3;
+                let p34 = (window_mean(rec, "plant.dg[3].P", 45.0, 50.0)
+                    + window_mean(rec, "plant.dg[4].P", 45.0, 50.0))
+                    / 2e3;
                 let mut dev: f64 = 0.0;
                 for (_, col) in rec.matching("plant.dg[*].omega") {
                     for (k, &tt) in rec.time.iter().enumerate() {
@@ -402,8 +431,9 @@ pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&
     let checked = mgfmu_master::system::load(&ssp)?;
     let links = system.communication.directed_links().len();
     let opts = quiet_opts(stop, step, "plant.dg[1].omega");
-    let o = mgfmu_master::run_checked(&checked, &Scenario::default(), &opts, &mut Recorder::default(), &mut NoHooks, None)
-        .map_err(|e| anyhow!("{e}"))?;
+    let o =
+        mgfmu_master::run_checked(&checked, &Scenario::default(), &opts, &mut Recorder::default(), &mut NoHooks, None)
+            .map_err(|e| anyhow!("{e}"))?;
     let total = t1.elapsed().as_secs_f64();
     let run_s = o.stats.wall.as_secs_f64();
     Ok(serde_json::json!({
@@ -425,7 +455,10 @@ pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&
 pub fn table_scale(opts: &BenchOptions) -> Result<String> {
     let exe = std::env::current_exe()?;
     let mut t = String::new();
-    writeln!(t, "### 3. Scale: generated systems, phasor, the full three-FMU co-simulation, 10 simulated s at h = 10 ms\n")?;
+    writeln!(
+        t,
+        "### 3. Scale: generated systems, phasor, the full three-FMU co-simulation, 10 simulated s at h = 10 ms\n"
+    )?;
     writeln!(t, "Machine: {}\n", machine())?;
     writeln!(t, "| DGs | buses | Sigma links | connections | export (s) | load + init (s) | run 10 s (s) | wall per simulated s (s) | per DG and simulated s (ms) | relative to n log n | peak memory (MB) |")?;
     writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|")?;
@@ -433,14 +466,28 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
     for n in [4usize, 16, 64, 256, 1024].into_iter().filter(|&n| n <= opts.max_dg) {
         let dir = opts.dir.join(format!("scale_{n}"));
         let mut cmd = std::process::Command::new(&exe);
-        cmd.args(["__bench-scale", "--n", &n.to_string(), "--stop", "10", "--step", "0.01", "--dir", &dir.display().to_string()]);
+        cmd.args([
+            "__bench-scale",
+            "--n",
+            &n.to_string(),
+            "--stop",
+            "10",
+            "--step",
+            "0.01",
+            "--dir",
+            &dir.display().to_string(),
+        ]);
         if let Some(l) = &opts.lib_dir {
             cmd.arg("--lib-dir").arg(l);
         }
         let out = cmd.output().with_context(|| format!("cannot run {}", exe.display()))?;
         let text = String::from_utf8_lossy(&out.stdout);
         let Some(line) = text.lines().rev().find(|l| l.starts_with('{')) else {
-            writeln!(t, "| {n} | failed: {} | | | | | | | | | |", String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or("no output"))?;
+            writeln!(
+                t,
+                "| {n} | failed: {} | | | | | | | | | |",
+                String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or("no output")
+            )?;
             continue;
         };
         let v: serde_json::Value = serde_json::from_str(line)?;
@@ -478,7 +525,11 @@ pub fn table_sweep(fmus: &Path, system: &System) -> Result<String> {
     )?;
     let specs = file.runs();
     let mut t = String::new();
-    writeln!(t, "### 4. Sweep throughput (`mgfmu sweep`, {} runs of 20 simulated s at h = 10 ms, reference system)\n", specs.len())?;
+    writeln!(
+        t,
+        "### 4. Sweep throughput (`mgfmu sweep`, {} runs of 20 simulated s at h = 10 ms, reference system)\n",
+        specs.len()
+    )?;
     writeln!(t, "Machine: {}\n", machine())?;
     writeln!(t, "Each worker thread loads (unpacks, dlopens) the system once, then runs its share; wall time includes that. Best of three sweeps per thread count.\n")?;
     writeln!(t, "| threads | wall (s) | runs/s | speed-up | cores obtained (CPU s / wall s) | failed runs |")?;
@@ -499,7 +550,13 @@ pub fn table_sweep(fmus: &Path, system: &System) -> Result<String> {
         let (o, cores) = best.expect("three sweeps");
         let rate = o.runs as f64 / o.wall_s;
         let base = *one.get_or_insert(rate);
-        writeln!(t, "| {threads} | {:.2} | {rate:.1} | **{:.2}x** | {cores:.2} | {} |", o.wall_s, rate / base, o.failed)?;
+        writeln!(
+            t,
+            "| {threads} | {:.2} | {rate:.1} | **{:.2}x** | {cores:.2} | {} |",
+            o.wall_s,
+            rate / base,
+            o.failed
+        )?;
     }
     Ok(t)
 }

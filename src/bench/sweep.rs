@@ -50,8 +50,6 @@ use std::time::Instant;
 pub enum SweepError {
     #[error("sweep file {path}: {message}")]
     File { path: String, message: String },
-    #[error("sweep: {0}")]
-    Invalid(String),
     #[error("sweep: the system: {0}")]
     System(String),
     #[error("sweep: cannot write {path}: {source}")]
@@ -64,14 +62,6 @@ pub enum Mode {
     #[default]
     Grid,
     MonteCarlo,
-}
-
-/// A parameter's list: numbers or names.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
-pub enum Values {
-    Numbers(Vec<f64>),
-    Names(Vec<String>),
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -167,7 +157,10 @@ pub fn parse_link(s: &str) -> Option<(usize, usize)> {
 /// "K/N" with 1 <= K <= N.
 pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     let (k, n) = s.split_once('/').ok_or_else(|| format!("shard `{s}` is not K/N"))?;
-    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| format!("shard `{s}`: K is not a number"))?, n.trim().parse().map_err(|_| format!("shard `{s}`: N is not a number"))?);
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| format!("shard `{s}`: K is not a number"))?,
+        n.trim().parse().map_err(|_| format!("shard `{s}`: N is not a number"))?,
+    );
     if n == 0 || k == 0 || k > n {
         return Err(format!("shard `{s}`: need 1 <= K <= N"));
     }
@@ -181,7 +174,8 @@ pub fn in_shard(index: usize, (k, n): (usize, usize)) -> bool {
 
 impl SweepFile {
     pub fn from_toml(text: &str, origin: &str) -> Result<SweepFile, SweepError> {
-        let f: SweepFile = toml::from_str(text).map_err(|e| SweepError::File { path: origin.into(), message: e.to_string() })?;
+        let f: SweepFile =
+            toml::from_str(text).map_err(|e| SweepError::File { path: origin.into(), message: e.to_string() })?;
         let bad = |m: String| SweepError::File { path: origin.into(), message: m };
         if !(f.stop > 0.0 && f.stop.is_finite() && f.step > 0.0 && f.step <= f.stop) {
             return Err(bad(format!("stop = {} and step = {} must satisfy 0 < step <= stop", f.stop, f.step)));
@@ -200,14 +194,18 @@ impl SweepFile {
                 return Err(bad(format!("link `{l}` is not `sender->receiver`, e.g. \"4->1\"")));
             }
         }
-        for (name, v) in [("beta", &f.parameters.beta), ("magnitude", &f.parameters.magnitude), ("onset", &f.parameters.onset)] {
+        for (name, v) in
+            [("beta", &f.parameters.beta), ("magnitude", &f.parameters.magnitude), ("onset", &f.parameters.onset)]
+        {
             if let Some(v) = v {
                 if v.is_empty() || v.iter().any(|x| !x.is_finite()) {
                     return Err(bad(format!("`{name}` needs finite values")));
                 }
             }
         }
-        if f.parameters.kind.as_ref().is_some_and(|v| v.is_empty()) || f.parameters.link.as_ref().is_some_and(|v| v.is_empty()) {
+        if f.parameters.kind.as_ref().is_some_and(|v| v.is_empty())
+            || f.parameters.link.as_ref().is_some_and(|v| v.is_empty())
+        {
             return Err(bad("`kind` and `link` need at least one entry".into()));
         }
         if f.mode == Mode::MonteCarlo && f.runs == 0 {
@@ -217,7 +215,8 @@ impl SweepFile {
     }
 
     pub fn from_file(path: &Path) -> Result<SweepFile, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SweepError::File { path: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SweepError::File { path: path.display().to_string(), message: e.to_string() })?;
         Self::from_toml(&text, &path.display().to_string())
     }
 
@@ -227,7 +226,8 @@ impl SweepFile {
         let beta: Vec<Option<f64>> = p.beta.as_ref().map_or(vec![None], |v| v.iter().map(|&b| Some(b)).collect());
         let kind = p.kind.clone().unwrap_or_else(|| vec!["bias".into()]);
         let mag = p.magnitude.clone().unwrap_or_else(|| vec![1.0]);
-        let link: Vec<(usize, usize)> = p.link.as_ref().map_or(vec![(1, 4)], |v| v.iter().filter_map(|s| parse_link(s)).collect());
+        let link: Vec<(usize, usize)> =
+            p.link.as_ref().map_or(vec![(1, 4)], |v| v.iter().filter_map(|s| parse_link(s)).collect());
         let onset = p.onset.clone().unwrap_or_else(|| vec![self.stop / 4.0]);
         let mut out = Vec::new();
         match self.mode {
@@ -237,7 +237,14 @@ impl SweepFile {
                         for &m in &mag {
                             for &l in &link {
                                 for &o in &onset {
-                                    out.push(RunSpec { index: out.len(), beta: b, kind: k.clone(), magnitude: m, link: l, onset: o });
+                                    out.push(RunSpec {
+                                        index: out.len(),
+                                        beta: b,
+                                        kind: k.clone(),
+                                        magnitude: m,
+                                        link: l,
+                                        onset: o,
+                                    });
                                 }
                             }
                         }
@@ -246,7 +253,13 @@ impl SweepFile {
             }
             Mode::MonteCarlo => {
                 let mut rng = SplitMix(self.seed);
-                let range = |rng: &mut SplitMix, v: &[f64]| if v.len() == 2 { v[0] + (v[1] - v[0]) * rng.uniform() } else { v[rng.below(v.len())] };
+                let range = |rng: &mut SplitMix, v: &[f64]| {
+                    if v.len() == 2 {
+                        v[0] + (v[1] - v[0]) * rng.uniform()
+                    } else {
+                        v[rng.below(v.len())]
+                    }
+                };
                 for index in 0..self.runs {
                     let b = p.beta.as_ref().map(|v| range(&mut rng, v));
                     let k = kind[rng.below(kind.len())].clone();
@@ -374,7 +387,8 @@ pub fn run_one(system: &CheckedSystem, file: &SweepFile, spec: &RunSpec) -> RunS
             .and_then(|v| v.ty().start_f64())
             .unwrap_or(314.0);
         let omegas = rec.matching("plant.dg[*].omega");
-        summary.max_freq_dev = omegas.iter().flat_map(|(_, c)| c.iter()).fold(0.0, |m: f64, w| m.max((w - omega_star).abs()));
+        summary.max_freq_dev =
+            omegas.iter().flat_map(|(_, c)| c.iter()).fold(0.0, |m: f64, w| m.max((w - omega_star).abs()));
         summary.final_omega = omegas.iter().filter_map(|(_, c)| c.last()).sum::<f64>() / omegas.len().max(1) as f64;
         let (i, j) = spec.link;
         let attacked = format!("controller.rx[{i},{j}].t_alarm");
@@ -447,7 +461,9 @@ pub fn run_sweep(
     writeln!(out, "{CSV_HEADER}").map_err(io)?;
     let bar = if progress {
         let b = indicatif::ProgressBar::new(specs.len() as u64);
-        if let Ok(style) = indicatif::ProgressStyle::with_template("sweep [{bar:40}] {pos}/{len} runs ({elapsed}, eta {eta}) {msg}") {
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("sweep [{bar:40}] {pos}/{len} runs ({elapsed}, eta {eta}) {msg}")
+        {
             b.set_style(style.progress_chars("=> "));
         }
         Some(b)
@@ -531,11 +547,16 @@ mod tests {
 
     #[test]
     fn a_grid_is_the_product_in_file_order() {
-        let f = file("[parameters]\nbeta = [1.0, 2.0]\nkind = [\"bias\", \"lti\"]\nlink = [\"4->1\"]\nonset = [1.0, 2.0, 3.0]\n");
+        let f = file(
+            "[parameters]\nbeta = [1.0, 2.0]\nkind = [\"bias\", \"lti\"]\nlink = [\"4->1\"]\nonset = [1.0, 2.0, 3.0]\n",
+        );
         let runs = f.runs();
         assert_eq!(runs.len(), 12);
         assert_eq!(runs.iter().map(|r| r.index).collect::<Vec<_>>(), (0..12).collect::<Vec<_>>());
-        assert_eq!(runs[0], RunSpec { index: 0, beta: Some(1.0), kind: "bias".into(), magnitude: 1.0, link: (1, 4), onset: 1.0 });
+        assert_eq!(
+            runs[0],
+            RunSpec { index: 0, beta: Some(1.0), kind: "bias".into(), magnitude: 1.0, link: (1, 4), onset: 1.0 }
+        );
         assert_eq!((runs[11].beta, runs[11].kind.as_str(), runs[11].onset), (Some(2.0), "lti", 3.0));
     }
 
@@ -580,7 +601,8 @@ mod tests {
     fn scenarios_set_the_attack_of_the_run() {
         let f = file("stop = 4.0\n");
         let r = RunSpec { index: 3, beta: Some(2.5), kind: "ramp".into(), magnitude: 0.5, link: (1, 4), onset: 1.5 };
-        let sets: Vec<(String, f64)> = f.scenario(&r).events.iter().map(|e| (e.set.clone(), e.value.as_f64())).collect();
+        let sets: Vec<(String, f64)> =
+            f.scenario(&r).events.iter().map(|e| (e.set.clone(), e.value.as_f64())).collect();
         for want in [
             ("controller.aux_layer", 1.0),
             ("controller.beta", 2.5),

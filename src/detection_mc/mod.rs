@@ -38,6 +38,8 @@
 //! control.
 
 mod sensor;
+#[cfg(test)]
+mod tests;
 
 use mgfmu_import::ssp::ConnectionDef;
 use mgfmu_master::observer::{Observer, ObserverError};
@@ -46,7 +48,7 @@ use mgfmu_master::system::{CheckedSystem, Component, Connection, InProcessFactor
 use mgfmu_master::{NoHooks, RunOptions};
 use mgfmu_model::SimModel;
 use mgfmu_system::System;
-use sensor::{Corruption, SensorConfig, Sensor, Shape};
+use sensor::{Corruption, Sensor, SensorConfig, Shape};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -264,7 +266,9 @@ pub const THRESHOLD: f64 = mgfmu_controller::detection::DEFAULT.threshold_omega;
 
 /// Draw run `index` (deterministic in (seed, index)).
 pub fn draw(system: &System, config: &Config, index: usize, experiment: Experiment) -> RunSpec {
-    let mut rng = Rng(config.seed.wrapping_mul(0x2545_F491_4F6C_DD1D) ^ (index as u64).wrapping_mul(0x9E37_79B9) ^ (experiment as u64) << 60);
+    let mut rng = Rng(config.seed.wrapping_mul(0x2545_F491_4F6C_DD1D)
+        ^ (index as u64).wrapping_mul(0x9E37_79B9)
+        ^ (experiment as u64) << 60);
     let seed = splitmix64(&mut rng.0);
     let links = system.communication.directed_links();
     let t_end = config.horizon;
@@ -273,7 +277,8 @@ pub fn draw(system: &System, config: &Config, index: usize, experiment: Experime
     let loads = (0..n_loads)
         .map(|_| (rng.range(1.0, t_end - 1.0), rng.index(system.electrical.load.len()), rng.range(0.5, 1.5)))
         .collect();
-    let no_attack = experiment == Experiment::Quiet || (experiment == Experiment::Sigma && rng.uniform() < config.no_attack_fraction);
+    let no_attack = experiment == Experiment::Quiet
+        || (experiment == Experiment::Sigma && rng.uniform() < config.no_attack_fraction);
     let attack = if no_attack {
         None
     } else {
@@ -343,10 +348,14 @@ fn run_system(base: &CheckedSystem, system: &System, config: &Config, spec: &Run
     let mut components = base.components.clone();
     components.push(Component::new("sensor", md, Source::InProcess(make)));
     let sensor_at = components.len() - 1;
-    let index = |name: &str| components.iter().position(|c| c.name == name).ok_or_else(|| format!("no component `{name}`"));
+    let index =
+        |name: &str| components.iter().position(|c| c.name == name).ok_or_else(|| format!("no component `{name}`"));
     let (plant, attack, controller) = (index("plant")?, index("attack")?, index("controller")?);
     let var = |c: usize, name: &str| {
-        components[c].variable(name).cloned().ok_or_else(|| format!("`{}` has no variable `{name}`", components[c].name))
+        components[c]
+            .variable(name)
+            .cloned()
+            .ok_or_else(|| format!("`{}` has no variable `{name}`", components[c].name))
     };
     let connect = |from: usize, fv: &str, to: usize, tv: &str| -> Result<Connection, String> {
         Ok(Connection {
@@ -493,7 +502,8 @@ impl Observer for Metrics<'_> {
         let find = |name: &str| names.iter().position(|n| n == name);
         let links = &self.spec.links;
         self.alarm_cols = links.iter().filter_map(|(i, j)| find(&format!("controller.rx[{i},{j}].alarm"))).collect();
-        self.omega_cols = names.iter().enumerate().filter(|(_, n)| n.starts_with("plant.dg[")).map(|(k, _)| k).collect();
+        self.omega_cols =
+            names.iter().enumerate().filter(|(_, n)| n.starts_with("plant.dg[")).map(|(k, _)| k).collect();
         self.delta_col = match (&self.spec.attack, self.spec.experiment) {
             (Some(a), Experiment::Sigma) => {
                 let (i, j) = a.receiver_sender;
@@ -583,12 +593,7 @@ fn harness_corruption(a: &Attack, experiment: Experiment, t: f64) -> Option<f64>
 
 /// Run one drawn case: an execution of the run's system with the metrics
 /// observer.
-pub fn run_one(system: &System, config: &Config, spec: &RunSpec) -> Result<RunResult, String> {
-    let base = mgfmu_master::system::in_process(system)?;
-    run_one_on(&base, system, config, spec)
-}
-
-fn run_one_on(base: &CheckedSystem, system: &System, config: &Config, spec: &RunSpec) -> Result<RunResult, String> {
+fn run_one(base: &CheckedSystem, system: &System, config: &Config, spec: &RunSpec) -> Result<RunResult, String> {
     let links = system.communication.directed_links();
     let checked = run_system(base, system, config, spec)?;
     let mut outputs: Vec<String> = vec!["controller.rx[*].alarm".into(), "plant.dg[*].omega".into()];
@@ -629,7 +634,8 @@ fn run_one_on(base: &CheckedSystem, system: &System, config: &Config, spec: &Run
         freq_dev_end: 0.0,
     };
     let scenario = run_scenario(config, spec, system.n_dg());
-    mgfmu_master::run_checked(&checked, &scenario, &opts, &mut metrics, &mut NoHooks, None).map_err(|e| e.to_string())?;
+    mgfmu_master::run_checked(&checked, &scenario, &opts, &mut metrics, &mut NoHooks, None)
+        .map_err(|e| e.to_string())?;
     let onset = spec.attack.as_ref().map(|a| a.onset);
     let clean = links.len() as f64 * config.horizon
         - match (&spec.attack, onset) {
@@ -659,7 +665,7 @@ pub fn run_all(system: &System, config: &Config, specs: &[RunSpec]) -> Result<Ve
                 if i >= specs.len() {
                     break;
                 }
-                let r = run_one_on(&base, system, config, &specs[i]);
+                let r = run_one(&base, system, config, &specs[i]);
                 out.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(r);
             });
         }
@@ -694,7 +700,8 @@ pub fn specs(system: &System, config: &Config) -> Vec<RunSpec> {
 pub const BINS: [f64; 11] = [0.25, 0.5, 0.8, 1.0, 1.25, 1.6, 2.0, 3.0, 5.0, 10.0, 20.0];
 
 fn bin_of(r: f64) -> Option<usize> {
-    (0..BINS.len() - 1).find(|&b| r >= BINS[b] && (r < BINS[b + 1] || (b == BINS.len() - 2 && r <= BINS[b + 1] * 1.0001)))
+    (0..BINS.len() - 1)
+        .find(|&b| r >= BINS[b] && (r < BINS[b + 1] || (b == BINS.len() - 2 && r <= BINS[b + 1] * 1.0001)))
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -744,7 +751,11 @@ pub fn summarize(results: &[RunResult], config: &Config) -> Summary {
     let above = |metric: &dyn Fn(&RunResult) -> Option<f64>| -> Option<f64> {
         let mut best = None;
         for &edge in BINS.iter().rev() {
-            let all = sigma.iter().filter_map(|r| metric(r).map(|m| (m, r))).filter(|(m, _)| *m >= edge).all(|(_, r)| r.t_detect.is_some());
+            let all = sigma
+                .iter()
+                .filter_map(|r| metric(r).map(|m| (m, r)))
+                .filter(|(m, _)| *m >= edge)
+                .all(|(_, r)| r.t_detect.is_some());
             if all {
                 best = Some(edge);
             } else {
@@ -841,7 +852,9 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
     ));
 
     out.push_str("### Detection rate by nominal magnitude r = |magnitude| / threshold\n\n");
-    out.push_str("Nominal magnitude: bias value, ramp corruption after 1 s, sinusoid amplitude, noise bound, LTI d0.\n\n| r | ");
+    out.push_str(
+        "Nominal magnitude: bias value, ramp corruption after 1 s, sinusoid amplitude, noise bound, LTI d0.\n\n| r | ",
+    );
     let mk: Vec<AttackKind> = AttackKind::ALL.iter().copied().filter(|k| k.has_magnitude()).collect();
     for k in &mk {
         out.push_str(&format!("{} | ", k.name()));
@@ -852,12 +865,17 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
     for b in 0..BINS.len() - 1 {
         out.push_str(&format!("| {} | ", bin_label(b)));
         push_rate_cells(&mut out, &mk, |k| {
-            sigma.iter().filter(|r| r.spec.attack.as_ref().is_some_and(|a| a.kind == k && bin_of(a.ratio) == Some(b))).count_detected()
+            sigma
+                .iter()
+                .filter(|r| r.spec.attack.as_ref().is_some_and(|a| a.kind == k && bin_of(a.ratio) == Some(b)))
+                .count_detected()
         });
     }
     out.push('\n');
 
-    out.push_str("### Detection rate by sustained corruption c = max over dwell windows of min |rx - tx|, / threshold\n\n");
+    out.push_str(
+        "### Detection rate by sustained corruption c = max over dwell windows of min |rx - tx|, / threshold\n\n",
+    );
     out.push_str("Measured on the attacked link from the attack model's `link[i,j].*.delta` (channel noise included), every kind.\n\n| c | ");
     for k in AttackKind::ALL {
         out.push_str(&format!("{} | ", k.name()));
@@ -865,7 +883,8 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
     out.push_str("all |\n|---|");
     out.push_str(&"---|".repeat(AttackKind::ALL.len() + 1));
     out.push('\n');
-    let below: Vec<&&RunResult> = sigma.iter().filter(|r| r.spec.attack.is_some() && r.sustained_corruption / th < BINS[0]).collect();
+    let below: Vec<&&RunResult> =
+        sigma.iter().filter(|r| r.spec.attack.is_some() && r.sustained_corruption / th < BINS[0]).collect();
     for b in std::iter::once(None).chain((0..BINS.len() - 1).map(Some)) {
         let label = match b {
             None => format!("< {}", BINS[0]),
@@ -879,7 +898,10 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
                     r.spec.attack.as_ref().is_some_and(|a| a.kind == k)
                         && match b {
                             None => below.iter().any(|x| x.spec.index == r.spec.index),
-                            Some(b) => bin_of(r.sustained_corruption / th) == Some(b) || (b == BINS.len() - 2 && r.sustained_corruption / th > BINS[b + 1]),
+                            Some(b) => {
+                                bin_of(r.sustained_corruption / th) == Some(b)
+                                    || (b == BINS.len() - 2 && r.sustained_corruption / th > BINS[b + 1])
+                            }
                         }
                 })
                 .count_detected()
@@ -901,7 +923,8 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
         )
     };
     for k in AttackKind::ALL {
-        let rs: Vec<&&RunResult> = sigma.iter().filter(|r| r.spec.attack.as_ref().is_some_and(|a| a.kind == k)).collect();
+        let rs: Vec<&&RunResult> =
+            sigma.iter().filter(|r| r.spec.attack.as_ref().is_some_and(|a| a.kind == k)).collect();
         out.push_str(&lat_row(k.name().into(), rs));
     }
     out.push_str(
@@ -912,7 +935,10 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
         let rs: Vec<&&RunResult> = sigma
             .iter()
             .filter(|r| {
-                r.spec.attack.as_ref().is_some_and(|a| matches!(a.kind, AttackKind::Bias | AttackKind::Sinusoid | AttackKind::Noise) && bin_of(a.ratio) == Some(b))
+                r.spec.attack.as_ref().is_some_and(|a| {
+                    matches!(a.kind, AttackKind::Bias | AttackKind::Sinusoid | AttackKind::Noise)
+                        && bin_of(a.ratio) == Some(b)
+                })
             })
             .collect();
         out.push_str(&lat_row(bin_label(b), rs));
@@ -933,24 +959,40 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
         out.push_str("### Beyond the assumption: the attacker also corrupts what Pi carries\n\n");
         out.push_str("omega_j of one DG corrupted (bias, ramp or sinusoid, r in [1, 20]; no load steps) upstream of both layers, so Sigma and Pi agree, against the same corruption on Sigma only (every link leaving j). Detected = an alarm on a link leaving j.\n\n");
         out.push_str("| experiment | detected | median max |omega_i - omega*| over the last 5 s (rad/s) | max |\n|---|---|---|---|\n");
-        let mut base: Vec<f64> = results.iter().filter(|r| r.spec.experiment == Experiment::Quiet).map(|r| r.freq_dev_end).collect();
+        let mut base: Vec<f64> =
+            results.iter().filter(|r| r.spec.experiment == Experiment::Quiet).map(|r| r.freq_dev_end).collect();
         base.sort_by(f64::total_cmp);
-        out.push_str(&format!("| no attack ({} runs) | | {:.3} | {:.3} |\n", base.len(), percentile(&base, 50.0), base.last().copied().unwrap_or(f64::NAN)));
-        for (e, name) in [(Experiment::SenderSigmaOnly, "Sigma only (the paper's model)"), (Experiment::Evasion, "Sigma and Pi consistently")] {
-          for kind in [None, Some(AttackKind::Bias), Some(AttackKind::Ramp), Some(AttackKind::Sinusoid)] {
-            let rs: Vec<&RunResult> = results
-                .iter()
-                .filter(|r| r.spec.experiment == e && (kind.is_none() || r.spec.attack.as_ref().map(|a| a.kind) == kind))
-                .collect();
-            let name = match kind {
-                None => format!("{name}, all"),
-                Some(k) => format!("{name}, {}", k.name()),
-            };
-            let d = rs.iter().filter(|r| r.t_detect.is_some()).count();
-            let mut dev: Vec<f64> = rs.iter().map(|r| r.freq_dev_end).collect();
-            dev.sort_by(f64::total_cmp);
-            out.push_str(&format!("| {name} | {} | {:.3} | {:.3} |\n", fmt_rate(d, rs.len()), percentile(&dev, 50.0), dev.last().copied().unwrap_or(f64::NAN)));
-          }
+        out.push_str(&format!(
+            "| no attack ({} runs) | | {:.3} | {:.3} |\n",
+            base.len(),
+            percentile(&base, 50.0),
+            base.last().copied().unwrap_or(f64::NAN)
+        ));
+        for (e, name) in [
+            (Experiment::SenderSigmaOnly, "Sigma only (the paper's model)"),
+            (Experiment::Evasion, "Sigma and Pi consistently"),
+        ] {
+            for kind in [None, Some(AttackKind::Bias), Some(AttackKind::Ramp), Some(AttackKind::Sinusoid)] {
+                let rs: Vec<&RunResult> = results
+                    .iter()
+                    .filter(|r| {
+                        r.spec.experiment == e && (kind.is_none() || r.spec.attack.as_ref().map(|a| a.kind) == kind)
+                    })
+                    .collect();
+                let name = match kind {
+                    None => format!("{name}, all"),
+                    Some(k) => format!("{name}, {}", k.name()),
+                };
+                let d = rs.iter().filter(|r| r.t_detect.is_some()).count();
+                let mut dev: Vec<f64> = rs.iter().map(|r| r.freq_dev_end).collect();
+                dev.sort_by(f64::total_cmp);
+                out.push_str(&format!(
+                    "| {name} | {} | {:.3} | {:.3} |\n",
+                    fmt_rate(d, rs.len()),
+                    percentile(&dev, 50.0),
+                    dev.last().copied().unwrap_or(f64::NAN)
+                ));
+            }
         }
         out.push('\n');
     }

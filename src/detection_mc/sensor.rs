@@ -7,7 +7,9 @@
 //! attacker's corruption of DG j's frequency upstream of Sigma only, or of
 //! Sigma and Pi alike.
 
-use mgfmu_model::{group, Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable};
+use mgfmu_model::{
+    group, Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable,
+};
 use serde::{Deserialize, Serialize};
 
 /// The shape of an attacker's corruption of one DG's frequency.
@@ -130,7 +132,12 @@ impl SimModel for Sensor {
             model_name: "mgfmu sensors".into(),
             model_identifier: "mgfmu_sensor".into(),
             description: "sensor noise and an attacker's corruption at the DGs' measurements".into(),
-            default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3, tolerance: None },
+            default_experiment: DefaultExperiment {
+                start_time: 0.0,
+                stop_time: 10.0,
+                step_size: 1e-3,
+                tolerance: None,
+            },
         };
         let model = Sensor { config: config.clone(), dg, rng: config.seed ^ RNG_SALT };
         Ok(Built { model, table, info })

@@ -205,7 +205,8 @@ pub fn declare(config: &AttackConfig) -> Result<(VariableTable, [SignalPorts; 2]
             lti,
         });
     }
-    let [omega, mpp]: [SignalPorts; 2] = out.try_into().map_err(|_| ModelError::new("attack model: two signals expected"))?;
+    let [omega, mpp]: [SignalPorts; 2] =
+        out.try_into().map_err(|_| ModelError::new("attack model: two signals expected"))?;
     Ok((t, [omega, mpp]))
 }
 
@@ -340,11 +341,19 @@ impl SlotPorts {
             period: self.real(values, v.period, "period")?,
         };
         if p.t_stop < p.t_start {
-            return Err(bad(&self.name("t_stop"), p.t_stop, &format!("is before {} = {}", self.name("t_start"), p.t_start)));
+            return Err(bad(
+                &self.name("t_stop"),
+                p.t_stop,
+                &format!("is before {} = {}", self.name("t_start"), p.t_start),
+            ));
         }
         match kind {
             AttackKind::Noise if p.magnitude < 0.0 => {
-                return Err(bad(&self.name("magnitude"), p.magnitude, "must not be negative for noise (it is the bound)"))
+                return Err(bad(
+                    &self.name("magnitude"),
+                    p.magnitude,
+                    "must not be negative for noise (it is the bound)",
+                ))
             }
             AttackKind::Noise if p.period <= 0.0 => {
                 return Err(bad(&self.name("period"), p.period, "must be positive for noise"))

@@ -355,7 +355,10 @@ fn lti_frequency_attack_matches_the_matrix_exponential_solution() {
     // By 12 s the attack sits near its equilibrium -F^-1 G x.
     let d = lti_d(&run, "omega");
     let eq = diagonal_closed_form(&F_W, &G_W, &OMEGA_X, &D0_W, 1e3);
-    assert!((d[0] - eq[0]).abs() < 1e-3 && (eq[0] - (-0.01 * 314.0 + 0.002 * 0.3 - 0.003 * 0.2 + 0.004 * 0.1) / 5.0).abs() < 1e-9);
+    assert!(
+        (d[0] - eq[0]).abs() < 1e-3
+            && (eq[0] - (-0.01 * 314.0 + 0.002 * 0.3 - 0.003 * 0.2 + 0.004 * 0.1) / 5.0).abs() < 1e-9
+    );
 }
 
 #[test]
@@ -391,7 +394,8 @@ fn lti_solution_does_not_depend_on_the_step_size() {
 
 /// Independent reference for a general F: classical RK4 with a fine step.
 fn rk4(f: &[[f64; 4]; 4], gx: &[f64; 4], d0: &[f64; 4], t: f64, dt: f64) -> [f64; 4] {
-    let rhs = |d: &[f64; 4]| -> [f64; 4] { std::array::from_fn(|k| (0..4).map(|l| f[k][l] * d[l]).sum::<f64>() + gx[k]) };
+    let rhs =
+        |d: &[f64; 4]| -> [f64; 4] { std::array::from_fn(|k| (0..4).map(|l| f[k][l] * d[l]).sum::<f64>() + gx[k]) };
     let mut d = *d0;
     let n = (t / dt).round() as usize;
     for _ in 0..n {
@@ -542,7 +546,10 @@ fn model_init_error(name: &str, v: i32) -> String {
     let mut values = run.inst.values().clone();
     values[vr] = v;
     let mut model = run.model().clone();
-    model.initialize(&mut values, 0.0, &mut mgfmu_model::VecLog::default()).expect_err("the model refuses it").to_string()
+    model
+        .initialize(&mut values, 0.0, &mut mgfmu_model::VecLog::default())
+        .expect_err("the model refuses it")
+        .to_string()
 }
 
 #[test]
@@ -560,9 +567,17 @@ fn invalid_parameters_are_rejected_with_the_variable_name() {
         (vec![("lti.mP_P.G[4,1]", f64::NAN)], "`lti.mP_P.G[4,1]`", "not a finite number"),
         (vec![("lti.mP_P.d0[3]", f64::NAN)], "`lti.mP_P.d0[3]`", "not a finite number"),
         // Refused by the model at initialization.
-        (vec![("link[4,3].omega.t_start", 2.0), ("link[4,3].omega.t_stop", 1.0)], "`link[4,3].omega.t_stop` = 1", "before"),
+        (
+            vec![("link[4,3].omega.t_start", 2.0), ("link[4,3].omega.t_stop", 1.0)],
+            "`link[4,3].omega.t_stop` = 1",
+            "before",
+        ),
         (vec![("sender[2].omega.kind", 4.0), ("sender[2].omega.period", 0.0)], "`sender[2].omega.period`", "positive"),
-        (vec![("sender[2].omega.kind", 4.0), ("sender[2].omega.magnitude", -1.0)], "`sender[2].omega.magnitude`", "negative"),
+        (
+            vec![("sender[2].omega.kind", 4.0), ("sender[2].omega.magnitude", -1.0)],
+            "`sender[2].omega.magnitude`",
+            "negative",
+        ),
         (vec![("link[3,4].mP_P.kind", 5.0)], "`link[3,4].mP_P.window` = 0", "positive"),
         (
             vec![("link[3,4].mP_P.kind", 5.0), ("link[3,4].mP_P.window", 1.0), ("link[3,4].mP_P.t_start", 0.5)],
@@ -696,17 +711,20 @@ fn the_declared_ports_follow_the_convention() {
     assert_eq!(inputs.len(), 8);
     for j in 1..=4 {
         let v = t.by_name(&format!("tx[{j}].omega")).unwrap();
-        assert_eq!((v.causality, v.start.clone(), v.unit.as_deref()), (Causality::Input, Some(Start::Real(314.0)), Some("rad/s")));
+        assert_eq!(
+            (v.causality, v.start.clone(), v.unit.as_deref()),
+            (Causality::Input, Some(Start::Real(314.0)), Some("rad/s"))
+        );
         assert!(t.by_name(&format!("tx[{j}].mP_P")).is_some());
     }
     // rx outputs in directed_links order, omega and mP_P of each link.
-    let rx: Vec<&str> =
-        t.iter().filter(|v| v.causality == Causality::Output && v.name.starts_with("rx[")).map(|v| v.name.as_str()).collect();
-    let want: Vec<String> = config
-        .links
+    let rx: Vec<&str> = t
         .iter()
-        .flat_map(|(i, j)| [format!("rx[{i},{j}].omega"), format!("rx[{i},{j}].mP_P")])
+        .filter(|v| v.causality == Causality::Output && v.name.starts_with("rx["))
+        .map(|v| v.name.as_str())
         .collect();
+    let want: Vec<String> =
+        config.links.iter().flat_map(|(i, j)| [format!("rx[{i},{j}].omega"), format!("rx[{i},{j}].mP_P")]).collect();
     assert_eq!(rx, want);
     assert_eq!(&rx[..4], ["rx[1,2].omega", "rx[1,2].mP_P", "rx[1,4].omega", "rx[1,4].mP_P"]);
     for v in t.iter() {
@@ -772,7 +790,11 @@ fn generic_name(name: &str) -> String {
             }
             let idx = if name.starts_with("lti.") {
                 if inner.contains(',') {
-                    if name.contains(".G[") { "k,j" } else { "k,l" }
+                    if name.contains(".G[") {
+                        "k,j"
+                    } else {
+                        "k,l"
+                    }
                 } else {
                     "k"
                 }

@@ -61,7 +61,8 @@ pub fn unpack(path: &Path, report: &mut Report) -> Option<Unpacked> {
     let unpacked = Unpacked { dir, entries: listing.entries, model_description };
     if unpacked.model_description.is_none() {
         let elsewhere: Vec<&String> = unpacked.entries.iter().filter(|e| e.ends_with("modelDescription.xml")).collect();
-        let hint = if elsewhere.is_empty() { String::new() } else { format!(" (found {elsewhere:?}: not at the root)") };
+        let hint =
+            if elsewhere.is_empty() { String::new() } else { format!(" (found {elsewhere:?}: not at the root)") };
         report.error(RULE, "archive", format!("no modelDescription.xml at the root of the archive{hint}"));
     }
     Some(unpacked)
@@ -103,7 +104,11 @@ pub fn check_binaries(unpacked: &Unpacked, md: &ModelDescription, report: &mut R
             );
             report.error(RULE, at, message);
         } else if has_sources {
-            report.warning(RULE, at, format!("no {entry} (source-only for this platform): the binary checks cannot run"));
+            report.warning(
+                RULE,
+                at,
+                format!("no {entry} (source-only for this platform): the binary checks cannot run"),
+            );
         } else {
             report.error(RULE, at, format!("{entry} is missing, and there are no sources"));
         }

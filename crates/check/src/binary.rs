@@ -303,7 +303,11 @@ pub fn probe(model: &Model, binary: &Path, root: &Path, preloaded: bool, out: &m
         Ok(l) => l,
         Err(e) => {
             let tool = md.co_simulation.as_ref().is_some_and(|k| k.needs_execution_tool());
-            let hint = if preloaded { "" } else { "; if it needs its tool's libraries in the process, name them with --preload" };
+            let hint = if preloaded {
+                ""
+            } else {
+                "; if it needs its tool's libraries in the process, name them with --preload"
+            };
             if tool {
                 // The FMU says it needs its tool; a plain process lacks it.
                 let message = format!(
@@ -359,7 +363,9 @@ pub fn probe(model: &Model, binary: &Path, root: &Path, preloaded: bool, out: &m
         // SAFETY: as above.
         match unsafe { c_text(f()) } {
             Some(s) if s == "2.0" => {}
-            other => out.error("FMI2 2.1.4", "fmi2GetVersion", format!("returned {other:?}, not \"2.0\" (fmi2Version)")),
+            other => {
+                out.error("FMI2 2.1.4", "fmi2GetVersion", format!("returned {other:?}, not \"2.0\" (fmi2Version)"))
+            }
         }
     }
     if !loaded.library.has(Call::Instantiate) || !loaded.library.has(Call::FreeInstance) {

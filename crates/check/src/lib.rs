@@ -46,7 +46,11 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options { run: RunSettings::default(), timeout: Duration::from_secs(60), probe_exe: std::env::current_exe().ok() }
+        Options {
+            run: RunSettings::default(),
+            timeout: Duration::from_secs(60),
+            probe_exe: std::env::current_exe().ok(),
+        }
     }
 }
 

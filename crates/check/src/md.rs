@@ -116,14 +116,19 @@ fn check_root(md: &ModelDescription, findings: &mut Vec<Finding>) {
 
 fn is_c_identifier(s: &str) -> bool {
     let mut chars = s.chars();
-    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_') && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
 fn check_kinds(md: &ModelDescription, map: &SourceMap, findings: &mut Vec<Finding>) {
     if md.co_simulation.is_none() && md.model_exchange.is_none() {
         findings.error("FMI2 2.2.1", "fmiModelDescription", "neither <ModelExchange> nor <CoSimulation> is present");
     } else if md.co_simulation.is_none() {
-        findings.error("FMI2 4.3.1", "fmiModelDescription", "no <CoSimulation> element: this is not a co-simulation FMU");
+        findings.error(
+            "FMI2 4.3.1",
+            "fmiModelDescription",
+            "no <CoSimulation> element: this is not a co-simulation FMU",
+        );
     }
     let co_simulation = md.co_simulation.as_ref().map(|k| {
         let flags = (k.can_serialize_fmu_state, k.can_get_and_set_fmu_state);
@@ -156,7 +161,11 @@ fn check_default_experiment(md: &ModelDescription, findings: &mut Vec<Finding>) 
     let start = de.start_time.unwrap_or(0.0);
     if let Some(stop) = de.stop_time {
         if !(stop.is_finite() && stop > start) {
-            findings.error("FMI2 2.2.5", at, format!("stopTime = {stop} is not a finite time after startTime = {start}"));
+            findings.error(
+                "FMI2 2.2.5",
+                at,
+                format!("stopTime = {stop} is not a finite time after startTime = {start}"),
+            );
         }
     }
     if let Some(h) = de.step_size {
@@ -251,7 +260,11 @@ fn check_combination(
 ) {
     if let Some(ty) = ty.filter(|&ty| var == Variability::Continuous && ty != BaseType::Real) {
         let how = if v.variability.is_none() { " (the default when variability is not given)" } else { "" };
-        findings.error("FMI2 2.2.7", at, format!("a {} variable cannot be continuous{how}; only Real variables can", ty.name()));
+        findings.error(
+            "FMI2 2.2.7",
+            at,
+            format!("a {} variable cannot be continuous{how}; only Real variables can", ty.name()),
+        );
     }
     let Some(allowed) = allowed_initials(c, var) else {
         let message = format!(
@@ -316,7 +329,9 @@ fn check_type_attributes(
     let mut unit = elements.unit();
     if let Some(dt) = elements.declared_type() {
         match md.simple_types().iter().find(|t| t.name == dt) {
-            None => findings.error("FMI2 2.2.3", at, format!("declaredType=\"{dt}\" is not defined in <TypeDefinitions>")),
+            None => {
+                findings.error("FMI2 2.2.3", at, format!("declaredType=\"{dt}\" is not defined in <TypeDefinitions>"))
+            }
             Some(t) => {
                 let declared = t.ty().base_type();
                 if declared.is_some_and(|d| d != ty) {
@@ -339,12 +354,13 @@ fn check_type_attributes(
         }
     }
     if let Some(d) = elements.real.and_then(|r| r.display_unit.as_deref()) {
-        let has_display = |u: &str| {
-            md.units().iter().filter(|x| x.name == u).any(|x| x.display_units.iter().any(|du| du.name == d))
-        };
+        let has_display =
+            |u: &str| md.units().iter().filter(|x| x.name == u).any(|x| x.display_units.iter().any(|du| du.name == d));
         match unit {
             Some(u) if has_display(u) => {}
-            Some(u) => findings.error("FMI2 2.2.2", at, format!("displayUnit=\"{d}\" is not a DisplayUnit of unit \"{u}\"")),
+            Some(u) => {
+                findings.error("FMI2 2.2.2", at, format!("displayUnit=\"{d}\" is not a DisplayUnit of unit \"{u}\""))
+            }
             None => findings.error("FMI2 2.2.2", at, format!("displayUnit=\"{d}\" without a unit")),
         }
     }
@@ -486,7 +502,8 @@ fn check_model_structure(md: &ModelDescription, map: &SourceMap, findings: &mut 
     }
     let missing: Vec<usize> = expected.iter().copied().filter(|i| !listed.contains(i)).collect();
     if !missing.is_empty() && outputs.complete() {
-        let what = if structure.outputs.is_none() { "<Outputs> is missing; it must list" } else { "<Outputs> does not list" };
+        let what =
+            if structure.outputs.is_none() { "<Outputs> is missing; it must list" } else { "<Outputs> does not list" };
         findings.error("FMI2 2.2.8", "ModelStructure/Outputs", format!("{what} the output(s) {}", names(md, &missing)));
     }
     // Derivatives: each a Real with the derivative attribute.
@@ -498,7 +515,8 @@ fn check_model_structure(md: &ModelDescription, map: &SourceMap, findings: &mut 
             continue;
         }
         if v.base_type() != Some(BaseType::Real) || v.derivative().is_none() {
-            let message = format!("index {i} points at \"{}\", which is not a Real with a derivative attribute", v.name);
+            let message =
+                format!("index {i} points at \"{}\", which is not a Real with a derivative attribute", v.name);
             findings.error("FMI2 2.2.8", "ModelStructure/Derivatives", message);
         }
     }
@@ -623,7 +641,11 @@ mod tests {
             "FMI2 2.2.8",
             "not initial unknowns",
         );
-        expect(&GOOD.replace("<Unknown index=\"2\" dependencies", "<Unknown index=\"9\" dependencies"), "FMI2 2.2.8", "index 9");
+        expect(
+            &GOOD.replace("<Unknown index=\"2\" dependencies", "<Unknown index=\"9\" dependencies"),
+            "FMI2 2.2.8",
+            "index 9",
+        );
         expect(&GOOD.replace("dependencies=\"1\" ", ""), "FMI2 2.2.8", "without dependencies");
         expect(&GOOD.replace("<Outputs>", "<Oops/><Outputs>"), RULE_SCHEMA, "unknown element");
         expect(&GOOD.replace("<DefaultExperiment", "<DefaultExperiment foo=\"1\""), RULE_SCHEMA, "foo");
@@ -646,7 +668,10 @@ mod tests {
             "not a boolean",
         );
         expect(
-            &GOOD.replace("causality=\"input\"><Real start=\"1\"", "causality=\"input\" initial=\"exact\"><Real start=\"1\""),
+            &GOOD.replace(
+                "causality=\"input\"><Real start=\"1\"",
+                "causality=\"input\" initial=\"exact\"><Real start=\"1\"",
+            ),
             "FMI2 2.2.7",
             "initial must not be given",
         );
@@ -656,7 +681,11 @@ mod tests {
     fn more_rules_fire_with_their_messages() {
         let r = run(&GOOD.replace("<Real declaredType=\"Speed\"/>", "<Real declaredType=\"Speed\" start=\"1.5\"/>"));
         let m = "start=\"1.5\" is not allowed (causality=\"output\", initial=\"calculated\" (default))";
-        assert!(r.findings.iter().any(|f| f.message == m && f.location == "ScalarVariable \"y.a\" (line 9)"), "{}", r.text());
+        assert!(
+            r.findings.iter().any(|f| f.message == m && f.location == "ScalarVariable \"y.a\" (line 9)"),
+            "{}",
+            r.text()
+        );
         let r = run(&GOOD.replace("<Real start=\"0\"/>", "<Real start=\"0\" min=\"1\" max=\"0\"/>"));
         assert!(r.findings.iter().any(|f| f.message == "min = 1 > max = 0"), "{}", r.text());
         assert!(r.findings.iter().any(|f| f.message == "start = 0 is outside [min, max]"), "{}", r.text());
@@ -664,10 +693,25 @@ mod tests {
         let m = "<Outputs> does not list the output(s) 'q x'.b (index 4)";
         assert!(r.findings.iter().any(|f| f.message == m && f.location == "ModelStructure/Outputs"), "{}", r.text());
         let r = run(&GOOD.replace("name=\"k\"", "name=\"u[1]\""));
-        assert!(r.findings.iter().any(|f| f.message == "the name is not unique (first declared on line 8)"), "{}", r.text());
-        let r = run(&GOOD.replace("<CoSimulation modelIdentifier=\"m\"", "<CoSimulation modelIdentifier=\"1m\" canSerializeFMUstate=\"true\""));
-        assert!(r.findings.iter().any(|f| f.rule == "FMI2 2.1.8" && f.location == "<CoSimulation> (line 3)"), "{}", r.text());
-        assert!(r.findings.iter().any(|f| f.message.starts_with("modelIdentifier=\"1m\" is not a valid C identifier")), "{}", r.text());
+        assert!(
+            r.findings.iter().any(|f| f.message == "the name is not unique (first declared on line 8)"),
+            "{}",
+            r.text()
+        );
+        let r = run(&GOOD.replace(
+            "<CoSimulation modelIdentifier=\"m\"",
+            "<CoSimulation modelIdentifier=\"1m\" canSerializeFMUstate=\"true\"",
+        ));
+        assert!(
+            r.findings.iter().any(|f| f.rule == "FMI2 2.1.8" && f.location == "<CoSimulation> (line 3)"),
+            "{}",
+            r.text()
+        );
+        assert!(
+            r.findings.iter().any(|f| f.message.starts_with("modelIdentifier=\"1m\" is not a valid C identifier")),
+            "{}",
+            r.text()
+        );
         let r = run(&GOOD.replace(
             "name=\"x\" valueReference=\"4\" initial=\"exact\"><Real start=\"0\"/>",
             "name=\"x\" valueReference=\"4\" initial=\"sometimes\"><Integer start=\"0\"/>",
@@ -675,8 +719,15 @@ mod tests {
         assert!(r.findings.iter().any(|f| f.message.contains("cannot be continuous")), "{}", r.text());
         let r = run(&GOOD.replace("<Integer start=\"3\"/>", "<Integer start=\"3\"/><Real/>"));
         assert!(r.findings.iter().any(|f| f.message.starts_with("must contain exactly one of")), "{}", r.text());
-        let r = run(&GOOD.replace("causality=\"parameter\" variability=\"fixed\"><Integer start=\"3\"/>", "causality=\"parameter\"><Integer start=\"3\"/><Real/>"));
-        assert!(r.findings.iter().any(|f| f.message.contains("with variability=\"continuous\" is not allowed")), "{}", r.text());
+        let r = run(&GOOD.replace(
+            "causality=\"parameter\" variability=\"fixed\"><Integer start=\"3\"/>",
+            "causality=\"parameter\"><Integer start=\"3\"/><Real/>",
+        ));
+        assert!(
+            r.findings.iter().any(|f| f.message.contains("with variability=\"continuous\" is not allowed")),
+            "{}",
+            r.text()
+        );
         let r = run(&GOOD.replace("<Real/>", "<Real derivative=\"2\"/>"));
         let m = "the state derivative \"'q x'.b\" (index 4) is not listed";
         assert!(r.findings.iter().any(|f| f.message == m), "{}", r.text());
@@ -688,7 +739,10 @@ mod tests {
     fn reader_defects_are_reported_once() {
         let enumeration = "<SimpleType name=\"Speed\"><Real unit=\"rad/s\"/></SimpleType><SimpleType name=\"E\"><Enumeration><Item name=\"a\" value=\"one\"/></Enumeration></SimpleType>";
         let cases = [
-            GOOD.replace("name=\"u[1]\" valueReference=\"0\" causality=\"input\"", "name=\"u[1]\" valueReference=\"0\" causality=\"inptu\""),
+            GOOD.replace(
+                "name=\"u[1]\" valueReference=\"0\" causality=\"input\"",
+                "name=\"u[1]\" valueReference=\"0\" causality=\"inptu\"",
+            ),
             GOOD.replace("<Real start=\"1\" unit", "<Real start=\"x1\" unit"),
             GOOD.replace("<Integer start=\"3\"/>", "<Integer start=\"3.5\"/>"),
             GOOD.replace("initial=\"exact\"><Real", "initial=\"sometimes\"><Real"),

@@ -176,7 +176,8 @@ pub fn run_child(exe: &Path, probe: &str, root: &Path, settings: &RunSettings, t
     if done {
         return;
     }
-    let tail: String = stderr.lines().rev().take(3).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join(" | ");
+    let tail: String =
+        stderr.lines().rev().take(3).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join(" | ");
     let stderr_note = if tail.is_empty() { String::new() } else { format!("; stderr: {tail}") };
     let how = match status {
         None => format!("did not finish within {} s (hang?)", timeout.as_secs_f64()),
@@ -382,14 +383,20 @@ mod tests {
         let start = Instant::now();
         let r = run(&exe, Duration::from_millis(300));
         assert!(start.elapsed() < Duration::from_secs(5));
-        assert!(r.findings[0].message.contains("did not finish") && r.findings[0].message.contains("fmi2ExitInitializationMode"), "{}", r.text());
+        assert!(
+            r.findings[0].message.contains("did not finish")
+                && r.findings[0].message.contains("fmi2ExitInitializationMode"),
+            "{}",
+            r.text()
+        );
     }
 
     #[test]
     fn findings_of_a_finished_probe_are_merged() {
         let dir = tempfile::tempdir().unwrap();
         let f = r#"{"finding":{"severity":"warning","rule":"FMI2 4.2.4","where":"x","message":"m"}}"#;
-        let exe = script(dir.path(), "ok", &format!("echo '{f}'; echo '{{\"check\":\"c\"}}'; echo '{{\"done\":true}}'"));
+        let exe =
+            script(dir.path(), "ok", &format!("echo '{f}'; echo '{{\"check\":\"c\"}}'; echo '{{\"done\":true}}'"));
         let r = run(&exe, Duration::from_secs(10));
         assert_eq!((r.errors(), r.warnings()), (0, 1), "{}", r.text());
         assert_eq!(r.findings[0].location, "x (probe run)");

@@ -27,7 +27,12 @@ impl Report {
     }
 
     pub fn add(&mut self, severity: Severity, rule: &str, location: impl Into<String>, message: impl Into<String>) {
-        self.findings.push(Finding { severity, rule: rule.to_string(), location: location.into(), message: message.into() });
+        self.findings.push(Finding {
+            severity,
+            rule: rule.to_string(),
+            location: location.into(),
+            message: message.into(),
+        });
     }
 
     pub fn error(&mut self, rule: &str, location: impl Into<String>, message: impl Into<String>) {

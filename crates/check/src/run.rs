@@ -115,7 +115,12 @@ fn getter(ty: BaseType) -> &'static str {
 /// fmi2ExitInitializationMode, stopping at the first that does not
 /// succeed: an instance that failed a call is not driven further. The
 /// error is that call and its answer (`None`: not exported).
-fn initialize(instance: &mut Instance, md: &ModelDescription, t: Timing, out: &mut Out) -> Result<(), (Call, Option<Answer>)> {
+fn initialize(
+    instance: &mut Instance,
+    md: &ModelDescription,
+    t: Timing,
+    out: &mut Out,
+) -> Result<(), (Call, Option<Answer>)> {
     let de = md.default_experiment.unwrap_or_default();
     let (tolerance_defined, tolerance) = (i32::from(de.tolerance.is_some()), de.tolerance.unwrap_or(0.0));
     out.at("fmi2SetupExperiment");
@@ -162,7 +167,15 @@ fn handles_variable_steps(md: &ModelDescription) -> bool {
 
 /// Step from `from` for `n` steps (the last shortened to `stop` when the
 /// FMU handles variable steps); returns the time reached.
-fn step(instance: &mut Instance, md: &ModelDescription, from: f64, n: u64, t: Timing, name: &str, out: &mut Out) -> Option<f64> {
+fn step(
+    instance: &mut Instance,
+    md: &ModelDescription,
+    from: f64,
+    n: u64,
+    t: Timing,
+    name: &str,
+    out: &mut Out,
+) -> Option<f64> {
     let variable = handles_variable_steps(md);
     let mut time = from;
     for k in 0..n {
@@ -233,15 +246,17 @@ fn check_exact_starts(model: &Model, values: &[Option<Value>], out: &mut Out) {
             continue;
         }
         let same = match x {
-            Value::Real(r) => ty.real.and_then(|t| t.start).is_some_and(|s| {
-                s == *r || (s.is_nan() && r.is_nan()) || (s - r).abs() <= 1e-12 * s.abs().max(1.0)
-            }),
+            Value::Real(r) => ty
+                .real
+                .and_then(|t| t.start)
+                .is_some_and(|s| s == *r || (s.is_nan() && r.is_nan()) || (s - r).abs() <= 1e-12 * s.abs().max(1.0)),
             Value::Int(i) => ty.integer.and_then(|t| t.start).or(ty.enumeration.and_then(|e| e.start)) == Some(*i),
             Value::Bool(b) => ty.boolean.and_then(|t| t.start) == Some(*b),
             Value::Str(s) => ty.string.and_then(|t| t.start.as_deref()) == Some(s.as_str()),
         };
         if !same {
-            let message = format!("reads {x:?} after initialization, but nothing was set and start=\"{start}\" is exact");
+            let message =
+                format!("reads {x:?} after initialization, but nothing was set and start=\"{start}\" is exact");
             out.warning("FMI2 2.2.7", model.location(k), message);
         }
     }
@@ -359,8 +374,11 @@ fn capability_calls(instance: &mut Instance, model: &Model, out: &mut Out) {
         if let Some(i) = input {
             out.at("fmi2SetRealInputDerivatives");
             let (vr, order, value) = ([i], [1 as fmi2Integer], [0.0]);
-            let answer =
-                raw!(instance, SetRealInputDerivatives, fmi2SetRealInputDerivatives(vr.as_ptr(), 1, order.as_ptr(), value.as_ptr()));
+            let answer = raw!(
+                instance,
+                SetRealInputDerivatives,
+                fmi2SetRealInputDerivatives(vr.as_ptr(), 1, order.as_ptr(), value.as_ptr())
+            );
             if let Some(a) = answer.filter(|a| !a.is(Status::Ok)) {
                 let message = format!("declared true, but fmi2SetRealInputDerivatives returned {}", a.name());
                 out.error("FMI2 4.2.1", "<CoSimulation> canInterpolateInputs", message);
@@ -564,7 +582,8 @@ pub fn illegal_probe(name: &str, model: &Model, binary: &Path, root: &Path, sett
     let any_real = (0..n).find(|&k| model.base_type(k) == Some(BaseType::Real)).and_then(|k| model.value_reference(k));
     let real_output = first(model, Causality::Output);
     let unused_vr = (0..n).filter_map(|k| model.value_reference(k)).max().map_or(0, |m| m.saturating_add(1));
-    let before_init = matches!(name, "dostep-before-init" | "get-before-init" | "exit-init-without-enter" | "enter-init-twice");
+    let before_init =
+        matches!(name, "dostep-before-init" | "get-before-init" | "exit-init-without-enter" | "enter-init-twice");
     let mut owned = if before_init {
         out.at("fmi2Instantiate");
         match loaded.instantiate("illegal", &loaded.guid, false) {

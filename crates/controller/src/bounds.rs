@@ -33,7 +33,13 @@ pub struct Bounds {
 /// Eigenvalues of L and L + G of the communication graph on n DGs, and the
 /// bounds for gain `beta` and attack bounds `d_omega` (rad/s), `d_p`
 /// (rad/s, on m_P P).
-pub fn bounds(n: usize, communication: &Communication, beta: f64, d_omega: f64, d_p: f64) -> Result<Bounds, ModelError> {
+pub fn bounds(
+    n: usize,
+    communication: &Communication,
+    beta: f64,
+    d_omega: f64,
+    d_p: f64,
+) -> Result<Bounds, ModelError> {
     for (name, v) in [("beta", beta), ("d_omega", d_omega), ("d_p", d_p)] {
         if !(v.is_finite() && v >= 0.0) {
             return Err(ModelError::new(format!("bounds: {name} = {v} must be finite and >= 0")));

@@ -5,8 +5,8 @@
 //!
 //! DG numbers are 1-based in the system file and in messages, 0-based here.
 
-use mgfmu_model::ModelError;
 use crate::config::Communication;
+use mgfmu_model::ModelError;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 

@@ -62,7 +62,9 @@ pub use config::{Communication, ControllerConfig, ControllerSpec};
 use detection::{Detector, Event, Settings};
 use dynamics::{Gains, Inputs, Law, Neighbour, Neighbours};
 use graph::{validate_pinning, Graph};
-use mgfmu_model::{group, Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable, Vr};
+use mgfmu_model::{
+    group, Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable, Vr,
+};
 use serde::{Deserialize, Serialize};
 
 fn splitmix64(state: &mut u64) -> u64 {
@@ -269,7 +271,9 @@ fn build(config: &ControllerConfig) -> Result<Built<Controller>, ModelError> {
     let mut dg_p = Vec::with_capacity(n);
     for i in 0..n {
         let k = i + 1;
-        dg_p.push(d.within(format!("dg[{k}]"), |d| DgParameters::declare(d, k, pinning[i], z0[i], zeta0[i], omega_n0[i]))?);
+        dg_p.push(
+            d.within(format!("dg[{k}]"), |d| DgParameters::declare(d, k, pinning[i], z0[i], zeta0[i], omega_n0[i]))?,
+        );
     }
     let mut dg_in = Vec::with_capacity(n);
     for k in 1..=n {

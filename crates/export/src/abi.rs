@@ -1,8 +1,8 @@
 //! The C types of `fmi2TypesPlatform.h` and `fmi2FunctionTypes.h`, written
-//! out here so the FMU side needs no binding generator. The importer side
-//! checks each against the standard's headers (as bound by fmi-sys): the
-//! same Rust types where the header has a typedef, the same layout and
-//! field types for the two structs (`mgfmu-import`'s abi test).
+//! out here so the FMU side needs no binding generator. `tests/abi.rs`
+//! checks each against the standard's headers as fmi-sys binds them: every
+//! function typedef has the same signature (at compile time), the scalars
+//! and the two structs the same types, layout and field offsets.
 
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]
 
@@ -45,7 +45,8 @@ pub type fmi2CallbackLogger = Option<
 >;
 pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(nobj: usize, size: usize) -> *mut c_void>;
 pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(obj: *mut c_void)>;
-pub type fmi2StepFinished = Option<unsafe extern "C" fn(componentEnvironment: fmi2ComponentEnvironment, status: fmi2Status)>;
+pub type fmi2StepFinished =
+    Option<unsafe extern "C" fn(componentEnvironment: fmi2ComponentEnvironment, status: fmi2Status)>;
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
@@ -88,8 +89,9 @@ pub mod types {
         ) -> fmi2Component,
     >;
     pub type fmi2FreeInstanceTYPE = Option<unsafe extern "C" fn(fmi2Component)>;
-    pub type fmi2SetupExperimentTYPE =
-        Option<unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> fmi2Status>;
+    pub type fmi2SetupExperimentTYPE = Option<
+        unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> fmi2Status,
+    >;
     pub type fmi2EnterInitializationModeTYPE = Option<unsafe extern "C" fn(fmi2Component) -> fmi2Status>;
     pub type fmi2ExitInitializationModeTYPE = Option<unsafe extern "C" fn(fmi2Component) -> fmi2Status>;
     pub type fmi2TerminateTYPE = Option<unsafe extern "C" fn(fmi2Component) -> fmi2Status>;
@@ -136,22 +138,40 @@ pub mod types {
     pub type fmi2CompletedIntegratorStepTYPE =
         Option<unsafe extern "C" fn(fmi2Component, fmi2Boolean, *mut fmi2Boolean, *mut fmi2Boolean) -> fmi2Status>;
     pub type fmi2SetTimeTYPE = Option<unsafe extern "C" fn(fmi2Component, fmi2Real) -> fmi2Status>;
-    pub type fmi2SetContinuousStatesTYPE = Option<unsafe extern "C" fn(fmi2Component, *const fmi2Real, usize) -> fmi2Status>;
+    pub type fmi2SetContinuousStatesTYPE =
+        Option<unsafe extern "C" fn(fmi2Component, *const fmi2Real, usize) -> fmi2Status>;
     pub type fmi2GetDerivativesTYPE = Option<unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status>;
-    pub type fmi2GetEventIndicatorsTYPE = Option<unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status>;
-    pub type fmi2GetContinuousStatesTYPE = Option<unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status>;
+    pub type fmi2GetEventIndicatorsTYPE =
+        Option<unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status>;
+    pub type fmi2GetContinuousStatesTYPE =
+        Option<unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status>;
     pub type fmi2GetNominalsOfContinuousStatesTYPE =
         Option<unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status>;
     pub type fmi2SetRealInputDerivativesTYPE = Option<
-        unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer, *const fmi2Real) -> fmi2Status,
+        unsafe extern "C" fn(
+            fmi2Component,
+            *const fmi2ValueReference,
+            usize,
+            *const fmi2Integer,
+            *const fmi2Real,
+        ) -> fmi2Status,
     >;
     pub type fmi2GetRealOutputDerivativesTYPE = Option<
-        unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer, *mut fmi2Real) -> fmi2Status,
+        unsafe extern "C" fn(
+            fmi2Component,
+            *const fmi2ValueReference,
+            usize,
+            *const fmi2Integer,
+            *mut fmi2Real,
+        ) -> fmi2Status,
     >;
-    pub type fmi2DoStepTYPE = Option<unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status>;
+    pub type fmi2DoStepTYPE =
+        Option<unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status>;
     pub type fmi2CancelStepTYPE = Option<unsafe extern "C" fn(fmi2Component) -> fmi2Status>;
-    pub type fmi2GetStatusTYPE = Option<unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Status) -> fmi2Status>;
-    pub type fmi2GetRealStatusTYPE = Option<unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> fmi2Status>;
+    pub type fmi2GetStatusTYPE =
+        Option<unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Status) -> fmi2Status>;
+    pub type fmi2GetRealStatusTYPE =
+        Option<unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> fmi2Status>;
     pub type fmi2GetIntegerStatusTYPE =
         Option<unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status>;
     pub type fmi2GetBooleanStatusTYPE =

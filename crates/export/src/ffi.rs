@@ -175,7 +175,12 @@ pub fn version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-pub unsafe fn set_debug_logging(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_debug_logging(
+    c: fmi2Component,
+    on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
     const F: Call = Call::SetDebugLogging;
     with_instance(c, F, |inst| {
         if let Err(s) = inst.check_state(F) {
@@ -284,7 +289,12 @@ pub fn reset(c: fmi2Component) -> fmi2Status {
 /// fmi2Get* of a type whose C representation `T` is (fmi2Real, fmi2Integer,
 /// and fmi2Boolean as the transparent [`CBool`]): straight into the
 /// importer's array, no copy.
-unsafe fn get_values<T: CValue>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut T) -> fmi2Status {
+unsafe fn get_values<T: CValue>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut T,
+) -> fmi2Status {
     let function = T::CALL_GET;
     with_instance(c, function, |inst| {
         // SAFETY: the importer passes arrays of n elements (checked for NULL).
@@ -294,7 +304,12 @@ unsafe fn get_values<T: CValue>(c: fmi2Component, vr: *const fmi2ValueReference,
     })
 }
 
-unsafe fn set_values<T: CValue>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const T) -> fmi2Status {
+unsafe fn set_values<T: CValue>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const T,
+) -> fmi2Status {
     let function = T::CALL_SET;
     with_instance(c, function, |inst| {
         // SAFETY: as for get_values.
@@ -309,32 +324,62 @@ pub unsafe fn get_real(c: fmi2Component, vr: *const fmi2ValueReference, n: usize
     unsafe { get_values(c, vr, n, value) }
 }
 
-pub unsafe fn get_integer(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe fn get_integer(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     // SAFETY: forwarded from fmi2GetInteger.
     unsafe { get_values(c, vr, n, value) }
 }
 
-pub unsafe fn get_boolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     // SAFETY: forwarded from fmi2GetBoolean; CBool is a transparent fmi2Boolean.
     unsafe { get_values(c, vr, n, value as *mut CBool) }
 }
 
-pub unsafe fn set_real(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
+pub unsafe fn set_real(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
     // SAFETY: forwarded from fmi2SetReal.
     unsafe { set_values(c, vr, n, value) }
 }
 
-pub unsafe fn set_integer(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) -> fmi2Status {
+pub unsafe fn set_integer(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
     // SAFETY: forwarded from fmi2SetInteger.
     unsafe { set_values(c, vr, n, value) }
 }
 
-pub unsafe fn set_boolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Boolean) -> fmi2Status {
+pub unsafe fn set_boolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
     // SAFETY: forwarded from fmi2SetBoolean; CBool is a transparent fmi2Boolean.
     unsafe { set_values(c, vr, n, value as *const CBool) }
 }
 
-pub unsafe fn get_string(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
     const F: Call = Call::GetString;
     with_instance(c, F, |inst| {
         // SAFETY: as for get_values.
@@ -357,7 +402,12 @@ pub unsafe fn get_string(c: fmi2Component, vr: *const fmi2ValueReference, n: usi
     })
 }
 
-pub unsafe fn set_string(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_string(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
     const F: Call = Call::SetString;
     with_instance(c, F, |inst| {
         // SAFETY: as for get_values.
@@ -451,7 +501,12 @@ pub unsafe fn serialized_fmu_state_size(c: fmi2Component, state: fmi2FMUstate, s
     })
 }
 
-pub unsafe fn serialize_fmu_state(c: fmi2Component, state: fmi2FMUstate, serialized: *mut fmi2Byte, size: usize) -> fmi2Status {
+pub unsafe fn serialize_fmu_state(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    serialized: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     const F: Call = Call::SerializeFMUstate;
     with_instance(c, F, |inst| {
         let bytes = match inst.serialize_state(state_key(state)) {

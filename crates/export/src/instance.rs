@@ -399,7 +399,10 @@ impl Instance {
         self.check_state(F)?;
         self.check_vrs(F, vrs, BaseType::String)?;
         self.refresh_in_initialization(F)?;
-        Ok(vrs.iter().map(|&vr| self.values.string[self.table.variables()[vr as usize].slot as usize].clone()).collect())
+        Ok(vrs
+            .iter()
+            .map(|&vr| self.values.string[self.table.variables()[vr as usize].slot as usize].clone())
+            .collect())
     }
 
     /// The settability check of one value in the current state.
@@ -648,7 +651,7 @@ impl Instance {
         if !same_shape {
             return Err(self.error(F, "the state has the wrong number of values"));
         }
-        let model = match self.pristine.from_bytes(&s.model) {
+        let model = match self.pristine.restore(&s.model) {
             Ok(m) => m,
             Err(ModelError(msg)) => return Err(self.error(F, msg)),
         };
@@ -715,7 +718,12 @@ mod tests {
                 model_name: "integrator".into(),
                 model_identifier: "integrator".into(),
                 description: "y' = u".into(),
-                default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None },
+                default_experiment: DefaultExperiment {
+                    start_time: 0.0,
+                    stop_time: 1.0,
+                    step_size: 0.1,
+                    tolerance: None,
+                },
             };
             Ok(Built { model: Integrator { y: 0.0, u, fail, out }, table, info })
         }
@@ -745,7 +753,8 @@ mod tests {
     fn instance() -> (Instance, Lines) {
         let lines: Lines = Arc::default();
         let sink = Arc::clone(&lines);
-        let logger = Logger::rust("test", Box::new(move |s, _cat, m| sink.lock().unwrap().push((s, m.to_string()))), false);
+        let logger =
+            Logger::rust("test", Box::new(move |s, _cat, m| sink.lock().unwrap().push((s, m.to_string()))), false);
         let mut inst = Instance::in_process::<Integrator>("test", &(), logger).unwrap();
         assert_eq!(inst.enter_initialization_mode(), Status::Ok);
         assert_eq!(inst.exit_initialization_mode(), Status::Ok);

@@ -59,7 +59,12 @@ fn c_string(s: &str) -> CString {
 }
 
 impl Logger {
-    pub fn c(instance_name: &str, callback: fmi2CallbackLogger, env: fmi2ComponentEnvironment, logging_on: bool) -> Self {
+    pub fn c(
+        instance_name: &str,
+        callback: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        logging_on: bool,
+    ) -> Self {
         Self::with_sink(instance_name, Sink::C { callback, env }, logging_on)
     }
 
@@ -121,7 +126,14 @@ impl Logger {
                 // fmi2Instantiate with the standard's signature; "%s" keeps
                 // any '%' in the message from being read as a format.
                 unsafe {
-                    cb(*env, self.instance_name.as_ptr(), status as crate::abi::fmi2Status, cat.as_ptr(), c"%s".as_ptr(), msg.as_ptr());
+                    cb(
+                        *env,
+                        self.instance_name.as_ptr(),
+                        status as crate::abi::fmi2Status,
+                        cat.as_ptr(),
+                        c"%s".as_ptr(),
+                        msg.as_ptr(),
+                    );
                 }
             }
             Sink::Rust(f) => f(status, category.name(), message),

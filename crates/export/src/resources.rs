@@ -75,8 +75,7 @@ fn percent_decode(s: &str) -> Result<String, String> {
 pub fn load_model<M: SimModel>(dir: &Path) -> Result<(Built<M>, String), String> {
     let path = dir.join(MODEL_FILE);
     let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let file: ResourceFile<M::Config> =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let file: ResourceFile<M::Config> = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     if file.model != M::KIND {
         return Err(format!(
             "{} describes a `{}` model, but this binary holds the `{}` model",

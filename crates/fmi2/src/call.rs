@@ -241,8 +241,16 @@ impl Call {
     /// fmi2GetTypesPlatform and fmi2GetVersion take no instance and
     /// fmi2Instantiate creates one: their lists are empty.
     pub fn allowed_states(self) -> &'static [State] {
-        const ANY_LIVE: &[State] =
-            &[Instantiated, InitializationMode, StepComplete, StepFailed, EventMode, ContinuousTimeMode, Terminated, Error];
+        const ANY_LIVE: &[State] = &[
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepFailed,
+            EventMode,
+            ContinuousTimeMode,
+            Terminated,
+            Error,
+        ];
         const AFTER_INIT_ENTERED: &[State] =
             &[InitializationMode, StepComplete, StepFailed, EventMode, ContinuousTimeMode, Terminated, Error];
         match self {

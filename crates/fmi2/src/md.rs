@@ -535,7 +535,10 @@ fn index_list_opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<u32>>, D
 fn kind_list_opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<DependencyKind>>, D::Error> {
     let text = String::deserialize(d)?;
     text.split_whitespace()
-        .map(|t| DependencyKind::from_xml(t).ok_or_else(|| serde::de::Error::custom(format!("`{t}` is not a dependenciesKind"))))
+        .map(|t| {
+            DependencyKind::from_xml(t)
+                .ok_or_else(|| serde::de::Error::custom(format!("`{t}` is not a dependenciesKind")))
+        })
         .collect::<Result<Vec<_>, _>>()
         .map(Some)
 }

@@ -194,7 +194,9 @@ fn attributes(context: &str) -> (&'static [&'static str], &'static [&'static str
 
 /// Attributes of xs:boolean type, whose text must be true/false/1/0.
 fn is_boolean_attribute(context: &str, name: &str) -> bool {
-    matches!(context, "ModelExchange" | "CoSimulation") && name != "modelIdentifier" && name != "maxOutputDerivativeOrder"
+    matches!(context, "ModelExchange" | "CoSimulation")
+        && name != "modelIdentifier"
+        && name != "maxOutputDerivativeOrder"
         || matches!((context, name), ("TypeReal" | "VarReal", "relativeQuantity" | "unbounded") | ("VarReal", "reinit"))
         || (context == "ScalarVariable" && name == "canHandleMultipleSetPerTimeInstant")
 }
@@ -353,7 +355,11 @@ pub fn read(bytes: &[u8], findings: &mut Vec<Finding>) -> (ModelDescription, Sou
             Ok(e) => e,
             Err(e) => {
                 let line = lines.at(reader.error_position() as usize);
-                p.findings.error("FMI2 2.2", format!("modelDescription.xml line {line}"), format!("not well-formed XML: {e}"));
+                p.findings.error(
+                    "FMI2 2.2",
+                    format!("modelDescription.xml line {line}"),
+                    format!("not well-formed XML: {e}"),
+                );
                 return (p.md, p.map);
             }
         };
@@ -389,7 +395,11 @@ pub fn read(bytes: &[u8], findings: &mut Vec<Finding>) -> (ModelDescription, Sou
                         p.findings.error("FMI2 2.2.1", at, "the root element must be <fmiModelDescription>");
                         return (p.md, p.map);
                     }
-                    p.findings.error(RULE_SCHEMA, format!("<{name}> (line {line})"), format!("unknown element in <{parent}>"));
+                    p.findings.error(
+                        RULE_SCHEMA,
+                        format!("<{name}> (line {line})"),
+                        format!("unknown element in <{parent}>"),
+                    );
                     p.stack.push(Open { context: "Tool", name, line, children: vec![], type_elements: 0 });
                     if is_empty {
                         p.stack.pop();
@@ -402,8 +412,16 @@ pub fn read(bytes: &[u8], findings: &mut Vec<Finding>) -> (ModelDescription, Sou
                     o.children.push(context);
                     let is_type = matches!(
                         context,
-                        "VarReal" | "VarInteger" | "VarBoolean" | "VarString" | "VarEnumeration" | "TypeReal" | "TypeInteger"
-                            | "TypeBoolean" | "TypeString" | "TypeEnumeration"
+                        "VarReal"
+                            | "VarInteger"
+                            | "VarBoolean"
+                            | "VarString"
+                            | "VarEnumeration"
+                            | "TypeReal"
+                            | "TypeInteger"
+                            | "TypeBoolean"
+                            | "TypeString"
+                            | "TypeEnumeration"
                     );
                     if is_type {
                         o.type_elements += 1;
@@ -449,7 +467,13 @@ pub fn read(bytes: &[u8], findings: &mut Vec<Finding>) -> (ModelDescription, Sou
     (p.md, p.map)
 }
 
-fn read_attributes(e: &BytesStart, context: &str, name: &str, line: usize, findings: &mut Vec<Finding>) -> HashMap<String, String> {
+fn read_attributes(
+    e: &BytesStart,
+    context: &str,
+    name: &str,
+    line: usize,
+    findings: &mut Vec<Finding>,
+) -> HashMap<String, String> {
     let (required, optional) = attributes(context);
     let mut map = HashMap::new();
     let at = format!("<{name}> (line {line})");
@@ -471,7 +495,8 @@ fn read_attributes(e: &BytesStart, context: &str, name: &str, line: usize, findi
         };
         // xmlns and xsi:* are XML machinery, not FMI attributes.
         let xml_machinery = key == "xmlns" || key.starts_with("xmlns:") || key.starts_with("xsi:");
-        if context != "Tool" && !xml_machinery && !required.contains(&key.as_str()) && !optional.contains(&key.as_str()) {
+        if context != "Tool" && !xml_machinery && !required.contains(&key.as_str()) && !optional.contains(&key.as_str())
+        {
             findings.error(RULE_SCHEMA, at.clone(), format!("unknown attribute {key}=\"{value}\""));
         }
         if is_boolean_attribute(context, &key) && parse_bool(&value).is_none() {
@@ -566,7 +591,10 @@ impl Reader<'_> {
                 if a.map.contains_key("name") && !self.units_seen.insert(name.clone()) {
                     a.findings.error("FMI2 2.2.2", format!("Unit \"{name}\" (line {line})"), "unit defined twice");
                 }
-                md.unit_definitions.get_or_insert_with(Default::default).units.push(Unit { name, ..Default::default() });
+                md.unit_definitions
+                    .get_or_insert_with(Default::default)
+                    .units
+                    .push(Unit { name, ..Default::default() });
             }
             "BaseUnit" => {
                 let what = "is not an integer";
@@ -600,7 +628,11 @@ impl Reader<'_> {
             "SimpleType" => {
                 let name = a.text("name").unwrap_or_default();
                 if a.map.contains_key("name") && !self.types_seen.insert(name.clone()) {
-                    a.findings.error("FMI2 2.2.3", format!("SimpleType \"{name}\" (line {line})"), "type defined twice");
+                    a.findings.error(
+                        "FMI2 2.2.3",
+                        format!("SimpleType \"{name}\" (line {line})"),
+                        "type defined twice",
+                    );
                 }
                 let t = SimpleType { name, description: a.text("description"), ..Default::default() };
                 md.type_definitions.get_or_insert_with(Default::default).simple_types.push(t);
@@ -635,7 +667,8 @@ impl Reader<'_> {
                 }
             }
             "Item" => {
-                let type_name = md.type_definitions.as_ref().and_then(|d| d.simple_types.last()).map(|t| t.name.clone());
+                let type_name =
+                    md.type_definitions.as_ref().and_then(|d| d.simple_types.last()).map(|t| t.name.clone());
                 let item_name = a.text("name").unwrap_or_default();
                 let value = a.map.get("value").map(|v| (v.trim().parse::<i32>().ok(), v.clone()));
                 let value = match value {
@@ -650,7 +683,10 @@ impl Reader<'_> {
                 };
                 if let (Some(value), Some(t)) = (
                     value,
-                    md.type_definitions.as_mut().and_then(|d| d.simple_types.last_mut()).and_then(|t| t.enumeration.as_mut()),
+                    md.type_definitions
+                        .as_mut()
+                        .and_then(|d| d.simple_types.last_mut())
+                        .and_then(|t| t.enumeration.as_mut()),
                 ) {
                     t.items.push(Item { name: item_name, value, description: a.text("description") });
                 }
@@ -672,9 +708,7 @@ impl Reader<'_> {
             "ScalarVariable" => {
                 let v = ScalarVariable {
                     name: a.text("name").unwrap_or_default(),
-                    value_reference: a
-                        .uint("valueReference", "is not an unsigned 32-bit integer")
-                        .unwrap_or_default(),
+                    value_reference: a.uint("valueReference", "is not an unsigned 32-bit integer").unwrap_or_default(),
                     description: a.text("description"),
                     causality: a.parsed("causality", Causality::from_xml, "is not an FMI 2.0 causality", RULE_SCHEMA),
                     variability: a.parsed(
@@ -780,8 +814,9 @@ impl Reader<'_> {
                         match DependencyKind::from_xml(t) {
                             Some(k) => list.push(k),
                             None => {
-                                let message =
-                                    format!("dependenciesKind \"{t}\" is not dependent, constant, fixed, tunable or discrete");
+                                let message = format!(
+                                    "dependenciesKind \"{t}\" is not dependent, constant, fixed, tunable or discrete"
+                                );
                                 a.findings.error("FMI2 2.2.8", a.at.clone(), message);
                                 a.unreadable.push("dependenciesKind");
                             }
@@ -833,8 +868,10 @@ impl Reader<'_> {
             }
         }
         if matches!(open.context, "ScalarVariable" | "SimpleType") && open.type_elements != 1 {
-            let message =
-                format!("must contain exactly one of Real, Integer, Boolean, String, Enumeration (has {})", open.type_elements);
+            let message = format!(
+                "must contain exactly one of Real, Integer, Boolean, String, Enumeration (has {})",
+                open.type_elements
+            );
             self.findings.error(RULE_SCHEMA, at, message);
             if open.context == "ScalarVariable" {
                 if let Some(s) = self.map.variables.last_mut() {
@@ -874,7 +911,9 @@ mod tests {
     #[test]
     fn an_unreadable_attribute_is_one_finding_and_marked() {
         let mut f = Vec::new();
-        let bad = GOOD.replace(r#"valueReference="1""#, r#"valueReference="-1""#).replace(r#"<Real start="1"/>"#, r#"<Real start="x"/>"#);
+        let bad = GOOD
+            .replace(r#"valueReference="1""#, r#"valueReference="-1""#)
+            .replace(r#"<Real start="1"/>"#, r#"<Real start="x"/>"#);
         let (md, map) = read(bad.as_bytes(), &mut f);
         assert_eq!(f.len(), 2, "{f:?}");
         assert!(f[0].message.contains("start=\"x\" is not a valid Real value"), "{f:?}");

@@ -236,8 +236,8 @@ pub fn unpack(archive: &Path, dir: &Path, limits: &Limits, policy: Policy) -> Re
         }
         // Streamed with a cap of one byte past the limit: the header's size may lie.
         let limit = limits.max_entry_bytes.min(limits.max_total_bytes.saturating_sub(out.total_bytes));
-        let written = std::fs::File::create(&target)
-            .and_then(|mut f| std::io::copy(&mut (&mut entry).take(limit + 1), &mut f));
+        let written =
+            std::fs::File::create(&target).and_then(|mut f| std::io::copy(&mut (&mut entry).take(limit + 1), &mut f));
         match written {
             Err(e) => {
                 let _ = std::fs::remove_file(&target);

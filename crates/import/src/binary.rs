@@ -85,8 +85,13 @@ pub fn elf_problems(path: &Path) -> Vec<String> {
         return vec!["not a 64-bit ELF file (linux64 holds 64-bit binaries)".into()];
     }
     let le = head[5] == 1;
-    let u16_at =
-        |i: usize| if le { u16::from_le_bytes([head[i], head[i + 1]]) } else { u16::from_be_bytes([head[i], head[i + 1]]) };
+    let u16_at = |i: usize| {
+        if le {
+            u16::from_le_bytes([head[i], head[i + 1]])
+        } else {
+            u16::from_be_bytes([head[i], head[i + 1]])
+        }
+    };
     let mut out = Vec::new();
     if u16_at(16) != 3 {
         out.push(format!("ELF type {} is not a shared object (ET_DYN)", u16_at(16)));

@@ -234,8 +234,11 @@ fn check_binary(root: &Path, model_identifier: &str) -> Result<PathBuf, String> 
             }
         }
         found.sort();
-        let held =
-            if found.is_empty() { "the FMU has no binaries/ folder".to_string() } else { format!("it holds {}", found.join(" ")) };
+        let held = if found.is_empty() {
+            "the FMU has no binaries/ folder".to_string()
+        } else {
+            format!("it holds {}", found.join(" "))
+        };
         return Err(format!("no binary for this platform: {rel} is missing ({held})"));
     }
     let problems = binary::host_problems(&path);
@@ -332,10 +335,11 @@ impl Fmu {
         if let Some(l) = self.library.get() {
             return Ok(Arc::clone(l));
         }
-        let lib = Library::open_in(&self.binary, Some(Arc::clone(&self.unpacked))).map_err(|message| LoadError::Binary {
-            path: self.path.display().to_string(),
-            message: format!("{} cannot be loaded: {message}", self.binary.display()),
-        })?;
+        let lib =
+            Library::open_in(&self.binary, Some(Arc::clone(&self.unpacked))).map_err(|message| LoadError::Binary {
+                path: self.path.display().to_string(),
+                message: format!("{} cannot be loaded: {message}", self.binary.display()),
+            })?;
         Ok(Arc::clone(self.library.get_or_init(|| lib)))
     }
 }

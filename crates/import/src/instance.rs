@@ -142,7 +142,9 @@ impl Instance {
         let Ok(instantiate) = library.binding().fmi2Instantiate.as_ref() else {
             return Err(fail("the binary does not export fmi2Instantiate".into(), Vec::new()));
         };
-        let c = |s: &str, what: &str| CString::new(s).map_err(|_| fail(format!("the {what} contains a NUL byte"), Vec::new()));
+        let c = |s: &str, what: &str| {
+            CString::new(s).map_err(|_| fail(format!("the {what} contains a NUL byte"), Vec::new()))
+        };
         let name_c = c(name, "instance name")?;
         let guid_c = c(guid, "GUID")?;
         let resources_c = c(resource_uri, "resource location")?;
@@ -236,7 +238,11 @@ impl Instance {
     /// FMU logged, and return the status as the FMU gave it (or an error for
     /// a missing function or a status that is not an fmi2Status). After
     /// fmi2Fatal nothing is called.
-    pub fn status(&mut self, call: Call, f: impl FnOnce(&Fmi2Binding, fmi2Component) -> Option<b::fmi2Status>) -> Result<Status, CallError> {
+    pub fn status(
+        &mut self,
+        call: Call,
+        f: impl FnOnce(&Fmi2Binding, fmi2Component) -> Option<b::fmi2Status>,
+    ) -> Result<Status, CallError> {
         if self.fatal {
             return Err(self.refused(call, "not called", "the instance returned fmi2Fatal earlier"));
         }
@@ -251,7 +257,8 @@ impl Instance {
         let Some(code) = code else {
             return Err(self.refused(call, "not called", &format!("the binary does not export {call}")));
         };
-        let status = status_of(code).map_err(|s| self.refused(call, &s, "the FMU returned a value that is not an fmi2Status"))?;
+        let status = status_of(code)
+            .map_err(|s| self.refused(call, &s, "the FMU returned a value that is not an fmi2Status"))?;
         if matches!(status, Status::Error | Status::Fatal) {
             self.failed = true;
         }
@@ -262,12 +269,22 @@ impl Instance {
     }
 
     fn refused(&self, call: Call, status: &str, why: &str) -> CallError {
-        CallError { instance: self.name.clone(), call: call.name(), time: self.time, status: status.into(), detail: vec![why.into()] }
+        CallError {
+            instance: self.name.clone(),
+            call: call.name(),
+            time: self.time,
+            status: status.into(),
+            detail: vec![why.into()],
+        }
     }
 
     /// As [`Instance::status`], with anything but OK and Warning an error
     /// carrying the FMU's error and warning messages of the call.
-    pub fn check(&mut self, call: Call, f: impl FnOnce(&Fmi2Binding, fmi2Component) -> Option<b::fmi2Status>) -> Result<(), CallError> {
+    pub fn check(
+        &mut self,
+        call: Call,
+        f: impl FnOnce(&Fmi2Binding, fmi2Component) -> Option<b::fmi2Status>,
+    ) -> Result<(), CallError> {
         let before = self.records.len();
         let status = self.status(call, f)?;
         if status.succeeded() {
@@ -296,15 +313,21 @@ impl Instance {
         self.time = start;
         let (td, tol) = (i32::from(tolerance.is_some()), tolerance.unwrap_or(0.0));
         let (sd, stop) = (i32::from(stop.is_some()), stop.unwrap_or(0.0));
-        self.check(Call::SetupExperiment, |b, c| Some(unsafe { (b.fmi2SetupExperiment.as_ref().ok()?)(c, td, tol, start, sd, stop) }))
+        self.check(Call::SetupExperiment, |b, c| {
+            Some(unsafe { (b.fmi2SetupExperiment.as_ref().ok()?)(c, td, tol, start, sd, stop) })
+        })
     }
 
     pub fn enter_initialization_mode(&mut self) -> Result<(), CallError> {
-        self.check(Call::EnterInitializationMode, |b, c| Some(unsafe { (b.fmi2EnterInitializationMode.as_ref().ok()?)(c) }))
+        self.check(Call::EnterInitializationMode, |b, c| {
+            Some(unsafe { (b.fmi2EnterInitializationMode.as_ref().ok()?)(c) })
+        })
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), CallError> {
-        self.check(Call::ExitInitializationMode, |b, c| Some(unsafe { (b.fmi2ExitInitializationMode.as_ref().ok()?)(c) }))
+        self.check(Call::ExitInitializationMode, |b, c| {
+            Some(unsafe { (b.fmi2ExitInitializationMode.as_ref().ok()?)(c) })
+        })
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), CallError> {
@@ -329,7 +352,9 @@ impl Instance {
         if vrs.is_empty() {
             return Ok(());
         }
-        self.check(Call::GetReal, |b, c| Some(unsafe { (b.fmi2GetReal.as_ref().ok()?)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }))
+        self.check(Call::GetReal, |b, c| {
+            Some(unsafe { (b.fmi2GetReal.as_ref().ok()?)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) })
+        })
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), CallError> {
@@ -337,7 +362,9 @@ impl Instance {
         if vrs.is_empty() {
             return Ok(());
         }
-        self.check(Call::SetReal, |b, c| Some(unsafe { (b.fmi2SetReal.as_ref().ok()?)(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }))
+        self.check(Call::SetReal, |b, c| {
+            Some(unsafe { (b.fmi2SetReal.as_ref().ok()?)(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
+        })
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), CallError> {
@@ -388,7 +415,11 @@ impl Instance {
             Some(BaseType::Real) => self.set_real(&[vr], &[value]),
             Some(BaseType::Integer | BaseType::Enumeration) => self.set_integer(&[vr], &[value as i32]),
             Some(BaseType::Boolean) => self.set_boolean(&[vr], &[i32::from(value != 0.0)]),
-            _ => Err(self.refused(Call::SetString, "not called", &format!("`{}` is a String; the master sets numbers only", var.name))),
+            _ => Err(self.refused(
+                Call::SetString,
+                "not called",
+                &format!("`{}` is a String; the master sets numbers only", var.name),
+            )),
         }
     }
 

@@ -24,8 +24,19 @@ type Sink = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_cha
 
 extern "C" {
     // Declared with the standard's types, so it is an fmi2CallbackLogger as is.
-    pub fn mgfmu_log_shim(env: fmi2ComponentEnvironment, instance: fmi2String, status: fmi2Status, category: fmi2String, format: fmi2String, ...);
+    pub fn mgfmu_log_shim(
+        env: fmi2ComponentEnvironment,
+        instance: fmi2String,
+        status: fmi2Status,
+        category: fmi2String,
+        format: fmi2String,
+        ...
+    );
 }
+
+/// Called with each message as it arrives (e.g. to print it), besides
+/// keeping it for [`LogEnv::take`].
+pub type Echo = Box<dyn Fn(&LogRecord) + Send + Sync>;
 
 /// The componentEnvironment: the shim reads `sink` (first member, as the C
 /// struct declares it); the rest is ours.
@@ -33,7 +44,7 @@ extern "C" {
 pub struct LogEnv {
     sink: Sink,
     records: Mutex<Vec<LogRecord>>,
-    echo: Option<Box<dyn Fn(&LogRecord) + Send + Sync>>,
+    echo: Option<Echo>,
 }
 
 unsafe fn text(p: *const c_char) -> String {
@@ -45,14 +56,26 @@ unsafe fn text(p: *const c_char) -> String {
     }
 }
 
-unsafe extern "C" fn sink(env: *mut c_void, instance: *const c_char, status: c_int, category: *const c_char, message: *const c_char) {
+unsafe extern "C" fn sink(
+    env: *mut c_void,
+    instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
     // A panic must not unwind into the FMU's C frames.
     let _ = std::panic::catch_unwind(|| {
         // SAFETY: `env` is the LogEnv we handed to fmi2Instantiate; the
         // shim only calls us with it, and with C strings.
         let env_ref = unsafe { &*(env as *const LogEnv) };
         let record = unsafe {
-            LogRecord { instance: text(instance), status, category: text(category), message: text(message), env: env as usize }
+            LogRecord {
+                instance: text(instance),
+                status,
+                category: text(category),
+                message: text(message),
+                env: env as usize,
+            }
         };
         if let Some(echo) = &env_ref.echo {
             echo(&record);
@@ -63,7 +86,7 @@ unsafe extern "C" fn sink(env: *mut c_void, instance: *const c_char, status: c_i
 
 impl LogEnv {
     /// A boxed environment (its address must not move while an FMU holds it).
-    pub fn new(echo: Option<Box<dyn Fn(&LogRecord) + Send + Sync>>) -> Box<LogEnv> {
+    pub fn new(echo: Option<Echo>) -> Box<LogEnv> {
         Box::new(LogEnv { sink, records: Mutex::new(Vec::new()), echo })
     }
 
@@ -94,12 +117,19 @@ extern "C" {
 }
 
 /// The standard's allocateMemory: calloc.
+///
+/// # Safety
+/// None beyond calloc's: any sizes; the caller frees the block with
+/// [`free_callback`].
 pub unsafe extern "C" fn calloc_callback(n: usize, size: usize) -> *mut c_void {
     // SAFETY: calloc accepts any sizes.
     unsafe { calloc(n, size) }
 }
 
 /// The standard's freeMemory: free.
+///
+/// # Safety
+/// `p` is NULL or a block from [`calloc_callback`] not freed before.
 pub unsafe extern "C" fn free_callback(p: *mut c_void) {
     // SAFETY: the FMU frees what allocateMemory returned (or NULL).
     unsafe { free(p) }

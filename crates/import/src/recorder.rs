@@ -28,7 +28,12 @@ struct Slots {
 
 impl Slots {
     fn empty() -> Slots {
-        Slots { instance: AtomicUsize::new(NONE), call: AtomicUsize::new(NONE), time: AtomicU64::new(0), in_call: AtomicBool::new(false) }
+        Slots {
+            instance: AtomicUsize::new(NONE),
+            call: AtomicUsize::new(NONE),
+            time: AtomicU64::new(0),
+            in_call: AtomicBool::new(false),
+        }
     }
 
     fn load(&self) -> RawRecord {
@@ -202,7 +207,11 @@ mod tests {
         r.mark_interrupt();
         r.leave();
         r.mark_interrupt();
-        assert_eq!(r.interrupt_snapshot().unwrap().describe(), "during plant: fmi2DoStep at t = 0.5 s", "the first mark counts");
+        assert_eq!(
+            r.interrupt_snapshot().unwrap().describe(),
+            "during plant: fmi2DoStep at t = 0.5 s",
+            "the first mark counts"
+        );
         assert_eq!(two.interrupt_snapshot(), None);
     }
 }

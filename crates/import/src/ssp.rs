@@ -166,8 +166,7 @@ impl SspPackage {
         } else {
             root.join(SSD_FILE)
         };
-        let text = std::fs::read_to_string(&ssd_path)
-            .map_err(|e| err(format!("cannot read {SSD_FILE}: {e}")))?;
+        let text = std::fs::read_to_string(&ssd_path).map_err(|e| err(format!("cannot read {SSD_FILE}: {e}")))?;
         let in_zip = unpacked.is_some();
         let (ssd, lines) = parse_ssd_located(&text, &format!("{shown}:{SSD_FILE}"), &|source: &str| {
             read_package_file(&root, source, in_zip)
@@ -359,7 +358,10 @@ fn connector_type(node: &Node) -> Option<VarType> {
 
 /// The parameters of a set, each with the line of its `ssv:Parameter`.
 fn parse_parameter_set(set: &Node, text: &str, file: &str) -> Result<Vec<(Parameter, usize)>, SspError> {
-    let err = |node: &Node, message: String| SspError { file: file.to_string(), message: format!("line {}: {message}", line_of(text, node.pos)) };
+    let err = |node: &Node, message: String| SspError {
+        file: file.to_string(),
+        message: format!("line {}: {message}", line_of(text, node.pos)),
+    };
     let mut out = Vec::new();
     for params in set.children(NS_SSV, "Parameters") {
         for p in params.children(NS_SSV, "Parameter") {
@@ -397,7 +399,10 @@ fn parse_bindings_located(
     file: &str,
     read: &dyn Fn(&str) -> Result<String, String>,
 ) -> Result<Vec<(Parameter, usize)>, SspError> {
-    let err = |node: &Node, message: String| SspError { file: file.to_string(), message: format!("line {}: {message}", line_of(text, node.pos)) };
+    let err = |node: &Node, message: String| SspError {
+        file: file.to_string(),
+        message: format!("line {}: {message}", line_of(text, node.pos)),
+    };
     let mut out = Vec::new();
     let Some(bindings) = element.child(NS_SSD, "ParameterBindings") else { return Ok(out) };
     for b in bindings.children(NS_SSD, "ParameterBinding") {
@@ -426,7 +431,10 @@ fn parse_bindings_located(
             match p.name.strip_prefix(prefix) {
                 Some(rest) => out.push((Parameter { name: rest.to_string(), value: p.value }, p_line)),
                 None => {
-                    return Err(err(b, format!("parameter `{}` does not start with the binding's prefix `{prefix}`", p.name)))
+                    return Err(err(
+                        b,
+                        format!("parameter `{}` does not start with the binding's prefix `{prefix}`", p.name),
+                    ))
                 }
             }
         }
@@ -480,16 +488,26 @@ pub fn parse_ssd(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, S
 }
 
 /// [`parse_ssd`], with where each element is.
-pub fn parse_ssd_located(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, String>) -> Result<(Ssd, SsdLines), SspError> {
+pub fn parse_ssd_located(
+    text: &str,
+    file: &str,
+    read: &dyn Fn(&str) -> Result<String, String>,
+) -> Result<(Ssd, SsdLines), SspError> {
     let _lines = LineIndex::new(text);
     let mut lines = SsdLines { file: file.to_string(), ..Default::default() };
     let root = parse_tree(text, file)?;
-    let at = |node: &Node, message: String| SspError { file: file.to_string(), message: format!("line {}: {message}", line_of(text, node.pos)) };
+    let at = |node: &Node, message: String| SspError {
+        file: file.to_string(),
+        message: format!("line {}: {message}", line_of(text, node.pos)),
+    };
     if !(root.ns == NS_SSD && root.local == "SystemStructureDescription") {
-        return Err(at(&root, format!(
-            "the root element is `{}` in namespace `{}`, not ssd:SystemStructureDescription ({NS_SSD})",
-            root.local, root.ns
-        )));
+        return Err(at(
+            &root,
+            format!(
+                "the root element is `{}` in namespace `{}`, not ssd:SystemStructureDescription ({NS_SSD})",
+                root.local, root.ns
+            ),
+        ));
     }
     match root.attr("version") {
         Some(v) if v.starts_with("1.") => {}
@@ -517,7 +535,8 @@ pub fn parse_ssd_located(text: &str, file: &str, read: &dyn Fn(&str) -> Result<S
                     if components.iter().any(|c: &ComponentDef| c.name == cname) {
                         return Err(at(e, format!("two components are named `{cname}`")));
                     }
-                    let (params, param_lines): (Vec<Parameter>, Vec<usize>) = parse_bindings_located(e, text, file, read)?.into_iter().unzip();
+                    let (params, param_lines): (Vec<Parameter>, Vec<usize>) =
+                        parse_bindings_located(e, text, file, read)?.into_iter().unzip();
                     lines.components.push(line_of(text, e.pos));
                     lines.connectors.push(
                         e.child(NS_SSD, "Connectors")
@@ -541,7 +560,10 @@ pub fn parse_ssd_located(text: &str, file: &str, read: &dyn Fn(&str) -> Result<S
     // System-level bindings name `component.variable`.
     for (p, p_line) in parse_bindings_located(system, text, file, read)? {
         let Some((cname, var)) = p.name.split_once('.') else {
-            return Err(at(system, format!("system parameter `{}` does not name a component (`component.variable`)", p.name)));
+            return Err(at(
+                system,
+                format!("system parameter `{}` does not name a component (`component.variable`)", p.name),
+            ));
         };
         let Some(c) = components.iter_mut().find(|c| c.name == cname) else {
             return Err(at(system, format!("system parameter `{}`: there is no component `{cname}`", p.name)));
@@ -568,13 +590,21 @@ pub fn parse_ssd_located(text: &str, file: &str, read: &dyn Fn(&str) -> Result<S
                 return Err(at(c, format!("connection {shown} lacks startConnector or endConnector")));
             };
             let (Some(se), Some(ee)) = (se, ee) else {
-                return Err(at(c, format!("connection {shown} connects to the system boundary, which is not supported")));
+                return Err(at(
+                    c,
+                    format!("connection {shown} connects to the system boundary, which is not supported"),
+                ));
             };
             if c.children.iter().any(|t| t.ns == NS_SSC && t.local.ends_with("Transformation")) {
                 return Err(at(c, format!("connection {shown}: transformations are not supported")));
             }
             lines.connections.push(line_of(text, c.pos));
-            connections.push(ConnectionDef { start_element: se, start_connector: sc, end_element: ee, end_connector: ec });
+            connections.push(ConnectionDef {
+                start_element: se,
+                start_connector: sc,
+                end_element: ee,
+                end_connector: ec,
+            });
         }
     }
     let experiment = match root.child(NS_SSD, "DefaultExperiment") {
@@ -637,14 +667,21 @@ pub fn write_ssd(ssd: &Ssd) -> String {
                         esc(&k.kind),
                         type_element(t)
                     )),
-                    None => x.push_str(&format!("          <ssd:Connector name=\"{}\" kind=\"{}\"/>\n", esc(&k.name), esc(&k.kind))),
+                    None => x.push_str(&format!(
+                        "          <ssd:Connector name=\"{}\" kind=\"{}\"/>\n",
+                        esc(&k.name),
+                        esc(&k.kind)
+                    )),
                 }
             }
             x.push_str("        </ssd:Connectors>\n");
         }
         if !c.parameters.is_empty() {
             x.push_str("        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n");
-            x.push_str(&format!("              <ssv:ParameterSet version=\"1.0\" name=\"{}\">\n                <ssv:Parameters>\n", esc(&c.name)));
+            x.push_str(&format!(
+                "              <ssv:ParameterSet version=\"1.0\" name=\"{}\">\n                <ssv:Parameters>\n",
+                esc(&c.name)
+            ));
             for p in &c.parameters {
                 let (v, t) = format_value(&p.value);
                 x.push_str(&format!(
@@ -710,7 +747,11 @@ mod tests {
                 ComponentDef {
                     name: "a".into(),
                     source: "resources/a.fmu".into(),
-                    connectors: vec![Connector { name: "y[1]".into(), kind: "output".into(), var_type: Some(VarType::Real) }],
+                    connectors: vec![Connector {
+                        name: "y[1]".into(),
+                        kind: "output".into(),
+                        var_type: Some(VarType::Real),
+                    }],
                     parameters: vec![
                         Parameter { name: "k".into(), value: ParamValue::Real(0.1) },
                         Parameter { name: "on".into(), value: ParamValue::Boolean(true) },

@@ -355,7 +355,11 @@ impl<'a> Execution<'a> {
                 // A failing fmi2Terminate after a complete run is reported,
                 // not fatal: every row is already on disk.
                 if let Err(e) = s.terminate() {
-                    hooks.message(&Message { instance: e.instance.clone(), status: Status::Warning, message: e.to_string() });
+                    hooks.message(&Message {
+                        instance: e.instance.clone(),
+                        status: Status::Warning,
+                        message: e.to_string(),
+                    });
                 }
             }
         }

@@ -165,7 +165,10 @@ fn write_record(tag: &[u8], sig: c_int) {
     }
     let (rec, raw) = match current() {
         Some(r) => (r.id(), r.raw()),
-        None => (0, mgfmu_import::recorder::RawRecord { instance: usize::MAX, call: usize::MAX, in_call: false, time_bits: 0 }),
+        None => (
+            0,
+            mgfmu_import::recorder::RawRecord { instance: usize::MAX, call: usize::MAX, in_call: false, time_bits: 0 },
+        ),
     };
     let mut buf = [0u8; 160];
     let mut n = 0;
@@ -446,7 +449,9 @@ pub fn supervise() -> i32 {
                 format!("died with signal {sig} ({}) {place}", signal_name(sig))
             };
             let how = if code.is_some() { format!("{how} ({place})") } else { how };
-            eprintln!("error: the run {how}; the master ran it in a child process, so this report and the clean-up survive");
+            eprintln!(
+                "error: the run {how}; the master ran it in a child process, so this report and the clean-up survive"
+            );
             if let Some(csv) = &rec.csv {
                 let (rows, last) = completed_rows(csv);
                 let upto = last.map(|t| format!(", up to t = {t} s")).unwrap_or_default();
@@ -471,14 +476,20 @@ mod tests {
         let call = Call::DoStep.index();
         std::fs::write(
             &p,
-            format!("instance 3 0 plant\ninstance 3 1 crasher\ncsv /x/results.csv\ncrash 6 3 1 {call} 1 {:x}\n", t.to_bits()),
+            format!(
+                "instance 3 0 plant\ninstance 3 1 crasher\ncsv /x/results.csv\ncrash 6 3 1 {call} 1 {:x}\n",
+                t.to_bits()
+            ),
         )
         .unwrap();
         let r = read_record(&p);
         assert_eq!(r.names[&(3, 1)], "crasher");
         assert_eq!(r.csv.as_deref(), Some(Path::new("/x/results.csv")));
         let last = r.last.unwrap();
-        assert_eq!((last.tag.as_str(), last.signal, last.recorder, last.instance, last.call, last.in_call, last.time), ("crash", 6, 3, 1, call, true, 0.25));
+        assert_eq!(
+            (last.tag.as_str(), last.signal, last.recorder, last.instance, last.call, last.in_call, last.time),
+            ("crash", 6, 3, 1, call, true, 0.25)
+        );
     }
 
     #[test]

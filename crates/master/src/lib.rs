@@ -70,8 +70,10 @@ pub enum MasterError {
     Settings(String),
     #[error(transparent)]
     Observer(#[from] observer::ObserverError),
+    /// Boxed: the failure carries the call that failed and its log; the
+    /// other variants are a few strings.
     #[error("{failure}")]
-    Failed { failure: Failure, csv: Option<PathBuf> },
+    Failed { failure: Box<Failure>, csv: Option<PathBuf> },
 }
 
 /// A finished run.
@@ -95,18 +97,28 @@ pub fn resolve_events(system: &CheckedSystem, scenario: &Scenario, start: f64) -
             (false, 0) => format!("{} ({})", scenario.name, scenario.origin),
             (false, l) => format!("{} ({}, line {l}, field `set`)", scenario.name, scenario.origin),
         };
-        let err = |message: String| MasterError::Event { scenario: shown.clone(), time: e.time, target: e.set.clone(), message };
+        let err = |message: String| MasterError::Event {
+            scenario: shown.clone(),
+            time: e.time,
+            target: e.set.clone(),
+            message,
+        };
         let (ci, var_name) = system.split_target(&e.set).ok_or_else(|| {
             let names: Vec<&str> = system.components.iter().map(|c| c.name.as_str()).collect();
             err(format!("no component of that name (components: {})", names.join(", ")))
         })?;
         let comp = &system.components[ci];
-        let var = comp
-            .variable(var_name)
-            .ok_or_else(|| err(format!("component `{}` has no variable `{var_name}`{}", comp.name, system::suggest(comp, var_name))))?;
+        let var = comp.variable(var_name).ok_or_else(|| {
+            err(format!("component `{}` has no variable `{var_name}`{}", comp.name, system::suggest(comp, var_name)))
+        })?;
         let at_start = e.time <= start;
         if at_start && !var.settable_before_init() {
-            return Err(err(format!("`{}` ({}, {}) cannot be set before initialization", var.name, var.causality(), var.variability())));
+            return Err(err(format!(
+                "`{}` ({}, {}) cannot be set before initialization",
+                var.name,
+                var.causality(),
+                var.variability()
+            )));
         }
         if !at_start && !var.settable_during_run() {
             return Err(err(format!(
@@ -116,8 +128,13 @@ pub fn resolve_events(system: &CheckedSystem, scenario: &Scenario, start: f64) -
                 var.causality()
             )));
         }
-        if let Some(c) = system.connections.iter().find(|c| c.to_component == ci && c.to.value_reference == var.value_reference) {
-            return Err(err(format!("`{}` is fed by the connection {}; an event would be overwritten", var.name, c.def)));
+        if let Some(c) =
+            system.connections.iter().find(|c| c.to_component == ci && c.to.value_reference == var.value_reference)
+        {
+            return Err(err(format!(
+                "`{}` is fed by the connection {}; an event would be overwritten",
+                var.name, c.def
+            )));
         }
         let value = e.value.as_f64();
         let ty = var.base_type();
@@ -128,7 +145,9 @@ pub fn resolve_events(system: &CheckedSystem, scenario: &Scenario, start: f64) -
         {
             return Err(err(format!("`{}` is Boolean; the value must be true or false", var.name)));
         }
-        if matches!(ty, Some(mgfmu_fmi2::BaseType::Integer | mgfmu_fmi2::BaseType::Enumeration)) && value != value.trunc() {
+        if matches!(ty, Some(mgfmu_fmi2::BaseType::Integer | mgfmu_fmi2::BaseType::Enumeration))
+            && value != value.trunc()
+        {
             return Err(err(format!("`{}` is an Integer; {value} is not", var.name)));
         }
         out.push(TimedSet { time: e.time, component: ci, var: var.clone(), value, label: e.set.clone() });
@@ -141,13 +160,13 @@ pub fn settings(system: &CheckedSystem, scenario: &Scenario, opts: &RunOptions) 
     let ex = &system.experiment;
     let sx = &scenario.experiment;
     let start = opts.start.or(sx.start).or(ex.start).unwrap_or(0.0);
-    let stop = opts
-        .stop
-        .or(sx.stop)
-        .or(ex.stop)
-        .ok_or_else(|| MasterError::Settings("no stop time: give --stop, or a DefaultExperiment stopTime in the SSP".into()))?;
+    let stop = opts.stop.or(sx.stop).or(ex.stop).ok_or_else(|| {
+        MasterError::Settings("no stop time: give --stop, or a DefaultExperiment stopTime in the SSP".into())
+    })?;
     let step = opts.step.or(sx.step).or(ex.step).ok_or_else(|| {
-        MasterError::Settings("no macro step: give --step, or the osp:FixedStepAlgorithm baseStepSize annotation in the SSP".into())
+        MasterError::Settings(
+            "no macro step: give --step, or the osp:FixedStepAlgorithm baseStepSize annotation in the SSP".into(),
+        )
     })?;
     if !(step.is_finite() && step > 0.0) {
         return Err(MasterError::Settings(format!("the macro step {step} must be positive")));
@@ -160,7 +179,9 @@ pub fn settings(system: &CheckedSystem, scenario: &Scenario, opts: &RunOptions) 
         Some(dt) => {
             let k = (dt / step).round();
             if !(k >= 1.0) || ((k * step - dt).abs() > 1e-9 * dt.abs().max(step)) {
-                return Err(MasterError::Settings(format!("the output interval {dt} s is not a whole multiple of the step {step} s")));
+                return Err(MasterError::Settings(format!(
+                    "the output interval {dt} s is not a whole multiple of the step {step} s"
+                )));
             }
             k as usize
         }
@@ -208,12 +229,15 @@ pub fn run_checked(
         observers.push(c);
     }
     let failed = |error: RunError, at: f64, rows: usize| MasterError::Failed {
-        failure: Failure { error, stopped_at: at, rows },
+        failure: Box::new(Failure { error, stopped_at: at, rows }),
         csv: opts.csv.clone(),
     };
-    let mut ex = Execution::new(system, settings.clone(), events, &columns, recorder).map_err(|e| failed(e, settings.start, 0))?;
+    let mut ex = Execution::new(system, settings.clone(), events, &columns, recorder)
+        .map_err(|e| failed(e, settings.start, 0))?;
     ex.initialize(&mut observers, hooks).map_err(|e| failed(e, settings.start, 0))?;
-    let stats = ex.run(&mut observers, hooks).map_err(|failure| MasterError::Failed { failure, csv: opts.csv.clone() })?;
+    let stats = ex
+        .run(&mut observers, hooks)
+        .map_err(|failure| MasterError::Failed { failure: Box::new(failure), csv: opts.csv.clone() })?;
     drop(ex);
     drop(observers);
     Ok(Outcome { recorder: memory, stats, settings, system_name: system.name.clone() })

@@ -87,7 +87,11 @@ pub fn select_columns(system: &CheckedSystem, patterns: &[String]) -> Result<Vec
             } else {
                 let mut any = false;
                 for (k, p) in patterns.iter().enumerate() {
-                    let hit = if p.contains('.') { glob_match(p, &full) || glob_match(p, &v.name) } else { glob_match(p, &v.name) };
+                    let hit = if p.contains('.') {
+                        glob_match(p, &full) || glob_match(p, &v.name)
+                    } else {
+                        glob_match(p, &v.name)
+                    };
                     if hit {
                         used[k] = true;
                         any = true;
@@ -209,7 +213,11 @@ pub struct CsvWriter {
 fn fmt_num(out: &mut String, x: f64) {
     use std::fmt::Write as _;
     // Writing into a String cannot fail.
-    let _ = if x.is_finite() && x == x.trunc() && x.abs() < 1e15 { write!(out, "{}", x as i64) } else { write!(out, "{x:?}") };
+    let _ = if x.is_finite() && x == x.trunc() && x.abs() < 1e15 {
+        write!(out, "{}", x as i64)
+    } else {
+        write!(out, "{x:?}")
+    };
 }
 
 impl CsvWriter {
@@ -237,7 +245,8 @@ impl Observer for CsvWriter {
             std::fs::create_dir_all(dir).map_err(self.io())?;
         }
         let mut w = std::io::BufWriter::new(std::fs::File::create(&self.path).map_err(self.io())?);
-        let header: Vec<String> = std::iter::once("time".to_string()).chain(names.iter().map(|n| csv_field(n))).collect();
+        let header: Vec<String> =
+            std::iter::once("time".to_string()).chain(names.iter().map(|n| csv_field(n))).collect();
         writeln!(w, "{}", header.join(",")).and_then(|_| w.flush()).map_err(self.io())?;
         self.out = Some(w);
         Ok(())
@@ -291,7 +300,13 @@ pub fn read_csv(path: &Path) -> Result<Recorder, String> {
         let vals: Result<Vec<f64>, _> = line.split(',').map(|x| x.trim().parse::<f64>()).collect();
         let vals = vals.map_err(|e| format!("{} line {}: {e}", path.display(), k + 2))?;
         if vals.len() != rec.names.len() + 1 {
-            return Err(format!("{} line {}: {} fields, expected {}", path.display(), k + 2, vals.len(), rec.names.len() + 1));
+            return Err(format!(
+                "{} line {}: {} fields, expected {}",
+                path.display(),
+                k + 2,
+                vals.len(),
+                rec.names.len() + 1
+            ));
         }
         rec.row(vals[0], &vals[1..]).map_err(|e| e.to_string())?;
     }

@@ -106,10 +106,16 @@ pub const BUILT_IN: [(&str, &str); 4] = [
 
 impl Scenario {
     pub fn from_toml(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        let mut s: Scenario = toml::from_str(text)
-            .map_err(|e| ScenarioError::Parse { path: origin.to_string(), message: mgfmu_system::toml_error::describe(text, &e) })?;
-        let headers: Vec<usize> =
-            text.lines().enumerate().filter(|(_, l)| l.trim_start().starts_with("[[event]]")).map(|(i, _)| i + 1).collect();
+        let mut s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            path: origin.to_string(),
+            message: mgfmu_system::toml_error::describe(text, &e),
+        })?;
+        let headers: Vec<usize> = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| l.trim_start().starts_with("[[event]]"))
+            .map(|(i, _)| i + 1)
+            .collect();
         // The line of a key inside the k-th [[event]] block (its header if absent).
         let key_line = |k: usize, key: &str| -> usize {
             let Some(&h) = headers.get(k).filter(|_| headers.len() == s.events.len()) else { return 0 };
@@ -141,7 +147,8 @@ impl Scenario {
     }
 
     pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read { path: path.display().to_string(), source })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| ScenarioError::Read { path: path.display().to_string(), source })?;
         let mut s = Self::from_toml(&text, &path.display().to_string())?;
         if s.name.is_empty() {
             s.name = path.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
@@ -200,7 +207,9 @@ mod tests {
         assert_eq!(sets, ["a.y", "a.z", "a.x"]);
         assert_eq!(s.events[0].value, EventValue::Int(3));
         assert_eq!(s.events[2].value.as_f64(), 1.0);
-        let e = Scenario::from_toml("[[event]]\ntime = 1.0\nset = \"a.x\"\nvalu = 1\n", "bad.toml").unwrap_err().to_string();
+        let e = Scenario::from_toml("[[event]]\ntime = 1.0\nset = \"a.x\"\nvalu = 1\n", "bad.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("bad.toml") && e.contains("valu"), "{e}");
         assert!(Scenario::find("no-such-case").unwrap_err().to_string().contains("case2-aux"));
     }

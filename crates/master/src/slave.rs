@@ -207,7 +207,13 @@ impl InProcessSlave {
             .filter(|(s, _)| *s != Status::Ok)
             .map(|(_, m)| m.clone())
             .collect();
-        Err(CallError { instance: self.instance.name.clone(), call: call.name(), time: self.time, status: status.name().into(), detail })
+        Err(CallError {
+            instance: self.instance.name.clone(),
+            call: call.name(),
+            time: self.time,
+            status: status.name().into(),
+            detail,
+        })
     }
 }
 

@@ -213,7 +213,14 @@ pub fn table(case: &str, results: &[CheckResult]) -> String {
     out.push_str(&format!("  {:<w$}  {:>14}  {:>14}  {:>11}  {}\n", "figure", "ours", "paper", "difference", "unit"));
     for r in results {
         let diff = r.diff.map(short).unwrap_or_else(|| "-".into());
-        out.push_str(&format!("  {:<w$}  {:>14}  {:>14}  {:>11}  {}\n", r.label, r.ours.to_string(), r.paper.to_string(), diff, r.unit));
+        out.push_str(&format!(
+            "  {:<w$}  {:>14}  {:>14}  {:>11}  {}\n",
+            r.label,
+            r.ours.to_string(),
+            r.paper.to_string(),
+            diff,
+            r.unit
+        ));
         if !r.note.is_empty() {
             out.push_str(&format!("  {:<w$}    note: {}\n", "", r.note));
         }
@@ -223,10 +230,19 @@ pub fn table(case: &str, results: &[CheckResult]) -> String {
 
 /// The same as a Markdown table (for the README and `summary.md`).
 pub fn markdown(case: &str, results: &[CheckResult]) -> String {
-    let mut out = format!("### {case}\n\n| figure | ours | paper | difference | unit | note |\n|---|---|---|---|---|---|\n");
+    let mut out =
+        format!("### {case}\n\n| figure | ours | paper | difference | unit | note |\n|---|---|---|---|---|---|\n");
     for r in results {
         let diff = r.diff.map(short).unwrap_or_else(|| "-".into());
-        out.push_str(&format!("| {} | {} | {} | {} | {} | {} |\n", r.label, r.ours, r.paper, diff, r.unit, r.note.replace('|', "/")));
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} |\n",
+            r.label,
+            r.ours,
+            r.paper,
+            diff,
+            r.unit,
+            r.note.replace('|', "/")
+        ));
     }
     out
 }
@@ -238,7 +254,8 @@ mod tests {
     fn rec() -> Recorder {
         use crate::observer::Observer;
         let mut r = Recorder::default();
-        let names: Vec<String> = ["p.dg[1].omega", "p.dg[2].omega", "c.alarm[1,4]", "c.alarm[1,2]"].map(String::from).into();
+        let names: Vec<String> =
+            ["p.dg[1].omega", "p.dg[2].omega", "c.alarm[1,4]", "c.alarm[1,2]"].map(String::from).into();
         r.start(&names).unwrap();
         for k in 0..=100 {
             let t = k as f64 * 0.1;

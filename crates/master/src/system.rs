@@ -56,7 +56,8 @@ const MASTER_CALLS: [Call; 13] = [
 ];
 
 /// Makes a model of this process an instance of the export layer.
-pub type InProcessFactory = Arc<dyn Fn(&str, mgfmu_export::Logger) -> Result<mgfmu_export::Instance, String> + Send + Sync>;
+pub type InProcessFactory =
+    Arc<dyn Fn(&str, mgfmu_export::Logger) -> Result<mgfmu_export::Instance, String> + Send + Sync>;
 
 /// How a component's slaves are made.
 #[derive(Clone)]
@@ -96,7 +97,11 @@ impl Component {
     }
 
     /// Make a slave of this component.
-    pub fn instantiate(&self, logging_on: bool, recorder: Option<&Arc<CallRecorder>>) -> Result<Box<dyn Slave>, String> {
+    pub fn instantiate(
+        &self,
+        logging_on: bool,
+        recorder: Option<&Arc<CallRecorder>>,
+    ) -> Result<Box<dyn Slave>, String> {
         match &self.source {
             Source::Fmu(fmu) => {
                 let library = fmu.library().map_err(|e| e.to_string())?;
@@ -110,13 +115,15 @@ impl Component {
                     ));
                 }
                 let options = Options { logging_on, recorder: recorder.cloned(), ..Default::default() };
-                let instance = mgfmu_import::Instance::new(&library, &self.name, &self.md.guid, &fmu.resource_uri(), &options)
-                    .map_err(|e| format!("cannot instantiate `{}` from {}: {e}", self.name, fmu.path.display()))?;
+                let instance =
+                    mgfmu_import::Instance::new(&library, &self.name, &self.md.guid, &fmu.resource_uri(), &options)
+                        .map_err(|e| format!("cannot instantiate `{}` from {}: {e}", self.name, fmu.path.display()))?;
                 Ok(Box::new(FmuSlave::new(instance)))
             }
             Source::InProcess(make) => {
                 let (logger, inbox) = in_process_logger(&self.name, logging_on);
-                let instance = make(&self.name, logger).map_err(|e| format!("cannot instantiate `{}`: {e}", self.name))?;
+                let instance =
+                    make(&self.name, logger).map_err(|e| format!("cannot instantiate `{}`: {e}", self.name))?;
                 Ok(Box::new(InProcessSlave::new(instance, inbox, recorder.cloned())))
             }
         }
@@ -222,7 +229,11 @@ pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
     let lines = &package.lines;
     for (ci, c) in ssd.components.iter().enumerate() {
         let cerr = |message: String| {
-            at(lines, lines.components.get(ci), SystemError::Component { component: c.name.clone(), file: c.source.clone(), message })
+            at(
+                lines,
+                lines.components.get(ci),
+                SystemError::Component { component: c.name.clone(), file: c.source.clone(), message },
+            )
         };
         let path = package.resolve(&c.source).map_err(cerr)?;
         if !path.is_file() {
@@ -233,7 +244,13 @@ pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
         let mut component = Component::new(&c.name, md, Source::Fmu(fmu));
         for (ki, k) in c.connectors.iter().enumerate() {
             let kline = lines.connectors.get(ci).and_then(|l| l.get(ki));
-            let kerr = |message: String| at(lines, kline, SystemError::Connector { component: c.name.clone(), connector: k.name.clone(), message });
+            let kerr = |message: String| {
+                at(
+                    lines,
+                    kline,
+                    SystemError::Connector { component: c.name.clone(), connector: k.name.clone(), message },
+                )
+            };
             let v = component.variable(&k.name).ok_or_else(|| {
                 kerr(format!(
                     "the FMU `{}` has no variable of that name{}",
@@ -242,23 +259,42 @@ pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
                 ))
             })?;
             if !kind_matches(&k.kind, v.causality()) {
-                return Err(kerr(format!("connector kind `{}` does not match the variable's causality `{}`", k.kind, v.causality())));
+                return Err(kerr(format!(
+                    "connector kind `{}` does not match the variable's causality `{}`",
+                    k.kind,
+                    v.causality()
+                )));
             }
             if let Some(t) = k.var_type {
                 if Some(t) != v.base_type() {
-                    return Err(kerr(format!("connector type {} does not match the variable's type {}", t.name(), type_name(v))));
+                    return Err(kerr(format!(
+                        "connector type {} does not match the variable's type {}",
+                        t.name(),
+                        type_name(v)
+                    )));
                 }
             }
         }
         let mut parameters = Vec::new();
         for (pi, p) in c.parameters.iter().enumerate() {
             let pline = lines.parameters.get(ci).and_then(|l| l.get(pi));
-            let perr = |message: String| at(lines, pline, SystemError::Parameter { component: c.name.clone(), parameter: p.name.clone(), message });
+            let perr = |message: String| {
+                at(
+                    lines,
+                    pline,
+                    SystemError::Parameter { component: c.name.clone(), parameter: p.name.clone(), message },
+                )
+            };
             let v = component
                 .variable(&p.name)
                 .ok_or_else(|| perr(format!("the FMU has no variable of that name{}", suggest(&component, &p.name))))?;
             if !v.settable_before_init() {
-                return Err(perr(format!("`{}` ({}, {}) cannot be set before initialization", v.name, v.causality(), v.variability())));
+                return Err(perr(format!(
+                    "`{}` ({}, {}) cannot be set before initialization",
+                    v.name,
+                    v.causality(),
+                    v.variability()
+                )));
             }
             if !value_fits(&p.value, v.base_type()) {
                 return Err(perr(format!("a {} value for a {} variable", p.value.type_name(), type_name(v))));
@@ -272,7 +308,9 @@ pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
     let mut connections: Vec<Connection> = Vec::new();
     for (di, def) in ssd.connections.iter().enumerate() {
         let shown = def.to_string();
-        let err = |message: String| at(lines, lines.connections.get(di), SystemError::Connection { connection: shown.clone(), message });
+        let err = |message: String| {
+            at(lines, lines.connections.get(di), SystemError::Connection { connection: shown.clone(), message })
+        };
         let find = |element: &str, connector: &str, role: &str| -> Result<(usize, ScalarVariable), SystemError> {
             let ci = ssd
                 .components
@@ -310,7 +348,9 @@ pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
         if matches!(from.base_type(), Some(VarType::String) | None) {
             return Err(err("String connections are not supported".into()));
         }
-        if let Some(other) = connections.iter().find(|c| c.to_component == ti && c.to.value_reference == to.value_reference) {
+        if let Some(other) =
+            connections.iter().find(|c| c.to_component == ti && c.to.value_reference == to.value_reference)
+        {
             return Err(err(format!("the input is already fed by {}", other.def)));
         }
         connections.push(Connection { def: def.clone(), from_component: fi, from, to_component: ti, to });
@@ -357,7 +397,10 @@ pub fn in_process(system: &mgfmu_system::System) -> Result<CheckedSystem, String
     for l in links {
         let (fi, ti) = (index(l.from), index(l.to));
         let var = |ci: usize, name: &str| {
-            components[ci].variable(name).cloned().ok_or_else(|| format!("`{}` has no variable `{name}`", components[ci].name))
+            components[ci]
+                .variable(name)
+                .cloned()
+                .ok_or_else(|| format!("`{}` has no variable `{name}`", components[ci].name))
         };
         connections.push(Connection {
             def: ConnectionDef {
@@ -372,7 +415,8 @@ pub fn in_process(system: &mgfmu_system::System) -> Result<CheckedSystem, String
             to: var(ti, &l.to_var)?,
         });
     }
-    let step = components.iter().filter_map(|c| c.md.default_experiment.and_then(|d| d.step_size)).fold(0.0_f64, f64::max);
+    let step =
+        components.iter().filter_map(|c| c.md.default_experiment.and_then(|d| d.step_size)).fold(0.0_f64, f64::max);
     Ok(CheckedSystem {
         name: system.name.clone(),
         components,
@@ -388,11 +432,7 @@ fn type_name(v: &ScalarVariable) -> &'static str {
 
 /// " (did you mean `x`?)" for the closest variable name, if any is close.
 pub fn suggest(component: &Component, name: &str) -> String {
-    let best = component
-        .variables()
-        .iter()
-        .map(|v| (edit_distance(&v.name, name), &v.name))
-        .min_by_key(|(d, _)| *d);
+    let best = component.variables().iter().map(|v| (edit_distance(&v.name, name), &v.name)).min_by_key(|(d, _)| *d);
     match best {
         Some((d, n)) if d <= 3.max(name.len() / 4) => format!(" (did you mean `{n}`?)"),
         _ => String::new(),

@@ -174,7 +174,10 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
             })
         }
         (BaseType::Boolean, start) => {
-            sv.boolean = Some(md::BooleanType { start: start.as_ref().and_then(Start::as_f64).map(|x| x != 0.0), ..Default::default() })
+            sv.boolean = Some(md::BooleanType {
+                start: start.as_ref().and_then(Start::as_f64).map(|x| x != 0.0),
+                ..Default::default()
+            })
         }
         (BaseType::String, start) => {
             let start = match start {

@@ -121,8 +121,8 @@ pub trait Model: Send {
     fn clone_box(&self) -> Box<dyn Model>;
     /// The state as bytes, for FMU-state serialization.
     fn to_bytes(&self) -> Result<Vec<u8>, ModelError>;
-    /// A model of the same kind restored from [`Model::to_bytes`].
-    fn from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Model>, ModelError>;
+    /// A model of the same kind as `self`, restored from [`Model::to_bytes`].
+    fn restore(&self, bytes: &[u8]) -> Result<Box<dyn Model>, ModelError>;
     /// The model itself, for in-process diagnostics and tests that look at
     /// its state (`downcast_mut::<Plant>()`).
     fn as_any_mut(&mut self) -> &mut dyn std::any::Any;
@@ -144,7 +144,7 @@ impl<T: SimModel> Model for T {
     fn to_bytes(&self) -> Result<Vec<u8>, ModelError> {
         postcard::to_allocvec(self).map_err(|e| ModelError::new(format!("cannot serialize the model state: {e}")))
     }
-    fn from_bytes(&self, bytes: &[u8]) -> Result<Box<dyn Model>, ModelError> {
+    fn restore(&self, bytes: &[u8]) -> Result<Box<dyn Model>, ModelError> {
         let m: T = postcard::from_bytes(bytes)
             .map_err(|e| ModelError::new(format!("the serialized FMU state does not fit this model: {e}")))?;
         Ok(Box::new(m))

@@ -14,7 +14,9 @@
 //! written once each.
 
 use crate::values::{Start, ValueType, Values, Vr};
-use mgfmu_fmi2::variables::{allowed_initials, is_structured_name, settable_before_init, settable_during_run, start_required};
+use mgfmu_fmi2::variables::{
+    allowed_initials, is_structured_name, settable_before_init, settable_during_run, start_required,
+};
 use mgfmu_fmi2::{BaseType, Causality, Initial, Variability};
 use std::collections::HashMap;
 use std::marker::PhantomData;
@@ -68,7 +70,9 @@ pub enum TableError {
         "variable `{name}`: causality {causality} with variability {variability} is not allowed (FMI 2.0 section 2.2.7)"
     )]
     IllegalCombination { name: String, causality: &'static str, variability: &'static str },
-    #[error("variable `{name}`: initial=\"{initial}\" is not allowed for causality {causality}, variability {variability}")]
+    #[error(
+        "variable `{name}`: initial=\"{initial}\" is not allowed for causality {causality}, variability {variability}"
+    )]
     IllegalInitial { name: String, initial: &'static str, causality: &'static str, variability: &'static str },
     #[error("variable `{name}`: {problem}")]
     Start { name: String, problem: &'static str },
@@ -134,12 +138,8 @@ impl VariableTable {
     /// is declared).
     pub fn start_values(&self) -> Values {
         let [r, i, b, s] = self.counts.map(|c| c as usize);
-        let mut values = Values {
-            real: vec![0.0; r],
-            integer: vec![0; i],
-            boolean: vec![false; b],
-            string: vec![String::new(); s],
-        };
+        let mut values =
+            Values { real: vec![0.0; r], integer: vec![0; i], boolean: vec![false; b], string: vec![String::new(); s] };
         for v in &self.vars {
             let slot = v.slot as usize;
             match &v.start {
@@ -185,7 +185,9 @@ impl VariableTable {
         let initial_explicit = d.initial.is_some() && d.initial != allowed.first().copied();
         match (start_required(d.causality, initial), &d.start) {
             (true, None) => return Err(TableError::Start { name: d.name, problem: "a start value is required" }),
-            (false, Some(_)) => return Err(TableError::Start { name: d.name, problem: "a start value is not allowed" }),
+            (false, Some(_)) => {
+                return Err(TableError::Start { name: d.name, problem: "a start value is not allowed" })
+            }
             (_, Some(Start::Real(s))) if !s.is_finite() => {
                 return Err(TableError::Start { name: d.name, problem: "the start value is not finite" })
             }
@@ -436,7 +438,8 @@ mod tests {
         let mut t = VariableTable::new();
         let mut d = Declare::new(&mut t);
         let top = d.real("beta", "gain (1)").parameter(2.0).add().unwrap();
-        let pairs: Vec<Pair> = (1..=2).map(|k| d.within(format!("p[{k}]"), |d| Pair::declare(d, k))).collect::<Result<_, _>>().unwrap();
+        let pairs: Vec<Pair> =
+            (1..=2).map(|k| d.within(format!("p[{k}]"), |d| Pair::declare(d, k))).collect::<Result<_, _>>().unwrap();
         assert_eq!(t.len(), 9);
         assert_eq!(t.get(1).unwrap().name, "p[1].x");
         assert_eq!(t.get(1).unwrap().description, "x of 1 (1)");
@@ -462,8 +465,14 @@ mod tests {
             d.real("p", "").parameter(1.0).initial(Initial::Calculated, 1.0).add(),
             Err(TableError::IllegalInitial { .. })
         ));
-        assert!(matches!(d.real("y", "").output().initial(Initial::Exact, f64::NAN).add(), Err(TableError::Start { .. })));
-        assert!(matches!(d.real("u", "").local().initial(Initial::Calculated, 0.0).add(), Err(TableError::Start { .. })));
+        assert!(matches!(
+            d.real("y", "").output().initial(Initial::Exact, f64::NAN).add(),
+            Err(TableError::Start { .. })
+        ));
+        assert!(matches!(
+            d.real("u", "").local().initial(Initial::Calculated, 0.0).add(),
+            Err(TableError::Start { .. })
+        ));
         assert!(matches!(d.real("a b", "").output().add(), Err(TableError::BadName(_))));
         let b = d.boolean("on", "").tunable(true).add().unwrap();
         assert_eq!(t.get(b.vr()).unwrap().variability, Variability::Tunable);

@@ -83,10 +83,11 @@ impl Binaries {
         for &kind in kinds {
             let name = library_file_name(kind, platform);
             let candidates: Vec<PathBuf> = dirs.iter().map(|d| d.join(&name)).collect();
-            let found = candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| PackageError::LibraryNotFound {
-                kind: kind.name(),
-                looked: candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
-            })?;
+            let found =
+                candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| PackageError::LibraryNotFound {
+                    kind: kind.name(),
+                    looked: candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+                })?;
             files.push((kind, platform, found));
         }
         Ok(Binaries { files })
@@ -103,8 +104,11 @@ fn model_error(config: &ModelConfig, system: &System, message: String) -> Packag
 
 /// The resolved configurations of `kinds`, with errors that name the model.
 pub fn configs(system: &System, kinds: &[Kind]) -> Result<Vec<ModelConfig>, PackageError> {
-    mgfmu_system::resolve::resolve(system, kinds)
-        .map_err(|e| PackageError::Model { kind: e.kind, system: e.system, message: e.message })
+    mgfmu_system::resolve::resolve(system, kinds).map_err(|e| PackageError::Model {
+        kind: e.kind,
+        system: e.system,
+        message: e.message,
+    })
 }
 
 /// A kind's metadata and variable table for `system`.
@@ -171,7 +175,12 @@ pub fn model_file(config: &ModelConfig, guid: &str) -> Vec<u8> {
 
 /// Write one `.fmu`. The archive is first written beside the target and
 /// renamed into place, so a failure never leaves a truncated FMU.
-pub fn write_fmu(config: &ModelConfig, system: &System, binaries: &[(Platform, Vec<u8>)], out: &Path) -> Result<(), PackageError> {
+pub fn write_fmu(
+    config: &ModelConfig,
+    system: &System,
+    binaries: &[(Platform, Vec<u8>)],
+    out: &Path,
+) -> Result<(), PackageError> {
     let (info, table) = config.describe().map_err(|e| model_error(config, system, e.0))?;
     let md = mgfmu_model::model_description(&info, &table);
     let id = &info.model_identifier;

@@ -26,7 +26,12 @@ pub fn fmu_file(kind: Kind) -> String {
 }
 
 /// The connections of the reference system as SSP connections.
-pub fn connections(system: &System, plant: &Described, attack: &Described, controller: &Described) -> Result<Vec<ConnectionDef>, String> {
+pub fn connections(
+    system: &System,
+    plant: &Described,
+    attack: &Described,
+    controller: &Described,
+) -> Result<Vec<ConnectionDef>, String> {
     let links = mgfmu_system::ports::connections(system, &plant.1, &attack.1, &controller.1)?;
     Ok(links
         .into_iter()
@@ -42,16 +47,28 @@ pub fn connections(system: &System, plant: &Described, attack: &Described, contr
 /// The reference system's SSD, with FMU sources `resources/<file>`.
 pub fn reference_ssd(system: &System, stop: f64) -> Result<Ssd, PackageError> {
     let mut all = crate::configs(system, &[Kind::Plant, Kind::Attack, Kind::Controller])?.into_iter().map(|c| {
-        c.describe().map_err(|e| PackageError::Model { kind: c.kind().name(), system: system.name.clone(), message: e.0 })
+        c.describe().map_err(|e| PackageError::Model {
+            kind: c.kind().name(),
+            system: system.name.clone(),
+            message: e.0,
+        })
     });
-    let mut next = || all.next().unwrap_or_else(|| Err(PackageError::Model { kind: "reference SSP", system: system.name.clone(), message: "a model is missing".into() }));
+    let mut next = || {
+        all.next().unwrap_or_else(|| {
+            Err(PackageError::Model {
+                kind: "reference SSP",
+                system: system.name.clone(),
+                message: "a model is missing".into(),
+            })
+        })
+    };
     let (plant, attack, controller) = (next()?, next()?, next()?);
-    let conns = connections(system, &plant, &attack, &controller)
-        .map_err(|message| PackageError::Model { kind: "reference SSP", system: system.name.clone(), message })?;
-    let step = [&plant, &attack, &controller]
-        .iter()
-        .map(|m| m.0.default_experiment.step_size)
-        .fold(0.0_f64, f64::max);
+    let conns = connections(system, &plant, &attack, &controller).map_err(|message| PackageError::Model {
+        kind: "reference SSP",
+        system: system.name.clone(),
+        message,
+    })?;
+    let step = [&plant, &attack, &controller].iter().map(|m| m.0.default_experiment.step_size).fold(0.0_f64, f64::max);
     let mut components = Vec::new();
     // Element order = Gauss-Seidel order = the paper's signal path.
     for (kind, model) in [(Kind::Plant, &plant), (Kind::Attack, &attack), (Kind::Controller, &controller)] {
@@ -68,7 +85,12 @@ pub fn reference_ssd(system: &System, stop: f64) -> Result<Ssd, PackageError> {
                 });
             }
         }
-        components.push(ComponentDef { name: name.into(), source: format!("resources/{}", fmu_file(kind)), connectors, parameters: Vec::new() });
+        components.push(ComponentDef {
+            name: name.into(),
+            source: format!("resources/{}", fmu_file(kind)),
+            connectors,
+            parameters: Vec::new(),
+        });
     }
     Ok(Ssd {
         name: system.name.clone(),

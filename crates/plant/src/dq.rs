@@ -84,7 +84,10 @@ impl Coef {
     }
 
     fn fits(&self, net: &Network) -> bool {
-        self.dg.len() == net.dg.len() && self.line.len() == net.line.len() && self.load.len() == net.load.len() && self.inv_lf != 0.0
+        self.dg.len() == net.dg.len()
+            && self.line.len() == net.line.len()
+            && self.load.len() == net.load.len()
+            && self.inv_lf != 0.0
     }
 }
 
@@ -160,7 +163,8 @@ impl Dq {
             net.line.iter().map(|l| re(1.0 / l.l)),
             net.load.iter().zip(scale).map(|(l, &s)| re(s / l.l)),
         );
-        m.factor().map_err(|b| ModelError::new(format!("plant: the bus inductance matrix is singular at bus {}", b + 1)))?;
+        m.factor()
+            .map_err(|b| ModelError::new(format!("plant: the bus inductance matrix is singular at bus {}", b + 1)))?;
         *key = Some(scale.to_vec());
         Ok(())
     }
@@ -257,7 +261,8 @@ impl Dq {
         if !self.coef.fits(net) {
             self.coef = Coef::of(net);
         }
-        let (c, m, rhs, work, v_src, p_inst) = (&self.coef, &self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst);
+        let (c, m, rhs, work, v_src, p_inst) =
+            (&self.coef, &self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst);
         self.rk.advance(&mut self.x, h, substeps(h, h_max), |x, dx| {
             Self::rhs(c, m, rhs, work, v_src, p_inst, net, inp, x, dx);
             Ok(())
@@ -271,7 +276,18 @@ impl Dq {
             self.coef = Coef::of(net);
         }
         let mut dx = vec![0.0; self.x.len()];
-        Self::rhs(&self.coef, &self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst, net, inp, &self.x, &mut dx);
+        Self::rhs(
+            &self.coef,
+            &self.m,
+            &mut self.rhs,
+            &mut self.work,
+            &mut self.v_src,
+            &mut self.p_inst,
+            net,
+            inp,
+            &self.x,
+            &mut dx,
+        );
         Ok(dx)
     }
 

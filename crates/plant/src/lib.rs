@@ -29,7 +29,9 @@ mod tests;
 
 pub use config::{Dg, Electrical, Impedance, Line, Load, PlantConfig, PowerConvention};
 
-use mgfmu_model::{group, Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable, Vr};
+use mgfmu_model::{
+    group, Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable, Vr,
+};
 use network::Network;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -326,12 +328,18 @@ impl Plant {
         }
         for (i, v) in self.v_n.iter().enumerate() {
             if !(v.is_finite() && *v > 0.0) {
-                return Err(ModelError::new(format!("plant: input dg[{}].v_n = {v} must be a positive voltage", i + 1)));
+                return Err(ModelError::new(format!(
+                    "plant: input dg[{}].v_n = {v} must be a positive voltage",
+                    i + 1
+                )));
             }
         }
         for (k, s) in self.scale.iter().enumerate() {
             if !(s.is_finite() && *s >= 0.0) {
-                return Err(ModelError::new(format!("plant: input load[{}].scale = {s} must be finite and >= 0", k + 1)));
+                return Err(ModelError::new(format!(
+                    "plant: input load[{}].scale = {s} must be finite and >= 0",
+                    k + 1
+                )));
             }
         }
         Ok(())
@@ -415,10 +423,16 @@ impl SimModel for Plant {
         self.factor = match values[vr.convention] {
             1 => PowerConvention::PeakDq.factor(),
             2 => PowerConvention::ThreePhase.factor(),
-            c => return Err(ModelError::new(format!("plant: power_convention = {c}; use 1 (peak-dq) or 2 (three-phase)"))),
+            c => {
+                return Err(ModelError::new(format!(
+                    "plant: power_convention = {c}; use 1 (peak-dq) or 2 (three-phase)"
+                )))
+            }
         };
         let mut h_max = [0.0; 2];
-        for (slot, (vr, name)) in h_max.iter_mut().zip([(vr.h_max_phasor, "solver.h_max_phasor"), (vr.h_max_dq, "solver.h_max_dq")]) {
+        for (slot, (vr, name)) in
+            h_max.iter_mut().zip([(vr.h_max_phasor, "solver.h_max_phasor"), (vr.h_max_dq, "solver.h_max_dq")])
+        {
             let h = values[vr];
             if !(h.is_finite() && h > 0.0) {
                 return Err(ModelError::new(format!("plant: {name} = {h} must be a positive time")));
@@ -475,10 +489,7 @@ impl SimModel for Plant {
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
         self.read_inputs(values)?;
         let inp = Inputs { omega_n: &self.omega_n, v_n: &self.v_n, scale: &self.scale };
-        let state = self
-            .state
-            .as_mut()
-            .ok_or_else(|| ModelError::new("plant: do_step before initialize"))?;
+        let state = self.state.as_mut().ok_or_else(|| ModelError::new("plant: do_step before initialize"))?;
         state
             .step(&self.net, &inp, h, self.h_max)
             .map_err(|e| ModelError::new(format!("{e} (step from t = {t} s, h = {h} s)")))?;

@@ -8,9 +8,9 @@
 //! ground. There is no shunt capacitance at the buses, so with the DG
 //! voltages known, the bus voltages follow from KCL alone.
 
+use crate::config::{Electrical, PowerConvention};
 use crate::sparse::{Ldl, C64};
 use mgfmu_model::ModelError;
-use crate::config::{Electrical, PowerConvention};
 use serde::{Deserialize, Serialize};
 
 /// Inner-loop and filter data of one averaged inverter (Pogaku et al. 2007).
@@ -121,7 +121,8 @@ impl Network {
         let mut dg = Vec::with_capacity(e.dg.len());
         for (i, d) in e.dg.iter().enumerate() {
             let who = format!("DG{} ({})", i + 1, d.name);
-            let fname = if d.feeder.name.is_empty() { "feeder".to_string() } else { format!("feeder {}", d.feeder.name) };
+            let fname =
+                if d.feeder.name.is_empty() { "feeder".to_string() } else { format!("feeder {}", d.feeder.name) };
             dg.push(DgSite {
                 bus: bus_of(who.clone(), d.bus)?,
                 r: rlc + positive(format!("{who} {fname} resistance r"), d.feeder.r)?,
@@ -215,7 +216,9 @@ pub struct Stamps {
 impl Stamps {
     pub fn new(net: &Network, ldl: &Ldl) -> Result<Stamps, ModelError> {
         let slot = |i: usize, j: usize| {
-            ldl.slot(i, j).ok_or_else(|| ModelError::new(format!("plant: bus pair ({}, {}) missing from the matrix pattern", i + 1, j + 1)))
+            ldl.slot(i, j).ok_or_else(|| {
+                ModelError::new(format!("plant: bus pair ({}, {}) missing from the matrix pattern", i + 1, j + 1))
+            })
         };
         Ok(Stamps {
             dg: net.dg.iter().map(|d| slot(d.bus, d.bus)).collect::<Result<_, _>>()?,
@@ -296,7 +299,10 @@ impl PhasorNet {
             net.load.iter().zip(scale).map(|(l, &s)| y_rl(l.r, l.l, omega).scale(s)),
         );
         self.ldl.factor().map_err(|b| {
-            ModelError::new(format!("plant: the network admittance is singular at bus {} (omega = {omega} rad/s)", b + 1))
+            ModelError::new(format!(
+                "plant: the network admittance is singular at bus {} (omega = {omega} rad/s)",
+                b + 1
+            ))
         })?;
         match &mut self.key {
             Some((w, s)) => {

@@ -109,7 +109,13 @@ pub fn solve(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64]) -> Resul
 /// its start values: with those set-points it already is the solution, and
 /// no Jacobian (O(n^3) at 1000 DGs) is formed. Falls back to the flat start
 /// if Newton fails from the guess.
-pub fn solve_from(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64], guess: Option<&OperatingPoint>) -> Result<OperatingPoint, ModelError> {
+pub fn solve_from(
+    net: &Network,
+    mode: Mode<'_>,
+    v_n: &[f64],
+    scale: &[f64],
+    guess: Option<&OperatingPoint>,
+) -> Result<OperatingPoint, ModelError> {
     let n = net.n_dg();
     if let Some(g) = guess.filter(|g| g.delta.len() == n && g.e.len() == n && g.omega_n.len() == n && n > 0) {
         let mut x = vec![0.0; 2 * n];
@@ -126,10 +132,18 @@ pub fn solve_from(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64], gue
     newton(net, mode, v_n, scale, Vec::new(), true)
 }
 
-fn newton(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64], start: Vec<f64>, flat: bool) -> Result<OperatingPoint, ModelError> {
+fn newton(
+    net: &Network,
+    mode: Mode<'_>,
+    v_n: &[f64],
+    scale: &[f64],
+    start: Vec<f64>,
+    flat: bool,
+) -> Result<OperatingPoint, ModelError> {
     let n = net.n_dg();
     let dim = 2 * n;
-    let mut pb = Problem { net, mode, v_n, scale, pn: PhasorNet::new(net)?, flow: PhasorFlow::default(), e_c: Vec::new() };
+    let mut pb =
+        Problem { net, mode, v_n, scale, pn: PhasorNet::new(net)?, flow: PhasorFlow::default(), e_c: Vec::new() };
     // Flat start: all angles 0, E = v_n; then s from the total power drawn
     // at the flat start, which the DGs share by their droop.
     let mut r = vec![0.0; dim];
@@ -143,10 +157,14 @@ fn newton(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64], start: Vec<
             Mode::Secondary { .. } => 0.0,
         };
         pb.residual(&x, &mut r)?;
-        let p_total: f64 = (0..n).map(|i| r[i] + match mode {
-            Mode::Droop { omega_n } => (omega_n[i] - x[dim - 1]) / net.dg[i].m_p,
-            Mode::Secondary { .. } => 0.0,
-        }).sum();
+        let p_total: f64 = (0..n)
+            .map(|i| {
+                r[i] + match mode {
+                    Mode::Droop { omega_n } => (omega_n[i] - x[dim - 1]) / net.dg[i].m_p,
+                    Mode::Secondary { .. } => 0.0,
+                }
+            })
+            .sum();
         x[dim - 1] = match mode {
             Mode::Droop { omega_n } => {
                 (net.dg.iter().zip(omega_n).map(|(d, w)| w / d.m_p).sum::<f64>() - p_total) / inv_m

@@ -75,6 +75,7 @@ impl Mul for C64 {
 }
 impl Div for C64 {
     type Output = C64;
+    #[allow(clippy::suspicious_arithmetic_impl, reason = "a / b is a times the reciprocal of b")]
     fn div(self, o: C64) -> C64 {
         self * o.inv()
     }
@@ -303,7 +304,7 @@ impl Ldl {
                 self.l_val[p2] = l_ki;
                 lnz[i] += 1;
             }
-            if !(dk.norm_sqr() > 0.0) || !dk.is_finite() {
+            if !dk.is_finite() || dk.norm_sqr() == 0.0 {
                 return Err(self.perm[k]);
             }
             self.d[k] = dk;
@@ -414,9 +415,7 @@ mod tests {
         }
         m.factor().unwrap();
         let x_true: Vec<C64> = (0..n).map(|i| C64::new(i as f64, 1.0 - i as f64 * 0.5)).collect();
-        let mut b: Vec<C64> = (0..n)
-            .map(|i| (0..n).fold(C64::ZERO, |s, j| s + dense[i][j] * x_true[j]))
-            .collect();
+        let mut b: Vec<C64> = (0..n).map(|i| (0..n).fold(C64::ZERO, |s, j| s + dense[i][j] * x_true[j])).collect();
         let mut w = Vec::new();
         m.solve(&mut b, &mut w);
         for i in 0..n {

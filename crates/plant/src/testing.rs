@@ -20,7 +20,8 @@ pub(crate) fn reference_network() -> Network {
 /// The reference plant's configuration, as the exporter resolves it.
 pub(crate) fn reference_config() -> crate::PlantConfig {
     let (omega_star, electrical) = reference_electrical();
-    let steady = crate::steady_state(omega_star, &electrical).expect("the reference network has a secondary equilibrium");
+    let steady =
+        crate::steady_state(omega_star, &electrical).expect("the reference network has a secondary equilibrium");
     crate::PlantConfig { system: "reference".into(), omega_star, electrical, steady }
 }
 
@@ -38,8 +39,13 @@ impl Rig {
     pub(crate) fn new(config: crate::PlantConfig, params: &[(&str, f64)]) -> Rig {
         let log: Lines = Default::default();
         let sink = std::sync::Arc::clone(&log);
-        let logger = mgfmu_export::Logger::rust("plant", Box::new(move |_, _, m| sink.lock().unwrap().push(m.to_string())), false);
-        let inst = mgfmu_export::Instance::in_process::<crate::Plant>("plant", &config, logger).expect("the plant builds");
+        let logger = mgfmu_export::Logger::rust(
+            "plant",
+            Box::new(move |_, _, m| sink.lock().unwrap().push(m.to_string())),
+            false,
+        );
+        let inst =
+            mgfmu_export::Instance::in_process::<crate::Plant>("plant", &config, logger).expect("the plant builds");
         let mut rig = Rig { inst, config, t: 0.0, log };
         for &(name, v) in params {
             rig.set(name, v);

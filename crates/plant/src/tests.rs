@@ -47,7 +47,13 @@ fn check_against_paper(label: &str, rated: &[f64], stepped: &[f64]) {
         assert!((got[0] - got[1]).abs() < 1e-3 * got[0] && (got[2] - got[3]).abs() < 1e-3 * got[2]);
         assert!((2e-3 * got[0] - 3e-3 * got[2]).abs() < 1e-3 * 2e-3 * got[0]);
         for i in 0..4 {
-            assert!((got[i] - paper[i]).abs() < PAPER_TOL_W, "{label}: DG{} gives {:.1} W, paper {} W", i + 1, got[i], paper[i]);
+            assert!(
+                (got[i] - paper[i]).abs() < PAPER_TOL_W,
+                "{label}: DG{} gives {:.1} W, paper {} W",
+                i + 1,
+                got[i],
+                paper[i]
+            );
         }
     }
 }
@@ -119,8 +125,13 @@ fn initialization_is_at_rest() {
         for _ in 0..100 {
             rig.step(1e-3);
         }
-        let outputs: Vec<(String, u32)> =
-            rig.inst.table().iter().filter(|v| v.causality == mgfmu_model::fmi2::Causality::Output).map(|v| (v.name.clone(), v.vr)).collect();
+        let outputs: Vec<(String, u32)> = rig
+            .inst
+            .table()
+            .iter()
+            .filter(|v| v.causality == mgfmu_model::fmi2::Causality::Output)
+            .map(|v| (v.name.clone(), v.vr))
+            .collect();
         for (name, vr) in outputs {
             let slot = rig.inst.table().get(vr).unwrap().slot as usize;
             let (a, b) = (before.real[slot], rig.inst.values().real[slot]);
@@ -166,10 +177,8 @@ fn dq_error_falls_at_fourth_order() {
     };
     let reference = run(2e-6);
     let hs = [2e-4, 1e-4, 5e-5, 2.5e-5];
-    let errs: Vec<f64> = hs
-        .iter()
-        .map(|&h| run(h).iter().zip(&reference).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())))
-        .collect();
+    let errs: Vec<f64> =
+        hs.iter().map(|&h| run(h).iter().zip(&reference).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))).collect();
     let ratios: Vec<f64> = errs.windows(2).map(|w| w[0] / w[1]).collect();
     let shown: Vec<String> = errs.iter().map(|e| format!("{e:.3e}")).collect();
     eprintln!("dq step halving: h_max {hs:?} -> max state error {shown:?}, ratios {ratios:.2?}");
@@ -280,7 +289,18 @@ fn built_model_metadata() {
     let b = Plant::build(&config).unwrap();
     assert_eq!(b.info.kind, "plant");
     assert_eq!(b.info.model_identifier, "mgfmu_plant");
-    for name in ["dg[1].omega_n", "dg[4].v_n", "load[5].scale", "dg[2].omega", "dg[3].P", "dg[1].Q", "dg[4].mP_P", "dg[2].v", "bus[5].v", "load[1].P"] {
+    for name in [
+        "dg[1].omega_n",
+        "dg[4].v_n",
+        "load[5].scale",
+        "dg[2].omega",
+        "dg[3].P",
+        "dg[1].Q",
+        "dg[4].mP_P",
+        "dg[2].v",
+        "bus[5].v",
+        "load[1].P",
+    ] {
         assert!(b.table.by_name(name).is_some(), "{name}");
     }
     for var in b.table.iter() {
@@ -291,4 +311,3 @@ fn built_model_metadata() {
     let wn = &config.steady.omega_n;
     assert_eq!(b.table.by_name("dg[3].omega_n").unwrap().start, Some(mgfmu_model::Start::Real(wn[2])));
 }
-

@@ -65,9 +65,10 @@ impl System {
         // A failed check names a field; say where it is in the file.
         system.validate().map_err(|e| match e {
             SystemError::Invalid { system, message } => match toml_error::locate_message(text, &message) {
-                Some((field, line)) => {
-                    SystemError::Parse { path: origin.to_string(), message: format!("line {line}, field `{field}`: {message}") }
-                }
+                Some((field, line)) => SystemError::Parse {
+                    path: origin.to_string(),
+                    message: format!("line {line}, field `{field}`: {message}"),
+                },
                 None => SystemError::Invalid { system, message },
             },
             other => other,
@@ -106,10 +107,7 @@ impl System {
         }
         let c = &self.communication;
         if c.pinning.len() != n {
-            return Err(self.invalid(format!(
-                "communication.pinning has {} entries for {n} DGs",
-                c.pinning.len()
-            )));
+            return Err(self.invalid(format!("communication.pinning has {} entries for {n} DGs", c.pinning.len())));
         }
         if let Some(w) = &c.weights {
             if w.len() != c.edges.len() {
@@ -130,17 +128,14 @@ impl System {
         let links = c.directed_links();
         for (k, &[s, r]) in a.links.iter().enumerate() {
             if !links.contains(&(r, s)) {
-                return Err(self.invalid(format!(
-                    "attack.links[{k}] = [{s}, {r}] is not a link of the communication graph"
-                )));
+                return Err(
+                    self.invalid(format!("attack.links[{k}] = [{s}, {r}] is not a link of the communication graph"))
+                );
             }
         }
-        for (name, mat, cols) in [
-            ("f_omega", &a.f_omega, m),
-            ("g_omega", &a.g_omega, n),
-            ("f_p", &a.f_p, m),
-            ("g_p", &a.g_p, n),
-        ] {
+        for (name, mat, cols) in
+            [("f_omega", &a.f_omega, m), ("g_omega", &a.g_omega, n), ("f_p", &a.f_p, m), ("g_p", &a.g_p, n)]
+        {
             if mat.len() != m || mat.iter().any(|row| row.len() != cols) {
                 return Err(self.invalid(format!("attack.{name} must be {m} x {cols}")));
             }

@@ -35,7 +35,10 @@ pub fn connections(
     let mut link = |from: Kind, from_var: String, to: Kind, to_var: String| -> Result<(), String> {
         for (kind, name) in [(from, &from_var), (to, &to_var)] {
             if table(kind).by_name(name).is_none() {
-                return Err(format!("the {} model has no variable `{name}` that the port convention needs", kind.name()));
+                return Err(format!(
+                    "the {} model has no variable `{name}` that the port convention needs",
+                    kind.name()
+                ));
             }
         }
         out.push(Link { from, from_var, to, to_var });

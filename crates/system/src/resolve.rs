@@ -46,6 +46,7 @@ impl Kind {
 
 /// One model's resolved configuration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[allow(clippy::large_enum_variant, reason = "a few per export; the plant's network is the point of the value")]
 pub enum ModelConfig {
     Attack(AttackConfig),
     Controller(ControllerConfig),

@@ -72,7 +72,10 @@ pub fn line_of(text: &str, dotted: &str) -> Option<usize> {
         let mut inside = cut == 0;
         for (i, raw) in lines.iter().enumerate() {
             let l = strip_comment(raw).trim();
-            let h = l.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")).or_else(|| l.strip_prefix('[').and_then(|r| r.strip_suffix(']')));
+            let h = l
+                .strip_prefix("[[")
+                .and_then(|r| r.strip_suffix("]]"))
+                .or_else(|| l.strip_prefix('[').and_then(|r| r.strip_suffix(']')));
             if let Some(h) = h {
                 if cut > 0 && h.trim() == header {
                     inside = seen == want;
@@ -119,7 +122,9 @@ pub fn describe(text: &str, e: &toml::de::Error) -> String {
 pub fn locate_message(text: &str, message: &str) -> Option<(String, usize)> {
     for token in message.split([' ', ':', ',', '`', '(', ')']) {
         let t = token.trim_end_matches(['.', '=']);
-        let ok = !t.is_empty() && t.chars().all(|c| c.is_ascii_alphanumeric() || "._[]".contains(c)) && t.chars().next().is_some_and(|c| c.is_ascii_lowercase());
+        let ok = !t.is_empty()
+            && t.chars().all(|c| c.is_ascii_alphanumeric() || "._[]".contains(c))
+            && t.chars().next().is_some_and(|c| c.is_ascii_lowercase());
         if ok {
             if let Some(line) = line_of(text, t) {
                 return Some((t.to_string(), line));
