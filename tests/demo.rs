@@ -1,0 +1,67 @@
+//! `mgfmu demo` reproduces the recorded results of the paper's four case
+//! studies in every sample.
+//!
+//! tests/data/demo holds what the single-crate mgfmu (commit ae610c0, the
+//! last before the workspace split) wrote: the SHA-256 of each case's
+//! results.csv and of summary.md, and every 5-s row of each results.csv as
+//! text. A refactor must leave every written digit as it was; a model change
+//! that moves a result updates these files in the same commit, with the
+//! reason (`scripts/demo-fixture` rewrites them).
+
+use sha2::{Digest, Sha256};
+use std::path::Path;
+use std::process::Command;
+
+const CASES: [&str; 4] = ["case1-no-aux", "case2-aux", "case3-load-steps", "case4-detection"];
+
+fn fixture() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/demo")
+}
+
+/// The rows of `written` whose time matches a fixture row must be the
+/// fixture's, digit for digit; the first difference is named.
+fn compare_rows(case: &str, written: &str, recorded: &str) {
+    let mut recorded_lines = recorded.lines();
+    let header = recorded_lines.next().expect("fixture header");
+    let mut written_lines = written.lines();
+    assert_eq!(written_lines.next(), Some(header), "{case}: the CSV columns changed");
+    let columns: Vec<&str> = header.split(',').collect();
+    let by_time: std::collections::HashMap<&str, &str> =
+        written_lines.map(|l| (l.split(',').next().unwrap_or(""), l)).collect();
+    for row in recorded_lines {
+        let time = row.split(',').next().expect("time");
+        let got = by_time.get(time).unwrap_or_else(|| panic!("{case}: no row at t = {time} s"));
+        for ((name, want), have) in columns.iter().zip(row.split(',')).zip(got.split(',')) {
+            assert_eq!(have, want, "{case}, t = {time} s, column {name}: written {have}, recorded {want}");
+        }
+    }
+}
+
+fn sha256(path: &Path) -> String {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+#[test]
+fn the_four_case_studies_reproduce_the_recorded_results_in_every_sample() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let status = Command::new(env!("CARGO_BIN_EXE_mgfmu"))
+        .args(["demo", "--quiet", "--out"])
+        .arg(out.path())
+        .arg("--lib-dir")
+        .arg(mgfmu_testkit::lib_dir())
+        .output()
+        .expect("run mgfmu demo");
+    assert!(status.status.success(), "mgfmu demo failed:\n{}", String::from_utf8_lossy(&status.stderr));
+
+    for case in CASES {
+        let written = std::fs::read_to_string(out.path().join(case).join("results.csv")).expect("results.csv");
+        let recorded = std::fs::read_to_string(fixture().join(format!("{case}.csv"))).expect("fixture rows");
+        compare_rows(case, &written, &recorded);
+    }
+    let sums = std::fs::read_to_string(fixture().join("SHA256SUMS")).expect("SHA256SUMS");
+    for line in sums.lines() {
+        let (want, file) = line.split_once("  ").expect("`<sha256>  <file>` lines");
+        assert_eq!(sha256(&out.path().join(file)), want, "{file} differs from the recorded run (the 5-s rows agree)");
+    }
+}
