@@ -5,7 +5,7 @@
 
 use crate::logger::{Category, Logger};
 use mgfmu_fmi2::{BaseType, Call, Causality, Interface, State, Status};
-use mgfmu_model::{Level, Log, Model, ModelError, SimModel, ValueType, Values, VariableTable};
+use mgfmu_model::{Level, Log, Model, ModelError, SimModel, ValueType, Values, Variable, VariableTable};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -53,12 +53,12 @@ pub struct Instance {
     stop_time: Option<f64>,
     /// Calculated values are stale in Initialization Mode after a set.
     init_dirty: bool,
-    pub logger: Logger,
+    pub(crate) logger: Logger,
     states: HashMap<usize, SavedState>,
     next_state_id: usize,
     /// The C strings last handed out by fmi2GetString: valid until the next
     /// call (FMI 2.0 section 2.1.7).
-    pub c_strings: Vec<std::ffi::CString>,
+    pub(crate) c_strings: Vec<std::ffi::CString>,
     /// Real values the model computes (outputs, locals, calculated
     /// parameters), as (value reference, slot): checked finite after every
     /// initialization and step, so an importer is never handed a NaN or an
@@ -131,6 +131,21 @@ impl CValue for i32 {
 #[repr(transparent)]
 pub struct CBool(pub i32);
 
+impl CBool {
+    /// fmi2Boolean values as the C interface passes them (int), viewed in place.
+    pub fn slice(values: &[i32]) -> &[CBool] {
+        // SAFETY: CBool is repr(transparent) over i32: same size, alignment
+        // and validity; the lifetime and length carry over.
+        unsafe { std::slice::from_raw_parts(values.as_ptr().cast::<CBool>(), values.len()) }
+    }
+
+    /// As [`CBool::slice`], for output arrays.
+    pub fn slice_mut(values: &mut [i32]) -> &mut [CBool] {
+        // SAFETY: as in `slice`; the borrow is exclusive for its lifetime.
+        unsafe { std::slice::from_raw_parts_mut(values.as_mut_ptr().cast::<CBool>(), values.len()) }
+    }
+}
+
 impl CValue for CBool {
     type Stored = bool;
     const CALL_GET: Call = Call::GetBoolean;
@@ -150,12 +165,37 @@ impl CValue for CBool {
     }
 }
 
+/// Whether `v` may be set to `x` in `state`: Ok(is a parameter), or why not.
+fn settable(v: &Variable, state: State, x: Option<f64>) -> Result<bool, String> {
+    let allowed = match state {
+        Instantiated | InitializationMode => v.settable_before_init(),
+        _ => v.settable_during_run(),
+    };
+    if !allowed {
+        return Err(format!(
+            "`{}` (causality {}, variability {}) cannot be set in state {state:?}",
+            v.name,
+            v.causality.xml_name(),
+            v.variability.xml_name(),
+        ));
+    }
+    if let Some(x) = x {
+        if !x.is_finite() {
+            return Err(format!("`{}` = {x} is not a finite number; the value is rejected", v.name));
+        }
+        if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
+            return Err(format!("`{}` = {x} is outside [{:?}, {:?}]", v.name, v.min, v.max));
+        }
+    }
+    Ok(v.causality == Causality::Parameter)
+}
+
 fn type_matches(ty: BaseType, want: BaseType) -> bool {
     ty == want || (want == BaseType::Integer && ty == BaseType::Enumeration)
 }
 
 impl Instance {
-    pub fn new(
+    pub(crate) fn new(
         name: String,
         guid: String,
         interface: Interface,
@@ -207,12 +247,8 @@ impl Instance {
         Some(format!("`{name}` = {} is not finite", self.values.real[slot]))
     }
 
-    pub fn time(&self) -> f64 {
+    pub(crate) fn time(&self) -> f64 {
         self.time
-    }
-
-    pub fn guid(&self) -> &str {
-        &self.guid
     }
 
     pub fn table(&self) -> &VariableTable {
@@ -224,7 +260,7 @@ impl Instance {
     }
 
     /// Log an error and answer fmi2Error.
-    pub fn error(&mut self, function: Call, message: impl AsRef<str>) -> Status {
+    pub(crate) fn error(&mut self, function: Call, message: impl AsRef<str>) -> Status {
         self.logger.log(Status::Error, Category::Error, &format!("{function}: {}", message.as_ref()));
         Status::Error
     }
@@ -238,7 +274,7 @@ impl Instance {
     }
 
     /// The state-machine gate every function passes first.
-    pub fn check_state(&mut self, function: Call) -> Result<(), Status> {
+    pub(crate) fn check_state(&mut self, function: Call) -> Result<(), Status> {
         if function.interface() == Interface::ModelExchange && self.interface == Interface::CoSimulation {
             return Err(self.error(function, "is a Model Exchange function; this FMU implements Co-Simulation only"));
         }
@@ -326,7 +362,7 @@ impl Instance {
         Status::Ok
     }
 
-    pub fn reset(&mut self) -> Status {
+    pub(crate) fn reset(&mut self) -> Status {
         if let Err(s) = self.check_state(Call::Reset) {
             return s;
         }
@@ -394,7 +430,7 @@ impl Instance {
     }
 
     /// fmi2GetString: the values, for the C side to hand out.
-    pub fn get_strings(&mut self, vrs: &[u32]) -> Result<Vec<String>, Status> {
+    pub(crate) fn get_strings(&mut self, vrs: &[u32]) -> Result<Vec<String>, Status> {
         const F: Call = Call::GetString;
         self.check_state(F)?;
         self.check_vrs(F, vrs, BaseType::String)?;
@@ -407,33 +443,12 @@ impl Instance {
 
     /// The settability check of one value in the current state.
     fn check_settable(&mut self, function: Call, vr: u32, x: Option<f64>) -> Result<bool, Status> {
-        let table = Arc::clone(&self.table);
-        let v = &table.variables()[vr as usize];
-        let settable = match self.state {
-            Instantiated | InitializationMode => v.settable_before_init(),
-            _ => v.settable_during_run(),
-        };
-        if !settable {
-            let msg = format!(
-                "`{}` (causality {}, variability {}) cannot be set in state {:?}",
-                v.name,
-                v.causality.xml_name(),
-                v.variability.xml_name(),
-                self.state
-            );
-            return Err(self.error(function, msg));
+        // Called for every value of every fmi2Set*: no reference counting,
+        // no allocation unless the value is refused.
+        match settable(&self.table.variables()[vr as usize], self.state, x) {
+            Ok(parameter) => Ok(parameter),
+            Err(msg) => Err(self.error(function, msg)),
         }
-        if let Some(x) = x {
-            if !x.is_finite() {
-                let msg = format!("`{}` = {x} is not a finite number; the value is rejected", v.name);
-                return Err(self.error(function, msg));
-            }
-            if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
-                let msg = format!("`{}` = {x} is outside [{:?}, {:?}]", v.name, v.min, v.max);
-                return Err(self.error(function, msg));
-            }
-        }
-        Ok(v.causality == Causality::Parameter)
     }
 
     /// After values were written: drop the model's parameter cache, mark
@@ -476,7 +491,7 @@ impl Instance {
     }
 
     /// fmi2SetString.
-    pub fn set_strings(&mut self, vrs: &[u32], vals: &[String]) -> Status {
+    pub(crate) fn set_strings(&mut self, vrs: &[u32], vals: &[String]) -> Status {
         const F: Call = Call::SetString;
         if let Err(s) = self.check_state(F) {
             return s;
@@ -566,7 +581,7 @@ impl Instance {
 
     /// Overwrite a state previously handed out (fmi2GetFMUstate with a
     /// non-NULL *FMUstate reuses it, as the standard allows).
-    pub fn update_state(&mut self, id: usize) -> Status {
+    pub(crate) fn update_state(&mut self, id: usize) -> Status {
         if let Err(s) = self.check_state(Call::GetFMUstate) {
             return s;
         }
@@ -575,7 +590,7 @@ impl Instance {
         Status::Ok
     }
 
-    pub fn has_state(&self, id: usize) -> bool {
+    pub(crate) fn has_state(&self, id: usize) -> bool {
         self.states.contains_key(&id)
     }
 

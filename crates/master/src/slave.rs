@@ -13,10 +13,10 @@ use std::sync::{Arc, Mutex};
 /// One message a slave's model logged.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Message {
-    pub instance: String,
+    pub(crate) instance: String,
     /// The fmi2Status the message came with.
-    pub status: Status,
-    pub message: String,
+    pub(crate) status: Status,
+    pub(crate) message: String,
 }
 
 impl Message {
@@ -39,7 +39,7 @@ impl std::fmt::Display for Message {
 
 /// What an execution needs of a simulator. Value references and types are
 /// those of the component's model description.
-pub trait Slave: Send {
+pub(crate) trait Slave: Send {
     fn name(&self) -> &str;
     fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError>;
     fn enter_initialization_mode(&mut self) -> Result<(), CallError>;
@@ -76,17 +76,13 @@ pub trait Slave: Send {
 }
 
 /// An imported FMU instance.
-pub struct FmuSlave {
+pub(crate) struct FmuSlave {
     instance: Instance,
 }
 
 impl FmuSlave {
-    pub fn new(instance: Instance) -> FmuSlave {
+    pub(crate) fn new(instance: Instance) -> FmuSlave {
         FmuSlave { instance }
-    }
-
-    pub fn instance(&mut self) -> &mut Instance {
-        &mut self.instance
     }
 }
 
@@ -149,7 +145,7 @@ impl Slave for FmuSlave {
 type Inbox = Arc<Mutex<Vec<(Status, String)>>>;
 
 /// A model in this process behind the export layer's `Instance`.
-pub struct InProcessSlave {
+pub(crate) struct InProcessSlave {
     instance: mgfmu_export::Instance,
     inbox: Inbox,
     time: f64,
@@ -159,7 +155,7 @@ pub struct InProcessSlave {
 
 /// The logger an in-process instance writes to: messages wait in the inbox
 /// until the execution takes them.
-pub fn in_process_logger(name: &str, logging_on: bool) -> (Logger, Inbox) {
+pub(crate) fn in_process_logger(name: &str, logging_on: bool) -> (Logger, Inbox) {
     let inbox: Inbox = Arc::default();
     let sink = Arc::clone(&inbox);
     let logger = Logger::rust(
@@ -173,16 +169,16 @@ pub fn in_process_logger(name: &str, logging_on: bool) -> (Logger, Inbox) {
 }
 
 impl InProcessSlave {
-    pub fn new(instance: mgfmu_export::Instance, inbox: Inbox, recorder: Option<Arc<CallRecorder>>) -> InProcessSlave {
+    pub(crate) fn new(
+        instance: mgfmu_export::Instance,
+        inbox: Inbox,
+        recorder: Option<Arc<CallRecorder>>,
+    ) -> InProcessSlave {
         let recorder = recorder.map(|r| {
             let idx = r.register(&instance.name);
             (r, idx)
         });
         InProcessSlave { instance, inbox, time: 0.0, failed: false, recorder }
-    }
-
-    pub fn instance(&mut self) -> &mut mgfmu_export::Instance {
-        &mut self.instance
     }
 
     fn run(&mut self, call: Call, f: impl FnOnce(&mut mgfmu_export::Instance) -> Status) -> Result<(), CallError> {
@@ -215,10 +211,6 @@ impl InProcessSlave {
             detail,
         })
     }
-}
-
-fn as_bools(values: &[i32]) -> Vec<mgfmu_export::CBool> {
-    values.iter().map(|&v| mgfmu_export::CBool(v)).collect()
 }
 
 impl Slave for InProcessSlave {
@@ -257,23 +249,22 @@ impl Slave for InProcessSlave {
         self.run(Call::SetInteger, |i| i.set(vrs, values))
     }
     fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), CallError> {
-        let mut b = vec![mgfmu_export::CBool(0); out.len()];
-        self.run(Call::GetBoolean, |i| i.get(vrs, &mut b))?;
-        for (o, v) in out.iter_mut().zip(b) {
-            *o = v.0;
-        }
-        Ok(())
+        self.run(Call::GetBoolean, |i| i.get(vrs, mgfmu_export::CBool::slice_mut(out)))
     }
     fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), CallError> {
-        let b = as_bools(values);
-        self.run(Call::SetBoolean, |i| i.set(vrs, &b))
+        self.run(Call::SetBoolean, |i| i.set(vrs, mgfmu_export::CBool::slice(values)))
     }
     fn has_failed(&self) -> bool {
         self.failed
     }
     fn take_messages(&mut self) -> Vec<Message> {
-        let name = self.instance.name.clone();
-        std::mem::take(&mut *self.inbox.lock().unwrap_or_else(|p| p.into_inner()))
+        let mut inbox = self.inbox.lock().unwrap_or_else(|p| p.into_inner());
+        if inbox.is_empty() {
+            // Every step asks; almost always there is nothing to hand over.
+            return Vec::new();
+        }
+        let name = &self.instance.name;
+        std::mem::take(&mut *inbox)
             .into_iter()
             .map(|(status, message)| Message { instance: name.clone(), status, message })
             .collect()
