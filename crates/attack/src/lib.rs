@@ -44,7 +44,7 @@
 //! 6 denial of service (hold), 7 transport delay, in force for
 //! t_start <= t < t_stop. docs/attack-ports.md lists every parameter.
 
-pub mod config;
+mod config;
 mod lti;
 mod ports;
 mod slot;
@@ -56,8 +56,6 @@ mod testing;
 mod tests;
 
 pub use config::{AttackConfig, AttackSpec};
-pub use ports::{Signal, DEFAULT_T_START_OMEGA, DEFAULT_T_START_P, NEVER};
-pub use slot::AttackKind;
 
 use lti::{Lti, LtiParams};
 use mgfmu_model::{Built, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values};
@@ -151,7 +149,8 @@ impl AttackModel {
     }
 
     /// The directed links (receiver, sender) in port order.
-    pub fn links(&self) -> &[(usize, usize)] {
+    #[cfg(test)]
+    fn links(&self) -> &[(usize, usize)] {
         &self.links
     }
 }

@@ -21,19 +21,19 @@ use std::sync::Arc;
 
 /// The LTI attack's parameters (all tunable), read at every step.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct LtiParams {
-    pub t_start: f64,
-    pub t_stop: f64,
-    pub d0: Vec<f64>,
-    pub on: Vec<bool>,
+pub(crate) struct LtiParams {
+    pub(crate) t_start: f64,
+    pub(crate) t_stop: f64,
+    pub(crate) d0: Vec<f64>,
+    pub(crate) on: Vec<bool>,
     /// F, m x m, row-major.
-    pub f: Vec<f64>,
+    pub(crate) f: Vec<f64>,
     /// G, m x n, row-major.
-    pub g: Vec<f64>,
+    pub(crate) g: Vec<f64>,
 }
 
 impl LtiParams {
-    pub fn in_force(&self, t: f64) -> bool {
+    pub(crate) fn in_force(&self, t: f64) -> bool {
         reached(t, self.t_start) && !reached(t, self.t_stop)
     }
 }
@@ -49,7 +49,7 @@ struct Transition {
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Lti {
+pub(crate) struct Lti {
     m: usize,
     n: usize,
     /// The attack state; 0 for components not in force.
@@ -64,21 +64,21 @@ pub struct Lti {
 }
 
 impl Lti {
-    pub fn new(m: usize, n: usize) -> Lti {
+    pub(crate) fn new(m: usize, n: usize) -> Lti {
         Lti { m, n, d: vec![0.0; m], on: vec![false; m], cache: None }
     }
 
-    pub fn d(&self) -> &[f64] {
+    pub(crate) fn d(&self) -> &[f64] {
         &self.d
     }
 
     /// Is component k adding its d_k to its link?
-    pub fn is_on(&self, k: usize) -> bool {
+    pub(crate) fn is_on(&self, k: usize) -> bool {
         self.on[k]
     }
 
     /// The state at the start time `t0`: d0 on the components in force.
-    pub fn reset(&mut self, p: &LtiParams, t0: f64) {
+    pub(crate) fn reset(&mut self, p: &LtiParams, t0: f64) {
         let in_force = p.in_force(t0);
         for k in 0..self.m {
             self.on[k] = in_force && p.on[k];
@@ -87,7 +87,7 @@ impl Lti {
     }
 
     /// Advance from t to t + h with x held.
-    pub fn step(&mut self, p: &LtiParams, x: &[f64], t: f64, h: f64) -> Result<(), ModelError> {
+    pub(crate) fn step(&mut self, p: &LtiParams, x: &[f64], t: f64, h: f64) -> Result<(), ModelError> {
         let tau = t + h;
         if !p.in_force(tau) {
             self.d.fill(0.0);

@@ -10,26 +10,26 @@ use mgfmu_model::{group, Declare, ModelError, Values, VariableTable, Vr};
 use serde::{Deserialize, Serialize};
 
 /// `t_stop` default: the attack never stops.
-pub const NEVER: f64 = 1e300;
+const NEVER: f64 = 1e300;
 
 /// Defaults of `lti.omega.t_start` and `lti.mP_P.t_start`: the paper's
 /// cases 1 and 2 (Section VI) start the frequency attack at 10 s and the
 /// power attack at 30 s, from d = 0 (the paper gives no d(t_start) there).
-pub const DEFAULT_T_START_OMEGA: f64 = 10.0;
-pub const DEFAULT_T_START_P: f64 = 30.0;
+const DEFAULT_T_START_OMEGA: f64 = 10.0;
+const DEFAULT_T_START_P: f64 = 30.0;
 
 /// The two signals every DG transmits over Sigma.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Signal {
+enum Signal {
     Omega,
     MpP,
 }
 
 impl Signal {
-    pub const BOTH: [Signal; 2] = [Signal::Omega, Signal::MpP];
+    const BOTH: [Signal; 2] = [Signal::Omega, Signal::MpP];
 
     /// The name part in the variable names.
-    pub fn name(self) -> &'static str {
+    fn name(self) -> &'static str {
         match self {
             Signal::Omega => "omega",
             Signal::MpP => "mP_P",
@@ -46,7 +46,7 @@ impl Signal {
 
 group! {
     /// The parameters of one attack stage (`sender[j].omega.*`, `link[i,j].mP_P.*`, ...).
-    pub struct SlotVars(scope: &str, seed: i32) {
+    struct SlotVars(scope: &str, seed: i32) {
         kind: i32 = integer("kind", format!("attack on {scope}: {}; see docs/attack-ports.md", AttackKind::legend()))
             .tunable(0).min(0.0).max((AttackKind::ALL.len() - 1) as f64);
         t_start: f64 = real("t_start", "time the attack starts (in force for t_start <= t < t_stop) (s)").tunable(0.0).unit("s");
@@ -75,14 +75,14 @@ group! {
 /// One attack stage's parameters with the prefix of their names
 /// (`link[1,2].omega`, `sender[2].omega`) for messages.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SlotPorts {
-    pub prefix: String,
+pub(crate) struct SlotPorts {
+    prefix: String,
     vars: SlotVars,
 }
 
 /// The LTI attack's value references for one signal.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct LtiPorts {
+pub(crate) struct LtiPorts {
     prefix: String,
     m: usize,
     n: usize,
@@ -93,22 +93,22 @@ pub struct LtiPorts {
     f: Vec<Vr<f64>>,
     g: Vec<Vr<f64>>,
     /// Outputs: the state d[k].
-    pub d: Vec<Vr<f64>>,
+    pub(crate) d: Vec<Vr<f64>>,
 }
 
 /// Everything of one signal.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SignalPorts {
-    pub signal: Signal,
+pub(crate) struct SignalPorts {
+    signal: Signal,
     /// Inputs, per DG.
-    pub tx: Vec<Vr<f64>>,
+    pub(crate) tx: Vec<Vr<f64>>,
     /// Outputs, per directed link.
-    pub rx: Vec<Vr<f64>>,
+    pub(crate) rx: Vec<Vr<f64>>,
     /// Outputs rx - tx, per directed link.
-    pub delta: Vec<Vr<f64>>,
-    pub sender: Vec<SlotPorts>,
-    pub link: Vec<SlotPorts>,
-    pub lti: LtiPorts,
+    pub(crate) delta: Vec<Vr<f64>>,
+    pub(crate) sender: Vec<SlotPorts>,
+    pub(crate) link: Vec<SlotPorts>,
+    pub(crate) lti: LtiPorts,
 }
 
 /// Where the LTI attack's defaults come from in the system file.
@@ -119,7 +119,7 @@ struct LtiDefaults<'a> {
 }
 
 /// Declare all variables; the order is inputs, outputs, parameters.
-pub fn declare(config: &AttackConfig) -> Result<(VariableTable, [SignalPorts; 2]), ModelError> {
+pub(crate) fn declare(config: &AttackConfig) -> Result<(VariableTable, [SignalPorts; 2]), ModelError> {
     let n = config.n_dg;
     let a = &config.attack;
     let links = &config.links;
@@ -300,7 +300,7 @@ impl SlotPorts {
     }
 
     /// The fixed parameters; read once, at initialization.
-    pub fn fixed(&self, values: &Values) -> Result<Fixed, ModelError> {
+    pub(crate) fn fixed(&self, values: &Values) -> Result<Fixed, ModelError> {
         let v = &self.vars;
         let delay = self.real(values, v.delay, "delay")?;
         if delay < 0.0 {
@@ -321,7 +321,7 @@ impl SlotPorts {
     /// The tunable parameters, checked against the fixed ones. Unless
     /// `full`, a stage without attack (kind 0) has only its kind read: the
     /// rest is unused, and it is checked when the kind is switched.
-    pub fn tunable(&self, values: &Values, fixed: &Fixed, full: bool) -> Result<Tunable, ModelError> {
+    pub(crate) fn tunable(&self, values: &Values, fixed: &Fixed, full: bool) -> Result<Tunable, ModelError> {
         let v = &self.vars;
         let code = values[v.kind];
         let kind = AttackKind::from_code(code).ok_or_else(|| {
@@ -379,7 +379,7 @@ impl SlotPorts {
     }
 
     /// Checks that need the start time, done once at initialization.
-    pub fn check_start(&self, fixed: &Fixed, t0: f64) -> Result<(), ModelError> {
+    pub(crate) fn check_start(&self, fixed: &Fixed, t0: f64) -> Result<(), ModelError> {
         // The window is recorded whenever it is set (a scenario may switch to
         // replay mid-run), so it must lie inside the simulation.
         if fixed.window > 0.0 && before(fixed.t_rec, t0) {
@@ -396,7 +396,7 @@ impl SlotPorts {
 impl LtiPorts {
     /// Read and check the parameters into `p` (reusing its buffers). Unless
     /// `full`, d0, F and G are only read while some component is on.
-    pub fn read(&self, values: &Values, p: &mut LtiParams, full: bool) -> Result<(), ModelError> {
+    pub(crate) fn read(&self, values: &Values, p: &mut LtiParams, full: bool) -> Result<(), ModelError> {
         let pre = &self.prefix;
         p.t_start = finite(values, self.t_start, || format!("{pre}.t_start"))?;
         p.t_stop = finite(values, self.t_stop, || format!("{pre}.t_stop"))?;

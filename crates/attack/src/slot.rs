@@ -11,7 +11,7 @@ use std::collections::VecDeque;
 
 /// The attack kinds, by the value of the `.kind` Integer parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum AttackKind {
+pub(crate) enum AttackKind {
     None = 0,
     Bias = 1,
     Ramp = 2,
@@ -23,7 +23,7 @@ pub enum AttackKind {
 }
 
 impl AttackKind {
-    pub const ALL: [AttackKind; 8] = [
+    pub(crate) const ALL: [AttackKind; 8] = [
         AttackKind::None,
         AttackKind::Bias,
         AttackKind::Ramp,
@@ -34,11 +34,11 @@ impl AttackKind {
         AttackKind::Delay,
     ];
 
-    pub fn from_code(code: i32) -> Option<AttackKind> {
+    pub(crate) fn from_code(code: i32) -> Option<AttackKind> {
         Self::ALL.into_iter().find(|k| *k as i32 == code)
     }
 
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             AttackKind::None => "none",
             AttackKind::Bias => "bias",
@@ -52,7 +52,7 @@ impl AttackKind {
     }
 
     /// "0 none, 1 bias, ..." for descriptions and error messages.
-    pub fn legend() -> String {
+    pub(crate) fn legend() -> String {
         Self::ALL.iter().map(|k| format!("{} {}", *k as i32, k.name())).collect::<Vec<_>>().join(", ")
     }
 }
@@ -60,20 +60,20 @@ impl AttackKind {
 /// The parameters of a slot that may change in Step Mode (FMI tunable);
 /// they are read from the variables at every step.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Tunable {
-    pub kind: AttackKind,
-    pub t_start: f64,
-    pub t_stop: f64,
-    pub magnitude: f64,
-    pub rate: f64,
-    pub frequency: f64,
-    pub phase: f64,
-    pub period: f64,
+pub(crate) struct Tunable {
+    pub(crate) kind: AttackKind,
+    pub(crate) t_start: f64,
+    pub(crate) t_stop: f64,
+    pub(crate) magnitude: f64,
+    pub(crate) rate: f64,
+    pub(crate) frequency: f64,
+    pub(crate) phase: f64,
+    pub(crate) period: f64,
 }
 
 impl Tunable {
     /// A stage without attack.
-    pub const NONE: Tunable = Tunable {
+    pub(crate) const NONE: Tunable = Tunable {
         kind: AttackKind::None,
         t_start: 0.0,
         t_stop: 0.0,
@@ -85,25 +85,25 @@ impl Tunable {
     };
 
     /// Is the attack in force at time `t` (t_start <= t < t_stop)?
-    pub fn in_force(&self, t: f64) -> bool {
+    fn in_force(&self, t: f64) -> bool {
         self.kind != AttackKind::None && reached(t, self.t_start) && !reached(t, self.t_stop)
     }
 }
 
 /// The parameters that shape the slot's memory; fixed after initialization.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Fixed {
+pub(crate) struct Fixed {
     /// Transport delay (s); 0 keeps no history.
-    pub delay: f64,
+    pub(crate) delay: f64,
     /// Start of the replay recording window (s).
-    pub t_rec: f64,
+    pub(crate) t_rec: f64,
     /// Length of the replay recording window (s); 0 records nothing.
-    pub window: f64,
-    pub seed: u64,
+    pub(crate) window: f64,
+    pub(crate) seed: u64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Slot {
+pub(crate) struct Slot {
     fixed: Fixed,
     /// (time, value) samples of the input, as far back as `delay` needs.
     history: VecDeque<(f64, f64)>,
@@ -115,18 +115,18 @@ pub struct Slot {
 }
 
 impl Slot {
-    pub fn new(fixed: Fixed) -> Slot {
+    pub(crate) fn new(fixed: Fixed) -> Slot {
         Slot { fixed, history: VecDeque::new(), record: Vec::new(), held: None }
     }
 
-    pub fn fixed(&self) -> &Fixed {
+    pub(crate) fn fixed(&self) -> &Fixed {
         &self.fixed
     }
 
     /// Take the input's value `u` at communication point `t`. Samples must
     /// come in time order; a second sample at the same time replaces the
     /// first (the master may set the inputs again after initialization).
-    pub fn commit(&mut self, p: &Tunable, t: f64, u: f64) {
+    pub(crate) fn commit(&mut self, p: &Tunable, t: f64, u: f64) {
         let f = self.fixed;
         if f.delay > 0.0 {
             push_sample(&mut self.history, t, u);
@@ -150,7 +150,7 @@ impl Slot {
     /// The slot's output at time `t` when its input is `u` there (the input
     /// is held between communication points, so at t + h it is still the
     /// value committed at t). No attack in force returns `u` itself.
-    pub fn eval(&self, p: &Tunable, t: f64, u: f64) -> f64 {
+    pub(crate) fn eval(&self, p: &Tunable, t: f64, u: f64) -> f64 {
         if !p.in_force(t) {
             return u;
         }
@@ -230,7 +230,7 @@ fn sample_at(len: usize, at: impl Fn(usize) -> (f64, f64), q: f64) -> Option<f64
 
 /// A uniform number in [0, 1) from (seed, index): the SplitMix64 finaliser
 /// applied to a combination of both (Steele, Lea, Flood 2014).
-pub fn unit_uniform(seed: u64, index: u64) -> f64 {
+fn unit_uniform(seed: u64, index: u64) -> f64 {
     let mut z = seed
         .wrapping_mul(0x9E37_79B9_7F4A_7C15)
         .wrapping_add(index.wrapping_add(1).wrapping_mul(0xD1B5_4A32_D192_ED03));

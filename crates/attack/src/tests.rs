@@ -2,6 +2,7 @@
 //! drives it), each attack kind against its closed form.
 
 use super::*;
+use crate::slot::AttackKind;
 use crate::testing::{mpp_in, omega_in, reference_config, Run};
 use mgfmu_model::fmi2::{BaseType, Causality, Variability};
 use mgfmu_model::Start;

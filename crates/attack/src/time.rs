@@ -3,22 +3,22 @@
 //! to start at 10 s must start at the point the master calls 10 s.
 
 /// Two times closer than this are the same instant.
-pub fn tol(t: f64) -> f64 {
+fn tol(t: f64) -> f64 {
     1e-9 * (1.0 + t.abs())
 }
 
 /// `a` is strictly earlier than `b`, beyond the tolerance.
-pub fn before(a: f64, b: f64) -> bool {
+pub(crate) fn before(a: f64, b: f64) -> bool {
     a < b - tol(b)
 }
 
 /// `t` is at or after the instant `event`.
-pub fn reached(t: f64, event: f64) -> bool {
+pub(crate) fn reached(t: f64, event: f64) -> bool {
     !before(t, event)
 }
 
 /// `t` lies in the closed interval [a, b], with the tolerance at both ends.
-pub fn in_window(t: f64, a: f64, b: f64) -> bool {
+pub(crate) fn in_window(t: f64, a: f64, b: f64) -> bool {
     reached(t, a) && !before(b, t)
 }
 

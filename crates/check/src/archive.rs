@@ -11,18 +11,16 @@ use std::path::{Path, PathBuf};
 
 const RULE: &str = "FMI2 2.3";
 
-pub use mgfmu_import::archive::{bad_name, MAX_ENTRIES, MAX_ENTRY_BYTES, MAX_TOTAL_BYTES};
-
-pub struct Unpacked {
+pub(crate) struct Unpacked {
     dir: tempfile::TempDir,
     /// Entry names as stored (directories included).
-    pub entries: Vec<String>,
+    entries: Vec<String>,
     /// The raw bytes of `modelDescription.xml` at the root, if present.
-    pub model_description: Option<Vec<u8>>,
+    pub(crate) model_description: Option<Vec<u8>>,
 }
 
 impl Unpacked {
-    pub fn root(&self) -> &Path {
+    pub(crate) fn root(&self) -> &Path {
         self.dir.path()
     }
 }
@@ -30,7 +28,7 @@ impl Unpacked {
 /// Read and unpack the archive (with the importer's unpacker and limits,
 /// [`mgfmu_import::archive`]). `None` when it cannot be read at all (the
 /// reason is a finding). Unsafe entries are reported and not unpacked.
-pub fn unpack(path: &Path, report: &mut Report) -> Option<Unpacked> {
+pub(crate) fn unpack(path: &Path, report: &mut Report) -> Option<Unpacked> {
     let dir = match tempfile::Builder::new().prefix("mgfmu-check-").tempdir() {
         Ok(d) => d,
         Err(e) => {
@@ -71,7 +69,7 @@ pub fn unpack(path: &Path, report: &mut Report) -> Option<Unpacked> {
 /// The binary of each declared modelIdentifier for this machine's
 /// platform; returns the CoSimulation one (the one the probes load), if
 /// present.
-pub fn check_binaries(unpacked: &Unpacked, md: &ModelDescription, report: &mut Report) -> Option<PathBuf> {
+pub(crate) fn check_binaries(unpacked: &Unpacked, md: &ModelDescription, report: &mut Report) -> Option<PathBuf> {
     let Some(platform) = Platform::host() else {
         report.skip("binary checks: this machine's platform has no FMI 2.0 binaries folder");
         return None;

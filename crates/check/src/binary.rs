@@ -20,7 +20,7 @@ use std::sync::{Arc, Mutex};
 
 /// What one raw fmi2 call returned, as the FMU gave it.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Answer {
+pub(crate) enum Answer {
     Status(Status),
     /// A return value that is not an fmi2Status, as text.
     NotAStatus(String),
@@ -28,15 +28,15 @@ pub enum Answer {
 
 impl Answer {
     /// OK or Warning: the call did what was asked.
-    pub fn succeeded(&self) -> bool {
+    pub(crate) fn succeeded(&self) -> bool {
         matches!(self, Answer::Status(s) if s.succeeded())
     }
 
-    pub fn is(&self, status: Status) -> bool {
+    pub(crate) fn is(&self, status: Status) -> bool {
         *self == Answer::Status(status)
     }
 
-    pub fn name(&self) -> String {
+    pub(crate) fn name(&self) -> String {
         match self {
             Answer::Status(s) => s.name().to_string(),
             Answer::NotAStatus(text) => text.clone(),
@@ -48,7 +48,7 @@ impl Answer {
 /// records) and return what the FMU answered; `None` when the binary does
 /// not export the function, or the instance returned fmi2Fatal before
 /// (nothing may be called after that).
-pub fn answer(
+pub(crate) fn answer(
     instance: &mut Instance,
     call: Call,
     f: impl FnOnce(&Fmi2Binding, fmi2Component) -> Option<mgfmu_import::binding::fmi2Status>,
@@ -119,13 +119,13 @@ unsafe extern "C" fn counting_free(p: *mut c_void) {
 }
 
 /// (allocations made, still live, frees of pointers we never handed out).
-pub fn memory_counts() -> (usize, usize, usize) {
+fn memory_counts() -> (usize, usize, usize) {
     let live = LIVE.lock().unwrap_or_else(|e| e.into_inner()).as_ref().map_or(0, HashMap::len);
     (ALLOCATIONS.load(Ordering::SeqCst), live, BAD_FREES.load(Ordering::SeqCst))
 }
 
 /// After every instance of a probe is freed: the memory callbacks balance.
-pub fn check_memory(md: &ModelDescription, out: &mut Out) {
+fn check_memory(md: &ModelDescription, out: &mut Out) {
     let (made, live, bad) = memory_counts();
     if live > 0 {
         let message = format!(
@@ -146,7 +146,7 @@ pub fn check_memory(md: &ModelDescription, out: &mut Out) {
 
 /// [`check_memory`] once the probe's instance is gone; an instance that
 /// returned fmi2Fatal is never freed, so its blocks say nothing.
-pub fn check_memory_after(instance: Instance, md: &ModelDescription, out: &mut Out) {
+pub(crate) fn check_memory_after(instance: Instance, md: &ModelDescription, out: &mut Out) {
     let fatal = instance.is_fatal();
     drop(instance);
     if fatal {
@@ -160,20 +160,20 @@ pub fn check_memory_after(instance: Instance, md: &ModelDescription, out: &mut O
 // Loading and instantiating
 
 /// A loaded FMU binary with what every instantiation of a probe needs.
-pub struct Loaded {
-    pub library: Arc<Library>,
-    pub guid: String,
-    pub resource_uri: String,
+pub(crate) struct Loaded {
+    library: Arc<Library>,
+    pub(crate) guid: String,
+    resource_uri: String,
 }
 
 impl Loaded {
-    pub fn load(binary: &Path, root: &Path, md: &ModelDescription) -> Result<Loaded, String> {
+    pub(crate) fn load(binary: &Path, root: &Path, md: &ModelDescription) -> Result<Loaded, String> {
         let library = Library::open(binary)?;
         Ok(Loaded { library, guid: md.guid.clone(), resource_uri: file_uri(&root.join("resources")) })
     }
 
     /// fmi2Instantiate for co-simulation, with the counting memory callbacks.
-    pub fn instantiate(&self, name: &str, guid: &str, logging_on: bool) -> Result<Instance, InstantiateError> {
+    pub(crate) fn instantiate(&self, name: &str, guid: &str, logging_on: bool) -> Result<Instance, InstantiateError> {
         let options = Options {
             interface: Some(Interface::CoSimulation),
             logging_on,
@@ -186,7 +186,7 @@ impl Loaded {
 
 /// "; the FMU logged: a | b | c" with the last three messages, for a
 /// finding's text.
-pub fn log_note<'m>(messages: impl IntoIterator<Item = &'m str>) -> String {
+fn log_note<'m>(messages: impl IntoIterator<Item = &'m str>) -> String {
     let all: Vec<&str> = messages.into_iter().collect();
     let tail = &all[all.len().saturating_sub(3)..];
     if tail.is_empty() {
@@ -197,13 +197,13 @@ pub fn log_note<'m>(messages: impl IntoIterator<Item = &'m str>) -> String {
 }
 
 /// The messages logged since the last look, as a [`log_note`].
-pub fn recent_log(instance: &mut Instance) -> String {
+pub(crate) fn recent_log(instance: &mut Instance) -> String {
     let records = instance.take_records();
     log_note(records.iter().map(|r| r.message.as_str()))
 }
 
 /// The messages of a failed fmi2Instantiate, as a [`log_note`].
-pub fn instantiate_log(e: &InstantiateError) -> String {
+pub(crate) fn instantiate_log(e: &InstantiateError) -> String {
     log_note(e.detail.iter().map(String::as_str))
 }
 
@@ -231,7 +231,7 @@ mod symbols {
 
     /// dlopen with every symbol resolved now (a missing dependency shows
     /// here) and local to the binary, as the importer loads it.
-    pub fn open(path: &Path) -> Result<libloading::Library, String> {
+    pub(crate) fn open(path: &Path) -> Result<libloading::Library, String> {
         use libloading::os::unix::{Library, RTLD_LOCAL, RTLD_NOW};
         // SAFETY: loading runs the library's initialisers; that is the point
         // of the probe, and it runs in a child process.
@@ -240,7 +240,7 @@ mod symbols {
 
     /// The file that defines the symbol at `addr`, when it is not `path`
     /// (`Some("")` when it is, `None` when the loader cannot say).
-    pub fn defined_in(addr: *const c_void, path: &Path) -> Option<String> {
+    pub(crate) fn defined_in(addr: *const c_void, path: &Path) -> Option<String> {
         let mut info = DlInfo {
             dli_fname: std::ptr::null(),
             dli_fbase: std::ptr::null_mut(),
@@ -263,13 +263,13 @@ mod symbols {
     use std::ffi::c_void;
     use std::path::Path;
 
-    pub fn open(path: &Path) -> Result<libloading::Library, String> {
+    fn open(path: &Path) -> Result<libloading::Library, String> {
         // SAFETY: as on unix: loading runs the initialisers, in the child.
         unsafe { libloading::Library::new(path) }.map_err(|e| e.to_string())
     }
 
     /// No dladdr here: every symbol counts as the binary's own.
-    pub fn defined_in(_: *const c_void, _: &Path) -> Option<String> {
+    fn defined_in(_: *const c_void, _: &Path) -> Option<String> {
         None
     }
 }
@@ -294,7 +294,7 @@ impl Heard {
 }
 
 /// The binary probe.
-pub fn probe(model: &Model, binary: &Path, root: &Path, preloaded: bool, out: &mut Out) {
+pub(crate) fn probe(model: &Model, binary: &Path, root: &Path, preloaded: bool, out: &mut Out) {
     let md = &model.md;
     out.at("loading the binary");
     let id = md.co_simulation.as_ref().map_or("", |k| k.model_identifier.as_str());

@@ -1,33 +1,33 @@
 //! `mgfmu check FILE.fmu`: an FMI 2.0 co-simulation compliance checker for
 //! any FMU, ours or another tool's.
 //!
-//! * [`archive`]: entry names, sizes, modelDescription.xml at the root, the
+//! * `archive`: entry names, sizes, modelDescription.xml at the root, the
 //!   binary named after the modelIdentifier (FMI 2.0 section 2.3), unpacked
 //!   with `mgfmu-import`'s hardened unpacker.
-//! * [`md`]: the rules of sections 2.2.1 to 2.2.9 and 4.3.1 over the model
+//! * `md`: the rules of sections 2.2.1 to 2.2.9 and 4.3.1 over the model
 //!   description that [`mgfmu_fmi2::strict::read`] read (the reader
 //!   reports the schema-level problems itself).
-//! * [`binary`]: exported functions, platform and version, GUID, logger,
+//! * `binary`: exported functions, platform and version, GUID, logger,
 //!   memory callbacks (section 2.1).
-//! * [`run`]: initialization, reading every variable, stepping, reset, FMU
+//! * `run`: initialization, reading every variable, stepping, reset, FMU
 //!   state, illegal call sequences (sections 2.1.6 to 2.1.8, 4.2), through
 //!   `mgfmu-import`'s [`Instance`](mgfmu_import::Instance).
 //! * [`probe`]: everything that calls the binary runs in a child process
 //!   (the probe executable, normally `mgfmu`, with a hidden subcommand), so
 //!   a crash or hang is a finding.
-//! * [`report`]: findings, text and JSON output; the exit code is the
+//! * `report`: findings, text and JSON output; the exit code is the
 //!   number of errors, capped at 255.
 
-pub mod archive;
-pub mod binary;
-pub mod md;
+mod archive;
+mod binary;
+mod md;
 pub mod probe;
-pub mod report;
-pub mod run;
+mod report;
+mod run;
 
 pub use mgfmu_fmi2::{Finding, Severity};
 pub use probe::{RunSettings, COMMAND as PROBE_COMMAND};
-pub use report::Report;
+pub(crate) use report::Report;
 
 use mgfmu_fmi2::md::Capabilities;
 use std::path::{Path, PathBuf};
@@ -55,7 +55,7 @@ impl Default for Options {
 }
 
 /// Check one FMU.
-pub fn check_fmu(path: &Path, options: &Options) -> Report {
+fn check_fmu(path: &Path, options: &Options) -> Report {
     let mut report = Report::new(path.display().to_string());
     let Some(unpacked) = archive::unpack(path, &mut report) else { return report };
     let Some(bytes) = unpacked.model_description.as_deref() else { return report };

@@ -15,19 +15,19 @@ use mgfmu_fmi2::{BaseType, Causality, Finding, Initial, ModelDescription, Variab
 use std::collections::{HashMap, HashSet};
 
 /// The causality, `None` when it was written but could not be read.
-pub fn causality_of(v: &ScalarVariable, source: &Source) -> Option<Causality> {
+pub(crate) fn causality_of(v: &ScalarVariable, source: &Source) -> Option<Causality> {
     source.readable("causality").then(|| v.causality())
 }
 
 /// The variability, `None` when it was written but could not be read.
-pub fn variability_of(v: &ScalarVariable, source: &Source) -> Option<Variability> {
+fn variability_of(v: &ScalarVariable, source: &Source) -> Option<Variability> {
     source.readable("variability").then(|| v.variability())
 }
 
 /// The effective initial (as written, or the table's default), `None`
 /// where it does not apply or depends on an attribute that could not be
 /// read.
-pub fn initial_of(v: &ScalarVariable, source: &Source) -> Option<Initial> {
+pub(crate) fn initial_of(v: &ScalarVariable, source: &Source) -> Option<Initial> {
     if !source.readable("initial") {
         return None;
     }
@@ -41,14 +41,14 @@ pub fn initial_of(v: &ScalarVariable, source: &Source) -> Option<Initial> {
 
 /// The base type, `None` when there is not exactly one type element (the
 /// reader reported that).
-pub fn base_type_of(v: &ScalarVariable, source: &Source) -> Option<BaseType> {
+pub(crate) fn base_type_of(v: &ScalarVariable, source: &Source) -> Option<BaseType> {
     source.readable("type").then(|| v.base_type()).flatten()
 }
 
 /// The start value as attribute text, for messages: the typed value
 /// written back as mgfmu writes it (`2.0`, `0.5`, `INF`), since the text
 /// as read is not kept.
-pub fn start_text(ty: &TypeElements<'_>) -> Option<String> {
+pub(crate) fn start_text(ty: &TypeElements<'_>) -> Option<String> {
     if let Some(r) = ty.real {
         return r.start.map(real_text);
     }
@@ -78,7 +78,7 @@ fn real_text(x: f64) -> String {
 /// The FMI 2.0 rules beyond the schema, on what the strict reader read.
 /// `findings` must already hold the reader's findings: a required
 /// attribute the reader reported missing is not reported again as empty.
-pub fn check(md: &ModelDescription, map: &SourceMap, findings: &mut Vec<Finding>) {
+pub(crate) fn check(md: &ModelDescription, map: &SourceMap, findings: &mut Vec<Finding>) {
     check_root(md, findings);
     check_kinds(md, map, findings);
     check_default_experiment(md, findings);

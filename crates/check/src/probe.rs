@@ -23,19 +23,19 @@ use std::time::{Duration, Instant};
 pub const COMMAND: &str = "__check-probe";
 
 /// The writer a probe reports through (JSON lines on stdout).
-pub struct Out {
+pub(crate) struct Out {
     sink: Box<dyn Write>,
     once: std::collections::HashSet<(String, String)>,
 }
 
 impl Out {
-    pub fn stdout() -> Out {
+    fn stdout() -> Out {
         Out { sink: Box::new(std::io::stdout()), once: Default::default() }
     }
 
     /// A finding reported at most once per (rule, location) in this probe:
     /// a variable that cannot be read fails at every read.
-    pub fn finding_once(&mut self, severity: Severity, rule: &str, location: String, message: String) {
+    pub(crate) fn finding_once(&mut self, severity: Severity, rule: &str, location: String, message: String) {
         if self.once.insert((rule.to_string(), location.clone())) {
             self.finding(severity, rule, location, message)
         }
@@ -47,32 +47,32 @@ impl Out {
         let _ = self.sink.flush();
     }
 
-    pub fn at(&mut self, what: &str) {
+    pub(crate) fn at(&mut self, what: &str) {
         self.line(serde_json::json!({ "at": what }));
     }
 
-    pub fn finding(&mut self, severity: Severity, rule: &str, location: impl Into<String>, message: impl Into<String>) {
+    fn finding(&mut self, severity: Severity, rule: &str, location: impl Into<String>, message: impl Into<String>) {
         let finding = Finding { severity, rule: rule.into(), location: location.into(), message: message.into() };
         self.line(serde_json::json!({ "finding": finding }));
     }
 
-    pub fn error(&mut self, rule: &str, location: impl Into<String>, message: impl Into<String>) {
+    pub(crate) fn error(&mut self, rule: &str, location: impl Into<String>, message: impl Into<String>) {
         self.finding(Severity::Error, rule, location, message)
     }
 
-    pub fn warning(&mut self, rule: &str, location: impl Into<String>, message: impl Into<String>) {
+    pub(crate) fn warning(&mut self, rule: &str, location: impl Into<String>, message: impl Into<String>) {
         self.finding(Severity::Warning, rule, location, message)
     }
 
-    pub fn checked(&mut self, what: &str) {
+    pub(crate) fn checked(&mut self, what: &str) {
         self.line(serde_json::json!({ "check": what }));
     }
 
-    pub fn skip(&mut self, what: &str) {
+    pub(crate) fn skip(&mut self, what: &str) {
         self.line(serde_json::json!({ "skip": what }));
     }
 
-    pub fn done(&mut self) {
+    fn done(&mut self) {
         self.line(serde_json::json!({ "done": true }));
     }
 }
@@ -89,7 +89,14 @@ pub struct RunSettings {
 }
 
 /// Run one probe in a child and merge what it said into `report`.
-pub fn run_child(exe: &Path, probe: &str, root: &Path, settings: &RunSettings, timeout: Duration, report: &mut Report) {
+pub(crate) fn run_child(
+    exe: &Path,
+    probe: &str,
+    root: &Path,
+    settings: &RunSettings,
+    timeout: Duration,
+    report: &mut Report,
+) {
     let mut cmd = Command::new(exe);
     cmd.arg(COMMAND).arg(probe).arg(root);
     if let Some(s) = settings.stop {
@@ -232,50 +239,50 @@ fn signal_name(sig: i32) -> &'static str {
 /// The model description as the probes see it: the typed model, and where
 /// each part is and what could not be read (a variable whose value
 /// reference or type could not be read is not called with a guess).
-pub struct Model {
-    pub md: ModelDescription,
-    pub map: SourceMap,
+pub(crate) struct Model {
+    pub(crate) md: ModelDescription,
+    map: SourceMap,
 }
 
 impl Model {
     /// Read the unpacked `modelDescription.xml`; the parent reports its
     /// findings, the probe only needs its content.
-    pub fn read(bytes: &[u8]) -> Model {
+    fn read(bytes: &[u8]) -> Model {
         let mut findings = Vec::new();
         let (md, map) = strict::read(bytes, &mut findings);
         Model { md, map }
     }
 
-    pub fn variables(&self) -> &[ScalarVariable] {
+    pub(crate) fn variables(&self) -> &[ScalarVariable] {
         self.md.variables()
     }
 
     /// `ScalarVariable "x" (line 12)`.
-    pub fn location(&self, k: usize) -> String {
+    pub(crate) fn location(&self, k: usize) -> String {
         self.map.variable_location(&self.md, k)
     }
 
-    pub fn value_reference(&self, k: usize) -> Option<u32> {
+    pub(crate) fn value_reference(&self, k: usize) -> Option<u32> {
         let v = self.variables().get(k)?;
         self.map.variable(k).readable("valueReference").then_some(v.value_reference)
     }
 
-    pub fn base_type(&self, k: usize) -> Option<BaseType> {
+    pub(crate) fn base_type(&self, k: usize) -> Option<BaseType> {
         base_type_of(self.variables().get(k)?, self.map.variable(k))
     }
 
-    pub fn causality(&self, k: usize) -> Option<Causality> {
+    pub(crate) fn causality(&self, k: usize) -> Option<Causality> {
         causality_of(self.variables().get(k)?, self.map.variable(k))
     }
 
-    pub fn initial(&self, k: usize) -> Option<Initial> {
+    pub(crate) fn initial(&self, k: usize) -> Option<Initial> {
         initial_of(self.variables().get(k)?, self.map.variable(k))
     }
 }
 
 /// Why a probe could not start.
 #[derive(Debug, thiserror::Error)]
-pub enum SetupError {
+enum SetupError {
     #[error("--preload {}: {message}", path.display())]
     Preload { path: PathBuf, message: String },
     #[error("cannot read the unpacked modelDescription.xml: {0}")]
@@ -340,7 +347,7 @@ pub fn child_main(probe: &str, root: &Path, settings: RunSettings) -> i32 {
 }
 
 /// The CoSimulation binary for this machine's platform, if the FMU has it.
-pub fn binary_path(md: &ModelDescription, root: &Path) -> Option<PathBuf> {
+fn binary_path(md: &ModelDescription, root: &Path) -> Option<PathBuf> {
     let id = md.co_simulation.as_ref().map(|k| k.model_identifier.as_str()).filter(|id| !id.is_empty())?;
     let p = root.join(Platform::host()?.binary_path(id));
     p.is_file().then_some(p)

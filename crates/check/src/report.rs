@@ -10,23 +10,23 @@ use std::fmt::Write as _;
 
 /// The result of checking one FMU.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct Report {
-    pub file: String,
-    pub findings: Vec<Finding>,
+pub(crate) struct Report {
+    file: String,
+    pub(crate) findings: Vec<Finding>,
     /// What was checked (one entry per check group run), so a clean report
     /// says what it covered.
-    pub checks: Vec<String>,
+    pub(crate) checks: Vec<String>,
     /// Checks that could not run, with the reason (not findings: the cause is
     /// reported as a finding where it is one).
-    pub skipped: Vec<String>,
+    skipped: Vec<String>,
 }
 
 impl Report {
-    pub fn new(file: impl Into<String>) -> Self {
+    pub(crate) fn new(file: impl Into<String>) -> Self {
         Report { file: file.into(), ..Default::default() }
     }
 
-    pub fn add(&mut self, severity: Severity, rule: &str, location: impl Into<String>, message: impl Into<String>) {
+    fn add(&mut self, severity: Severity, rule: &str, location: impl Into<String>, message: impl Into<String>) {
         self.findings.push(Finding {
             severity,
             rule: rule.to_string(),
@@ -35,19 +35,19 @@ impl Report {
         });
     }
 
-    pub fn error(&mut self, rule: &str, location: impl Into<String>, message: impl Into<String>) {
+    pub(crate) fn error(&mut self, rule: &str, location: impl Into<String>, message: impl Into<String>) {
         self.add(Severity::Error, rule, location, message)
     }
 
-    pub fn warning(&mut self, rule: &str, location: impl Into<String>, message: impl Into<String>) {
+    pub(crate) fn warning(&mut self, rule: &str, location: impl Into<String>, message: impl Into<String>) {
         self.add(Severity::Warning, rule, location, message)
     }
 
-    pub fn checked(&mut self, what: impl Into<String>) {
+    pub(crate) fn checked(&mut self, what: impl Into<String>) {
         self.checks.push(what.into());
     }
 
-    pub fn skip(&mut self, what: impl Into<String>) {
+    pub(crate) fn skip(&mut self, what: impl Into<String>) {
         let what = what.into();
         // Every probe computes the same run settings; say it once.
         if !self.skipped.contains(&what) {
@@ -55,16 +55,16 @@ impl Report {
         }
     }
 
-    pub fn errors(&self) -> usize {
+    pub(crate) fn errors(&self) -> usize {
         self.findings.iter().filter(|f| f.severity == Severity::Error).count()
     }
 
-    pub fn warnings(&self) -> usize {
+    pub(crate) fn warnings(&self) -> usize {
         self.findings.iter().filter(|f| f.severity == Severity::Warning).count()
     }
 
     /// The human-readable report: findings, then one summary line.
-    pub fn text(&self) -> String {
+    pub(crate) fn text(&self) -> String {
         let mut out = String::new();
         for f in &self.findings {
             let sev = match f.severity {
@@ -90,12 +90,12 @@ impl Report {
 }
 
 /// The exit code for a set of reports: the number of errors, capped at 255.
-pub fn exit_code(reports: &[Report]) -> i32 {
+pub(crate) fn exit_code(reports: &[Report]) -> i32 {
     reports.iter().map(Report::errors).sum::<usize>().min(255) as i32
 }
 
 /// `--json`: one object with every report and the totals.
-pub fn json(reports: &[Report]) -> String {
+pub(crate) fn json(reports: &[Report]) -> String {
     let value = serde_json::json!({
         "reports": reports,
         "errors": reports.iter().map(Report::errors).sum::<usize>(),

@@ -19,10 +19,10 @@ use std::path::Path;
 
 /// Start, stop and step of the run.
 #[derive(Debug, Clone, Copy)]
-pub struct Timing {
-    pub start: f64,
-    pub stop: f64,
-    pub step: f64,
+struct Timing {
+    start: f64,
+    stop: f64,
+    step: f64,
 }
 
 fn timing(md: &ModelDescription, settings: &RunSettings, out: &mut Out) -> Option<Timing> {
@@ -51,7 +51,7 @@ fn timing(md: &ModelDescription, settings: &RunSettings, out: &mut Out) -> Optio
 
 /// A value read back from the FMU.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Value {
+enum Value {
     Real(f64),
     Int(i32),
     Bool(bool),
@@ -59,7 +59,7 @@ pub enum Value {
 }
 
 /// Read the variable at position `k` with the getter of its type.
-pub fn read(instance: &mut Instance, model: &Model, k: usize) -> Result<Value, String> {
+fn read(instance: &mut Instance, model: &Model, k: usize) -> Result<Value, String> {
     let (Some(vr), Some(ty)) = (model.value_reference(k), model.base_type(k)) else {
         return Err("no value reference or type".into());
     };
@@ -263,7 +263,7 @@ fn check_exact_starts(model: &Model, values: &[Option<Value>], out: &mut Out) {
 }
 
 /// The run probe: defaults, every variable, step to stop, reset, again.
-pub fn run_probe(model: &Model, binary: &Path, root: &Path, settings: &RunSettings, out: &mut Out) {
+pub(crate) fn run_probe(model: &Model, binary: &Path, root: &Path, settings: &RunSettings, out: &mut Out) {
     let md = &model.md;
     let loaded = match Loaded::load(binary, root, md) {
         Ok(f) => f,
@@ -440,7 +440,7 @@ fn restore_and_compare(instance: &mut Instance, replay: &Replay<'_>, state: fmi2
 
 /// The state probe: get a state, step, restore it, step again: the values
 /// must repeat; the same through serialization when declared.
-pub fn state_probe(model: &Model, binary: &Path, root: &Path, settings: &RunSettings, out: &mut Out) {
+pub(crate) fn state_probe(model: &Model, binary: &Path, root: &Path, settings: &RunSettings, out: &mut Out) {
     let md = &model.md;
     let Some(cs) = &md.co_simulation else { return };
     let loaded = match Loaded::load(binary, root, md) {
@@ -553,7 +553,7 @@ fn same_value(a: Option<&Value>, b: Option<&Value>) -> bool {
 }
 
 /// The illegal call sequences: (name, what it does, the rule it breaks).
-pub const ILLEGAL: &[(&str, &str, &str)] = &[
+pub(crate) const ILLEGAL: &[(&str, &str, &str)] = &[
     ("dostep-before-init", "fmi2DoStep in state Instantiated", "FMI2 4.2.4"),
     ("get-before-init", "fmi2GetReal in state Instantiated", "FMI2 4.2.4"),
     ("exit-init-without-enter", "fmi2ExitInitializationMode in state Instantiated", "FMI2 4.2.4"),
@@ -568,7 +568,14 @@ pub const ILLEGAL: &[(&str, &str, &str)] = &[
 /// One illegal call sequence. Accepting it is a warning (the standard puts
 /// the calling sequence on the master); crashing is an error the parent
 /// reports from the child's exit status.
-pub fn illegal_probe(name: &str, model: &Model, binary: &Path, root: &Path, settings: &RunSettings, out: &mut Out) {
+pub(crate) fn illegal_probe(
+    name: &str,
+    model: &Model,
+    binary: &Path,
+    root: &Path,
+    settings: &RunSettings,
+    out: &mut Out,
+) {
     let Some(&(_, what, rule)) = ILLEGAL.iter().find(|(n, _, _)| *n == name) else {
         return out.error("mgfmu", format!("probe illegal:{name}"), "unknown illegal sequence");
     };

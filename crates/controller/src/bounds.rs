@@ -18,14 +18,14 @@ use std::fmt;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bounds {
-    pub n: usize,
-    pub beta: f64,
-    pub d_omega: f64,
-    pub d_p: f64,
-    pub lambda_max_l: f64,
-    pub lambda_min_lg: f64,
+    n: usize,
+    beta: f64,
+    d_omega: f64,
+    d_p: f64,
+    lambda_max_l: f64,
+    lambda_min_lg: f64,
     /// The Fiedler eigenvalue lambda_2(L).
-    pub lambda_2_l: f64,
+    lambda_2_l: f64,
     pub eps_omega: f64,
     pub eps_p: f64,
 }

@@ -26,14 +26,14 @@ use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
 /// w_hat_ij from the Pi signals zbar = beta z_j, wbar = z_j - beta w_j.
-pub fn omega_hat(beta: f64, z_j: f64, omega_j: f64) -> f64 {
+pub(crate) fn omega_hat(beta: f64, z_j: f64, omega_j: f64) -> f64 {
     let zbar = beta * z_j;
     let wbar = z_j - beta * omega_j;
     (zbar / beta - wbar) / beta
 }
 
 /// x_hat_ij (x = m_P P) from zbar = beta zeta_j, xbar = zeta_j + beta x_j.
-pub fn mp_p_hat(beta: f64, zeta_j: f64, x_j: f64) -> f64 {
+pub(crate) fn mp_p_hat(beta: f64, zeta_j: f64, x_j: f64) -> f64 {
     let zbar = beta * zeta_j;
     let xbar = zeta_j + beta * x_j;
     (xbar - zbar / beta) / beta
@@ -44,7 +44,7 @@ pub struct Settings {
     /// Alarm threshold on the frequency statistic (rad/s).
     pub threshold_omega: f64,
     /// Alarm threshold on the m_P P statistic (rad/s).
-    pub threshold_mp_p: f64,
+    pub(crate) threshold_mp_p: f64,
     /// How long the statistic must stay above (or below) threshold (s).
     pub dwell: f64,
     /// Macro steps of transport lag tolerated between Sigma and Pi.
@@ -63,26 +63,26 @@ pub const DEFAULT: Settings = Settings { threshold_omega: 0.1, threshold_mp_p: 0
 
 /// What changed on a link at the end of a step.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Event {
+pub(crate) enum Event {
     Rose,
     Fell,
 }
 
 /// The detector of one directed link.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Detector {
+pub(crate) struct Detector {
     /// Estimates at the previous communication points, newest first.
     past_omega: VecDeque<f64>,
     past_x: VecDeque<f64>,
     /// How long the statistic has been continuously above / below threshold.
     above: f64,
     below: f64,
-    pub alarm: bool,
+    pub(crate) alarm: bool,
     /// When the alarm first rose (s), -1 before.
-    pub t_alarm: f64,
+    pub(crate) t_alarm: f64,
     /// Last statistics, for the log.
-    pub s_omega: f64,
-    pub s_x: f64,
+    pub(crate) s_omega: f64,
+    pub(crate) s_x: f64,
 }
 
 impl Default for Detector {
@@ -107,7 +107,7 @@ fn nearest(rx: f64, now: f64, past: &VecDeque<f64>, lag: usize) -> f64 {
 impl Detector {
     /// Test the values held over [t, t + h): (what Sigma delivered, the Pi
     /// estimate at t) for omega and for m_P P. Returns the alarm change at t + h.
-    pub fn step(
+    pub(crate) fn step(
         &mut self,
         set: &Settings,
         (rx_omega, hat_omega): (f64, f64),
@@ -148,7 +148,7 @@ impl Detector {
 
     /// Detection disabled (no auxiliary layer): no alarm, no history, but
     /// the first alarm time is kept as a record.
-    pub fn disable(&mut self) {
+    pub(crate) fn disable(&mut self) {
         let t_alarm = self.t_alarm;
         *self = Detector { t_alarm, ..Detector::default() };
     }

@@ -33,54 +33,54 @@
 use serde::{Deserialize, Serialize};
 
 /// Largest rho * h_sub the sub-step rule allows.
-pub const RHO_H_MAX: f64 = 0.05;
+const RHO_H_MAX: f64 = 0.05;
 
 /// One active neighbour j of node i: the weight a_ij and the index of the
 /// directed link (i, j) in `Communication::directed_links()` order.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Neighbour {
-    pub j: usize,
-    pub a: f64,
-    pub link: usize,
+pub(crate) struct Neighbour {
+    pub(crate) j: usize,
+    pub(crate) a: f64,
+    pub(crate) link: usize,
 }
 
 /// Active neighbours of each node (isolated edges removed).
-pub type Neighbours = Vec<Vec<Neighbour>>;
+pub(crate) type Neighbours = Vec<Vec<Neighbour>>;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Gains {
-    pub beta: f64,
-    pub omega_star: f64,
-    pub c_omega: f64,
-    pub c_p: f64,
-    pub aux: bool,
+pub(crate) struct Gains {
+    pub(crate) beta: f64,
+    pub(crate) omega_star: f64,
+    pub(crate) c_omega: f64,
+    pub(crate) c_p: f64,
+    pub(crate) aux: bool,
 }
 
 /// The inputs held over a step: local measurements and what Sigma delivered
 /// (indexed by directed link).
 #[derive(Debug, Clone, Copy)]
-pub struct Inputs<'a> {
-    pub omega: &'a [f64],
-    pub x: &'a [f64],
-    pub rx_omega: &'a [f64],
-    pub rx_x: &'a [f64],
+pub(crate) struct Inputs<'a> {
+    pub(crate) omega: &'a [f64],
+    pub(crate) x: &'a [f64],
+    pub(crate) rx_omega: &'a [f64],
+    pub(crate) rx_x: &'a [f64],
 }
 
 /// The control law on the current graph.
 #[derive(Debug, Clone, Copy)]
-pub struct Law<'a> {
-    pub nb: &'a Neighbours,
-    pub pinning: &'a [f64],
-    pub gains: Gains,
+pub(crate) struct Law<'a> {
+    pub(crate) nb: &'a Neighbours,
+    pub(crate) pinning: &'a [f64],
+    pub(crate) gains: Gains,
 }
 
 impl Law<'_> {
-    pub fn n(&self) -> usize {
+    fn n(&self) -> usize {
         self.nb.len()
     }
 
     /// u_w_i and u_P_i for the state y = (z, zeta, omega_n).
-    pub fn controls(&self, y: &[f64], inp: &Inputs, u_omega: &mut [f64], u_p: &mut [f64]) {
+    pub(crate) fn controls(&self, y: &[f64], inp: &Inputs, u_omega: &mut [f64], u_p: &mut [f64]) {
         let n = self.n();
         let (z, zeta) = (&y[..n], &y[n..2 * n]);
         let Gains { beta, omega_star, c_omega, c_p, aux } = self.gains;
@@ -100,7 +100,7 @@ impl Law<'_> {
     }
 
     /// dy/dt for y = (z, zeta, omega_n); `scratch` holds 2n values.
-    pub fn rhs(&self, y: &[f64], inp: &Inputs, dy: &mut [f64], scratch: &mut [f64]) {
+    fn rhs(&self, y: &[f64], inp: &Inputs, dy: &mut [f64], scratch: &mut [f64]) {
         let n = self.n();
         let (u_omega, u_p) = scratch.split_at_mut(n);
         self.controls(y, inp, u_omega, u_p);
@@ -128,7 +128,7 @@ impl Law<'_> {
 
     /// Gershgorin bound on the fastest internal mode (1/s); 0 when the
     /// auxiliary states are held, since omega_n' is then constant.
-    pub fn rho(&self) -> f64 {
+    fn rho(&self) -> f64 {
         if !self.gains.aux {
             return 0.0;
         }
@@ -141,7 +141,7 @@ impl Law<'_> {
     }
 
     /// Sub-steps for a macro step h under the rule h_sub * rho <= RHO_H_MAX.
-    pub fn substeps(&self, h: f64) -> usize {
+    pub(crate) fn substeps(&self, h: f64) -> usize {
         let k = (h * self.rho() / RHO_H_MAX).ceil();
         if k.is_finite() && k >= 1.0 {
             // The cap only matters for absurd steps; it keeps a step finite.
@@ -152,7 +152,7 @@ impl Law<'_> {
     }
 
     /// Advance y over h with `n_sub` classical RK4 sub-steps, inputs held.
-    pub fn advance(&self, y: &mut [f64], inp: &Inputs, h: f64, n_sub: usize) {
+    pub(crate) fn advance(&self, y: &mut [f64], inp: &Inputs, h: f64, n_sub: usize) {
         let m = y.len();
         let n_sub = n_sub.max(1);
         let hs = h / n_sub as f64;

@@ -12,15 +12,15 @@ use serde::{Deserialize, Serialize};
 
 /// One undirected edge {a, b} (0-based, a < b) with weight a_ab = a_ba.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Edge {
-    pub a: usize,
-    pub b: usize,
-    pub weight: f64,
+pub(crate) struct Edge {
+    a: usize,
+    b: usize,
+    pub(crate) weight: f64,
 }
 
 /// A validated undirected, weighted, connected graph on n nodes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Graph {
+pub(crate) struct Graph {
     n: usize,
     edges: Vec<Edge>,
 }
@@ -35,7 +35,7 @@ impl Graph {
     /// (in either orientation), has a non-positive or non-finite weight, or
     /// if the graph is not connected. Theorems 1 and 2 need an undirected
     /// connected graph; a disconnected one cannot share power at all.
-    pub fn new(n: usize, c: &Communication) -> Result<Graph, ModelError> {
+    pub(crate) fn new(n: usize, c: &Communication) -> Result<Graph, ModelError> {
         if n == 0 {
             return Err(err("the system has no DG".into()));
         }
@@ -78,22 +78,22 @@ impl Graph {
         Ok(g)
     }
 
-    pub fn n(&self) -> usize {
+    pub(crate) fn n(&self) -> usize {
         self.n
     }
 
-    pub fn edges(&self) -> &[Edge] {
+    pub(crate) fn edges(&self) -> &[Edge] {
         &self.edges
     }
 
     /// Index of the undirected edge between nodes i and j (0-based).
-    pub fn edge_index(&self, i: usize, j: usize) -> Option<usize> {
+    pub(crate) fn edge_index(&self, i: usize, j: usize) -> Option<usize> {
         let (a, b) = (i.min(j), i.max(j));
         self.edges.iter().position(|e| e.a == a && e.b == b)
     }
 
     /// Weighted adjacency [a_ij] of the edges with `active[k]` true.
-    pub fn adjacency(&self, active: &[bool]) -> DMatrix<f64> {
+    fn adjacency(&self, active: &[bool]) -> DMatrix<f64> {
         let mut m = DMatrix::zeros(self.n, self.n);
         for (e, _) in self.edges.iter().zip(active).filter(|(_, &on)| on) {
             m[(e.a, e.b)] = e.weight;
@@ -103,7 +103,7 @@ impl Graph {
     }
 
     /// The Laplacian L = D - A of the active edges.
-    pub fn laplacian(&self, active: &[bool]) -> DMatrix<f64> {
+    pub(crate) fn laplacian(&self, active: &[bool]) -> DMatrix<f64> {
         let a = self.adjacency(active);
         let mut l = -a.clone();
         for i in 0..self.n {
@@ -138,7 +138,8 @@ impl Graph {
         seen.iter().position(|&s| !s)
     }
 
-    pub fn is_connected(&self, active: &[bool]) -> bool {
+    #[cfg(test)]
+    fn is_connected(&self, active: &[bool]) -> bool {
         self.first_unreached(active, &[0]).is_none()
     }
 
@@ -147,7 +148,7 @@ impl Graph {
     /// node joined to a leader. For an undirected graph with a leader the
     /// second follows from the first; both are checked so the message can
     /// say which one fails.
-    pub fn removal_verdict(&self, active: &[bool], pinning: &[f64], k: usize) -> Result<(), String> {
+    pub(crate) fn removal_verdict(&self, active: &[bool], pinning: &[f64], k: usize) -> Result<(), String> {
         let mut after = active.to_vec();
         after[k] = false;
         let leaders: Vec<usize> = (0..self.n).filter(|&i| pinning[i] > 0.0).collect();
@@ -163,7 +164,7 @@ impl Graph {
 
 /// Pinning gains g_i: finite, non-negative, and at least one leader (g_i > 0),
 /// without which L + G is singular and omega* never enters the loop.
-pub fn validate_pinning(pinning: &[f64], n: usize) -> Result<(), ModelError> {
+pub(crate) fn validate_pinning(pinning: &[f64], n: usize) -> Result<(), ModelError> {
     if pinning.len() != n {
         return Err(err(format!("{} pinning gains for {n} DGs", pinning.len())));
     }
@@ -179,7 +180,7 @@ pub fn validate_pinning(pinning: &[f64], n: usize) -> Result<(), ModelError> {
 }
 
 /// The pinning matrix G = diag(g).
-pub fn pinning_matrix(pinning: &[f64]) -> DMatrix<f64> {
+pub(crate) fn pinning_matrix(pinning: &[f64]) -> DMatrix<f64> {
     DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(pinning))
 }
 

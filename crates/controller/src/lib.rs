@@ -5,12 +5,12 @@
 //! values w_j, x_j = m_P,j P_j are the FMU's true local inputs `dg[j].*`,
 //! while the Sigma values come in as `rx[i,j].*` from the attack FMU.
 //!
-//! * [`dynamics`]: the control law (u_w, z, u_P, zeta, omega_n) and its RK4
+//! * `dynamics`: the control law (u_w, z, u_P, zeta, omega_n) and its RK4
 //!   integration over a macro step.
 //! * [`detection`]: the Pi estimates, residuals and alarms per link.
-//! * [`graph`]: graph validation, Laplacian, connectivity checks.
+//! * `graph`: graph validation, Laplacian, connectivity checks.
 //! * [`bounds`]: the bounds of Theorems 1 and 2.
-//! * [`config`]: the `[communication]` and `[controller]` sections of a system
+//! * `config`: the `[communication]` and `[controller]` sections of a system
 //!   file and the resolved configuration an FMU carries.
 //!
 //! Decisions the paper leaves open, documented here once:
@@ -49,14 +49,14 @@
 //!   redrawn from the new seed at initialization; values set explicitly win.
 
 pub mod bounds;
-pub mod config;
+mod config;
 pub mod detection;
-pub mod dynamics;
-pub mod graph;
+mod dynamics;
+mod graph;
 #[cfg(test)]
 pub(crate) mod testing;
 
-pub use bounds::{bounds, Bounds};
+pub use bounds::bounds;
 pub use config::{Communication, ControllerConfig, ControllerSpec};
 
 use detection::{Detector, Event, Settings};
@@ -77,7 +77,7 @@ fn splitmix64(state: &mut u64) -> u64 {
 
 /// z(0) and zeta(0) for n DGs drawn from `seed`: uniform in [-1, 1) rad/s,
 /// z first, then zeta (the paper chooses z(0) at random).
-pub fn draw_initial_aux(seed: u64, n: usize) -> (Vec<f64>, Vec<f64>) {
+fn draw_initial_aux(seed: u64, n: usize) -> (Vec<f64>, Vec<f64>) {
     let mut s = seed;
     let mut draw = || 2.0 * ((splitmix64(&mut s) >> 11) as f64 / (1u64 << 53) as f64) - 1.0;
     let z: Vec<f64> = (0..n).map(|_| draw()).collect();
@@ -87,7 +87,7 @@ pub fn draw_initial_aux(seed: u64, n: usize) -> (Vec<f64>, Vec<f64>) {
 
 group! {
     /// The controller-wide parameters.
-    pub struct Parameters(c: &ControllerSpec, omega_star: f64) {
+    struct Parameters(c: &ControllerSpec, omega_star: f64) {
         beta: f64 = real("beta", "gain beta > 0 of the coupling between Sigma and the auxiliary layer Pi (paper eqs. (u_w), (u_P)); \
              also divides in the Pi estimates (1)").unit("1").parameter(c.beta).min(0.0);
         omega_star: f64 = real("omega_star", "frequency reference omega* fed to the leaders (rad/s)").unit("rad/s").parameter(omega_star);
@@ -106,7 +106,7 @@ group! {
 
 group! {
     /// The detector's settings, `detection.*`.
-    pub struct DetectionParameters(d: Settings) {
+    struct DetectionParameters(d: Settings) {
         threshold_omega: f64 = real("threshold_omega", "alarm threshold on the frequency residual statistic min over m <= lag_steps of \
              |rx[i,j].omega(t) - omega_hat(t - m h)| (rad/s)").unit("rad/s").parameter(d.threshold_omega).min(0.0);
         threshold_mP_P: f64 = real("threshold_mP_P", "alarm threshold on the same statistic for m_P*P (rad/s)")
@@ -120,7 +120,7 @@ group! {
 
 group! {
     /// The per-DG parameters, `dg[k].*`.
-    pub struct DgParameters(k: usize, g: f64, z0: f64, zeta0: f64, omega_n0: f64) {
+    struct DgParameters(k: usize, g: f64, z0: f64, zeta0: f64, omega_n0: f64) {
         g: f64 = real("g", format!("pinning gain g_{k} of DG{k}; > 0 makes DG{k} a leader that receives omega_star (1)"))
             .unit("1").parameter(g).min(0.0);
         z0: f64 = real("z0", format!("initial frequency auxiliary state z_{k}(0) (rad/s)")).unit("rad/s").parameter(z0);
@@ -131,7 +131,7 @@ group! {
 
 group! {
     /// What a DG measures itself, `dg[k].*`: the true local values, which Pi carries too.
-    pub struct DgInputs(k: usize, omega_star: f64) {
+    struct DgInputs(k: usize, omega_star: f64) {
         omega: f64 = real("omega", format!(
             "measured frequency omega_{k} of DG{k}, the true local value; also what Pi carries to the neighbours (rad/s)"
         )).unit("rad/s").input(omega_star);
@@ -143,7 +143,7 @@ group! {
 
 group! {
     /// The secondary control of one DG and its auxiliary states, `dg[k].*`.
-    pub struct DgOutputs(k: usize) {
+    struct DgOutputs(k: usize) {
         omega_n: f64 = real("omega_n", format!(
             "nominal-frequency set-point omega_n_{k} = omega_n_{k}(0) + integral(u_omega_{k} + u_P_{k}) to the \
              primary droop omega = omega_n - m_P P (rad/s)"
@@ -158,7 +158,7 @@ group! {
 group! {
     /// One directed Sigma link j -> i, `rx[i,j].*`: what DG i received, its
     /// Pi estimate, residuals, alarm and isolation.
-    pub struct LinkVars(a: usize, b: usize, omega_star: f64) {
+    struct LinkVars(a: usize, b: usize, omega_star: f64) {
         rx_omega: f64 = real("omega", format!("frequency of DG{b} as DG{a} received it over Sigma, possibly corrupted (rad/s)"))
             .unit("rad/s").input(omega_star);
         rx_mP_P: f64 = real("mP_P", format!("m_P*P of DG{b} as DG{a} received it over Sigma, possibly corrupted (rad/s)"))

@@ -1,11 +1,11 @@
 //! The FMI 2.0 export layer: the FMU side's only `extern "C"` code.
 //!
 //! * [`abi`]: the C types and function types of the standard's headers.
-//! * [`instance`]: the state machine, value access rules, stepping and FMU
+//! * `instance`: the state machine, value access rules, stepping and FMU
 //!   states, in safe Rust; also what an in-process master drives.
 //! * [`ffi`]: what each fmi2 function does with its C arguments: handles
 //!   into a registry (never raw pointers), panics caught at the boundary.
-//! * [`logger`]: categories and the importer's logger callback.
+//! * `logger`: categories and the importer's logger callback.
 //! * [`resources`]: `fmuResourceLocation` and the model's resolved
 //!   configuration in the FMU's `resources/`.
 //! * [`export_fmu!`]: the 44 `#[no_mangle]` functions of `fmi2Functions.h`
@@ -13,12 +13,13 @@
 
 pub mod abi;
 pub mod ffi;
-pub mod instance;
-pub mod logger;
+mod instance;
+mod logger;
 pub mod resources;
 
 pub use instance::{CBool, CValue, Instance};
-pub use logger::{Category, Logger};
+pub(crate) use logger::Category;
+pub use logger::Logger;
 pub use mgfmu_fmi2::{Interface, State, Status};
 
 use mgfmu_model::SimModel;
@@ -27,7 +28,7 @@ use mgfmu_model::SimModel;
 /// configuration from the resources at `resource_location` (a `file:` URI
 /// or an absolute path), build it, and check `guid` against it. Errors are
 /// logged to `logger` and returned.
-pub fn instantiate<M: SimModel>(
+fn instantiate<M: SimModel>(
     name: &str,
     guid: &str,
     resource_location: &str,

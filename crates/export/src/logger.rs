@@ -6,7 +6,7 @@ use mgfmu_fmi2::Status;
 use std::ffi::CString;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Category {
+pub(crate) enum Category {
     Warning,
     Error,
     Fatal,
@@ -17,7 +17,7 @@ pub enum Category {
 impl Category {
     const ALL: [Category; 5] = [Category::Warning, Category::Error, Category::Fatal, Category::Events, Category::Calls];
 
-    pub fn name(self) -> &'static str {
+    fn name(self) -> &'static str {
         match self {
             Category::Warning => "logStatusWarning",
             Category::Error => "logStatusError",
@@ -33,12 +33,11 @@ impl Category {
 }
 
 /// A Rust-side message sink, for tests and in-process use.
-pub type RustSink = Box<dyn FnMut(Status, &str, &str) + Send>;
+type RustSink = Box<dyn FnMut(Status, &str, &str) + Send>;
 
 enum Sink {
     C { callback: fmi2CallbackLogger, env: fmi2ComponentEnvironment },
     Rust(RustSink),
-    None,
 }
 
 pub struct Logger {
@@ -59,7 +58,7 @@ fn c_string(s: &str) -> CString {
 }
 
 impl Logger {
-    pub fn c(
+    pub(crate) fn c(
         instance_name: &str,
         callback: fmi2CallbackLogger,
         env: fmi2ComponentEnvironment,
@@ -72,10 +71,6 @@ impl Logger {
         Self::with_sink(instance_name, Sink::Rust(sink), logging_on)
     }
 
-    pub fn none(instance_name: &str) -> Self {
-        Self::with_sink(instance_name, Sink::None, false)
-    }
-
     fn with_sink(instance_name: &str, sink: Sink, logging_on: bool) -> Self {
         // Call tracing is opt-in: it is one line per fmi2 call.
         let enabled = Category::ALL.map(|c| c != Category::Calls);
@@ -83,7 +78,7 @@ impl Logger {
     }
 
     /// fmi2SetDebugLogging: no categories means all of them.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+    pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
         let mut chosen = Vec::new();
         for &name in categories {
             if name == "logAll" {
@@ -107,13 +102,13 @@ impl Logger {
         Ok(())
     }
 
-    pub fn enabled(&self, category: Category) -> bool {
+    pub(crate) fn enabled(&self, category: Category) -> bool {
         self.logging_on && self.enabled[category.index()]
     }
 
     /// Errors always reach the master (it needs them to report a failure);
     /// everything else only when its category is on.
-    pub fn log(&mut self, status: Status, category: Category, message: &str) {
+    pub(crate) fn log(&mut self, status: Status, category: Category, message: &str) {
         let always = matches!(category, Category::Error | Category::Fatal);
         if !always && !self.enabled(category) {
             return;
@@ -137,7 +132,7 @@ impl Logger {
                 }
             }
             Sink::Rust(f) => f(status, category.name(), message),
-            Sink::C { callback: None, .. } | Sink::None => {}
+            Sink::C { callback: None, .. } => {}
         }
     }
 }

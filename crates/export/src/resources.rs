@@ -26,7 +26,7 @@ pub struct ResourceFile<C> {
 /// requires a URI; `file:///abs`, `file:/abs` and `file://localhost/abs`
 /// are accepted, with percent-encoding. A bare absolute path, which some
 /// tools pass, is accepted too.
-pub fn resource_dir(location: &str) -> Result<PathBuf, String> {
+pub(crate) fn resource_dir(location: &str) -> Result<PathBuf, String> {
     let path = if let Some(rest) = location.strip_prefix("file:") {
         let rest = if let Some(r) = rest.strip_prefix("//") {
             // authority: empty or localhost
@@ -72,7 +72,7 @@ fn percent_decode(s: &str) -> Result<String, String> {
 }
 
 /// Read `model.json` in a resources directory and build the model.
-pub fn load_model<M: SimModel>(dir: &Path) -> Result<(Built<M>, String), String> {
+pub(crate) fn load_model<M: SimModel>(dir: &Path) -> Result<(Built<M>, String), String> {
     let path = dir.join(MODEL_FILE);
     let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let file: ResourceFile<M::Config> = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;

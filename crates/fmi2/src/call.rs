@@ -101,20 +101,6 @@ pub enum State {
 }
 
 impl State {
-    pub const ALL: [State; 11] = [
-        State::Instantiated,
-        State::InitializationMode,
-        State::StepComplete,
-        State::StepInProgress,
-        State::StepFailed,
-        State::StepCanceled,
-        State::EventMode,
-        State::ContinuousTimeMode,
-        State::Terminated,
-        State::Error,
-        State::Fatal,
-    ];
-
     /// The states a synchronous co-simulation slave can be in.
     pub const CO_SIMULATION: [State; 7] = [
         State::Instantiated,
@@ -216,7 +202,8 @@ calls! {
 use State::*;
 
 impl Call {
-    pub fn from_name(name: &str) -> Option<Call> {
+    #[cfg(test)]
+    fn from_name(name: &str) -> Option<Call> {
         Call::ALL.iter().copied().find(|c| c.name() == name)
     }
 

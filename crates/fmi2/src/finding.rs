@@ -28,11 +28,11 @@ pub struct Finding {
 }
 
 impl Finding {
-    pub fn error(rule: &str, location: impl Into<String>, message: impl Into<String>) -> Finding {
+    fn error(rule: &str, location: impl Into<String>, message: impl Into<String>) -> Finding {
         Finding { severity: Severity::Error, rule: rule.into(), location: location.into(), message: message.into() }
     }
 
-    pub fn warning(rule: &str, location: impl Into<String>, message: impl Into<String>) -> Finding {
+    fn warning(rule: &str, location: impl Into<String>, message: impl Into<String>) -> Finding {
         Finding { severity: Severity::Warning, rule: rule.into(), location: location.into(), message: message.into() }
     }
 }

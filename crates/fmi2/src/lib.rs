@@ -2,7 +2,7 @@
 //! the FMU side (export), the importer (master, checker, tests) and the
 //! model authors.
 //!
-//! * [`call`]: every fmi2 function as a [`Call`], with its interface and
+//! * `call`: every fmi2 function as a [`Call`], with its interface and
 //!   the states in which it may be called (FMI 2.0 sections 3.2.3 and
 //!   4.2.4), and the [`State`]s of an instance.
 //! * [`variables`]: base types, causality, variability, initial, and the
@@ -15,7 +15,7 @@
 //! No FFI and no I/O: the C side lives in `mgfmu-export` (FMU) and
 //! `mgfmu-import` (importer).
 
-pub mod call;
+mod call;
 pub mod finding;
 pub mod md;
 pub mod strict;

@@ -479,7 +479,7 @@ pub enum DependencyKind {
 }
 
 impl DependencyKind {
-    pub fn from_xml(s: &str) -> Option<Self> {
+    pub(crate) fn from_xml(s: &str) -> Option<Self> {
         Some(match s {
             "dependent" => DependencyKind::Dependent,
             "constant" => DependencyKind::Constant,
@@ -490,7 +490,7 @@ impl DependencyKind {
         })
     }
 
-    pub fn xml_name(self) -> &'static str {
+    fn xml_name(self) -> &'static str {
         match self {
             DependencyKind::Dependent => "dependent",
             DependencyKind::Constant => "constant",
@@ -552,7 +552,7 @@ fn xs_bool_opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<bool>, D::Error
 // Reading and writing
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct ReadError(pub String);
+pub struct ReadError(pub(crate) String);
 
 impl std::fmt::Display for ReadError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -626,15 +626,6 @@ impl TypeElements<'_> {
         }
     }
 
-    /// How many type elements are present (exactly one is valid).
-    pub fn count(&self) -> usize {
-        usize::from(self.real.is_some())
-            + usize::from(self.integer.is_some())
-            + usize::from(self.boolean.is_some())
-            + usize::from(self.string.is_some())
-            + usize::from(self.enumeration.is_some())
-    }
-
     pub fn declared_type(&self) -> Option<&str> {
         None.or(self.real.and_then(|t| t.declared_type.as_deref()))
             .or(self.integer.and_then(|t| t.declared_type.as_deref()))
@@ -661,10 +652,6 @@ impl TypeElements<'_> {
         } else {
             None
         }
-    }
-
-    pub fn has_start(&self) -> bool {
-        self.start_f64().is_some() || self.string.is_some_and(|s| s.start.is_some())
     }
 
     /// (min, max) as f64, for Real, Integer and Enumeration.

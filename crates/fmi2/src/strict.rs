@@ -25,7 +25,7 @@ pub struct SourceMap {
     pub model_exchange_line: usize,
     pub co_simulation_line: usize,
     /// One entry per ScalarVariable, in order.
-    pub variables: Vec<Source>,
+    variables: Vec<Source>,
     pub outputs: Vec<Source>,
     pub derivatives: Vec<Source>,
     pub initial_unknowns: Vec<Source>,

@@ -26,7 +26,7 @@ impl BaseType {
         }
     }
 
-    pub fn from_element(name: &str) -> Option<Self> {
+    pub(crate) fn from_element(name: &str) -> Option<Self> {
         Some(match name {
             "Real" => BaseType::Real,
             "Integer" => BaseType::Integer,
@@ -47,7 +47,8 @@ macro_rules! xml_enum {
         }
 
         impl $name {
-            pub const ALL: &'static [$name] = &[$($name::$variant,)*];
+            #[cfg(test)]
+            const ALL: &'static [$name] = &[$($name::$variant,)*];
 
             /// The attribute text.
             pub fn xml_name(self) -> &'static str {
@@ -56,7 +57,7 @@ macro_rules! xml_enum {
                 }
             }
 
-            pub fn from_xml(s: &str) -> Option<Self> {
+            pub(crate) fn from_xml(s: &str) -> Option<Self> {
                 match s {
                     $($text => Some($name::$variant),)*
                     _ => None,
@@ -103,12 +104,12 @@ xml_enum! {
 
 impl Causality {
     /// The schema default.
-    pub const DEFAULT: Causality = Causality::Local;
+    pub(crate) const DEFAULT: Causality = Causality::Local;
 }
 
 impl Variability {
     /// The schema default.
-    pub const DEFAULT: Variability = Variability::Continuous;
+    pub(crate) const DEFAULT: Variability = Variability::Continuous;
 }
 
 /// FMI 2.0 section 2.2.7, the table of causality x variability: which
@@ -135,7 +136,7 @@ pub fn allowed_initials(c: Causality, v: Variability) -> Option<&'static [Initia
 
 /// The effective initial: as given, else the table's default (`None` where
 /// `initial` does not apply, or for an illegal combination).
-pub fn effective_initial(c: Causality, v: Variability, given: Option<Initial>) -> Option<Initial> {
+pub(crate) fn effective_initial(c: Causality, v: Variability, given: Option<Initial>) -> Option<Initial> {
     given.or_else(|| allowed_initials(c, v)?.first().copied())
 }
 
@@ -269,7 +270,7 @@ pub fn format_real(v: f64) -> String {
 }
 
 /// An xs:double: also `INF`, `-INF` and `NaN` (but not Rust's `inf`).
-pub fn parse_double(s: &str) -> Option<f64> {
+pub(crate) fn parse_double(s: &str) -> Option<f64> {
     let t = s.trim();
     match t {
         "INF" => Some(f64::INFINITY),
@@ -283,7 +284,7 @@ pub fn parse_double(s: &str) -> Option<f64> {
 }
 
 /// An xs:boolean.
-pub fn parse_bool(s: &str) -> Option<bool> {
+pub(crate) fn parse_bool(s: &str) -> Option<bool> {
     match s.trim() {
         "true" | "1" => Some(true),
         "false" | "0" => Some(false),
@@ -331,6 +332,12 @@ mod tests {
         assert!(!settable_during_run(C::Parameter, V::Fixed));
         for c in Causality::ALL {
             assert_eq!(Causality::from_xml(c.xml_name()), Some(*c));
+        }
+        for v in Variability::ALL {
+            assert_eq!(Variability::from_xml(v.xml_name()), Some(*v));
+        }
+        for i in Initial::ALL {
+            assert_eq!(Initial::from_xml(i.xml_name()), Some(*i));
         }
     }
 

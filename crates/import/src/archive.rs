@@ -2,7 +2,7 @@
 //! master and the checker, so both refuse the same things.
 //!
 //! * **Names**: no backslash, absolute path, `..` component, control
-//!   character, empty or non-UTF-8 name ([`bad_name`]); such entries are
+//!   character, empty or non-UTF-8 name (`bad_name`); such entries are
 //!   never written.
 //! * **Links**: symbolic-link entries are refused (one could point outside
 //!   the folder, and a later entry could be written through it). Hard links
@@ -24,14 +24,14 @@ use std::path::{Component, Path, PathBuf};
 /// are rarely above 100 MB.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Limits {
-    pub max_entries: usize,
-    pub max_entry_bytes: u64,
-    pub max_total_bytes: u64,
+    max_entries: usize,
+    max_entry_bytes: u64,
+    max_total_bytes: u64,
 }
 
-pub const MAX_ENTRIES: usize = 20_000;
-pub const MAX_ENTRY_BYTES: u64 = 1 << 30;
-pub const MAX_TOTAL_BYTES: u64 = 2 << 30;
+const MAX_ENTRIES: usize = 20_000;
+const MAX_ENTRY_BYTES: u64 = 1 << 30;
+const MAX_TOTAL_BYTES: u64 = 2 << 30;
 
 impl Default for Limits {
     fn default() -> Self {
@@ -40,8 +40,8 @@ impl Default for Limits {
 }
 
 /// Environment variables that lower (or raise) the limits, in bytes.
-pub const MAX_TOTAL_ENV: &str = "MGFMU_MAX_UNPACK_BYTES";
-pub const MAX_ENTRY_ENV: &str = "MGFMU_MAX_ENTRY_BYTES";
+const MAX_TOTAL_ENV: &str = "MGFMU_MAX_UNPACK_BYTES";
+const MAX_ENTRY_ENV: &str = "MGFMU_MAX_ENTRY_BYTES";
 
 impl Limits {
     /// The defaults, with `MGFMU_MAX_UNPACK_BYTES` / `MGFMU_MAX_ENTRY_BYTES`
@@ -61,7 +61,7 @@ impl Limits {
 }
 
 /// A compression ratio beyond this on an entry above 1 MiB is a warning.
-pub const SUSPICIOUS_RATIO: u64 = 1000;
+const SUSPICIOUS_RATIO: u64 = 1000;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Severity {
@@ -102,11 +102,11 @@ pub struct Listing {
     pub entries: Vec<String>,
     pub issues: Vec<Issue>,
     /// Bytes written.
-    pub total_bytes: u64,
+    total_bytes: u64,
 }
 
 impl Listing {
-    pub fn first_error(&self) -> Option<&Issue> {
+    pub(crate) fn first_error(&self) -> Option<&Issue> {
         self.issues.iter().find(|i| i.severity == Severity::Error)
     }
 }
@@ -120,7 +120,7 @@ pub enum OpenError {
 }
 
 /// Why an entry name is unsafe or non-portable, if it is.
-pub fn bad_name(raw: &[u8]) -> Option<&'static str> {
+fn bad_name(raw: &[u8]) -> Option<&'static str> {
     let Ok(name) = std::str::from_utf8(raw) else {
         return Some("is not UTF-8");
     };
@@ -143,7 +143,7 @@ pub fn bad_name(raw: &[u8]) -> Option<&'static str> {
 }
 
 /// The relative path of a safe name, or why it is not safe.
-pub fn safe_relative_path(name: &str) -> Result<PathBuf, &'static str> {
+pub(crate) fn safe_relative_path(name: &str) -> Result<PathBuf, &'static str> {
     if let Some(why) = bad_name(name.as_bytes()) {
         return Err(why);
     }

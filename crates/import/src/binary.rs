@@ -13,8 +13,6 @@ pub enum Platform {
 }
 
 impl Platform {
-    pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Darwin64];
-
     pub fn folder(self) -> &'static str {
         match self {
             Platform::Linux64 => "linux64",
@@ -30,10 +28,6 @@ impl Platform {
             Platform::Win64 => "dll",
             Platform::Darwin64 => "dylib",
         }
-    }
-
-    pub fn from_folder(s: &str) -> Option<Platform> {
-        Platform::ALL.into_iter().find(|p| p.folder() == s)
     }
 
     /// The platform of this process, if it is one FMI 2.0 names.
@@ -59,11 +53,6 @@ impl std::fmt::Display for Platform {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.folder())
     }
-}
-
-/// The host platform's folder name (`linux64` here).
-pub fn host_folder() -> &'static str {
-    Platform::host().map_or("unknown", Platform::folder)
 }
 
 /// Why a binary is not a 64-bit ELF shared object for this machine
@@ -110,7 +99,7 @@ pub fn elf_problems(path: &Path) -> Vec<String> {
 }
 
 /// Why `path` cannot be loaded into this process (empty: it looks loadable).
-pub fn host_problems(path: &Path) -> Vec<String> {
+pub(crate) fn host_problems(path: &Path) -> Vec<String> {
     match Platform::host() {
         Some(Platform::Linux64) => elf_problems(path),
         _ => Vec::new(),

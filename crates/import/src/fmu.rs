@@ -10,9 +10,7 @@
 use crate::archive::{self, Limits, Policy};
 use crate::binary::{self, Platform};
 use fmi::fmi2::binding::Fmi2Binding;
-use mgfmu_fmi2::md::ScalarVariable;
 use mgfmu_fmi2::{Call, ModelDescription};
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
@@ -38,7 +36,7 @@ pub enum LoadError {
 /// Unpack a zip archive into `dir` with the shared unpacker
 /// ([`crate::archive`]): unsafe names, symbolic links and archives beyond
 /// the size limits are refused at the first offending entry.
-pub fn unpack_zip(archive_path: &Path, dir: &Path, limits: &Limits) -> Result<(), LoadError> {
+pub(crate) fn unpack_zip(archive_path: &Path, dir: &Path, limits: &Limits) -> Result<(), LoadError> {
     let path = archive_path.display().to_string();
     let listing = archive::unpack(archive_path, dir, limits, Policy::StopAtFirstError)
         .map_err(|e| LoadError::Read { path: path.clone(), message: e.to_string() })?;
@@ -85,12 +83,12 @@ impl std::fmt::Debug for Library {
 
 /// An FMU's unpacked folder, removed when dropped.
 #[derive(Debug)]
-pub struct Unpacked {
+pub(crate) struct Unpacked {
     dir: tempfile::TempDir,
 }
 
 impl Unpacked {
-    pub fn path(&self) -> &Path {
+    fn path(&self) -> &Path {
         self.dir.path()
     }
 }
@@ -122,10 +120,6 @@ impl Library {
 
     pub fn binding(&self) -> &Fmi2Binding {
         &self.binding
-    }
-
-    pub fn path(&self) -> &Path {
-        &self.path
     }
 
     /// Does the binary export this function?
@@ -192,7 +186,6 @@ pub struct Fmu {
     pub path: PathBuf,
     unpacked: Arc<Unpacked>,
     md: ModelDescription,
-    by_name: HashMap<String, usize>,
     binary: PathBuf,
     library: OnceLock<Arc<Library>>,
 }
@@ -250,12 +243,6 @@ fn check_binary(root: &Path, model_identifier: &str) -> Result<PathBuf, String> 
 }
 
 impl Fmu {
-    /// Unpack and read an FMI 2.0 co-simulation FMU (default archive
-    /// limits, [`Limits::from_env`]).
-    pub fn open(path: &Path) -> Result<Arc<Fmu>, LoadError> {
-        Self::open_with(path, &Limits::from_env())
-    }
-
     /// Unpack and read an FMU with the given archive limits.
     pub fn open_with(path: &Path, limits: &Limits) -> Result<Arc<Fmu>, LoadError> {
         let shown = path.display().to_string();
@@ -288,12 +275,10 @@ impl Fmu {
         };
         let binary = check_binary(dir.path(), &cs.model_identifier)
             .map_err(|message| LoadError::Binary { path: shown.clone(), message })?;
-        let by_name = md.variables().iter().enumerate().map(|(i, v)| (v.name.clone(), i)).collect();
         Ok(Arc::new(Fmu {
             path: path.to_path_buf(),
             unpacked: Arc::new(Unpacked { dir }),
             md,
-            by_name,
             binary,
             library: OnceLock::new(),
         }))
@@ -301,28 +286,6 @@ impl Fmu {
 
     pub fn model_description(&self) -> &ModelDescription {
         &self.md
-    }
-
-    pub fn model_name(&self) -> &str {
-        &self.md.model_name
-    }
-
-    pub fn variables(&self) -> &[ScalarVariable] {
-        self.md.variables()
-    }
-
-    pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
-        self.by_name.get(name).map(|&i| &self.md.variables()[i])
-    }
-
-    /// The unpacked folder (removed when the FMU and every library and
-    /// instance made from it are gone).
-    pub fn unpacked_dir(&self) -> &Path {
-        self.unpacked.path()
-    }
-
-    pub fn binary_path(&self) -> &Path {
-        &self.binary
     }
 
     /// `fmuResourceLocation` for this FMU.

@@ -21,8 +21,7 @@ use crate::recorder::CallRecorder;
 use fmi::fmi2::binding::{
     self as b, fmi2CallbackAllocateMemory, fmi2CallbackFreeMemory, fmi2CallbackFunctions, fmi2Component, Fmi2Binding,
 };
-use mgfmu_fmi2::md::ScalarVariable;
-use mgfmu_fmi2::{BaseType, Call, Interface, Status};
+use mgfmu_fmi2::{Call, Interface, Status};
 use std::ffi::CString;
 use std::mem::ManuallyDrop;
 use std::sync::Arc;
@@ -40,7 +39,7 @@ pub struct CallError {
     pub detail: Vec<String>,
 }
 
-pub fn detail_text(detail: &[String]) -> String {
+fn detail_text(detail: &[String]) -> String {
     if detail.is_empty() {
         String::new()
     } else {
@@ -52,7 +51,7 @@ pub fn detail_text(detail: &[String]) -> String {
 #[derive(Debug, Clone, thiserror::Error)]
 #[error("{message}{}", detail_text(.detail))]
 pub struct InstantiateError {
-    pub message: String,
+    message: String,
     /// What the FMU logged.
     pub detail: Vec<String>,
     pub records: Vec<LogRecord>,
@@ -205,19 +204,9 @@ impl Instance {
         &self.library
     }
 
-    /// The component, for callers that drive the function table themselves
-    /// (the checker's illegal sequences, the tests' hostile arguments).
-    pub fn component(&self) -> fmi2Component {
-        self.component
-    }
-
     /// The componentEnvironment this instance was given.
     pub fn environment(&self) -> usize {
         self.log.env_ptr()
-    }
-
-    pub fn time(&self) -> f64 {
-        self.time
     }
 
     pub fn has_failed(&self) -> bool {
@@ -280,7 +269,7 @@ impl Instance {
 
     /// As [`Instance::status`], with anything but OK and Warning an error
     /// carrying the FMU's error and warning messages of the call.
-    pub fn check(
+    fn check(
         &mut self,
         call: Call,
         f: impl FnOnce(&Fmi2Binding, fmi2Component) -> Option<b::fmi2Status>,
@@ -341,12 +330,6 @@ impl Instance {
         self.check(Call::Terminate, |b, c| Some(unsafe { (b.fmi2Terminate.as_ref().ok()?)(c) }))
     }
 
-    pub fn reset(&mut self) -> Result<(), CallError> {
-        self.check(Call::Reset, |b, c| Some(unsafe { (b.fmi2Reset.as_ref().ok()?)(c) }))?;
-        self.failed = false;
-        Ok(())
-    }
-
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), CallError> {
         self.check_lengths(Call::GetReal, vrs.len(), out.len())?;
         if vrs.is_empty() {
@@ -405,44 +388,5 @@ impl Instance {
         self.check(Call::SetBoolean, |b, c| {
             Some(unsafe { (b.fmi2SetBoolean.as_ref().ok()?)(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) })
         })
-    }
-
-    /// Set one variable of any numeric type from an f64 (Booleans: 0/1,
-    /// Integers: must be integral).
-    pub fn set_value(&mut self, var: &ScalarVariable, value: f64) -> Result<(), CallError> {
-        let vr = var.value_reference;
-        match var.base_type() {
-            Some(BaseType::Real) => self.set_real(&[vr], &[value]),
-            Some(BaseType::Integer | BaseType::Enumeration) => self.set_integer(&[vr], &[value as i32]),
-            Some(BaseType::Boolean) => self.set_boolean(&[vr], &[i32::from(value != 0.0)]),
-            _ => Err(self.refused(
-                Call::SetString,
-                "not called",
-                &format!("`{}` is a String; the master sets numbers only", var.name),
-            )),
-        }
-    }
-
-    /// Read one numeric variable as f64 (Booleans 0/1).
-    pub fn get_value(&mut self, var: &ScalarVariable) -> Result<f64, CallError> {
-        let vr = [var.value_reference];
-        match var.base_type() {
-            Some(BaseType::Real) => {
-                let mut v = [0.0];
-                self.get_real(&vr, &mut v)?;
-                Ok(v[0])
-            }
-            Some(BaseType::Integer | BaseType::Enumeration) => {
-                let mut v = [0];
-                self.get_integer(&vr, &mut v)?;
-                Ok(f64::from(v[0]))
-            }
-            Some(BaseType::Boolean) => {
-                let mut v = [0];
-                self.get_boolean(&vr, &mut v)?;
-                Ok(f64::from(u8::from(v[0] != 0)))
-            }
-            _ => Err(self.refused(Call::GetString, "not called", &format!("`{}` is a String", var.name))),
-        }
     }
 }

@@ -4,19 +4,19 @@
 //! * [`archive`]: the one unpacker for FMUs and SSPs (entry names, links,
 //!   size caps while inflating, DTD refusal).
 //! * [`binary`]: platform folders and whether a binary suits this machine.
-//! * [`fmu`]: an unpacked [`Fmu`] with its model description (the one
+//! * `fmu`: an unpacked [`Fmu`] with its model description (the one
 //!   [`mgfmu_fmi2::ModelDescription`] type, read leniently) and its loaded
 //!   [`Library`] (rust-fmi's fmi2 binding).
-//! * [`instance`]: the one [`Instance`] wrapper over the function table,
+//! * `instance`: the one [`Instance`] wrapper over the function table,
 //!   with checked lengths, named errors and the importer logger.
-//! * [`log`]: the logger callback (a C shim formats the variadic message).
+//! * `log`: the logger callback (a C shim formats the variadic message).
 //! * [`recorder`]: the flight recorder of fmi2 calls the crash guard reads.
 
 pub mod archive;
 pub mod binary;
-pub mod fmu;
-pub mod instance;
-pub mod log;
+mod fmu;
+mod instance;
+mod log;
 pub mod recorder;
 pub mod ssp;
 

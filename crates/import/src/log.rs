@@ -24,7 +24,7 @@ type Sink = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_cha
 
 extern "C" {
     // Declared with the standard's types, so it is an fmi2CallbackLogger as is.
-    pub fn mgfmu_log_shim(
+    fn mgfmu_log_shim(
         env: fmi2ComponentEnvironment,
         instance: fmi2String,
         status: fmi2Status,
@@ -36,7 +36,7 @@ extern "C" {
 
 /// Called with each message as it arrives (e.g. to print it), besides
 /// keeping it for [`LogEnv::take`].
-pub type Echo = Box<dyn Fn(&LogRecord) + Send + Sync>;
+type Echo = Box<dyn Fn(&LogRecord) + Send + Sync>;
 
 /// The componentEnvironment: the shim reads `sink` (first member, as the C
 /// struct declares it); the rest is ours.
@@ -121,7 +121,7 @@ extern "C" {
 /// # Safety
 /// None beyond calloc's: any sizes; the caller frees the block with
 /// [`free_callback`].
-pub unsafe extern "C" fn calloc_callback(n: usize, size: usize) -> *mut c_void {
+unsafe extern "C" fn calloc_callback(n: usize, size: usize) -> *mut c_void {
     // SAFETY: calloc accepts any sizes.
     unsafe { calloc(n, size) }
 }
@@ -130,7 +130,7 @@ pub unsafe extern "C" fn calloc_callback(n: usize, size: usize) -> *mut c_void {
 ///
 /// # Safety
 /// `p` is NULL or a block from [`calloc_callback`] not freed before.
-pub unsafe extern "C" fn free_callback(p: *mut c_void) {
+unsafe extern "C" fn free_callback(p: *mut c_void) {
     // SAFETY: the FMU frees what allocateMemory returned (or NULL).
     unsafe { free(p) }
 }

@@ -154,7 +154,7 @@ impl CallRecorder {
         self.interrupted.load(Ordering::Acquire).then(|| self.snapshot_of(self.at_interrupt.load()))
     }
 
-    pub fn name_of(&self, idx: usize) -> Option<String> {
+    fn name_of(&self, idx: usize) -> Option<String> {
         self.names.lock().unwrap_or_else(|p| p.into_inner()).get(idx).cloned()
     }
 

@@ -21,18 +21,18 @@ use quick_xml::name::ResolveResult;
 use quick_xml::NsReader;
 use std::path::{Path, PathBuf};
 
-pub const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
-pub const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
-pub const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
-pub const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
-pub const OSP_ANNOTATION: &str = "com.opensimulationplatform";
+const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
+const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
+const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+const OSP_ANNOTATION: &str = "com.opensimulationplatform";
 pub const SSD_FILE: &str = "SystemStructure.ssd";
 
 #[derive(Debug, thiserror::Error)]
 #[error("{file}: {message}")]
 pub struct SspError {
-    pub file: String,
-    pub message: String,
+    file: String,
+    message: String,
 }
 
 /// A parameter value as written in an `ssv:ParameterSet`.
@@ -126,8 +126,7 @@ pub struct SsdLines {
 /// Where an SSP lives: a folder, or a `.ssp` unpacked into a temporary
 /// folder (removed on drop).
 pub struct SspPackage {
-    pub origin: PathBuf,
-    pub root: PathBuf,
+    root: PathBuf,
     _unpacked: Option<tempfile::TempDir>,
     pub ssd: Ssd,
     /// The archive limits for the `.ssp` and the FMUs it names.
@@ -137,13 +136,8 @@ pub struct SspPackage {
 
 impl SspPackage {
     /// Open a `.ssp` archive, a folder holding `SystemStructure.ssd`, or a
-    /// `.ssd` file directly (its folder is the root).
-    pub fn open(path: &Path) -> Result<SspPackage, SspError> {
-        Self::open_with(path, &Limits::from_env())
-    }
-
-    /// [`SspPackage::open`] with the given archive limits (also used for
-    /// the FMUs).
+    /// `.ssd` file directly (its folder is the root), with the given archive
+    /// limits (also used for the FMUs).
     pub fn open_with(path: &Path, limits: &Limits) -> Result<SspPackage, SspError> {
         let shown = path.display().to_string();
         let err = |message: String| SspError { file: shown.clone(), message };
@@ -171,7 +165,7 @@ impl SspPackage {
         let (ssd, lines) = parse_ssd_located(&text, &format!("{shown}:{SSD_FILE}"), &|source: &str| {
             read_package_file(&root, source, in_zip)
         })?;
-        Ok(SspPackage { origin: path.to_path_buf(), root, _unpacked: unpacked, ssd, limits: *limits, lines })
+        Ok(SspPackage { root, _unpacked: unpacked, ssd, limits: *limits, lines })
     }
 
     /// The path of a component's FMU. Inside a `.ssp` the source must stay
@@ -481,14 +475,16 @@ fn parse_experiment(de: &Node, text: &str, file: &str) -> Result<Experiment, Ssp
     Ok(ex)
 }
 
-/// Parse the text of a `SystemStructure.ssd`. `read` reads other files of
-/// the package (referenced `.ssv` parameter sets).
-pub fn parse_ssd(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, String>) -> Result<Ssd, SspError> {
+/// [`parse_ssd_located`] without the locations.
+#[cfg(test)]
+fn parse_ssd(text: &str, file: &str, read: &dyn Fn(&str) -> Result<String, String>) -> Result<Ssd, SspError> {
     parse_ssd_located(text, file, read).map(|(ssd, _)| ssd)
 }
 
-/// [`parse_ssd`], with where each element is.
-pub fn parse_ssd_located(
+/// Parse the text of a `SystemStructure.ssd`, with where each element is.
+/// `read` reads other files of the package (referenced `.ssv` parameter
+/// sets).
+fn parse_ssd_located(
     text: &str,
     file: &str,
     read: &dyn Fn(&str) -> Result<String, String>,

@@ -44,7 +44,7 @@ impl AlgorithmKind {
         }
     }
 
-    pub fn build(self) -> Box<dyn Algorithm> {
+    pub(crate) fn build(self) -> Box<dyn Algorithm> {
         match self {
             AlgorithmKind::GaussSeidel => Box::new(GaussSeidel),
             AlgorithmKind::Jacobi => Box::new(Jacobi),
@@ -53,19 +53,14 @@ impl AlgorithmKind {
 }
 
 /// How a macro step moves data and steps the slaves.
-pub trait Algorithm: Send {
-    fn name(&self) -> &'static str;
+pub(crate) trait Algorithm: Send {
     /// One macro step from `t` to `t + h`.
     fn step(&mut self, coupling: &mut Coupling, t: f64, h: f64) -> Result<(), CallError>;
 }
 
-pub struct GaussSeidel;
+struct GaussSeidel;
 
 impl Algorithm for GaussSeidel {
-    fn name(&self) -> &'static str {
-        AlgorithmKind::GaussSeidel.name()
-    }
-
     fn step(&mut self, c: &mut Coupling, t: f64, h: f64) -> Result<(), CallError> {
         for i in 0..c.order.len() {
             let k = c.order[i];
@@ -77,13 +72,9 @@ impl Algorithm for GaussSeidel {
     }
 }
 
-pub struct Jacobi;
+struct Jacobi;
 
 impl Algorithm for Jacobi {
-    fn name(&self) -> &'static str {
-        AlgorithmKind::Jacobi.name()
-    }
-
     fn step(&mut self, c: &mut Coupling, t: f64, h: f64) -> Result<(), CallError> {
         for i in 0..c.order.len() {
             c.set_inputs(c.order[i])?;
@@ -169,7 +160,7 @@ struct Ports {
 }
 
 /// The slaves of an execution and how data moves between them.
-pub struct Coupling {
+pub(crate) struct Coupling {
     pub(crate) slaves: Vec<Box<dyn Slave>>,
     ports: Vec<Ports>,
     order: Vec<usize>,
@@ -202,16 +193,16 @@ impl Coupling {
     }
 
     /// The components in the algorithm's order.
-    pub fn order(&self) -> &[usize] {
+    pub(crate) fn order(&self) -> &[usize] {
         &self.order
     }
 
-    pub fn slave(&mut self, c: usize) -> &mut dyn Slave {
+    pub(crate) fn slave(&mut self, c: usize) -> &mut dyn Slave {
         self.slaves[c].as_mut()
     }
 
     /// Set component `c`'s connected inputs from the latest outputs read.
-    pub fn set_inputs(&mut self, c: usize) -> Result<(), CallError> {
+    pub(crate) fn set_inputs(&mut self, c: usize) -> Result<(), CallError> {
         for k in KINDS {
             let ki = k as usize;
             if self.ports[c].inputs[ki].vrs.is_empty() {
@@ -227,7 +218,7 @@ impl Coupling {
     }
 
     /// Read component `c`'s outputs that feed connections.
-    pub fn get_outputs(&mut self, c: usize) -> Result<(), CallError> {
+    pub(crate) fn get_outputs(&mut self, c: usize) -> Result<(), CallError> {
         for k in KINDS {
             let ki = k as usize;
             if !self.ports[c].sources[ki].vrs.is_empty() {
@@ -237,7 +228,7 @@ impl Coupling {
         Ok(())
     }
 
-    pub fn do_step(&mut self, c: usize, t: f64, h: f64) -> Result<(), CallError> {
+    fn do_step(&mut self, c: usize, t: f64, h: f64) -> Result<(), CallError> {
         let t0 = Instant::now();
         let r = self.slaves[c].do_step(t, h);
         self.in_do_step += t0.elapsed();

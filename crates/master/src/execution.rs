@@ -1,5 +1,5 @@
 //! An execution (libcosim's `execution`): the slaves of a checked system,
-//! an [`Algorithm`], the scenario's timed changes (manipulators), and the
+//! an `Algorithm`, the scenario's timed changes (manipulators), and the
 //! observers the rows go to; initialization and the macro-step loop.
 //!
 //! Initial inputs ([`InitialInputs`]): by default the outputs are
@@ -16,7 +16,7 @@
 
 use crate::algorithm::{kind_of, read, Algorithm, AlgorithmKind, Coupling, Group, KINDS};
 use crate::observer::{Column, Observer, ObserverError};
-use crate::slave::{Message, Slave};
+use crate::slave::Message;
 use crate::system::CheckedSystem;
 use mgfmu_fmi2::md::ScalarVariable;
 use mgfmu_fmi2::Status;
@@ -40,28 +40,27 @@ pub struct Settings {
     pub stop: f64,
     pub step: f64,
     pub algorithm: AlgorithmKind,
-    pub initial_inputs: InitialInputs,
+    pub(crate) initial_inputs: InitialInputs,
     /// Record every `output_every`-th communication point (and the last).
-    pub output_every: usize,
+    pub(crate) output_every: usize,
     /// fmi2Instantiate's loggingOn.
-    pub fmu_logging: bool,
+    pub(crate) fmu_logging: bool,
 }
 
 /// A resolved scenario event.
 #[derive(Debug, Clone)]
-pub struct TimedSet {
-    pub time: f64,
-    pub component: usize,
-    pub var: ScalarVariable,
-    pub value: f64,
-    pub label: String,
+pub(crate) struct TimedSet {
+    pub(crate) time: f64,
+    pub(crate) component: usize,
+    pub(crate) var: ScalarVariable,
+    pub(crate) value: f64,
 }
 
 /// Where an interrupted run was.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Interruption {
-    pub signal: &'static str,
-    pub at: Snapshot,
+    pub(crate) signal: &'static str,
+    pub(crate) at: Snapshot,
 }
 
 impl std::fmt::Display for Interruption {
@@ -89,7 +88,7 @@ pub struct RunStats {
     pub wall: Duration,
     /// Time spent inside fmi2DoStep, all components together.
     pub in_do_step: Duration,
-    pub final_time: f64,
+    final_time: f64,
 }
 
 impl RunStats {
@@ -104,7 +103,7 @@ impl RunStats {
 }
 
 #[derive(Debug, thiserror::Error)]
-pub enum RunError {
+pub(crate) enum RunError {
     #[error(transparent)]
     Fmu(#[from] CallError),
     #[error(transparent)]
@@ -120,8 +119,8 @@ pub enum RunError {
 #[derive(Debug, thiserror::Error)]
 #[error("{error} (stopped at t = {stopped_at} s; {rows} completed rows are on disk)")]
 pub struct Failure {
-    pub error: RunError,
-    pub stopped_at: f64,
+    pub(crate) error: RunError,
+    pub(crate) stopped_at: f64,
     pub rows: usize,
 }
 
@@ -132,7 +131,7 @@ struct Observed {
     columns: [Vec<usize>; 3],
 }
 
-pub struct Execution<'a> {
+pub(crate) struct Execution<'a> {
     system: &'a CheckedSystem,
     coupling: Coupling,
     algorithm: Box<dyn Algorithm>,
@@ -151,7 +150,7 @@ pub struct Execution<'a> {
 impl<'a> Execution<'a> {
     /// Instantiate every component and plan the data exchange. Events at
     /// or before the start time are applied as start values.
-    pub fn new(
+    pub(crate) fn new(
         system: &'a CheckedSystem,
         settings: Settings,
         mut events: Vec<TimedSet>,
@@ -196,19 +195,6 @@ impl<'a> Execution<'a> {
             time,
             recorder,
         })
-    }
-
-    /// Replace the algorithm (the default is the settings' one).
-    pub fn set_algorithm(&mut self, algorithm: Box<dyn Algorithm>) {
-        self.algorithm = algorithm;
-    }
-
-    pub fn slaves_mut(&mut self) -> &mut [Box<dyn Slave>] {
-        &mut self.coupling.slaves
-    }
-
-    pub fn time(&self) -> f64 {
-        self.time
     }
 
     fn drain_messages(&mut self, hooks: &mut dyn Hooks) {
@@ -256,7 +242,7 @@ impl<'a> Execution<'a> {
     }
 
     /// Setup, parameters, initialization; records the row at the start time.
-    pub fn initialize(&mut self, observer: &mut dyn Observer, hooks: &mut dyn Hooks) -> Result<(), RunError> {
+    pub(crate) fn initialize(&mut self, observer: &mut dyn Observer, hooks: &mut dyn Hooks) -> Result<(), RunError> {
         observer.start(&self.names)?;
         let r = self.initialize_inner(observer);
         self.drain_messages(hooks);
@@ -311,7 +297,7 @@ impl<'a> Execution<'a> {
     }
 
     /// Step from start to stop, reporting rows as they complete.
-    pub fn run(&mut self, observer: &mut dyn Observer, hooks: &mut dyn Hooks) -> Result<RunStats, Failure> {
+    pub(crate) fn run(&mut self, observer: &mut dyn Observer, hooks: &mut dyn Hooks) -> Result<RunStats, Failure> {
         let wall = Instant::now();
         let (start, stop, h) = (self.settings.start, self.settings.stop, self.settings.step);
         let n = ((stop - start) / h - 1e-9).ceil().max(1.0) as usize;

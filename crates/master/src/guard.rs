@@ -40,9 +40,9 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicI32, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
-pub const CHILD_ENV: &str = "MGFMU_GUARD_CHILD";
-pub const RECORD_ENV: &str = "MGFMU_GUARD_RECORD";
-pub const NO_GUARD_ENV: &str = "MGFMU_NO_GUARD";
+const CHILD_ENV: &str = "MGFMU_GUARD_CHILD";
+const RECORD_ENV: &str = "MGFMU_GUARD_RECORD";
+const NO_GUARD_ENV: &str = "MGFMU_NO_GUARD";
 /// Exit code of an interrupted run (128 + SIGINT, as shells report it).
 pub const EXIT_INTERRUPTED: i32 = 130;
 
@@ -360,7 +360,7 @@ fn read_record(path: &Path) -> Record {
 
 /// Completed rows in a results CSV (lines after the header; a torn last
 /// line is not counted), and the time of the last one.
-pub fn completed_rows(csv: &Path) -> (usize, Option<f64>) {
+fn completed_rows(csv: &Path) -> (usize, Option<f64>) {
     let text = std::fs::read_to_string(csv).unwrap_or_default();
     let mut rows = 0;
     let mut last = None;

@@ -2,14 +2,14 @@
 //! other tools') coupled by an SSP 1.0 system structure, or mgfmu's own
 //! models in this process. The seams are libcosim's:
 //!
-//! * [`slave`]: the [`Slave`](slave::Slave) trait, implemented by an
+//! * `slave`: the `Slave` trait, implemented by an
 //!   imported FMU and by a model behind the export layer in this process.
 //! * [`system`]: the system checked against the model descriptions before
 //!   anything runs; from an SSP ([`system::load`]) or in process
 //!   ([`system::in_process`]).
-//! * [`algorithm`]: the [`Algorithm`](algorithm::Algorithm) trait,
+//! * `algorithm`: the `Algorithm` trait,
 //!   Gauss-Seidel and Jacobi over one exchange plan.
-//! * [`execution`]: the [`Execution`](execution::Execution) that owns the
+//! * [`execution`]: the `Execution` that owns the
 //!   slaves, the algorithm, the scenario's timed changes and the observers.
 //! * [`observer`]: the [`Observer`](observer::Observer) trait; the CSV, the
 //!   rows in memory.
@@ -21,19 +21,21 @@
 //!
 //! [`run`] ties them together for `mgfmu run` and `mgfmu demo`.
 
-pub mod algorithm;
+mod algorithm;
 pub mod execution;
 #[cfg(unix)]
 pub mod guard;
 pub mod observer;
 pub mod scenario;
-pub mod slave;
+mod slave;
 pub mod summary;
 pub mod system;
 
 pub use algorithm::AlgorithmKind;
-pub use execution::{Execution, Failure, Hooks, InitialInputs, NoHooks, RunError, RunStats, Settings, TimedSet};
-pub use slave::{Message, Slave};
+use execution::{Execution, RunError, TimedSet};
+use execution::{Failure, RunStats, Settings};
+pub use execution::{Hooks, InitialInputs, NoHooks};
+pub use slave::Message;
 
 use observer::{CsvWriter, Observer, Observers, Recorder};
 use scenario::Scenario;
@@ -81,13 +83,12 @@ pub struct Outcome {
     pub recorder: Recorder,
     pub stats: RunStats,
     pub settings: Settings,
-    pub system_name: String,
 }
 
 /// Resolve the scenario's events against the system: the variable exists,
 /// may be set at that time, and is not a connected input (the next data
 /// exchange would overwrite it).
-pub fn resolve_events(system: &CheckedSystem, scenario: &Scenario, start: f64) -> Result<Vec<TimedSet>, MasterError> {
+fn resolve_events(system: &CheckedSystem, scenario: &Scenario, start: f64) -> Result<Vec<TimedSet>, MasterError> {
     let mut out = Vec::new();
     for (k, e) in scenario.events.iter().enumerate() {
         // "name (file, line N of its [[event]])" when the scenario came from a file.
@@ -150,7 +151,7 @@ pub fn resolve_events(system: &CheckedSystem, scenario: &Scenario, start: f64) -
         {
             return Err(err(format!("`{}` is an Integer; {value} is not", var.name)));
         }
-        out.push(TimedSet { time: e.time, component: ci, var: var.clone(), value, label: e.set.clone() });
+        out.push(TimedSet { time: e.time, component: ci, var: var.clone(), value });
     }
     Ok(out)
 }
@@ -240,5 +241,5 @@ pub fn run_checked(
         .map_err(|failure| MasterError::Failed { failure: Box::new(failure), csv: opts.csv.clone() })?;
     drop(ex);
     drop(observers);
-    Ok(Outcome { recorder: memory, stats, settings, system_name: system.name.clone() })
+    Ok(Outcome { recorder: memory, stats, settings })
 }

@@ -3,9 +3,9 @@
 //! hands the row to each observer; [`Observer::step_complete`] hears every
 //! communication point (progress, interruption).
 //!
-//! * [`CsvWriter`]: `results.csv`, written and flushed row by row.
+//! * `CsvWriter`: `results.csv`, written and flushed row by row.
 //! * [`Recorder`]: the rows in memory (plots, summaries, tests).
-//! * [`Observers`]: several at once.
+//! * `Observers`: several at once.
 //!
 //! Columns are `time` and then `instance.variable`, the names FMPy's
 //! `simulate_ssp` gives its result fields (component name, a dot, the FMU
@@ -28,15 +28,15 @@ use std::path::{Path, PathBuf};
 
 /// One recorded column.
 #[derive(Debug, Clone)]
-pub struct Column {
-    pub component: usize,
-    pub var: ScalarVariable,
+pub(crate) struct Column {
+    pub(crate) component: usize,
+    pub(crate) var: ScalarVariable,
     /// `instance.variable`.
-    pub name: String,
+    pub(crate) name: String,
 }
 
 /// `*` and `?` wildcards; brackets are literal (FMI names are full of them).
-pub fn glob_match(pattern: &str, text: &str) -> bool {
+fn glob_match(pattern: &str, text: &str) -> bool {
     let p: Vec<char> = pattern.chars().collect();
     let t: Vec<char> = text.chars().collect();
     let (mut pi, mut ti) = (0, 0);
@@ -73,7 +73,7 @@ pub enum ObserverError {
 
 /// The columns to record: all outputs, or the variables matching any
 /// pattern (any causality, so parameters and locals can be recorded too).
-pub fn select_columns(system: &CheckedSystem, patterns: &[String]) -> Result<Vec<Column>, ObserverError> {
+pub(crate) fn select_columns(system: &CheckedSystem, patterns: &[String]) -> Result<Vec<Column>, ObserverError> {
     let mut cols = Vec::new();
     let mut used = vec![false; patterns.len()];
     for (ci, c) in system.components.iter().enumerate() {
@@ -124,21 +124,21 @@ pub trait Observer {
 
 /// Several observers, each told in turn.
 #[derive(Default)]
-pub struct Observers<'a> {
+pub(crate) struct Observers<'a> {
     list: Vec<&'a mut dyn Observer>,
 }
 
 impl<'a> Observers<'a> {
-    pub fn new() -> Self {
+    pub(crate) fn new() -> Self {
         Observers { list: Vec::new() }
     }
 
-    pub fn with(mut self, o: &'a mut dyn Observer) -> Self {
+    pub(crate) fn with(mut self, o: &'a mut dyn Observer) -> Self {
         self.list.push(o);
         self
     }
 
-    pub fn push(&mut self, o: &'a mut dyn Observer) {
+    pub(crate) fn push(&mut self, o: &'a mut dyn Observer) {
         self.list.push(o);
     }
 }
@@ -202,7 +202,7 @@ impl Recorder {
 }
 
 /// `results.csv`, each row flushed as it completes.
-pub struct CsvWriter {
+pub(crate) struct CsvWriter {
     path: PathBuf,
     out: Option<std::io::BufWriter<std::fs::File>>,
     /// The line being formatted (reused: no allocation per row).
@@ -222,16 +222,8 @@ fn fmt_num(out: &mut String, x: f64) {
 
 impl CsvWriter {
     /// The file is created (with its folder) when the execution starts.
-    pub fn new(path: &Path) -> CsvWriter {
+    pub(crate) fn new(path: &Path) -> CsvWriter {
         CsvWriter { path: path.to_path_buf(), out: None, line: String::new(), rows: 0 }
-    }
-
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-
-    pub fn rows(&self) -> usize {
-        self.rows
     }
 
     fn io(&self) -> impl Fn(std::io::Error) -> ObserverError + '_ {

@@ -29,10 +29,10 @@ use std::path::Path;
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExperimentOverride {
-    pub start: Option<f64>,
-    pub stop: Option<f64>,
-    pub step: Option<f64>,
-    pub output_interval: Option<f64>,
+    pub(crate) start: Option<f64>,
+    pub(crate) stop: Option<f64>,
+    pub(crate) step: Option<f64>,
+    pub(crate) output_interval: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Metric {
+enum Metric {
     Mean,
     SettlingTime,
     FirstAbove,
@@ -42,7 +42,7 @@ pub enum Metric {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
-pub enum Value {
+enum Value {
     Number(f64),
     Text(String),
 }
@@ -71,38 +71,38 @@ fn short(x: f64) -> String {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PaperCheck {
-    pub label: String,
-    pub metric: Metric,
-    pub signals: String,
-    pub window: [f64; 2],
+    label: String,
+    metric: Metric,
+    signals: String,
+    window: [f64; 2],
     #[serde(default)]
-    pub minus: Option<String>,
+    minus: Option<String>,
     #[serde(default)]
-    pub target: Option<f64>,
+    target: Option<f64>,
     #[serde(default)]
-    pub reference_window: Option<[f64; 2]>,
+    reference_window: Option<[f64; 2]>,
     #[serde(default)]
-    pub tolerance: Option<f64>,
+    tolerance: Option<f64>,
     #[serde(default)]
-    pub threshold: Option<f64>,
+    threshold: Option<f64>,
     #[serde(default)]
-    pub scale: Option<f64>,
-    pub paper: Value,
+    scale: Option<f64>,
+    paper: Value,
     #[serde(default)]
-    pub unit: String,
+    unit: String,
     #[serde(default)]
-    pub note: String,
+    note: String,
 }
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckResult {
-    pub label: String,
-    pub ours: Value,
-    pub paper: Value,
+    label: String,
+    ours: Value,
+    paper: Value,
     /// ours - paper, where both are numbers.
-    pub diff: Option<f64>,
-    pub unit: String,
-    pub note: String,
+    diff: Option<f64>,
+    unit: String,
+    note: String,
 }
 
 fn rows_in(rec: &Recorder, w: [f64; 2]) -> Vec<usize> {
@@ -111,7 +111,7 @@ fn rows_in(rec: &Recorder, w: [f64; 2]) -> Vec<usize> {
 }
 
 /// Measure one check on the recorded results.
-pub fn measure(check: &PaperCheck, rec: &Recorder) -> Result<Value, String> {
+fn measure(check: &PaperCheck, rec: &Recorder) -> Result<Value, String> {
     let mut signals: Vec<(&str, &[f64])> = Vec::new();
     for pattern in check.signals.split_whitespace() {
         for (n, d) in rec.matching(pattern) {

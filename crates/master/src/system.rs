@@ -71,11 +71,11 @@ pub enum Source {
 #[derive(Clone)]
 pub struct Component {
     pub name: String,
-    pub md: Arc<ModelDescription>,
+    md: Arc<ModelDescription>,
     by_name: HashMap<String, usize>,
-    pub source: Source,
+    source: Source,
     /// SSP parameter bindings, applied before initialization.
-    pub parameters: Vec<(ScalarVariable, ParamValue)>,
+    pub(crate) parameters: Vec<(ScalarVariable, ParamValue)>,
 }
 
 impl Component {
@@ -92,12 +92,12 @@ impl Component {
         self.by_name.get(name).map(|&i| &self.md.variables()[i])
     }
 
-    pub fn model_name(&self) -> &str {
+    fn model_name(&self) -> &str {
         &self.md.model_name
     }
 
     /// Make a slave of this component.
-    pub fn instantiate(
+    pub(crate) fn instantiate(
         &self,
         logging_on: bool,
         recorder: Option<&Arc<CallRecorder>>,
@@ -157,7 +157,7 @@ impl CheckedSystem {
 
     /// Split `component.variable` at the component whose name matches (the
     /// longest, since SSP component names may contain dots).
-    pub fn split_target<'a>(&self, target: &'a str) -> Option<(usize, &'a str)> {
+    pub(crate) fn split_target<'a>(&self, target: &'a str) -> Option<(usize, &'a str)> {
         let mut best: Option<(usize, &str)> = None;
         for (i, c) in self.components.iter().enumerate() {
             if let Some(rest) = target.strip_prefix(c.name.as_str()).and_then(|r| r.strip_prefix('.')) {
@@ -218,12 +218,12 @@ pub fn load(path: &Path) -> Result<CheckedSystem, SystemError> {
 }
 
 /// [`load`] with the given archive limits for the `.ssp` and its FMUs.
-pub fn load_with(path: &Path, limits: &Limits) -> Result<CheckedSystem, SystemError> {
+fn load_with(path: &Path, limits: &Limits) -> Result<CheckedSystem, SystemError> {
     let package = SspPackage::open_with(path, limits)?;
     check(package)
 }
 
-pub fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
+fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
     let ssd = package.ssd.clone();
     let mut components = Vec::new();
     let lines = &package.lines;
@@ -431,7 +431,7 @@ fn type_name(v: &ScalarVariable) -> &'static str {
 }
 
 /// " (did you mean `x`?)" for the closest variable name, if any is close.
-pub fn suggest(component: &Component, name: &str) -> String {
+pub(crate) fn suggest(component: &Component, name: &str) -> String {
     let best = component.variables().iter().map(|v| (edit_distance(&v.name, name), &v.name)).min_by_key(|(d, _)| *d);
     match best {
         Some((d, n)) if d <= 3.max(name.len() / 4) => format!(" (did you mean `{n}`?)"),

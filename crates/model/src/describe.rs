@@ -14,7 +14,7 @@ use mgfmu_fmi2::{variables, BaseType, Causality};
 use serde::Serialize;
 
 /// The log categories the export layer understands (`fmi2SetDebugLogging`).
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+const LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logStatusWarning", "Warnings from the model (fmi2Warning)"),
     ("logStatusError", "Errors: rejected calls and failed steps (fmi2Error)"),
     ("logStatusFatal", "Fatal errors (fmi2Fatal)"),
@@ -24,7 +24,7 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 ];
 
 pub const GENERATION_TOOL: &str = concat!("mgfmu ", env!("CARGO_PKG_VERSION"));
-pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+const VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// The GUID of a model: a hash of its kind, identifier and complete
 /// variable table (names, types, causalities, starts, units, bounds), so an

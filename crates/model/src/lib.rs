@@ -1,22 +1,22 @@
 //! Authoring a model for an mgfmu FMU, with no FFI.
 //!
-//! * [`values`]: typed value references ([`Vr<f64>`], [`Vr<i32>`],
+//! * `values`: typed value references ([`Vr<f64>`], [`Vr<i32>`],
 //!   [`Vr<bool>`], [`Vr<String>`]) and the [`Values`] of an instance, each
 //!   base type kept as what it is.
-//! * [`table`]: the [`VariableTable`]. Each variable is declared once
+//! * `table`: the [`VariableTable`]. Each variable is declared once
 //!   (name, unit, description, causality, start, bounds); the declaration
 //!   hands back its typed value reference and drives get/set rules and the
 //!   XML. [`group!`] declares a struct of value references and the function
 //!   that declares them, for variables that exist once per DG, link or bus.
-//! * [`model`]: the [`SimModel`] trait: build from a configuration,
+//! * `model`: the [`SimModel`] trait: build from a configuration,
 //!   initialize, step; FMU states are clones of the model and its values.
 //! * [`describe`]: the `modelDescription.xml` ([`mgfmu_fmi2::ModelDescription`])
 //!   and the GUID, both derived from the table.
 
 pub mod describe;
-pub mod model;
-pub mod table;
-pub mod values;
+mod model;
+mod table;
+mod values;
 
 pub use describe::{guid, model_description};
 pub use model::{Built, DefaultExperiment, Level, Log, Model, ModelError, ModelInfo, SimModel, VecLog};

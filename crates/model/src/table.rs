@@ -35,7 +35,7 @@ pub struct Variable {
     /// The effective initial (the table's default when not stated).
     pub initial: Option<Initial>,
     /// Whether `initial` is written to the XML (false when it is the default).
-    pub initial_explicit: bool,
+    pub(crate) initial_explicit: bool,
     pub start: Option<Start>,
     pub unit: Option<String>,
     pub description: String,
@@ -257,10 +257,6 @@ impl<'t> Declare<'t> {
         } else {
             format!("{}.{name}", self.prefix)
         }
-    }
-
-    pub fn table(&self) -> &VariableTable {
-        self.table
     }
 
     fn spec<T: ValueType>(&mut self, name: &str, description: impl Into<String>) -> Spec<'_, T> {

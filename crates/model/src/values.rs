@@ -88,12 +88,13 @@ impl<T> Vr<T> {
     }
 
     /// The FMI value reference.
-    pub fn vr(self) -> u32 {
+    #[cfg(test)]
+    pub(crate) fn vr(self) -> u32 {
         self.vr
     }
 
     /// The index into the storage of this base type.
-    pub fn slot(self) -> usize {
+    pub(crate) fn slot(self) -> usize {
         self.slot as usize
     }
 }
@@ -130,15 +131,6 @@ pub enum Start {
 }
 
 impl Start {
-    pub fn base_type(&self) -> BaseType {
-        match self {
-            Start::Real(_) => BaseType::Real,
-            Start::Integer(_) => BaseType::Integer,
-            Start::Boolean(_) => BaseType::Boolean,
-            Start::String(_) => BaseType::String,
-        }
-    }
-
     /// As a number (Booleans 0/1); `None` for a String.
     pub fn as_f64(&self) -> Option<f64> {
         match self {
@@ -160,10 +152,6 @@ pub struct Values {
 }
 
 impl Values {
-    pub fn get<T: ValueType>(&self, vr: Vr<T>) -> &T {
-        &T::storage(self)[vr.slot()]
-    }
-
     pub fn set<T: ValueType>(&mut self, vr: Vr<T>, value: T) {
         T::storage_mut(self)[vr.slot()] = value;
     }

@@ -36,12 +36,12 @@ pub enum PackageError {
 }
 
 /// The cargo package and library name of a kind's cdylib.
-pub fn crate_library_name(kind: Kind) -> String {
+fn crate_library_name(kind: Kind) -> String {
     format!("mgfmu_{}_fmu", kind.name())
 }
 
 /// The file cargo writes for a kind's cdylib on a platform.
-pub fn library_file_name(kind: Kind, platform: Platform) -> String {
+fn library_file_name(kind: Kind, platform: Platform) -> String {
     let lib = crate_library_name(kind);
     match platform {
         Platform::Linux64 => format!("lib{lib}.so"),
@@ -53,7 +53,7 @@ pub fn library_file_name(kind: Kind, platform: Platform) -> String {
 /// The binaries an export packs: per kind, per platform, a file.
 #[derive(Debug, Clone, Default)]
 pub struct Binaries {
-    pub files: Vec<(Kind, Platform, PathBuf)>,
+    files: Vec<(Kind, Platform, PathBuf)>,
 }
 
 impl Binaries {
@@ -103,7 +103,7 @@ fn model_error(config: &ModelConfig, system: &System, message: String) -> Packag
 }
 
 /// The resolved configurations of `kinds`, with errors that name the model.
-pub fn configs(system: &System, kinds: &[Kind]) -> Result<Vec<ModelConfig>, PackageError> {
+fn configs(system: &System, kinds: &[Kind]) -> Result<Vec<ModelConfig>, PackageError> {
     mgfmu_system::resolve::resolve(system, kinds).map_err(|e| PackageError::Model {
         kind: e.kind,
         system: e.system,
@@ -122,7 +122,7 @@ fn html_escape(s: &str) -> String {
 }
 
 /// documentation/index.html: what the model is and every variable.
-pub fn documentation(info: &ModelInfo, table: &VariableTable) -> String {
+fn documentation(info: &ModelInfo, table: &VariableTable) -> String {
     let mut rows = String::new();
     for v in table.iter() {
         let start = v.start.as_ref().map(|s| match s {
@@ -159,7 +159,7 @@ pub fn documentation(info: &ModelInfo, table: &VariableTable) -> String {
 }
 
 /// `resources/model.json` of a configuration.
-pub fn model_file(config: &ModelConfig, guid: &str) -> Vec<u8> {
+fn model_file(config: &ModelConfig, guid: &str) -> Vec<u8> {
     fn file<C: serde::Serialize>(model: &str, guid: &str, config: &C) -> Vec<u8> {
         let f = ResourceFile { model: model.to_string(), guid: guid.to_string(), config };
         // Serializing plain data into memory cannot fail.
@@ -175,7 +175,7 @@ pub fn model_file(config: &ModelConfig, guid: &str) -> Vec<u8> {
 
 /// Write one `.fmu`. The archive is first written beside the target and
 /// renamed into place, so a failure never leaves a truncated FMU.
-pub fn write_fmu(
+fn write_fmu(
     config: &ModelConfig,
     system: &System,
     binaries: &[(Platform, Vec<u8>)],

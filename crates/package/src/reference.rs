@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 type Described = (ModelInfo, VariableTable);
 
 /// Component names in the SSP (and so the CSV column prefixes).
-pub fn instance_name(kind: Kind) -> &'static str {
+fn instance_name(kind: Kind) -> &'static str {
     kind.name()
 }
 
@@ -26,7 +26,7 @@ pub fn fmu_file(kind: Kind) -> String {
 }
 
 /// The connections of the reference system as SSP connections.
-pub fn connections(
+fn connections(
     system: &System,
     plant: &Described,
     attack: &Described,

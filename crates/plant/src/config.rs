@@ -59,13 +59,13 @@ pub enum PowerConvention {
 
 impl PowerConvention {
     /// Factor from v_od*i_od + v_oq*i_oq (peak dq) to the reported power.
-    pub fn factor(self) -> f64 {
+    pub(crate) fn factor(self) -> f64 {
         match self {
             PowerConvention::PeakDq => 1.0,
             PowerConvention::ThreePhase => 1.5,
         }
     }
-    pub fn describe(self) -> &'static str {
+    pub(crate) fn describe(self) -> &'static str {
         match self {
             PowerConvention::PeakDq => "peak-dq convention v_od*i_od+v_oq*i_oq (2/3 of three-phase power)",
             PowerConvention::ThreePhase => "true three-phase power 3/2*(v_od*i_od+v_oq*i_oq)",

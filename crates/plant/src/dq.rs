@@ -29,7 +29,7 @@ use mgfmu_model::ModelError;
 use serde::{Deserialize, Serialize};
 
 /// States per DG.
-pub const NX_DG: usize = 11;
+const NX_DG: usize = 11;
 const DELTA: usize = 0;
 const PF: usize = 1;
 const QF: usize = 2;
@@ -43,10 +43,10 @@ const VO_D: usize = 9;
 const VO_Q: usize = 10;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Dq {
+pub(crate) struct Dq {
     /// DG blocks of NX_DG states, then (re, im) of every branch current:
     /// DG feeders, lines, loads.
-    pub x: Vec<f64>,
+    pub(crate) x: Vec<f64>,
     m: Ldl,
     stamps: Stamps,
     m_scale: Option<Vec<f64>>,
@@ -96,7 +96,7 @@ fn rot(v: C64, theta: f64) -> C64 {
 }
 
 impl Dq {
-    pub fn from_operating_point(net: &Network, op: &OperatingPoint, scale: &[f64]) -> Result<Dq, ModelError> {
+    pub(crate) fn from_operating_point(net: &Network, op: &OperatingPoint, scale: &[f64]) -> Result<Dq, ModelError> {
         let n = net.n_dg();
         let inv = &net.inv;
         let w = op.omega;
@@ -256,7 +256,7 @@ impl Dq {
         }
     }
 
-    pub fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: f64) -> Result<(), ModelError> {
+    pub(crate) fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: f64) -> Result<(), ModelError> {
         Self::factor_m(&mut self.m, &self.stamps, &mut self.m_scale, net, inp.scale)?;
         if !self.coef.fits(net) {
             self.coef = Coef::of(net);
@@ -270,7 +270,7 @@ impl Dq {
     }
 
     /// The derivative at the current state (for tests of the rest point).
-    pub fn derivative(&mut self, net: &Network, inp: &Inputs<'_>) -> Result<Vec<f64>, ModelError> {
+    pub(crate) fn derivative(&mut self, net: &Network, inp: &Inputs<'_>) -> Result<Vec<f64>, ModelError> {
         Self::factor_m(&mut self.m, &self.stamps, &mut self.m_scale, net, inp.scale)?;
         if !self.coef.fits(net) {
             self.coef = Coef::of(net);
@@ -291,7 +291,7 @@ impl Dq {
         Ok(dx)
     }
 
-    pub fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
+    pub(crate) fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
         // Evaluating f at the state gives the algebraic bus voltages.
         self.derivative(net, inp)?;
         let n = net.n_dg();

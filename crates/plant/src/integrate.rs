@@ -11,7 +11,7 @@ use mgfmu_model::ModelError;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct Rk4 {
+pub(crate) struct Rk4 {
     #[serde(skip)]
     k: [Vec<f64>; 4],
     #[serde(skip)]
@@ -22,17 +22,17 @@ pub struct Rk4 {
 /// wall time on the reference system): a longer step is refused instead of
 /// holding the master's thread for ever (h = 1e300 s would otherwise mean
 /// usize::MAX substeps).
-pub const MAX_SUBSTEPS: usize = 100_000_000;
+const MAX_SUBSTEPS: usize = 100_000_000;
 
 /// Number of equal substeps of at most `h_max` that cover `h`.
-pub fn substeps(h: f64, h_max: f64) -> usize {
+pub(crate) fn substeps(h: f64, h_max: f64) -> usize {
     // The small slack keeps h = 2*h_max from becoming three substeps.
     ((h / h_max) * (1.0 - 1e-12)).ceil().max(1.0) as usize
 }
 
 impl Rk4 {
     /// Advance x by h in `n_sub` equal RK4 steps of dx/dt = f(x).
-    pub fn advance<F>(&mut self, x: &mut [f64], h: f64, n_sub: usize, mut f: F) -> Result<(), ModelError>
+    pub(crate) fn advance<F>(&mut self, x: &mut [f64], h: f64, n_sub: usize, mut f: F) -> Result<(), ModelError>
     where
         F: FnMut(&[f64], &mut [f64]) -> Result<(), ModelError>,
     {

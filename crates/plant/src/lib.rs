@@ -1,12 +1,12 @@
 //! The droop-controlled islanded microgrid (the physical layer).
 //!
-//! * [`config`]: the `[electrical]` section of a system file and the
+//! * `config`: the `[electrical]` section of a system file and the
 //!   resolved configuration an FMU carries.
-//! * [`network`]: validation of the electrical data, admittance assembly and
-//!   the sparse network solves ([`sparse`]: LDL^T in minimum-degree order).
-//! * [`powerflow`]: the droop power flow a run starts from, and
+//! * `network`: validation of the electrical data, admittance assembly and
+//!   the sparse network solves (`sparse`: LDL^T in minimum-degree order).
+//! * `powerflow`: the droop power flow a run starts from, and
 //!   [`steady_state`], the secondary-controlled equilibrium.
-//! * [`phasor`] (fidelity 1) and [`dq`] (fidelity 2, Pogaku et al. 2007).
+//! * `phasor` (fidelity 1) and `dq` (fidelity 2, Pogaku et al. 2007).
 //!
 //! Powers: internally every P and Q is v_d*i_d + v_q*i_q (and v_q*i_d -
 //! v_d*i_q) of peak-phase dq quantities (S = V I^*, peak phasors), which is
@@ -15,51 +15,54 @@
 //! what the power outputs report, so changing it never changes the
 //! dynamics; `dg[i].mP_P` is the droop term m_P*P in rad/s in either case.
 
-pub mod config;
-pub mod dq;
-pub mod integrate;
-pub mod network;
-pub mod phasor;
-pub mod powerflow;
-pub mod sparse;
+mod config;
+mod dq;
+mod integrate;
+mod network;
+mod phasor;
+mod powerflow;
+mod sparse;
 #[cfg(test)]
 mod testing;
 #[cfg(test)]
 mod tests;
 
 pub use config::{Dg, Electrical, Impedance, Line, Load, PlantConfig, PowerConvention};
+// Reached through Plant::network and steady_state (the benches read them).
+pub use network::Network;
+pub use powerflow::OperatingPoint;
+pub use sparse::Ldl;
 
 use mgfmu_model::{
     group, Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable, Vr,
 };
-use network::Network;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 /// The inputs both fidelities read during a step (held constant over it).
 #[derive(Debug, Clone, Copy)]
-pub struct Inputs<'a> {
-    pub omega_n: &'a [f64],
-    pub v_n: &'a [f64],
-    pub scale: &'a [f64],
+struct Inputs<'a> {
+    omega_n: &'a [f64],
+    v_n: &'a [f64],
+    scale: &'a [f64],
 }
 
 /// What the fidelities report, all powers peak-dq (W, var).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct Outputs {
-    pub omega: Vec<f64>,
+struct Outputs {
+    omega: Vec<f64>,
     /// Measured (low-pass filtered) P and Q, what the droop uses.
-    pub p: Vec<f64>,
-    pub q: Vec<f64>,
+    p: Vec<f64>,
+    q: Vec<f64>,
     /// Unfiltered P at the DG's capacitor.
-    pub p_inst: Vec<f64>,
+    p_inst: Vec<f64>,
     /// Capacitor voltage magnitude (V peak phase).
-    pub v_dg: Vec<f64>,
-    pub delta: Vec<f64>,
-    pub v_bus: Vec<f64>,
-    pub p_load: Vec<f64>,
+    v_dg: Vec<f64>,
+    delta: Vec<f64>,
+    v_bus: Vec<f64>,
+    p_load: Vec<f64>,
     /// Resistive losses in the coupling inductors, feeders and lines.
-    pub p_loss: f64,
+    p_loss: f64,
 }
 
 impl Outputs {
@@ -75,19 +78,19 @@ impl Outputs {
 
 /// The state of the chosen fidelity.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub enum Fidelity {
+enum Fidelity {
     Phasor(phasor::Phasor),
     Dq(dq::Dq),
 }
 
 impl Fidelity {
-    pub fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: (f64, f64)) -> Result<(), ModelError> {
+    fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: (f64, f64)) -> Result<(), ModelError> {
         match self {
             Fidelity::Phasor(m) => m.step(net, inp, h, h_max.0),
             Fidelity::Dq(m) => m.step(net, inp, h, h_max.1),
         }
     }
-    pub fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
+    fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
         match self {
             Fidelity::Phasor(m) => m.outputs(net, inp, out),
             Fidelity::Dq(m) => m.outputs(net, inp, out),
@@ -99,7 +102,7 @@ impl Fidelity {
 /// loads and v_n = v_ref: every omega_i = omega* and m_P_i P_i equal for all
 /// i (so all omega_n_i are equal, omega* + m_P P). The exporter computes it
 /// once; its set-points are the start values of `dg[i].omega_n`.
-pub fn steady_state(omega_star: f64, electrical: &Electrical) -> Result<powerflow::OperatingPoint, ModelError> {
+pub fn steady_state(omega_star: f64, electrical: &Electrical) -> Result<OperatingPoint, ModelError> {
     let net = Network::new(omega_star, electrical)?;
     let v_n = vec![net.v_ref; net.n_dg()];
     let scale = vec![1.0; net.load.len()];
@@ -108,7 +111,7 @@ pub fn steady_state(omega_star: f64, electrical: &Electrical) -> Result<powerflo
 
 group! {
     /// The droop coefficients of one DG, `dg[k].*`.
-    pub struct DgDroop(k: usize, d: &Dg) {
+    struct DgDroop(k: usize, d: &Dg) {
         m_P: f64 = real("m_P", format!("P-f droop coefficient of DG{k} ({}): rad/s per W of peak-dq active power", d.name))
             .parameter(d.m_p).unit("rad/s/W").min(0.0);
         n_Q: f64 = real("n_Q", format!("Q-V droop coefficient of DG{k} ({}): V (peak phase) per var of peak-dq reactive power", d.name))
@@ -118,7 +121,7 @@ group! {
 
 group! {
     /// The secondary set-points of one DG, `dg[k].*`: the plant's inputs.
-    pub struct DgSetpoints(k: usize, omega_n0: f64, v_ref: f64) {
+    struct DgSetpoints(k: usize, omega_n0: f64, v_ref: f64) {
         omega_n: f64 = real("omega_n", format!(
             "secondary set-point of DG{k}'s P-f droop, omega_{k} = omega_n - m_P*P (rad/s); \
              the start holds the secondary-controlled equilibrium (all at omega*, m_P*P equal)"
@@ -130,7 +133,7 @@ group! {
 
 group! {
     /// The multiplier of one load, `load[k].scale`.
-    pub struct LoadInput(k: usize, l: &Load, v_rated_ll: f64) {
+    struct LoadInput(k: usize, l: &Load, v_rated_ll: f64) {
         scale: f64 = real("scale", format!(
             "multiplier of load L{k} ({}): its admittance is scale times the rated one \
              (P = {} W, Q = {} var three-phase at {} V line-to-line); 1 = rated, >= 0",
@@ -162,14 +165,14 @@ group! {
 
 group! {
     /// The voltage of one bus, `bus[b].v`.
-    pub struct BusOutput(b: usize) {
+    struct BusOutput(b: usize) {
         v: f64 = real("v", format!("voltage magnitude of bus B{b} (V, peak phase)")).output().unit("V");
     }
 }
 
 group! {
     /// The power of one load, `load[k].P`.
-    pub struct LoadOutput(k: usize, l: &Load, cd: &str) {
+    struct LoadOutput(k: usize, l: &Load, cd: &str) {
         P: f64 = real("P", format!(
             "active power drawn by load L{k} ({}) (W), {cd} when power_convention has its start value; \
              see power_convention",
@@ -305,11 +308,8 @@ impl Plant {
         &self.net
     }
 
-    pub fn outputs(&self) -> &Outputs {
-        &self.out
-    }
-
-    pub fn state(&self) -> Option<&Fidelity> {
+    #[cfg(test)]
+    fn state(&self) -> Option<&Fidelity> {
         self.state.as_ref()
     }
 

@@ -15,57 +15,57 @@ use serde::{Deserialize, Serialize};
 
 /// Inner-loop and filter data of one averaged inverter (Pogaku et al. 2007).
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Inverter {
-    pub lf: f64,
-    pub cf: f64,
-    pub rlf: f64,
-    pub omega_c: f64,
-    pub kpv: f64,
-    pub kiv: f64,
-    pub kpc: f64,
-    pub kic: f64,
-    pub f_ff: f64,
+pub(crate) struct Inverter {
+    pub(crate) lf: f64,
+    pub(crate) cf: f64,
+    pub(crate) rlf: f64,
+    pub(crate) omega_c: f64,
+    pub(crate) kpv: f64,
+    pub(crate) kiv: f64,
+    pub(crate) kpc: f64,
+    pub(crate) kic: f64,
+    pub(crate) f_ff: f64,
     /// Nominal frequency used in the decoupling terms (omega*).
-    pub omega_nom: f64,
+    pub(crate) omega_nom: f64,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct DgSite {
+pub(crate) struct DgSite {
     /// 0-based bus.
-    pub bus: usize,
+    pub(crate) bus: usize,
     /// Coupling inductor plus feeder, in series (ohm, H).
-    pub r: f64,
-    pub l: f64,
-    pub m_p: f64,
-    pub n_q: f64,
+    pub(crate) r: f64,
+    pub(crate) l: f64,
+    pub(crate) m_p: f64,
+    pub(crate) n_q: f64,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct LineSite {
-    pub from: usize,
-    pub to: usize,
-    pub r: f64,
-    pub l: f64,
+pub(crate) struct LineSite {
+    pub(crate) from: usize,
+    pub(crate) to: usize,
+    pub(crate) r: f64,
+    pub(crate) l: f64,
 }
 
 /// A constant-impedance load; at scale s its impedance is (r + j w l)/s.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct LoadSite {
-    pub bus: usize,
-    pub r: f64,
-    pub l: f64,
+pub(crate) struct LoadSite {
+    pub(crate) bus: usize,
+    pub(crate) r: f64,
+    pub(crate) l: f64,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Network {
     pub n_bus: usize,
-    pub dg: Vec<DgSite>,
-    pub line: Vec<LineSite>,
-    pub load: Vec<LoadSite>,
-    pub inv: Inverter,
-    pub omega_star: f64,
-    pub v_ref: f64,
-    pub convention: PowerConvention,
+    pub(crate) dg: Vec<DgSite>,
+    pub(crate) line: Vec<LineSite>,
+    pub(crate) load: Vec<LoadSite>,
+    pub(crate) inv: Inverter,
+    pub(crate) omega_star: f64,
+    pub(crate) v_ref: f64,
+    pub(crate) convention: PowerConvention,
 }
 
 fn positive(what: String, v: f64) -> Result<f64, ModelError> {
@@ -86,7 +86,7 @@ fn non_negative(what: String, v: f64) -> Result<f64, ModelError> {
 
 impl Network {
     /// Validate the `[electrical]` section and derive the branch data.
-    pub fn new(omega_star: f64, e: &Electrical) -> Result<Network, ModelError> {
+    pub(crate) fn new(omega_star: f64, e: &Electrical) -> Result<Network, ModelError> {
         let nb = e.buses;
         if nb == 0 {
             return Err(ModelError::new("plant: electrical.buses = 0, the network has no bus"));
@@ -195,7 +195,7 @@ impl Network {
     }
 
     /// The off-diagonal pattern of every bus matrix (admittance and inductance).
-    pub fn bus_pattern(&self) -> Vec<(usize, usize)> {
+    fn bus_pattern(&self) -> Vec<(usize, usize)> {
         self.line.iter().map(|l| (l.from, l.to)).collect()
     }
 
@@ -206,15 +206,15 @@ impl Network {
 
 /// Storage slots of every branch's entries in a bus matrix factor.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Stamps {
-    pub dg: Vec<usize>,
+pub(crate) struct Stamps {
+    dg: Vec<usize>,
     /// (from, from), (to, to), (from, to)
-    pub line: Vec<[usize; 3]>,
-    pub load: Vec<usize>,
+    line: Vec<[usize; 3]>,
+    load: Vec<usize>,
 }
 
 impl Stamps {
-    pub fn new(net: &Network, ldl: &Ldl) -> Result<Stamps, ModelError> {
+    pub(crate) fn new(net: &Network, ldl: &Ldl) -> Result<Stamps, ModelError> {
         let slot = |i: usize, j: usize| {
             ldl.slot(i, j).ok_or_else(|| {
                 ModelError::new(format!("plant: bus pair ({}, {}) missing from the matrix pattern", i + 1, j + 1))
@@ -232,7 +232,7 @@ impl Stamps {
     }
 
     /// Assemble sum over branches of y_k e e^T, given each branch's admittance.
-    pub fn assemble(
+    pub(crate) fn assemble(
         &self,
         ldl: &mut Ldl,
         dg: impl Iterator<Item = C64>,
@@ -255,14 +255,14 @@ impl Stamps {
 }
 
 /// Admittance of a series R-L branch at frequency omega.
-pub fn y_rl(r: f64, l: f64, omega: f64) -> C64 {
+pub(crate) fn y_rl(r: f64, l: f64, omega: f64) -> C64 {
     C64::new(r, omega * l).inv()
 }
 
 /// The quasi-static network at one frequency: bus admittance matrix with
 /// the DGs' series branches to their (known) source voltages, factored.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct PhasorNet {
+pub(crate) struct PhasorNet {
     ldl: Ldl,
     stamps: Stamps,
     /// (omega, load scales) of the current factorisation.
@@ -273,14 +273,14 @@ pub struct PhasorNet {
 
 /// Network quantities at one instant (peak phasors in the common frame).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct PhasorFlow {
-    pub v_bus: Vec<C64>,
+pub(crate) struct PhasorFlow {
+    pub(crate) v_bus: Vec<C64>,
     /// Current from each DG's capacitor into its feeder.
-    pub i_dg: Vec<C64>,
+    pub(crate) i_dg: Vec<C64>,
 }
 
 impl PhasorNet {
-    pub fn new(net: &Network) -> Result<PhasorNet, ModelError> {
+    pub(crate) fn new(net: &Network) -> Result<PhasorNet, ModelError> {
         let ldl = net.analyse();
         let stamps = Stamps::new(net, &ldl)?;
         Ok(PhasorNet { ldl, stamps, key: None, work: Vec::new(), rhs: vec![C64::ZERO; net.n_bus] })
@@ -316,7 +316,7 @@ impl PhasorNet {
     }
 
     /// Bus voltages and DG currents for DG source voltages `e` (common frame).
-    pub fn solve(
+    pub(crate) fn solve(
         &mut self,
         net: &Network,
         omega: f64,
@@ -345,7 +345,7 @@ impl PhasorNet {
 
 /// Losses (peak-dq convention, W) in the DG series branches and the lines,
 /// and the load powers, of a phasor flow.
-pub fn phasor_losses_and_loads(net: &Network, omega: f64, scale: &[f64], flow: &PhasorFlow) -> (f64, Vec<f64>) {
+pub(crate) fn phasor_losses_and_loads(net: &Network, omega: f64, scale: &[f64], flow: &PhasorFlow) -> (f64, Vec<f64>) {
     let mut loss = 0.0;
     for (d, i) in net.dg.iter().zip(&flow.i_dg) {
         loss += d.r * i.norm_sqr();

@@ -17,9 +17,9 @@ use mgfmu_model::ModelError;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Phasor {
+pub(crate) struct Phasor {
     /// [delta_1..n, P_f_1..n, Q_f_1..n]
-    pub x: Vec<f64>,
+    x: Vec<f64>,
     pn: PhasorNet,
     flow: PhasorFlow,
     e_c: Vec<C64>,
@@ -32,7 +32,7 @@ fn omega_com(net: &Network, inp: &Inputs<'_>, x: &[f64]) -> f64 {
 }
 
 impl Phasor {
-    pub fn from_operating_point(net: &Network, op: &OperatingPoint) -> Result<Phasor, ModelError> {
+    pub(crate) fn from_operating_point(net: &Network, op: &OperatingPoint) -> Result<Phasor, ModelError> {
         let mut x = op.delta.clone();
         x.extend_from_slice(&op.p);
         x.extend_from_slice(&op.q);
@@ -58,7 +58,7 @@ impl Phasor {
         Ok(w)
     }
 
-    pub fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: f64) -> Result<(), ModelError> {
+    pub(crate) fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: f64) -> Result<(), ModelError> {
         let n = net.n_dg();
         let wc = net.inv.omega_c;
         let (pn, flow, e_c) = (&mut self.pn, &mut self.flow, &mut self.e_c);
@@ -74,7 +74,7 @@ impl Phasor {
         })
     }
 
-    pub fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
+    pub(crate) fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
         let n = net.n_dg();
         let x = &self.x;
         let w = Self::network(&mut self.pn, &mut self.flow, &mut self.e_c, net, inp, x)?;

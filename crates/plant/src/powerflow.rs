@@ -22,7 +22,7 @@ use mgfmu_model::ModelError;
 use nalgebra::{DMatrix, DVector};
 
 #[derive(Debug, Clone, Copy)]
-pub enum Mode<'a> {
+pub(crate) enum Mode<'a> {
     /// Given set-points omega_n: find omega.
     Droop { omega_n: &'a [f64] },
     /// Frequency fixed at omega, m_P P equal for all DGs: find c.
@@ -31,15 +31,15 @@ pub enum Mode<'a> {
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OperatingPoint {
-    pub omega: f64,
+    pub(crate) omega: f64,
     /// Angle of each DG's capacitor voltage in DG1's frame (rad).
-    pub delta: Vec<f64>,
-    pub e: Vec<f64>,
-    pub p: Vec<f64>,
-    pub q: Vec<f64>,
+    pub(crate) delta: Vec<f64>,
+    pub(crate) e: Vec<f64>,
+    pub(crate) p: Vec<f64>,
+    pub(crate) q: Vec<f64>,
     /// The set-points that hold this point.
     pub omega_n: Vec<f64>,
-    pub flow: PhasorFlow,
+    pub(crate) flow: PhasorFlow,
 }
 
 struct Problem<'a> {
@@ -99,7 +99,7 @@ fn norm_inf(v: &[f64]) -> f64 {
 
 /// Solve the droop power flow. `v_n` and `scale` are the voltage
 /// set-points and load scales; the DG data (m_P, n_Q) come from `net`.
-pub fn solve(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64]) -> Result<OperatingPoint, ModelError> {
+pub(crate) fn solve(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64]) -> Result<OperatingPoint, ModelError> {
     solve_from(net, mode, v_n, scale, None)
 }
 
@@ -109,7 +109,7 @@ pub fn solve(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64]) -> Resul
 /// its start values: with those set-points it already is the solution, and
 /// no Jacobian (O(n^3) at 1000 DGs) is formed. Falls back to the flat start
 /// if Newton fails from the guess.
-pub fn solve_from(
+pub(crate) fn solve_from(
     net: &Network,
     mode: Mode<'_>,
     v_n: &[f64],

@@ -21,36 +21,36 @@ use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
 /// A complex number (peak phasor, admittance, ...).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct C64 {
-    pub re: f64,
-    pub im: f64,
+pub(crate) struct C64 {
+    pub(crate) re: f64,
+    pub(crate) im: f64,
 }
 
 impl C64 {
-    pub const ZERO: C64 = C64 { re: 0.0, im: 0.0 };
-    pub const fn new(re: f64, im: f64) -> C64 {
+    pub(crate) const ZERO: C64 = C64 { re: 0.0, im: 0.0 };
+    pub(crate) const fn new(re: f64, im: f64) -> C64 {
         C64 { re, im }
     }
-    pub fn from_polar(r: f64, theta: f64) -> C64 {
+    pub(crate) fn from_polar(r: f64, theta: f64) -> C64 {
         C64::new(r * theta.cos(), r * theta.sin())
     }
-    pub fn conj(self) -> C64 {
+    pub(crate) fn conj(self) -> C64 {
         C64::new(self.re, -self.im)
     }
-    pub fn norm_sqr(self) -> f64 {
+    pub(crate) fn norm_sqr(self) -> f64 {
         self.re * self.re + self.im * self.im
     }
-    pub fn abs(self) -> f64 {
+    pub(crate) fn abs(self) -> f64 {
         self.re.hypot(self.im)
     }
-    pub fn inv(self) -> C64 {
+    pub(crate) fn inv(self) -> C64 {
         let d = self.norm_sqr();
         C64::new(self.re / d, -self.im / d)
     }
-    pub fn scale(self, s: f64) -> C64 {
+    pub(crate) fn scale(self, s: f64) -> C64 {
         C64::new(self.re * s, self.im * s)
     }
-    pub fn is_finite(self) -> bool {
+    fn is_finite(self) -> bool {
         self.re.is_finite() && self.im.is_finite()
     }
 }
@@ -132,7 +132,7 @@ const NONE: usize = usize::MAX;
 impl Ldl {
     /// Analyse the pattern given by the off-diagonal pairs (i, j), i != j,
     /// of an n x n symmetric matrix; every diagonal entry is assumed present.
-    pub fn analyse(n: usize, offdiag: &[(usize, usize)]) -> Ldl {
+    pub(crate) fn analyse(n: usize, offdiag: &[(usize, usize)]) -> Ldl {
         let perm = minimum_degree(n, offdiag);
         let mut inv = vec![0; n];
         for (k, &i) in perm.iter().enumerate() {
@@ -205,16 +205,12 @@ impl Ldl {
         }
     }
 
-    pub fn dim(&self) -> usize {
-        self.n
-    }
-
     /// Entries in the factor L (excluding the unit diagonal): the fill.
     pub fn factor_nnz(&self) -> usize {
         self.l_ptr[self.n]
     }
 
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.a_val.iter_mut().for_each(|v| *v = C64::ZERO);
         self.factored = false;
     }
@@ -222,20 +218,21 @@ impl Ldl {
     /// Where entry (i, j) (and (j, i)) is stored, if it is in the pattern.
     /// Assembly looks slots up once and adds through [`Ldl::add`], because a
     /// lookup per stamp would cost more than the factorisation.
-    pub fn slot(&self, i: usize, j: usize) -> Option<usize> {
+    pub(crate) fn slot(&self, i: usize, j: usize) -> Option<usize> {
         let key = (i.min(j), i.max(j));
         self.entry_of.binary_search_by(|e| e.0.cmp(&key)).ok().map(|k| self.entry_of[k].1)
     }
 
     /// Add `v` to the entry stored at `slot` (from [`Ldl::slot`]).
-    pub fn add(&mut self, slot: usize, v: C64) {
+    pub(crate) fn add(&mut self, slot: usize, v: C64) {
         self.a_val[slot] += v;
         self.factored = false;
     }
 
     /// Add `v` to entry (i, j) and, for i != j, to (j, i). The pair must
     /// have been declared to [`Ldl::analyse`].
-    pub fn stamp(&mut self, i: usize, j: usize, v: C64) {
+    #[cfg(test)]
+    fn stamp(&mut self, i: usize, j: usize, v: C64) {
         if let Some(p) = self.slot(i, j) {
             self.add(p, v);
         } else {
@@ -246,7 +243,7 @@ impl Ldl {
 
     /// Numeric factorisation (Davis' up-looking LDL numeric). Fails when a
     /// pivot vanishes (a floating network part).
-    pub fn factor(&mut self) -> Result<(), usize> {
+    pub(crate) fn factor(&mut self) -> Result<(), usize> {
         let n = self.n;
         let (mut y, mut flag, mut pattern, mut lnz) = std::mem::take(&mut self.scratch);
         y.clear();
@@ -313,12 +310,12 @@ impl Ldl {
         Ok(())
     }
 
-    pub fn is_factored(&self) -> bool {
+    pub(crate) fn is_factored(&self) -> bool {
         self.factored
     }
 
     /// Solve A x = b in place (b in original ordering); `work` has length n.
-    pub fn solve(&self, b: &mut [C64], work: &mut Vec<C64>) {
+    pub(crate) fn solve(&self, b: &mut [C64], work: &mut Vec<C64>) {
         let n = self.n;
         work.clear();
         work.extend((0..n).map(|k| b[self.perm[k]]));

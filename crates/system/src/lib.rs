@@ -9,10 +9,10 @@
 //! together and [`resolve`]s a system into each model's configuration,
 //! with every start value computed, which is what an FMU carries.
 //!
-//! * [`generate`]: synthetic systems of any size for tests and benchmarks.
+//! * `generate`: synthetic systems of any size for tests and benchmarks.
 //! * [`toml_error`]: TOML errors with file, line and field.
 
-pub mod generate;
+mod generate;
 pub mod ports;
 pub mod resolve;
 pub mod toml_error;
@@ -59,7 +59,7 @@ impl System {
         Self::from_toml(REFERENCE_TOML, "<embedded reference system>").expect("embedded reference system parses")
     }
 
-    pub fn from_toml(text: &str, origin: &str) -> Result<System, SystemError> {
+    fn from_toml(text: &str, origin: &str) -> Result<System, SystemError> {
         let system: System = toml::from_str(text)
             .map_err(|e| SystemError::Parse { path: origin.to_string(), message: toml_error::describe(text, &e) })?;
         // A failed check names a field; say where it is in the file.
@@ -97,7 +97,7 @@ impl System {
     /// Checks that every model needs: sizes agree and DG numbers are in
     /// range. Each model validates its own section further (the network's
     /// connectivity, the graph's leaders) when it is built.
-    pub fn validate(&self) -> Result<(), SystemError> {
+    fn validate(&self) -> Result<(), SystemError> {
         let n = self.n_dg();
         if n == 0 {
             return Err(self.invalid("the system has no DG".into()));

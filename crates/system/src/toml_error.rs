@@ -7,7 +7,7 @@
 /// The dotted field path of the key on (or, for a continuation line of a
 /// multi-line value, above) 1-based `line`. Arrays of tables get their
 /// 0-based index: `electrical.dg[2].m_p`.
-pub fn field_at(text: &str, line: usize) -> Option<String> {
+fn field_at(text: &str, line: usize) -> Option<String> {
     let mut table = String::new();
     let mut counts: std::collections::HashMap<String, usize> = Default::default();
     let mut last_key: Option<(String, String)> = None;
@@ -58,7 +58,7 @@ fn strip_comment(l: &str) -> &str {
 
 /// The 1-based line where a dotted field (indices like `[3]` ignored for
 /// keys, used for arrays of tables) is set, if it can be found.
-pub fn line_of(text: &str, dotted: &str) -> Option<usize> {
+fn line_of(text: &str, dotted: &str) -> Option<usize> {
     let parts: Vec<&str> = dotted.split('.').collect();
     let lines: Vec<&str> = text.lines().collect();
     let base = |p: &str| p.split('[').next().unwrap_or(p).to_string();
@@ -119,7 +119,7 @@ pub fn describe(text: &str, e: &toml::de::Error) -> String {
 
 /// The first dotted field a message names (`communication.pinning has 3
 /// entries` -> `communication.pinning`), and its line in `text`.
-pub fn locate_message(text: &str, message: &str) -> Option<(String, usize)> {
+pub(crate) fn locate_message(text: &str, message: &str) -> Option<(String, usize)> {
     for token in message.split([' ', ':', ',', '`', '(', ')']) {
         let t = token.trim_end_matches(['.', '=']);
         let ok = !t.is_empty()
