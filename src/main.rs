@@ -278,12 +278,12 @@ fn run(cli: Cli) -> Result<()> {
             let start = Instant::now();
             let kinds = kinds_or_all(kinds);
             let binaries = Binaries::host(&kinds, lib_dir.as_deref())?;
-            let written = mgfmu_package::export(&system, &kinds, &binaries, &out)?;
+            let (written, ssp) = mgfmu_package::export_with_ssp(&system, &kinds, &binaries, &out)?;
             for path in &written {
                 let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
                 println!("wrote {} ({:.1} kB)", path.display(), size as f64 / 1e3);
             }
-            if let Some(ssp) = run::write_reference_ssp_if_complete(&system, &kinds, &out)? {
+            if let Some(ssp) = ssp {
                 println!("wrote {} (the system as SSP 1.0)", ssp.display());
             }
             println!(

@@ -8,7 +8,7 @@ use mgfmu_master::execution::Interruption;
 use mgfmu_master::observer::{Observer, ObserverError};
 use mgfmu_master::scenario::Scenario;
 use mgfmu_master::{summary, AlgorithmKind, Hooks, InitialInputs, MasterError, Message, Outcome, RunOptions};
-use mgfmu_package::{reference, Binaries, PackageError};
+use mgfmu_package::Binaries;
 use mgfmu_system::{Kind, System};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -205,28 +205,14 @@ pub fn explain(e: &MasterError) -> String {
     }
 }
 
-/// `mgfmu export` also writes the reference system as an SSP when all
-/// three FMUs were exported.
-pub fn write_reference_ssp_if_complete(
-    system: &System,
-    kinds: &[Kind],
-    dir: &Path,
-) -> Result<Option<PathBuf>, PackageError> {
-    if Kind::ALL.iter().all(|k| kinds.contains(k)) {
-        reference::write_ssp(system, dir).map(Some)
-    } else {
-        Ok(None)
-    }
-}
-
 /// `mgfmu demo`: export the reference FMUs and SSP into `out/fmus`, run
 /// the four cases into `out/<case>/`, print and write the summary table.
 pub fn demo(out: &Path, lib_dir: Option<&Path>, quiet: bool, stop: Option<f64>) -> anyhow::Result<()> {
     let system = System::reference();
     let binaries = Binaries::host(&Kind::ALL, lib_dir)?;
     let fmus = out.join("fmus");
-    let written = mgfmu_package::export(&system, &Kind::ALL, &binaries, &fmus)?;
-    let ssp = reference::write_ssp(&system, &fmus)?;
+    let (written, ssp) = mgfmu_package::export_with_ssp(&system, &Kind::ALL, &binaries, &fmus)?;
+    let ssp = ssp.ok_or_else(|| anyhow::anyhow!("the reference SSP was not written"))?;
     if !quiet {
         for p in &written {
             println!("wrote {}", p.display());

@@ -97,8 +97,8 @@ fn peers_script() -> PathBuf {
 /// Export the three FMUs of `system` and its SSP into `dir`.
 pub fn export_system(system: &System, lib_dir: Option<&Path>, dir: &Path) -> Result<PathBuf> {
     let binaries = Binaries::host(&Kind::ALL, lib_dir)?;
-    mgfmu_package::export(system, &Kind::ALL, &binaries, dir)?;
-    Ok(reference::write_ssp(system, dir)?)
+    let (_, ssp) = mgfmu_package::export_with_ssp(system, &Kind::ALL, &binaries, dir)?;
+    ssp.ok_or_else(|| anyhow::anyhow!("the system's SSP was not written"))
 }
 
 /// An SSP with the attack FMU of `dir` alone (its outputs declared, no

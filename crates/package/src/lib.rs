@@ -218,10 +218,34 @@ pub fn write_zip(out: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), Packag
 
 /// `mgfmu export`: one FMU per kind into `dir`; returns the paths written.
 pub fn export(system: &System, kinds: &[Kind], binaries: &Binaries, dir: &Path) -> Result<Vec<PathBuf>, PackageError> {
-    std::fs::create_dir_all(dir).map_err(|source| PackageError::Write { path: dir.display().to_string(), source })?;
     let configs = configs(system, kinds)?;
+    write_fmus(system, &configs, binaries, dir)
+}
+
+/// [`export`], plus `<dir>/<system>.ssp` when all three kinds are exported,
+/// from one resolution of the system. Returns the FMUs and the SSP written.
+pub fn export_with_ssp(
+    system: &System,
+    kinds: &[Kind],
+    binaries: &Binaries,
+    dir: &Path,
+) -> Result<(Vec<PathBuf>, Option<PathBuf>), PackageError> {
+    let configs = configs(system, kinds)?;
+    let fmus = write_fmus(system, &configs, binaries, dir)?;
+    let complete = Kind::ALL.iter().all(|k| kinds.contains(k));
+    let ssp = if complete { Some(reference::write_ssp_of(system, &configs, dir)?) } else { None };
+    Ok((fmus, ssp))
+}
+
+fn write_fmus(
+    system: &System,
+    configs: &[ModelConfig],
+    binaries: &Binaries,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, PackageError> {
+    std::fs::create_dir_all(dir).map_err(|source| PackageError::Write { path: dir.display().to_string(), source })?;
     let mut written = Vec::new();
-    for config in &configs {
+    for config in configs {
         let kind = config.kind();
         let mut bins = Vec::new();
         for (_, platform, path) in binaries.of(kind) {

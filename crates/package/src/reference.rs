@@ -10,7 +10,7 @@ use crate::PackageError;
 use mgfmu_fmi2::Causality;
 use mgfmu_import::ssp::{ComponentDef, ConnectionDef, Connector, Experiment, Ssd, SSD_FILE};
 use mgfmu_model::{ModelInfo, VariableTable};
-use mgfmu_system::{Kind, System};
+use mgfmu_system::{Kind, ModelConfig, System};
 use std::path::{Path, PathBuf};
 
 type Described = (ModelInfo, VariableTable);
@@ -46,23 +46,20 @@ fn connections(
 
 /// The reference system's SSD, with FMU sources `resources/<file>`.
 pub fn reference_ssd(system: &System, stop: f64) -> Result<Ssd, PackageError> {
-    let mut all = crate::configs(system, &[Kind::Plant, Kind::Attack, Kind::Controller])?.into_iter().map(|c| {
-        c.describe().map_err(|e| PackageError::Model {
-            kind: c.kind().name(),
-            system: system.name.clone(),
-            message: e.0,
-        })
-    });
-    let mut next = || {
-        all.next().unwrap_or_else(|| {
-            Err(PackageError::Model {
-                kind: "reference SSP",
-                system: system.name.clone(),
-                message: "a model is missing".into(),
-            })
-        })
+    let configs = crate::configs(system, &[Kind::Plant, Kind::Attack, Kind::Controller])?;
+    reference_ssd_of(system, &configs, stop)
+}
+
+/// [`reference_ssd`] from configurations already resolved (the plant's
+/// operating point is a Newton solve; an export solves it once).
+pub(crate) fn reference_ssd_of(system: &System, configs: &[ModelConfig], stop: f64) -> Result<Ssd, PackageError> {
+    let describe = |kind: Kind| -> Result<Described, PackageError> {
+        let model_error =
+            |message: String| PackageError::Model { kind: kind.name(), system: system.name.clone(), message };
+        let config = configs.iter().find(|c| c.kind() == kind).ok_or_else(|| model_error("not resolved".into()))?;
+        config.describe().map_err(|e| model_error(e.0))
     };
-    let (plant, attack, controller) = (next()?, next()?, next()?);
+    let (plant, attack, controller) = (describe(Kind::Plant)?, describe(Kind::Attack)?, describe(Kind::Controller)?);
     let conns = connections(system, &plant, &attack, &controller).map_err(|message| PackageError::Model {
         kind: "reference SSP",
         system: system.name.clone(),
@@ -104,7 +101,11 @@ pub fn reference_ssd(system: &System, stop: f64) -> Result<Ssd, PackageError> {
 /// Write `<dir>/<system>.ssp` holding the SSD and the three FMUs already
 /// exported into `dir`. Returns the path written.
 pub fn write_ssp(system: &System, dir: &Path) -> Result<PathBuf, PackageError> {
-    let ssd = reference_ssd(system, 10.0)?;
+    write_ssp_of(system, &crate::configs(system, &[Kind::Plant, Kind::Attack, Kind::Controller])?, dir)
+}
+
+pub(crate) fn write_ssp_of(system: &System, configs: &[ModelConfig], dir: &Path) -> Result<PathBuf, PackageError> {
+    let ssd = reference_ssd_of(system, configs, 10.0)?;
     let mut entries = vec![(SSD_FILE.to_string(), mgfmu_import::ssp::write_ssd(&ssd).into_bytes())];
     for kind in [Kind::Plant, Kind::Attack, Kind::Controller] {
         let path = dir.join(fmu_file(kind));
