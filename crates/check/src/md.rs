@@ -771,7 +771,7 @@ mod tests {
         let mut md = ModelDescription::default();
         md.model_variables.variables.push(ScalarVariable::default());
         let v = &mut md.model_variables.variables[0];
-        v.real = Some(Default::default());
+        v.real = Some(Box::default());
         for (x, text) in [(1.0, "1.0"), (1.5, "1.5"), (1e300, "1e300"), (f64::INFINITY, "INF"), (f64::NAN, "NaN")] {
             v.real.as_mut().unwrap().start = Some(x);
             assert_eq!(start_text(&v.ty()).as_deref(), Some(text));

@@ -241,15 +241,15 @@ pub struct SimpleType {
     // ignores `<Annotations>` beside it and the strict reader can say what
     // is there; serde's flatten does not work with quick-xml's numbers).
     #[serde(rename = "Real", default, skip_serializing_if = "Option::is_none")]
-    pub real: Option<RealType>,
+    pub real: Option<Box<RealType>>,
     #[serde(rename = "Integer", default, skip_serializing_if = "Option::is_none")]
-    pub integer: Option<IntegerType>,
+    pub integer: Option<Box<IntegerType>>,
     #[serde(rename = "Boolean", default, skip_serializing_if = "Option::is_none")]
-    pub boolean: Option<BooleanType>,
+    pub boolean: Option<Box<BooleanType>>,
     #[serde(rename = "String", default, skip_serializing_if = "Option::is_none")]
-    pub string: Option<StringType>,
+    pub string: Option<Box<StringType>>,
     #[serde(rename = "Enumeration", default, skip_serializing_if = "Option::is_none")]
-    pub enumeration: Option<EnumerationType>,
+    pub enumeration: Option<Box<EnumerationType>>,
 }
 
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -300,17 +300,18 @@ pub struct ScalarVariable {
     pub initial: Option<Initial>,
     #[serde(rename = "@canHandleMultipleSetPerTimeInstant", default, skip_serializing_if = "Option::is_none")]
     pub can_handle_multiple_set_per_time_instant: Option<bool>,
-    // The type element, as in SimpleType.
+    // The type element, as in SimpleType; boxed, since a variable has one
+    // of the five (a model description may hold 10^5 variables).
     #[serde(rename = "Real", default, skip_serializing_if = "Option::is_none")]
-    pub real: Option<RealType>,
+    pub real: Option<Box<RealType>>,
     #[serde(rename = "Integer", default, skip_serializing_if = "Option::is_none")]
-    pub integer: Option<IntegerType>,
+    pub integer: Option<Box<IntegerType>>,
     #[serde(rename = "Boolean", default, skip_serializing_if = "Option::is_none")]
-    pub boolean: Option<BooleanType>,
+    pub boolean: Option<Box<BooleanType>>,
     #[serde(rename = "String", default, skip_serializing_if = "Option::is_none")]
-    pub string: Option<StringType>,
+    pub string: Option<Box<StringType>>,
     #[serde(rename = "Enumeration", default, skip_serializing_if = "Option::is_none")]
-    pub enumeration: Option<EnumerationType>,
+    pub enumeration: Option<Box<EnumerationType>>,
 }
 
 /// A view of the type element of a ScalarVariable or SimpleType: exactly
@@ -329,11 +330,11 @@ macro_rules! type_elements {
         impl $t {
             pub fn ty(&self) -> TypeElements<'_> {
                 TypeElements {
-                    real: self.real.as_ref(),
-                    integer: self.integer.as_ref(),
-                    boolean: self.boolean.as_ref(),
-                    string: self.string.as_ref(),
-                    enumeration: self.enumeration.as_ref(),
+                    real: self.real.as_deref(),
+                    integer: self.integer.as_deref(),
+                    boolean: self.boolean.as_deref(),
+                    string: self.string.as_deref(),
+                    enumeration: self.enumeration.as_deref(),
                 }
             }
         }

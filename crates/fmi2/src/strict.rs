@@ -641,7 +641,7 @@ impl Reader<'_> {
                 let Some(t) = md.type_definitions.as_mut().and_then(|d| d.simple_types.last_mut()) else { return };
                 match context {
                     "TypeReal" => {
-                        t.real = Some(RealType {
+                        t.real = Some(Box::new(RealType {
                             quantity: a.text("quantity"),
                             unit: a.text("unit"),
                             display_unit: a.text("displayUnit"),
@@ -651,19 +651,22 @@ impl Reader<'_> {
                             nominal: a.real("nominal", "is not a valid Real value"),
                             unbounded: a.boolean("unbounded"),
                             ..Default::default()
-                        })
+                        }))
                     }
                     "TypeInteger" => {
-                        t.integer = Some(IntegerType {
+                        t.integer = Some(Box::new(IntegerType {
                             quantity: a.text("quantity"),
                             min: a.int("min", "is not a valid Integer value"),
                             max: a.int("max", "is not a valid Integer value"),
                             ..Default::default()
-                        })
+                        }))
                     }
-                    "TypeBoolean" => t.boolean = Some(BooleanType::default()),
-                    "TypeString" => t.string = Some(StringType::default()),
-                    _ => t.enumeration = Some(EnumerationType { quantity: a.text("quantity"), ..Default::default() }),
+                    "TypeBoolean" => t.boolean = Some(Box::new(BooleanType::default())),
+                    "TypeString" => t.string = Some(Box::new(StringType::default())),
+                    _ => {
+                        t.enumeration =
+                            Some(Box::new(EnumerationType { quantity: a.text("quantity"), ..Default::default() }))
+                    }
                 }
             }
             "Item" => {
@@ -735,7 +738,7 @@ impl Reader<'_> {
                 let declared_type = a.text("declaredType");
                 match ty {
                     BaseType::Real => {
-                        v.real = Some(RealType {
+                        v.real = Some(Box::new(RealType {
                             declared_type,
                             quantity: a.text("quantity"),
                             unit: a.text("unit"),
@@ -753,31 +756,31 @@ impl Reader<'_> {
                                 "FMI2 2.2.7",
                             ),
                             reinit: a.boolean("reinit"),
-                        })
+                        }))
                     }
                     BaseType::Integer => {
-                        v.integer = Some(IntegerType {
+                        v.integer = Some(Box::new(IntegerType {
                             declared_type,
                             quantity: a.text("quantity"),
                             start: a.int("start", value),
                             min: a.int("min", value),
                             max: a.int("max", value),
-                        })
+                        }))
                     }
                     BaseType::Boolean => {
                         let start = a.parsed("start", parse_bool, value, RULE_SCHEMA);
-                        v.boolean = Some(BooleanType { declared_type, start })
+                        v.boolean = Some(Box::new(BooleanType { declared_type, start }))
                     }
-                    BaseType::String => v.string = Some(StringType { declared_type, start: a.text("start") }),
+                    BaseType::String => v.string = Some(Box::new(StringType { declared_type, start: a.text("start") })),
                     BaseType::Enumeration => {
-                        v.enumeration = Some(EnumerationType {
+                        v.enumeration = Some(Box::new(EnumerationType {
                             declared_type,
                             quantity: a.text("quantity"),
                             start: a.int("start", value),
                             min: a.int("min", value),
                             max: a.int("max", value),
                             items: Vec::new(),
-                        })
+                        }))
                     }
                 }
                 if let Some(s) = self.map.variables.last_mut() {

@@ -157,34 +157,34 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
     };
     match (v.ty, &v.start) {
         (BaseType::Real, start) => {
-            sv.real = Some(md::RealType {
+            sv.real = Some(Box::new(md::RealType {
                 unit: v.unit.clone(),
                 start: start.as_ref().and_then(Start::as_f64),
                 min: lo,
                 max: hi,
                 ..Default::default()
-            })
+            }))
         }
         (BaseType::Integer | BaseType::Enumeration, start) => {
-            sv.integer = Some(md::IntegerType {
+            sv.integer = Some(Box::new(md::IntegerType {
                 start: start.as_ref().and_then(Start::as_f64).map(|x| x as i32),
                 min: lo.map(|x| x as i32),
                 max: hi.map(|x| x as i32),
                 ..Default::default()
-            })
+            }))
         }
         (BaseType::Boolean, start) => {
-            sv.boolean = Some(md::BooleanType {
+            sv.boolean = Some(Box::new(md::BooleanType {
                 start: start.as_ref().and_then(Start::as_f64).map(|x| x != 0.0),
                 ..Default::default()
-            })
+            }))
         }
         (BaseType::String, start) => {
             let start = match start {
                 Some(Start::String(s)) => Some(s.clone()),
                 _ => None,
             };
-            sv.string = Some(md::StringType { start, ..Default::default() })
+            sv.string = Some(Box::new(md::StringType { start, ..Default::default() }))
         }
     }
     sv
