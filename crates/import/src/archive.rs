@@ -18,6 +18,7 @@
 //! The folder itself is the caller's (a `tempfile::TempDir`, removed on drop).
 
 use std::io::Read;
+use std::ops::ControlFlow;
 use std::path::{Component, Path, PathBuf};
 
 /// Caps on what an archive may unpack to. Generous for real FMUs, which
@@ -164,65 +165,91 @@ pub(crate) fn safe_relative_path(name: &str) -> Result<PathBuf, &'static str> {
 pub fn unpack(archive: &Path, dir: &Path, limits: &Limits, policy: Policy) -> Result<Listing, OpenError> {
     let file = std::fs::File::open(archive).map_err(|e| OpenError::Open(e.to_string()))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| OpenError::NotZip(e.to_string()))?;
-    let mut out = Listing::default();
-    let stop = policy == Policy::StopAtFirstError;
-    macro_rules! error {
-        ($entry:expr, $($msg:tt)*) => {{
-            out.issues.push(Issue { severity: Severity::Error, entry: $entry, message: format!($($msg)*) });
-            if stop {
-                return Ok(out);
-            }
-        }};
-    }
+    let mut u = Unpacker { dir, limits, stop: policy == Policy::StopAtFirstError, out: Listing::default() };
     if zip.len() > limits.max_entries {
-        error!(None, "{} entries (more than {}); not unpacked", zip.len(), limits.max_entries);
-        return Ok(out);
+        let _ = u.error(None, format!("{} entries (more than {}); not unpacked", zip.len(), limits.max_entries));
+        return Ok(u.out);
     }
     for i in 0..zip.len() {
-        let mut entry = match zip.by_index(i) {
-            Ok(e) => e,
-            Err(e) => {
-                error!(Some(format!("#{i}")), "cannot be read: {e}");
-                continue;
-            }
+        let flow = match zip.by_index(i) {
+            Ok(mut entry) => u.entry(&mut entry),
+            Err(e) => u.error(Some(format!("#{i}")), format!("cannot be read: {e}")),
         };
+        if flow.is_break() {
+            break;
+        }
+    }
+    Ok(u.out)
+}
+
+/// The state of one unpacking. Its functions return `Break` to stop
+/// unpacking, `Continue` to go on with the next entry.
+struct Unpacker<'a> {
+    dir: &'a Path,
+    limits: &'a Limits,
+    /// Policy::StopAtFirstError.
+    stop: bool,
+    out: Listing,
+}
+
+type Entry<'z> = zip::read::ZipFile<'z, std::fs::File>;
+
+impl Unpacker<'_> {
+    /// An error: recorded; the entry is not written, and unpacking stops
+    /// if the policy says so.
+    fn error(&mut self, entry: Option<String>, message: String) -> ControlFlow<()> {
+        self.out.issues.push(Issue { severity: Severity::Error, entry, message });
+        if self.stop {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    }
+
+    /// One entry: its name and kind checked, then (a folder) created or (a
+    /// file) written.
+    fn entry(&mut self, entry: &mut Entry) -> ControlFlow<()> {
         let raw = entry.name_raw().to_vec();
         let name = String::from_utf8_lossy(&raw).into_owned();
-        out.entries.push(name.clone());
+        self.out.entries.push(name.clone());
         let at = Some(name.clone());
         if let Some(why) = bad_name(&raw) {
-            error!(at, "the name {why}");
-            continue;
+            return self.error(at, format!("the name {why}"));
         }
         let Ok(rel) = safe_relative_path(&name) else {
-            error!(at, "the name is not a plain relative path");
-            continue;
+            return self.error(at, "the name is not a plain relative path".to_string());
         };
         if entry.encrypted() {
-            error!(at, "is encrypted");
-            continue;
+            return self.error(at, "is encrypted".to_string());
         }
         if !matches!(entry.compression(), zip::CompressionMethod::Stored | zip::CompressionMethod::Deflated) {
-            error!(at.clone(), "compression method {:?}: only store and deflate are portable", entry.compression());
+            let message = format!("compression method {:?}: only store and deflate are portable", entry.compression());
+            self.error(at.clone(), message)?;
         }
         if entry.is_symlink() {
-            error!(at, "is a symbolic link");
-            continue;
+            return self.error(at, "is a symbolic link".to_string());
         }
-        let target = dir.join(&rel);
+        let target = self.dir.join(&rel);
         if entry.is_dir() {
             if let Err(e) = std::fs::create_dir_all(&target) {
-                error!(at, "cannot be created as a folder: {e}");
+                return self.error(at, format!("cannot be created as a folder: {e}"));
             }
-            continue;
+            return ControlFlow::Continue(());
         }
+        self.file(entry, &target, at)
+    }
+
+    /// A file entry within the limits, streamed to `target`.
+    fn file(&mut self, entry: &mut Entry, target: &Path, at: Option<String>) -> ControlFlow<()> {
+        let limits = self.limits;
         let declared = entry.size();
         if declared > limits.max_entry_bytes {
-            error!(at, "declares {declared} bytes unpacked (limit {}); not unpacked", limits.max_entry_bytes);
-            continue;
+            let message =
+                format!("declares {declared} bytes unpacked (limit {}); not unpacked", limits.max_entry_bytes);
+            return self.error(at, message);
         }
         if declared > 1 << 20 && declared / entry.compressed_size().max(1) > SUSPICIOUS_RATIO {
-            out.issues.push(Issue {
+            self.out.issues.push(Issue {
                 severity: Severity::Warning,
                 entry: at.clone(),
                 message: format!("compression ratio above {SUSPICIOUS_RATIO}:1 ({declared} bytes)"),
@@ -230,24 +257,21 @@ pub fn unpack(archive: &Path, dir: &Path, limits: &Limits, policy: Policy) -> Re
         }
         if let Some(parent) = target.parent() {
             if let Err(e) = std::fs::create_dir_all(parent) {
-                error!(at, "cannot be written: {}: {e}", parent.display());
-                continue;
+                return self.error(at, format!("cannot be written: {}: {e}", parent.display()));
             }
         }
         // Streamed with a cap of one byte past the limit: the header's size may lie.
-        let limit = limits.max_entry_bytes.min(limits.max_total_bytes.saturating_sub(out.total_bytes));
-        let written =
-            std::fs::File::create(&target).and_then(|mut f| std::io::copy(&mut (&mut entry).take(limit + 1), &mut f));
+        let limit = limits.max_entry_bytes.min(limits.max_total_bytes.saturating_sub(self.out.total_bytes));
+        let written = std::fs::File::create(target).and_then(|mut f| std::io::copy(&mut entry.take(limit + 1), &mut f));
         match written {
             Err(e) => {
-                let _ = std::fs::remove_file(&target);
-                error!(at, "cannot be unpacked: {e}");
-                continue;
+                let _ = std::fs::remove_file(target);
+                return self.error(at, format!("cannot be unpacked: {e}"));
             }
             Ok(n) if n > limit => {
-                let _ = std::fs::remove_file(&target);
+                let _ = std::fs::remove_file(target);
                 let which = if limit < limits.max_entry_bytes { "the archive's total" } else { "the per-entry" };
-                out.issues.push(Issue {
+                self.out.issues.push(Issue {
                     severity: Severity::Error,
                     entry: at,
                     message: format!(
@@ -255,18 +279,18 @@ pub fn unpack(archive: &Path, dir: &Path, limits: &Limits, policy: Policy) -> Re
                         limits.max_entry_bytes, limits.max_total_bytes
                     ),
                 });
-                return Ok(out);
+                return ControlFlow::Break(());
             }
-            Ok(n) => out.total_bytes += n,
+            Ok(n) => self.out.total_bytes += n,
         }
         #[cfg(unix)]
         if let Some(mode) = entry.unix_mode() {
             use std::os::unix::fs::PermissionsExt;
             // The executable bits, nothing else (no setuid from an archive).
-            let _ = std::fs::set_permissions(&target, std::fs::Permissions::from_mode((mode & 0o755) | 0o600));
+            let _ = std::fs::set_permissions(target, std::fs::Permissions::from_mode((mode & 0o755) | 0o600));
         }
+        ControlFlow::Continue(())
     }
-    Ok(out)
 }
 
 /// Refuse an XML document with a document type declaration. FMI 2.0 and

@@ -490,124 +490,164 @@ fn parse_ssd_located(
     read: &dyn Fn(&str) -> Result<String, String>,
 ) -> Result<(Ssd, SsdLines), SspError> {
     let _lines = LineIndex::new(text);
-    let mut lines = SsdLines { file: file.to_string(), ..Default::default() };
+    let mut r = SsdReader { text, file, read, lines: SsdLines { file: file.to_string(), ..Default::default() } };
     let root = parse_tree(text, file)?;
-    let at = |node: &Node, message: String| SspError {
-        file: file.to_string(),
-        message: format!("line {}: {message}", line_of(text, node.pos)),
-    };
-    if !(root.ns == NS_SSD && root.local == "SystemStructureDescription") {
-        return Err(at(
-            &root,
-            format!(
-                "the root element is `{}` in namespace `{}`, not ssd:SystemStructureDescription ({NS_SSD})",
-                root.local, root.ns
-            ),
-        ));
-    }
-    match root.attr("version") {
-        Some(v) if v.starts_with("1.") => {}
-        Some(v) => return Err(at(&root, format!("SSP version {v} is not supported (1.x is)"))),
-        None => return Err(at(&root, "the version attribute is missing".into())),
-    }
+    r.check_root(&root)?;
     let name = root.attr("name").unwrap_or("").to_string();
-    let system = root.child(NS_SSD, "System").ok_or_else(|| at(&root, "no ssd:System element".into()))?;
+    let system = root.child(NS_SSD, "System").ok_or_else(|| r.at(&root, "no ssd:System element".into()))?;
     if system.child(NS_SSD, "SignalDictionaries").is_some() {
-        return Err(at(system, "signal dictionaries are not supported".into()));
+        return Err(r.at(system, "signal dictionaries are not supported".into()));
     }
     let system_name = system.attr("name").unwrap_or("").to_string();
-    let mut components = Vec::new();
-    if let Some(elements) = system.child(NS_SSD, "Elements") {
-        for e in &elements.children {
-            match (e.ns.as_str(), e.local.as_str()) {
-                (NS_SSD, "Component") => {
-                    let cname = e.attr("name").ok_or_else(|| at(e, "ssd:Component without a name".into()))?;
-                    let source = e.attr("source").ok_or_else(|| at(e, format!("component `{cname}` has no source")))?;
-                    if let Some(t) = e.attr("type") {
-                        if t != "application/x-fmu-sharedlibrary" {
-                            return Err(at(e, format!("component `{cname}` has type `{t}`; only FMUs are supported")));
-                        }
-                    }
-                    if components.iter().any(|c: &ComponentDef| c.name == cname) {
-                        return Err(at(e, format!("two components are named `{cname}`")));
-                    }
-                    let (params, param_lines): (Vec<Parameter>, Vec<usize>) =
-                        parse_bindings_located(e, text, file, read)?.into_iter().unzip();
-                    lines.components.push(line_of(text, e.pos));
-                    lines.connectors.push(
-                        e.child(NS_SSD, "Connectors")
-                            .map(|cs| cs.children(NS_SSD, "Connector").map(|c| line_of(text, c.pos)).collect())
-                            .unwrap_or_default(),
-                    );
-                    lines.parameters.push(param_lines);
-                    components.push(ComponentDef {
-                        name: cname.to_string(),
-                        source: source.to_string(),
-                        connectors: parse_connectors(e, text, file)?,
-                        parameters: params,
-                    });
-                }
-                (NS_SSD, "System") => return Err(at(e, "nested systems are not supported".into())),
-                (NS_SSD, other) => return Err(at(e, format!("ssd:{other} elements are not supported"))),
-                _ => {}
-            }
-        }
-    }
-    // System-level bindings name `component.variable`.
-    for (p, p_line) in parse_bindings_located(system, text, file, read)? {
-        let Some((cname, var)) = p.name.split_once('.') else {
-            return Err(at(
-                system,
-                format!("system parameter `{}` does not name a component (`component.variable`)", p.name),
-            ));
-        };
-        let Some(c) = components.iter_mut().find(|c| c.name == cname) else {
-            return Err(at(system, format!("system parameter `{}`: there is no component `{cname}`", p.name)));
-        };
-        // Higher levels take precedence (SSP 1.0): system after component.
-        c.parameters.push(Parameter { name: var.to_string(), value: p.value });
-        if let Some(ci) = components.iter().position(|c| c.name == cname) {
-            lines.parameters[ci].push(p_line);
-        }
-    }
-    let mut connections = Vec::new();
-    if let Some(cs) = system.child(NS_SSD, "Connections") {
-        for c in cs.children(NS_SSD, "Connection") {
-            let get = |a: &str| c.attr(a).map(str::to_string);
-            let (se, sc, ee, ec) = (get("startElement"), get("startConnector"), get("endElement"), get("endConnector"));
-            let shown = format!(
-                "{}.{} -> {}.{}",
-                se.as_deref().unwrap_or("<system>"),
-                sc.as_deref().unwrap_or("?"),
-                ee.as_deref().unwrap_or("<system>"),
-                ec.as_deref().unwrap_or("?")
-            );
-            let (Some(sc), Some(ec)) = (sc, ec) else {
-                return Err(at(c, format!("connection {shown} lacks startConnector or endConnector")));
-            };
-            let (Some(se), Some(ee)) = (se, ee) else {
-                return Err(at(
-                    c,
-                    format!("connection {shown} connects to the system boundary, which is not supported"),
-                ));
-            };
-            if c.children.iter().any(|t| t.ns == NS_SSC && t.local.ends_with("Transformation")) {
-                return Err(at(c, format!("connection {shown}: transformations are not supported")));
-            }
-            lines.connections.push(line_of(text, c.pos));
-            connections.push(ConnectionDef {
-                start_element: se,
-                start_connector: sc,
-                end_element: ee,
-                end_connector: ec,
-            });
-        }
-    }
+    let mut components = r.components(system)?;
+    r.bind_system_parameters(system, &mut components)?;
+    let connections = r.connections(system)?;
     let experiment = match root.child(NS_SSD, "DefaultExperiment") {
         Some(de) => parse_experiment(de, text, file)?,
         None => Experiment::default(),
     };
-    Ok((Ssd { name, system_name, components, connections, experiment }, lines))
+    Ok((Ssd { name, system_name, components, connections, experiment }, r.lines))
+}
+
+/// The SSD being read: its text and name for messages, how to read the
+/// package's other files, and the lines of what was read so far.
+struct SsdReader<'a> {
+    text: &'a str,
+    file: &'a str,
+    read: &'a dyn Fn(&str) -> Result<String, String>,
+    lines: SsdLines,
+}
+
+impl SsdReader<'_> {
+    /// An error at `node`'s line.
+    fn at(&self, node: &Node, message: String) -> SspError {
+        SspError { file: self.file.to_string(), message: format!("line {}: {message}", line_of(self.text, node.pos)) }
+    }
+
+    /// ssd:SystemStructureDescription, SSP version 1.x.
+    fn check_root(&self, root: &Node) -> Result<(), SspError> {
+        if !(root.ns == NS_SSD && root.local == "SystemStructureDescription") {
+            return Err(self.at(
+                root,
+                format!(
+                    "the root element is `{}` in namespace `{}`, not ssd:SystemStructureDescription ({NS_SSD})",
+                    root.local, root.ns
+                ),
+            ));
+        }
+        match root.attr("version") {
+            Some(v) if v.starts_with("1.") => Ok(()),
+            Some(v) => Err(self.at(root, format!("SSP version {v} is not supported (1.x is)"))),
+            None => Err(self.at(root, "the version attribute is missing".into())),
+        }
+    }
+
+    /// The system's elements: FMU components only.
+    fn components(&mut self, system: &Node) -> Result<Vec<ComponentDef>, SspError> {
+        let mut components = Vec::new();
+        let Some(elements) = system.child(NS_SSD, "Elements") else { return Ok(components) };
+        for e in &elements.children {
+            match (e.ns.as_str(), e.local.as_str()) {
+                (NS_SSD, "Component") => {
+                    let component = self.component(e, &components)?;
+                    components.push(component);
+                }
+                (NS_SSD, "System") => return Err(self.at(e, "nested systems are not supported".into())),
+                (NS_SSD, other) => return Err(self.at(e, format!("ssd:{other} elements are not supported"))),
+                _ => {}
+            }
+        }
+        Ok(components)
+    }
+
+    /// One ssd:Component (named apart from the `earlier` ones), with its
+    /// connectors and parameter bindings, and their lines.
+    fn component(&mut self, e: &Node, earlier: &[ComponentDef]) -> Result<ComponentDef, SspError> {
+        let text = self.text;
+        let cname = e.attr("name").ok_or_else(|| self.at(e, "ssd:Component without a name".into()))?;
+        let source = e.attr("source").ok_or_else(|| self.at(e, format!("component `{cname}` has no source")))?;
+        if let Some(t) = e.attr("type") {
+            if t != "application/x-fmu-sharedlibrary" {
+                return Err(self.at(e, format!("component `{cname}` has type `{t}`; only FMUs are supported")));
+            }
+        }
+        if earlier.iter().any(|c| c.name == cname) {
+            return Err(self.at(e, format!("two components are named `{cname}`")));
+        }
+        let (params, param_lines): (Vec<Parameter>, Vec<usize>) =
+            parse_bindings_located(e, text, self.file, self.read)?.into_iter().unzip();
+        self.lines.components.push(line_of(text, e.pos));
+        self.lines.connectors.push(
+            e.child(NS_SSD, "Connectors")
+                .map(|cs| cs.children(NS_SSD, "Connector").map(|c| line_of(text, c.pos)).collect())
+                .unwrap_or_default(),
+        );
+        self.lines.parameters.push(param_lines);
+        Ok(ComponentDef {
+            name: cname.to_string(),
+            source: source.to_string(),
+            connectors: parse_connectors(e, text, self.file)?,
+            parameters: params,
+        })
+    }
+
+    /// System-level bindings name `component.variable`; they go to the
+    /// component, after its own (higher levels take precedence, SSP 1.0).
+    fn bind_system_parameters(&mut self, system: &Node, components: &mut [ComponentDef]) -> Result<(), SspError> {
+        for (p, p_line) in parse_bindings_located(system, self.text, self.file, self.read)? {
+            let Some((cname, var)) = p.name.split_once('.') else {
+                return Err(self.at(
+                    system,
+                    format!("system parameter `{}` does not name a component (`component.variable`)", p.name),
+                ));
+            };
+            let Some(c) = components.iter_mut().find(|c| c.name == cname) else {
+                return Err(self.at(system, format!("system parameter `{}`: there is no component `{cname}`", p.name)));
+            };
+            c.parameters.push(Parameter { name: var.to_string(), value: p.value });
+            if let Some(ci) = components.iter().position(|c| c.name == cname) {
+                self.lines.parameters[ci].push(p_line);
+            }
+        }
+        Ok(())
+    }
+
+    /// The system's connections, with their lines.
+    fn connections(&mut self, system: &Node) -> Result<Vec<ConnectionDef>, SspError> {
+        let mut connections = Vec::new();
+        let Some(cs) = system.child(NS_SSD, "Connections") else { return Ok(connections) };
+        for c in cs.children(NS_SSD, "Connection") {
+            connections.push(self.connection(c)?);
+            self.lines.connections.push(line_of(self.text, c.pos));
+        }
+        Ok(connections)
+    }
+
+    /// One ssd:Connection between two components' connectors, without
+    /// transformations.
+    fn connection(&self, c: &Node) -> Result<ConnectionDef, SspError> {
+        let get = |a: &str| c.attr(a).map(str::to_string);
+        let (se, sc, ee, ec) = (get("startElement"), get("startConnector"), get("endElement"), get("endConnector"));
+        let shown = format!(
+            "{}.{} -> {}.{}",
+            se.as_deref().unwrap_or("<system>"),
+            sc.as_deref().unwrap_or("?"),
+            ee.as_deref().unwrap_or("<system>"),
+            ec.as_deref().unwrap_or("?")
+        );
+        let (Some(sc), Some(ec)) = (sc, ec) else {
+            return Err(self.at(c, format!("connection {shown} lacks startConnector or endConnector")));
+        };
+        let (Some(se), Some(ee)) = (se, ee) else {
+            return Err(
+                self.at(c, format!("connection {shown} connects to the system boundary, which is not supported"))
+            );
+        };
+        if c.children.iter().any(|t| t.ns == NS_SSC && t.local.ends_with("Transformation")) {
+            return Err(self.at(c, format!("connection {shown}: transformations are not supported")));
+        }
+        Ok(ConnectionDef { start_element: se, start_connector: sc, end_element: ee, end_connector: ec })
+    }
 }
 
 // ---------------------------------------------------------------- writing
