@@ -301,26 +301,48 @@ pub(crate) fn probe(model: &Model, binary: &Path, root: &Path, preloaded: bool, 
     let at_bin = mgfmu_import::Platform::host().map_or_else(|| binary.display().to_string(), |p| p.binary_path(id));
     let symbols = match symbols::open(binary) {
         Ok(l) => l,
+        Err(e) => return report_unloadable(md, &at_bin, &e, preloaded, out),
+    };
+    out.checked("exported functions");
+    check_exports(md, &symbols, binary, &at_bin, out);
+    let loaded = match Loaded::load(binary, root, md) {
+        Ok(f) => f,
         Err(e) => {
-            let tool = md.co_simulation.as_ref().is_some_and(|k| k.needs_execution_tool());
-            let hint = if preloaded {
-                ""
-            } else {
-                "; if it needs its tool's libraries in the process, name them with --preload"
-            };
-            if tool {
-                // The FMU says it needs its tool; a plain process lacks it.
-                let message = format!(
-                    "cannot be loaded in a process without its execution tool (needsExecutionTool=\"true\"): {e}{hint}"
-                );
-                out.warning("FMI2 4.3.1", at_bin, message);
-            } else {
-                out.error("FMI2 2.3", at_bin, format!("cannot be loaded: {e}{hint}"));
-            }
+            out.error("FMI2 2.3", at_bin, format!("cannot be loaded: {e}"));
             return;
         }
     };
-    out.checked("exported functions");
+    out.checked("platform and version");
+    check_platform_and_version(loaded.library.binding(), out);
+    if !loaded.library.has(Call::Instantiate) || !loaded.library.has(Call::FreeInstance) {
+        out.skip("instantiation: fmi2Instantiate or fmi2FreeInstance is missing");
+        return;
+    }
+    out.checked("instantiation");
+    let heard = check_instantiation(md, &loaded, out);
+    check_log_records(&heard, out);
+    check_memory(md, out);
+}
+
+/// A binary the loader refuses: an error, or a warning when the FMU says
+/// it needs its tool (a plain process lacks it).
+fn report_unloadable(md: &ModelDescription, at_bin: &str, e: &str, preloaded: bool, out: &mut Out) {
+    let tool = md.co_simulation.as_ref().is_some_and(|k| k.needs_execution_tool());
+    let hint =
+        if preloaded { "" } else { "; if it needs its tool's libraries in the process, name them with --preload" };
+    if tool {
+        let message = format!(
+            "cannot be loaded in a process without its execution tool (needsExecutionTool=\"true\"): {e}{hint}"
+        );
+        out.warning("FMI2 4.3.1", at_bin, message);
+    } else {
+        out.error("FMI2 2.3", at_bin, format!("cannot be loaded: {e}{hint}"));
+    }
+}
+
+/// Every function the FMU's interfaces require is exported, and each
+/// exported one is the binary's own (not resolved to another library).
+fn check_exports(md: &ModelDescription, symbols: &libloading::Library, binary: &Path, at_bin: &str, out: &mut Out) {
     let (me, cs) = (md.model_exchange.is_some(), md.co_simulation.is_some());
     for &call in Call::ALL {
         let name = call.name();
@@ -329,24 +351,19 @@ pub(crate) fn probe(model: &Model, binary: &Path, root: &Path, preloaded: bool, 
         // SAFETY: looking a symbol up does not call it.
         let sym = unsafe { symbols.get::<*const c_void>(cname.as_bytes()) };
         match sym {
-            Err(_) if call.required(me, cs) => out.error(rule, at_bin.clone(), format!("{name} is not exported")),
+            Err(_) if call.required(me, cs) => out.error(rule, at_bin, format!("{name} is not exported")),
             Err(_) => {}
             Ok(s) => {
                 if let Some(other) = symbols::defined_in(*s, binary).filter(|o| !o.is_empty()) {
-                    out.error(rule, at_bin.clone(), format!("{name} is not the binary's own: it resolves to {other}"));
+                    out.error(rule, at_bin, format!("{name} is not the binary's own: it resolves to {other}"));
                 }
             }
         }
     }
-    let loaded = match Loaded::load(binary, root, md) {
-        Ok(f) => f,
-        Err(e) => {
-            out.error("FMI2 2.3", at_bin, format!("cannot be loaded: {e}"));
-            return;
-        }
-    };
-    let binding = loaded.library.binding();
-    out.checked("platform and version");
+}
+
+/// fmi2GetTypesPlatform is "default" and fmi2GetVersion "2.0".
+fn check_platform_and_version(binding: &Fmi2Binding, out: &mut Out) {
     out.at("fmi2GetTypesPlatform");
     if let Ok(f) = binding.fmi2GetTypesPlatform.as_ref() {
         // SAFETY: no arguments; returns a static string.
@@ -368,11 +385,12 @@ pub(crate) fn probe(model: &Model, binary: &Path, root: &Path, preloaded: bool, 
             }
         }
     }
-    if !loaded.library.has(Call::Instantiate) || !loaded.library.has(Call::FreeInstance) {
-        out.skip("instantiation: fmi2Instantiate or fmi2FreeInstance is missing");
-        return;
-    }
-    out.checked("instantiation");
+}
+
+/// fmi2Instantiate with the XML's guid (must work), with a wrong one
+/// (should fail), and twice at once unless the FMU declares it cannot:
+/// what each instantiation logged, for the logger check.
+fn check_instantiation(md: &ModelDescription, loaded: &Loaded, out: &mut Out) -> Vec<Heard> {
     let mut heard = Vec::new();
     out.at("fmi2Instantiate with the XML's guid");
     match loaded.instantiate("check", &loaded.guid, true) {
@@ -401,25 +419,27 @@ pub(crate) fn probe(model: &Model, binary: &Path, root: &Path, preloaded: bool, 
         Err(e) => heard.push(Heard::from_failure(e)),
     }
     if !md.co_simulation.as_ref().is_some_and(|k| k.can_be_instantiated_only_once_per_process()) {
-        out.at("two instances at once");
-        let first = loaded.instantiate("first", &loaded.guid, false);
-        let second = loaded.instantiate("second", &loaded.guid, false);
-        if let (Ok(_), Err(e)) = (&first, &second) {
-            let message = format!(
-                "declared false, but a second instance could not be created while the first was alive{}",
-                instantiate_log(e)
-            );
-            out.error("FMI2 4.3.1", "<CoSimulation> canBeInstantiatedOnlyOncePerProcess", message);
-        }
-        for result in [first, second] {
-            heard.push(match result {
-                Ok(instance) => Heard::from_instance(instance),
-                Err(e) => Heard::from_failure(e),
-            });
-        }
+        heard.extend(check_two_instances(loaded, out));
     }
-    check_log_records(&heard, out);
-    check_memory(md, out);
+    heard
+}
+
+/// Two instances alive at once (canBeInstantiatedOnlyOncePerProcess is false).
+fn check_two_instances(loaded: &Loaded, out: &mut Out) -> [Heard; 2] {
+    out.at("two instances at once");
+    let first = loaded.instantiate("first", &loaded.guid, false);
+    let second = loaded.instantiate("second", &loaded.guid, false);
+    if let (Ok(_), Err(e)) = (&first, &second) {
+        let message = format!(
+            "declared false, but a second instance could not be created while the first was alive{}",
+            instantiate_log(e)
+        );
+        out.error("FMI2 4.3.1", "<CoSimulation> canBeInstantiatedOnlyOncePerProcess", message);
+    }
+    [first, second].map(|result| match result {
+        Ok(instance) => Heard::from_instance(instance),
+        Err(e) => Heard::from_failure(e),
+    })
 }
 
 fn check_log_records(heard: &[Heard], out: &mut Out) {

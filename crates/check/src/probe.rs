@@ -16,7 +16,8 @@ use mgfmu_fmi2::{BaseType, Causality, Initial, ModelDescription};
 use mgfmu_import::binary::Platform;
 use std::io::{BufRead, Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 /// The hidden subcommand the checker re-executes itself with.
@@ -97,6 +98,36 @@ pub(crate) fn run_child(
     timeout: Duration,
     report: &mut Report,
 ) {
+    let mut cmd = probe_command(exe, probe, root, settings);
+    let where_ = format!("probe {probe}");
+    let mut child = match spawn(&mut cmd) {
+        Ok(c) => c,
+        Err(e) => {
+            report.error("mgfmu", where_, format!("cannot start {}: {e}", exe.display()));
+            return;
+        }
+    };
+    // Readers on threads, so a chatty FMU cannot block on a full pipe.
+    let (out_thread, err_thread) = read_pipes(&mut child);
+    let status = wait_or_kill(&mut child, timeout, &where_, report);
+    let lines = out_thread.join().unwrap_or_default();
+    let stderr = err_thread.join().unwrap_or_default();
+    let Some(last_at) = merge_probe_lines(&lines, &where_, report) else { return };
+    let tail: String =
+        stderr.lines().rev().take(3).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join(" | ");
+    let stderr_note = if tail.is_empty() { String::new() } else { format!("; stderr: {tail}") };
+    let how = match status {
+        None => format!("did not finish within {} s (hang?)", timeout.as_secs_f64()),
+        Some(s) => match exit_signal(&s) {
+            Some(sig) => format!("crashed with signal {sig}{}", signal_name(sig)),
+            None => format!("exited with code {:?} before finishing", s.code()),
+        },
+    };
+    report.error("FMI2 2.1", where_, format!("the FMU {how} during: {last_at}{stderr_note}"));
+}
+
+/// `exe __check-probe PROBE ROOT` with the run settings, its output piped.
+fn probe_command(exe: &Path, probe: &str, root: &Path, settings: &RunSettings) -> Command {
     let mut cmd = Command::new(exe);
     cmd.arg(COMMAND).arg(probe).arg(root);
     if let Some(s) = settings.stop {
@@ -109,15 +140,11 @@ pub(crate) fn run_child(
         cmd.arg("--preload").arg(p);
     }
     cmd.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped());
-    let where_ = format!("probe {probe}");
-    let mut child = match spawn(&mut cmd) {
-        Ok(c) => c,
-        Err(e) => {
-            report.error("mgfmu", where_, format!("cannot start {}: {e}", exe.display()));
-            return;
-        }
-    };
-    // Readers on threads, so a chatty FMU cannot block on a full pipe.
+    cmd
+}
+
+/// The child's stdout lines and stderr text, each read on a thread.
+fn read_pipes(child: &mut Child) -> (JoinHandle<Vec<String>>, JoinHandle<String>) {
     let stdout = child.stdout.take();
     let stderr = child.stderr.take();
     let out_thread = std::thread::spawn(move || {
@@ -139,29 +166,38 @@ pub(crate) fn run_child(
         }
         text
     });
+    (out_thread, err_thread)
+}
+
+/// The child's exit status; None when it was killed, after `timeout` or
+/// because it could not be waited for (reported).
+fn wait_or_kill(child: &mut Child, timeout: Duration, where_: &str, report: &mut Report) -> Option<ExitStatus> {
     let start = Instant::now();
-    let status = loop {
+    loop {
         match child.try_wait() {
-            Ok(Some(s)) => break Some(s),
+            Ok(Some(s)) => return Some(s),
             Ok(None) if start.elapsed() > timeout => {
                 // Our own child, by its id.
                 let _ = child.kill();
                 let _ = child.wait();
-                break None;
+                return None;
             }
             Ok(None) => std::thread::sleep(Duration::from_millis(5)),
             Err(e) => {
-                report.error("mgfmu", where_.clone(), format!("cannot wait for the probe: {e}"));
+                report.error("mgfmu", where_, format!("cannot wait for the probe: {e}"));
                 let _ = child.kill();
-                break None;
+                return None;
             }
         }
-    };
-    let lines = out_thread.join().unwrap_or_default();
-    let stderr = err_thread.join().unwrap_or_default();
+    }
+}
+
+/// The child's JSON lines into `report` (findings located at the probe);
+/// the last `at` the child reached, None when it said it was done.
+fn merge_probe_lines(lines: &[String], where_: &str, report: &mut Report) -> Option<String> {
     let mut last_at = String::from("start-up");
     let mut done = false;
-    for l in &lines {
+    for l in lines {
         let Ok(v) = serde_json::from_str::<serde_json::Value>(l) else { continue };
         if let Some(a) = v.get("at").and_then(|a| a.as_str()) {
             last_at = a.to_string();
@@ -180,20 +216,7 @@ pub(crate) fn run_child(
             done = true;
         }
     }
-    if done {
-        return;
-    }
-    let tail: String =
-        stderr.lines().rev().take(3).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join(" | ");
-    let stderr_note = if tail.is_empty() { String::new() } else { format!("; stderr: {tail}") };
-    let how = match status {
-        None => format!("did not finish within {} s (hang?)", timeout.as_secs_f64()),
-        Some(s) => match exit_signal(&s) {
-            Some(sig) => format!("crashed with signal {sig}{}", signal_name(sig)),
-            None => format!("exited with code {:?} before finishing", s.code()),
-        },
-    };
-    report.error("FMI2 2.1", where_, format!("the FMU {how} during: {last_at}{stderr_note}"));
+    (!done).then_some(last_at)
 }
 
 #[cfg(unix)]

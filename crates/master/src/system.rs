@@ -7,7 +7,9 @@
 use crate::slave::{in_process_logger, FmuSlave, InProcessSlave, Slave};
 use mgfmu_fmi2::md::ScalarVariable;
 use mgfmu_fmi2::{BaseType as VarType, Call, Causality, ModelDescription};
-use mgfmu_import::ssp::{ConnectionDef, Experiment, ParamValue, SsdLines, SspError, SspPackage};
+use mgfmu_import::ssp::{
+    ComponentDef, ConnectionDef, Connector, Experiment, ParamValue, Parameter, Ssd, SsdLines, SspError, SspPackage,
+};
 use mgfmu_import::{CallRecorder, Fmu, Limits, Options};
 use std::collections::HashMap;
 use std::path::Path;
@@ -224,144 +226,159 @@ fn load_with(path: &Path, limits: &Limits) -> Result<CheckedSystem, SystemError>
 }
 
 fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
-    let ssd = package.ssd.clone();
-    let mut components = Vec::new();
-    let lines = &package.lines;
-    for (ci, c) in ssd.components.iter().enumerate() {
-        let cerr = |message: String| {
-            at(
-                lines,
-                lines.components.get(ci),
-                SystemError::Component { component: c.name.clone(), file: c.source.clone(), message },
-            )
-        };
-        let path = package.resolve(&c.source).map_err(cerr)?;
-        if !path.is_file() {
-            return Err(cerr(format!("the FMU {} does not exist", path.display())));
-        }
-        let fmu = Fmu::open_with(&path, &package.limits).map_err(|e| cerr(e.to_string()))?;
-        let md = Arc::new(fmu.model_description().clone());
-        let mut component = Component::new(&c.name, md, Source::Fmu(fmu));
-        for (ki, k) in c.connectors.iter().enumerate() {
-            let kline = lines.connectors.get(ci).and_then(|l| l.get(ki));
-            let kerr = |message: String| {
-                at(
-                    lines,
-                    kline,
-                    SystemError::Connector { component: c.name.clone(), connector: k.name.clone(), message },
-                )
-            };
-            let v = component.variable(&k.name).ok_or_else(|| {
-                kerr(format!(
-                    "the FMU `{}` has no variable of that name{}",
-                    component.model_name(),
-                    suggest(&component, &k.name)
-                ))
-            })?;
-            if !kind_matches(&k.kind, v.causality()) {
-                return Err(kerr(format!(
-                    "connector kind `{}` does not match the variable's causality `{}`",
-                    k.kind,
-                    v.causality()
-                )));
-            }
-            if let Some(t) = k.var_type {
-                if Some(t) != v.base_type() {
-                    return Err(kerr(format!(
-                        "connector type {} does not match the variable's type {}",
-                        t.name(),
-                        type_name(v)
-                    )));
-                }
-            }
-        }
-        let mut parameters = Vec::new();
-        for (pi, p) in c.parameters.iter().enumerate() {
-            let pline = lines.parameters.get(ci).and_then(|l| l.get(pi));
-            let perr = |message: String| {
-                at(
-                    lines,
-                    pline,
-                    SystemError::Parameter { component: c.name.clone(), parameter: p.name.clone(), message },
-                )
-            };
-            let v = component
-                .variable(&p.name)
-                .ok_or_else(|| perr(format!("the FMU has no variable of that name{}", suggest(&component, &p.name))))?;
-            if !v.settable_before_init() {
-                return Err(perr(format!(
-                    "`{}` ({}, {}) cannot be set before initialization",
-                    v.name,
-                    v.causality(),
-                    v.variability()
-                )));
-            }
-            if !value_fits(&p.value, v.base_type()) {
-                return Err(perr(format!("a {} value for a {} variable", p.value.type_name(), type_name(v))));
-            }
-            parameters.push((v.clone(), p.value.clone()));
-        }
-        component.parameters = parameters;
-        components.push(component);
-    }
-
+    let ssd = &package.ssd;
+    let components: Vec<Component> =
+        ssd.components.iter().enumerate().map(|(ci, c)| open_component(&package, ci, c)).collect::<Result<_, _>>()?;
     let mut connections: Vec<Connection> = Vec::new();
     for (di, def) in ssd.connections.iter().enumerate() {
-        let shown = def.to_string();
-        let err = |message: String| {
-            at(lines, lines.connections.get(di), SystemError::Connection { connection: shown.clone(), message })
-        };
-        let find = |element: &str, connector: &str, role: &str| -> Result<(usize, ScalarVariable), SystemError> {
-            let ci = ssd
-                .components
-                .iter()
-                .position(|c| c.name == element)
-                .ok_or_else(|| err(format!("there is no component `{element}` (the {role})")))?;
-            let declared = ssd.components[ci].connectors.iter().any(|k| k.name == connector);
-            let comp = &components[ci];
-            match (declared, comp.variable(connector)) {
-                (true, Some(v)) => Ok((ci, v.clone())),
-                (false, Some(_)) => Err(err(format!("component `{element}` declares no connector `{connector}` (the FMU has the variable; add an ssd:Connector)"))),
-                (_, None) => Err(err(format!(
-                    "component `{element}` has no connector `{connector}`{}",
-                    suggest(comp, connector)
-                ))),
-            }
-        };
-        let (fi, from) = find(&def.start_element, &def.start_connector, "start")?;
-        let (ti, to) = find(&def.end_element, &def.end_connector, "end")?;
-        if from.causality() != Causality::Output {
-            return Err(err(format!("the start `{}` is a {} , not an output", from.name, from.causality())));
-        }
-        if to.causality() != Causality::Input {
-            return Err(err(format!("the end `{}` is a {}, not an input", to.name, to.causality())));
-        }
-        if from.base_type() != to.base_type() {
-            return Err(err(format!(
-                "type mismatch: `{}` is {} but `{}` is {}",
-                from.name,
-                type_name(&from),
-                to.name,
-                type_name(&to)
-            )));
-        }
-        if matches!(from.base_type(), Some(VarType::String) | None) {
-            return Err(err("String connections are not supported".into()));
-        }
-        if let Some(other) =
-            connections.iter().find(|c| c.to_component == ti && c.to.value_reference == to.value_reference)
-        {
-            return Err(err(format!("the input is already fed by {}", other.def)));
-        }
-        connections.push(Connection { def: def.clone(), from_component: fi, from, to_component: ti, to });
+        let connection = check_connection(ssd, &package.lines, &components, &connections, di, def)?;
+        connections.push(connection);
     }
-    Ok(CheckedSystem {
-        name: if ssd.name.is_empty() { ssd.system_name.clone() } else { ssd.name.clone() },
-        components,
-        connections,
-        experiment: ssd.experiment.clone(),
-        package: Some(package),
-    })
+    let name = if ssd.name.is_empty() { ssd.system_name.clone() } else { ssd.name.clone() };
+    let experiment = ssd.experiment.clone();
+    Ok(CheckedSystem { name, components, connections, experiment, package: Some(package) })
+}
+
+/// The `ci`-th component of the SSD: its FMU opened, its connectors and
+/// parameter bindings checked against the FMU's variables.
+fn open_component(package: &SspPackage, ci: usize, c: &ComponentDef) -> Result<Component, SystemError> {
+    let lines = &package.lines;
+    let cerr = |message: String| {
+        at(
+            lines,
+            lines.components.get(ci),
+            SystemError::Component { component: c.name.clone(), file: c.source.clone(), message },
+        )
+    };
+    let path = package.resolve(&c.source).map_err(cerr)?;
+    if !path.is_file() {
+        return Err(cerr(format!("the FMU {} does not exist", path.display())));
+    }
+    let fmu = Fmu::open_with(&path, &package.limits).map_err(|e| cerr(e.to_string()))?;
+    let md = Arc::new(fmu.model_description().clone());
+    let mut component = Component::new(&c.name, md, Source::Fmu(fmu));
+    for (ki, k) in c.connectors.iter().enumerate() {
+        let kline = lines.connectors.get(ci).and_then(|l| l.get(ki));
+        check_connector(&component, k).map_err(|message| {
+            let e = SystemError::Connector { component: c.name.clone(), connector: k.name.clone(), message };
+            at(lines, kline, e)
+        })?;
+    }
+    let mut parameters = Vec::new();
+    for (pi, p) in c.parameters.iter().enumerate() {
+        let pline = lines.parameters.get(ci).and_then(|l| l.get(pi));
+        let binding = check_parameter(&component, p).map_err(|message| {
+            let e = SystemError::Parameter { component: c.name.clone(), parameter: p.name.clone(), message };
+            at(lines, pline, e)
+        })?;
+        parameters.push(binding);
+    }
+    component.parameters = parameters;
+    Ok(component)
+}
+
+/// A connector names a variable of the FMU, of its causality and type.
+fn check_connector(component: &Component, k: &Connector) -> Result<(), String> {
+    let v = component.variable(&k.name).ok_or_else(|| {
+        format!("the FMU `{}` has no variable of that name{}", component.model_name(), suggest(component, &k.name))
+    })?;
+    if !kind_matches(&k.kind, v.causality()) {
+        return Err(format!("connector kind `{}` does not match the variable's causality `{}`", k.kind, v.causality()));
+    }
+    if let Some(t) = k.var_type {
+        if Some(t) != v.base_type() {
+            return Err(format!("connector type {} does not match the variable's type {}", t.name(), type_name(v)));
+        }
+    }
+    Ok(())
+}
+
+/// A parameter binding names a variable settable before initialization,
+/// and its value fits the variable's type.
+fn check_parameter(component: &Component, p: &Parameter) -> Result<(ScalarVariable, ParamValue), String> {
+    let v = component
+        .variable(&p.name)
+        .ok_or_else(|| format!("the FMU has no variable of that name{}", suggest(component, &p.name)))?;
+    if !v.settable_before_init() {
+        return Err(format!(
+            "`{}` ({}, {}) cannot be set before initialization",
+            v.name,
+            v.causality(),
+            v.variability()
+        ));
+    }
+    if !value_fits(&p.value, v.base_type()) {
+        return Err(format!("a {} value for a {} variable", p.value.type_name(), type_name(v)));
+    }
+    Ok((v.clone(), p.value.clone()))
+}
+
+/// The `di`-th connection of the SSD: from an output to an input of the
+/// same type (not String), the input fed by no earlier connection.
+fn check_connection(
+    ssd: &Ssd,
+    lines: &SsdLines,
+    components: &[Component],
+    earlier: &[Connection],
+    di: usize,
+    def: &ConnectionDef,
+) -> Result<Connection, SystemError> {
+    let shown = def.to_string();
+    let err = |message: String| {
+        at(lines, lines.connections.get(di), SystemError::Connection { connection: shown.clone(), message })
+    };
+    let end = |element: &str, connector: &str, role: &str| {
+        connection_end(ssd, components, element, connector, role).map_err(err)
+    };
+    let (fi, from) = end(&def.start_element, &def.start_connector, "start")?;
+    let (ti, to) = end(&def.end_element, &def.end_connector, "end")?;
+    if from.causality() != Causality::Output {
+        return Err(err(format!("the start `{}` is a {} , not an output", from.name, from.causality())));
+    }
+    if to.causality() != Causality::Input {
+        return Err(err(format!("the end `{}` is a {}, not an input", to.name, to.causality())));
+    }
+    if from.base_type() != to.base_type() {
+        return Err(err(format!(
+            "type mismatch: `{}` is {} but `{}` is {}",
+            from.name,
+            type_name(&from),
+            to.name,
+            type_name(&to)
+        )));
+    }
+    if matches!(from.base_type(), Some(VarType::String) | None) {
+        return Err(err("String connections are not supported".into()));
+    }
+    if let Some(other) = earlier.iter().find(|c| c.to_component == ti && c.to.value_reference == to.value_reference) {
+        return Err(err(format!("the input is already fed by {}", other.def)));
+    }
+    Ok(Connection { def: def.clone(), from_component: fi, from, to_component: ti, to })
+}
+
+/// One end (the `role`: start or end) of a connection: a component, and a
+/// connector it declares that is a variable of its FMU.
+fn connection_end(
+    ssd: &Ssd,
+    components: &[Component],
+    element: &str,
+    connector: &str,
+    role: &str,
+) -> Result<(usize, ScalarVariable), String> {
+    let ci = ssd
+        .components
+        .iter()
+        .position(|c| c.name == element)
+        .ok_or_else(|| format!("there is no component `{element}` (the {role})"))?;
+    let declared = ssd.components[ci].connectors.iter().any(|k| k.name == connector);
+    let comp = &components[ci];
+    match (declared, comp.variable(connector)) {
+        (true, Some(v)) => Ok((ci, v.clone())),
+        (false, Some(_)) => Err(format!(
+            "component `{element}` declares no connector `{connector}` (the FMU has the variable; add an ssd:Connector)"
+        )),
+        (_, None) => Err(format!("component `{element}` has no connector `{connector}`{}", suggest(comp, connector))),
+    }
 }
 
 /// mgfmu's own three models for `system`, in this process, coupled by the
