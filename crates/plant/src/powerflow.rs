@@ -140,23 +140,38 @@ fn newton(
     start: Vec<f64>,
     flat: bool,
 ) -> Result<OperatingPoint, ModelError> {
-    let n = net.n_dg();
-    let dim = 2 * n;
     let mut pb =
         Problem { net, mode, v_n, scale, pn: PhasorNet::new(net)?, flow: PhasorFlow::default(), e_c: Vec::new() };
-    // Flat start: all angles 0, E = v_n; then s from the total power drawn
-    // at the flat start, which the DGs share by their droop.
-    let mut r = vec![0.0; dim];
-    let mut x = start;
-    if flat {
-        x = vec![0.0; dim];
-        x[n - 1..n - 1 + n].copy_from_slice(v_n);
+    let x = if flat { pb.flat_start()? } else { start };
+    let x = pb.converge(x)?;
+    pb.operating_point(&x)
+}
+
+/// Converged at 1 uW of droop mismatch (m_P*P to ~1e-9 rad/s) and 1 nV of
+/// voltage mismatch, far below anything a test resolves: the residual in
+/// those units, converged below 1.
+fn scaled_mismatch(r: &[f64], n: usize) -> f64 {
+    let p = norm_inf(&r[..n]) / 1e-6;
+    let v = norm_inf(&r[n..]) / 1e-9;
+    p.max(v)
+}
+
+impl Problem<'_> {
+    /// Flat start: all angles 0, E = v_n; then s from the total power drawn
+    /// at the flat start, which the DGs share by their droop.
+    fn flat_start(&mut self) -> Result<Vec<f64>, ModelError> {
+        let (net, mode) = (self.net, self.mode);
+        let n = self.n();
+        let dim = 2 * n;
+        let mut r = vec![0.0; dim];
+        let mut x = vec![0.0; dim];
+        x[n - 1..n - 1 + n].copy_from_slice(self.v_n);
         let inv_m: f64 = net.dg.iter().map(|d| 1.0 / d.m_p).sum();
         x[dim - 1] = match mode {
             Mode::Droop { .. } => net.omega_star,
             Mode::Secondary { .. } => 0.0,
         };
-        pb.residual(&x, &mut r)?;
+        self.residual(&x, &mut r)?;
         let p_total: f64 = (0..n)
             .map(|i| {
                 r[i] + match mode {
@@ -171,94 +186,115 @@ fn newton(
             }
             Mode::Secondary { .. } => p_total / inv_m,
         };
+        Ok(x)
     }
-    pb.residual(&x, &mut r)?;
-    let scaled = |r: &[f64]| -> f64 {
-        // Converged at 1 uW of droop mismatch (m_P*P to ~1e-9 rad/s) and
-        // 1 nV of voltage mismatch, far below anything a test resolves.
-        let p = norm_inf(&r[..n]) / 1e-6;
-        let v = norm_inf(&r[n..]) / 1e-9;
-        p.max(v)
-    };
-    let mut res = scaled(&r);
-    let mut lu = None;
-    let mut fresh = false;
-    let mut r_trial = vec![0.0; dim];
-    let mut x_trial = vec![0.0; dim];
-    for _iter in 0..60 {
-        if res < 1.0 {
-            break;
-        }
-        if lu.is_none() {
-            lu = Some(jacobian(&mut pb, &x, &r)?.lu());
-            fresh = true;
-        }
-        let rhs = DVector::from_column_slice(&r);
-        let dx = lu
-            .as_ref()
-            .and_then(|f| f.solve(&rhs))
-            .ok_or_else(|| ModelError::new("plant: the power-flow Jacobian is singular"))?;
-        let mut t = 1.0;
-        let mut accepted = false;
-        for _ in 0..12 {
-            for k in 0..dim {
-                x_trial[k] = x[k] - t * dx[k];
+
+    /// Newton from `x` to the solution: damped steps, the Jacobian reused
+    /// while the residual falls fast (chord steps) and rebuilt when a stale
+    /// one finds no descent.
+    fn converge(&mut self, mut x: Vec<f64>) -> Result<Vec<f64>, ModelError> {
+        let n = self.n();
+        let dim = 2 * n;
+        let mut r = vec![0.0; dim];
+        self.residual(&x, &mut r)?;
+        let mut res = scaled_mismatch(&r, n);
+        let mut lu = None;
+        let mut fresh = false;
+        let mut r_trial = vec![0.0; dim];
+        let mut x_trial = vec![0.0; dim];
+        for _iter in 0..60 {
+            if res < 1.0 {
+                break;
             }
-            if pb.residual(&x_trial, &mut r_trial).is_ok() {
-                let res_trial = scaled(&r_trial);
-                if res_trial.is_finite() && res_trial < res {
+            if lu.is_none() {
+                lu = Some(jacobian(self, &x, &r)?.lu());
+                fresh = true;
+            }
+            let rhs = DVector::from_column_slice(&r);
+            let dx = lu
+                .as_ref()
+                .and_then(|f| f.solve(&rhs))
+                .ok_or_else(|| ModelError::new("plant: the power-flow Jacobian is singular"))?;
+            match self.line_search(&x, &dx, res, &mut x_trial, &mut r_trial) {
+                Some((res_trial, t)) => {
                     let fast = res_trial < 0.25 * res;
                     x.copy_from_slice(&x_trial);
                     r.copy_from_slice(&r_trial);
                     res = res_trial;
-                    accepted = true;
                     fresh = false;
                     if !fast || t < 1.0 {
                         lu = None;
                     }
-                    break;
+                }
+                // A stale Jacobian: rebuild it at x and try again.
+                None if !fresh => lu = None,
+                None => break,
+            }
+        }
+        if res >= 1.0 {
+            return Err(ModelError::new(format!(
+                "plant: the droop power flow did not converge (mismatch {:.3e} W, {:.3e} V); \
+                 the loads may exceed what the DGs can supply at these set-points",
+                norm_inf(&r[..n]),
+                norm_inf(&r[n..])
+            )));
+        }
+        Ok(x)
+    }
+
+    /// Steps x - t dx, t = 1, 1/2, ... (12 tries), until the scaled residual
+    /// falls below `res`: then that residual and t, with the point and its
+    /// residual in `x_trial` and `r_trial`. None: no descent.
+    fn line_search(
+        &mut self,
+        x: &[f64],
+        dx: &DVector<f64>,
+        res: f64,
+        x_trial: &mut [f64],
+        r_trial: &mut [f64],
+    ) -> Option<(f64, f64)> {
+        let mut t = 1.0;
+        for _ in 0..12 {
+            for k in 0..x.len() {
+                x_trial[k] = x[k] - t * dx[k];
+            }
+            if self.residual(x_trial, r_trial).is_ok() {
+                let res_trial = scaled_mismatch(r_trial, self.n());
+                if res_trial.is_finite() && res_trial < res {
+                    return Some((res_trial, t));
                 }
             }
             t *= 0.5;
         }
-        if !accepted {
-            if !fresh {
-                // A stale Jacobian: rebuild it at x and try again.
-                lu = None;
-                continue;
-            }
-            break;
+        None
+    }
+
+    /// The operating point at the solution `x`, with the set-points that hold it.
+    fn operating_point(&mut self, x: &[f64]) -> Result<OperatingPoint, ModelError> {
+        let n = self.n();
+        let mut r = vec![0.0; 2 * n];
+        self.residual(x, &mut r)?;
+        let omega = self.omega(x);
+        let mut op = OperatingPoint {
+            omega,
+            delta: Vec::with_capacity(n),
+            e: Vec::with_capacity(n),
+            p: Vec::with_capacity(n),
+            q: Vec::with_capacity(n),
+            omega_n: Vec::with_capacity(n),
+            flow: self.flow.clone(),
+        };
+        for i in 0..n {
+            let (d, e) = self.unpack(x, i);
+            let s = self.e_c[i] * self.flow.i_dg[i].conj();
+            op.delta.push(d);
+            op.e.push(e);
+            op.p.push(s.re);
+            op.q.push(s.im);
+            op.omega_n.push(omega + self.net.dg[i].m_p * s.re);
         }
+        Ok(op)
     }
-    if res >= 1.0 {
-        return Err(ModelError::new(format!(
-            "plant: the droop power flow did not converge (mismatch {:.3e} W, {:.3e} V); \
-             the loads may exceed what the DGs can supply at these set-points",
-            norm_inf(&r[..n]),
-            norm_inf(&r[n..])
-        )));
-    }
-    pb.residual(&x, &mut r)?;
-    let omega = pb.omega(&x);
-    let mut op = OperatingPoint {
-        omega,
-        delta: Vec::with_capacity(n),
-        e: Vec::with_capacity(n),
-        p: Vec::with_capacity(n),
-        q: Vec::with_capacity(n),
-        omega_n: Vec::with_capacity(n),
-        flow: pb.flow.clone(),
-    };
-    for i in 0..n {
-        let (d, e) = pb.unpack(&x, i);
-        let s = pb.e_c[i] * pb.flow.i_dg[i].conj();
-        op.delta.push(d);
-        op.e.push(e);
-        op.p.push(s.re);
-        op.q.push(s.im);
-        op.omega_n.push(omega + net.dg[i].m_p * s.re);
-    }
-    Ok(op)
 }
 
 fn jacobian(pb: &mut Problem<'_>, x: &[f64], r0: &[f64]) -> Result<DMatrix<f64>, ModelError> {

@@ -40,6 +40,29 @@ pub fn generated_system(n_dg: usize, seed: u64) -> System {
     let reference = System::reference();
     let mut rng = Rng::new(seed);
     let n_bus = n + n / 4 + 1;
+    let lines = random_lines(&mut rng, n_bus);
+    // Distinct buses for the DGs: a random permutation's first n.
+    let mut order: Vec<usize> = (0..n_bus).collect();
+    for i in (1..n_bus).rev() {
+        let j = rng.below(i + 1);
+        order.swap(i, j);
+    }
+    let dg: Vec<Dg> = (0..n).map(|i| dg_like_reference(i, order[i] + 1)).collect();
+    let loads = loads_at_dgs(&dg);
+    let electrical = Electrical { buses: n_bus, dg, line: lines, load: loads, ..reference.electrical.clone() };
+    System {
+        name: format!("generated-{n}dg-seed{seed}"),
+        omega_star: reference.omega_star,
+        electrical,
+        communication: ring_communication(n),
+        attack: ring_attack(n),
+        controller: reference.controller.clone(),
+    }
+}
+
+/// A random recursive tree on `n_bus` buses, plus one extra line per 16
+/// buses (where it is new) to close meshes.
+fn random_lines(rng: &mut Rng, n_bus: usize) -> Vec<Line> {
     let line_types = [(1.2, 12e-3), (1.0, 10e-3)];
     let mut lines = Vec::new();
     let mut have = std::collections::BTreeSet::new();
@@ -57,45 +80,47 @@ pub fn generated_system(n_dg: usize, seed: u64) -> System {
             lines.push(Line { name: format!("Z{}", lines.len() + 1), from: a + 1, to: b + 1, r, l });
         }
     }
-    // Distinct buses for the DGs: a random permutation's first n.
-    let mut order: Vec<usize> = (0..n_bus).collect();
-    for i in (1..n_bus).rev() {
-        let j = rng.below(i + 1);
-        order.swap(i, j);
-    }
-    let dg: Vec<Dg> = (0..n)
-        .map(|i| {
-            let big = i % 4 < 2;
-            let (m_p, n_q, r, l) = if big { (2e-3, 1e-3, 0.5, 5e-3) } else { (3e-3, 1.5e-3, 0.8, 8e-3) };
-            Dg {
-                name: format!("DG{}", i + 1),
-                bus: order[i] + 1,
-                m_p,
-                n_q,
-                feeder: Impedance { name: format!("F{}", i + 1), r, l },
-            }
-        })
-        .collect();
-    // Each DG bus carries a reference load sized to the DG's droop share
-    // (10 kW/5 kvar for m_P = 2e-3, 7 kW/4 kvar for 3e-3: ratio 1.43 against
-    // 1/m_P's 1.5), so no subtree has to import much over one line. Loads
-    // placed independently of the DGs make random subtrees whose import
-    // exceeds a line's transfer limit (V^2/|Z| ~ 28 kW), and there the
-    // droop power flow has no solution.
-    let loads: Vec<Load> = dg
-        .iter()
+    lines
+}
+
+/// DG `i` (0-based) on `bus`: the reference's DG1/DG2 or DG3/DG4 data,
+/// alternating in pairs.
+fn dg_like_reference(i: usize, bus: usize) -> Dg {
+    let big = i % 4 < 2;
+    let (m_p, n_q, r, l) = if big { (2e-3, 1e-3, 0.5, 5e-3) } else { (3e-3, 1.5e-3, 0.8, 8e-3) };
+    Dg { name: format!("DG{}", i + 1), bus, m_p, n_q, feeder: Impedance { name: format!("F{}", i + 1), r, l } }
+}
+
+/// Each DG bus carries a reference load sized to the DG's droop share
+/// (10 kW/5 kvar for m_P = 2e-3, 7 kW/4 kvar for 3e-3: ratio 1.43 against
+/// 1/m_P's 1.5), so no subtree has to import much over one line. Loads
+/// placed independently of the DGs make random subtrees whose import
+/// exceeds a line's transfer limit (V^2/|Z| ~ 28 kW), and there the
+/// droop power flow has no solution.
+fn loads_at_dgs(dg: &[Dg]) -> Vec<Load> {
+    dg.iter()
         .enumerate()
         .map(|(i, d)| {
             let (p, q) = if d.m_p < 2.5e-3 { (10000.0, 5000.0) } else { (7000.0, 4000.0) };
             Load { name: format!("L{}", i + 1), bus: d.bus, p, q }
         })
-        .collect();
+        .collect()
+}
+
+/// The ring 1-2-...-n-1, DG1 the only leader.
+fn ring_communication(n: usize) -> Communication {
     let mut edges: Vec<[usize; 2]> = (1..n).map(|i| [i, i + 1]).collect();
     if n > 2 {
         edges.push([n, 1]);
     }
     let mut pinning = vec![0.0; n];
     pinning[0] = 1.0;
+    Communication { edges, weights: None, pinning }
+}
+
+/// One attack component per ring link k -> k+1, with the paper's F and G
+/// magnitudes: F diagonal (alternating), G on a band.
+fn ring_attack(n: usize) -> AttackSpec {
     let links: Vec<[usize; 2]> = if n >= 2 { (1..=n).map(|k| [k, k % n + 1]).collect() } else { vec![] };
     let m = links.len();
     let diag = |a: f64, b: f64| -> Vec<Vec<f64>> {
@@ -103,14 +128,12 @@ pub fn generated_system(n_dg: usize, seed: u64) -> System {
             .map(|k| {
                 (0..m)
                     .map(|c| {
-                        if c == k {
-                            if k % 2 == 0 {
-                                a
-                            } else {
-                                b
-                            }
-                        } else {
+                        if c != k {
                             0.0
+                        } else if k % 2 == 0 {
+                            a
+                        } else {
+                            b
                         }
                     })
                     .collect()
@@ -128,20 +151,12 @@ pub fn generated_system(n_dg: usize, seed: u64) -> System {
             })
             .collect()
     };
-    let electrical = Electrical { buses: n_bus, dg, line: lines, load: loads, ..reference.electrical.clone() };
-    System {
-        name: format!("generated-{n}dg-seed{seed}"),
-        omega_star: reference.omega_star,
-        electrical,
-        communication: Communication { edges, weights: None, pinning },
-        attack: AttackSpec {
-            links,
-            f_omega: diag(-5.0, -3.0),
-            g_omega: band([-0.001, -0.002, 0.003, 0.004]),
-            f_p: diag(-2.5, -3.0),
-            g_p: band([-0.035, -0.036, 0.037, 0.038]),
-        },
-        controller: reference.controller.clone(),
+    AttackSpec {
+        links,
+        f_omega: diag(-5.0, -3.0),
+        g_omega: band([-0.001, -0.002, 0.003, 0.004]),
+        f_p: diag(-2.5, -3.0),
+        g_p: band([-0.035, -0.036, 0.037, 0.038]),
     }
 }
 
