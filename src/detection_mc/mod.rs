@@ -822,6 +822,20 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
     let s = summarize(results, config);
     let sigma: Vec<&RunResult> = results.iter().filter(|r| r.spec.experiment == Experiment::Sigma).collect();
     let mut out = String::new();
+    push_setup(&mut out, &s, config);
+    push_false_alarms(&mut out, &s);
+    push_rate_by_magnitude(&mut out, &sigma);
+    push_rate_by_sustained_corruption(&mut out, &sigma);
+    push_latency(&mut out, &sigma);
+    push_conclusion(&mut out, &s);
+    if s.evasion_runs > 0 {
+        push_evasion(&mut out, results);
+    }
+    out
+}
+
+/// What was run: the runs, the detector, the noise.
+fn push_setup(out: &mut String, s: &Summary, config: &Config) {
     let th = THRESHOLD;
     out.push_str(&format!(
         "{} runs of {} s (h = {} s, phasor plant), threshold {th} rad/s on both signals, dwell {} s, lag_steps {}; \
@@ -837,6 +851,9 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
         config.channel_noise,
         s.no_attack_runs
     ));
+}
+
+fn push_false_alarms(out: &mut String, s: &Summary) {
     out.push_str("### False alarms\n\n| where | alarms | simulated hours | per hour |\n|---|---|---|---|\n");
     out.push_str(&format!(
         "| runs without attack (all 8 links) | {} | {:.3} | {:.2} |\n",
@@ -850,21 +867,30 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
         s.clean_link_hours,
         s.clean_link_false_alarms as f64 / s.clean_link_hours.max(1e-12)
     ));
+}
 
-    out.push_str("### Detection rate by nominal magnitude r = |magnitude| / threshold\n\n");
-    out.push_str(
-        "Nominal magnitude: bias value, ramp corruption after 1 s, sinusoid amplitude, noise bound, LTI d0.\n\n| r | ",
-    );
-    let mk: Vec<AttackKind> = AttackKind::ALL.iter().copied().filter(|k| k.has_magnitude()).collect();
-    for k in &mk {
+/// The head of a rate table: the first column, one per kind, then all.
+fn push_rate_header(out: &mut String, first: &str, kinds: &[AttackKind]) {
+    out.push_str(&format!("| {first} | "));
+    for k in kinds {
         out.push_str(&format!("{} | ", k.name()));
     }
     out.push_str("all |\n|---|");
-    out.push_str(&"---|".repeat(mk.len() + 1));
+    out.push_str(&"---|".repeat(kinds.len() + 1));
     out.push('\n');
+}
+
+/// Detection rate per kind with a magnitude of its own, by bin of r.
+fn push_rate_by_magnitude(out: &mut String, sigma: &[&RunResult]) {
+    out.push_str("### Detection rate by nominal magnitude r = |magnitude| / threshold\n\n");
+    out.push_str(
+        "Nominal magnitude: bias value, ramp corruption after 1 s, sinusoid amplitude, noise bound, LTI d0.\n\n",
+    );
+    let mk: Vec<AttackKind> = AttackKind::ALL.iter().copied().filter(|k| k.has_magnitude()).collect();
+    push_rate_header(out, "r", &mk);
     for b in 0..BINS.len() - 1 {
         out.push_str(&format!("| {} | ", bin_label(b)));
-        push_rate_cells(&mut out, &mk, |k| {
+        push_rate_cells(out, &mk, |k| {
             sigma
                 .iter()
                 .filter(|r| r.spec.attack.as_ref().is_some_and(|a| a.kind == k && bin_of(a.ratio) == Some(b)))
@@ -872,17 +898,20 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
         });
     }
     out.push('\n');
+}
 
+/// Detection rate per kind, by bin of the measured sustained corruption c
+/// (a row below the first bin; the top bin takes everything above it).
+fn push_rate_by_sustained_corruption(out: &mut String, sigma: &[&RunResult]) {
+    let th = THRESHOLD;
     out.push_str(
         "### Detection rate by sustained corruption c = max over dwell windows of min |rx - tx|, / threshold\n\n",
     );
-    out.push_str("Measured on the attacked link from the attack model's `link[i,j].*.delta` (channel noise included), every kind.\n\n| c | ");
-    for k in AttackKind::ALL {
-        out.push_str(&format!("{} | ", k.name()));
-    }
-    out.push_str("all |\n|---|");
-    out.push_str(&"---|".repeat(AttackKind::ALL.len() + 1));
-    out.push('\n');
+    out.push_str(
+        "Measured on the attacked link from the attack model's `link[i,j].*.delta` (channel noise included), every \
+         kind.\n\n",
+    );
+    push_rate_header(out, "c", &AttackKind::ALL);
     let below: Vec<&&RunResult> =
         sigma.iter().filter(|r| r.spec.attack.is_some() && r.sustained_corruption / th < BINS[0]).collect();
     for b in std::iter::once(None).chain((0..BINS.len() - 1).map(Some)) {
@@ -891,7 +920,7 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
             Some(b) => bin_label(b),
         };
         out.push_str(&format!("| {label} | "));
-        push_rate_cells(&mut out, &AttackKind::ALL, |k| {
+        push_rate_cells(out, &AttackKind::ALL, |k| {
             sigma
                 .iter()
                 .filter(|r| {
@@ -908,29 +937,24 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
         });
     }
     out.push('\n');
+}
 
-    out.push_str("### Latency (onset to alarm, ms) of the detected attacks\n\n| kind | detected | median | p90 | p99 | max |\n|---|---|---|---|---|---|\n");
-    let lat_row = |name: String, rs: Vec<&&RunResult>| -> String {
-        let mut l: Vec<f64> = rs.iter().filter_map(|r| latency_ms(r)).collect();
-        l.sort_by(f64::total_cmp);
-        format!(
-            "| {name} | {} | {:.0} | {:.0} | {:.0} | {:.0} |\n",
-            fmt_rate(l.len(), rs.len()),
-            percentile(&l, 50.0),
-            percentile(&l, 90.0),
-            percentile(&l, 99.0),
-            l.last().copied().unwrap_or(f64::NAN)
-        )
-    };
+/// Latency percentiles by kind, then by bin of r for the kinds whose
+/// latency the magnitude sets.
+fn push_latency(out: &mut String, sigma: &[&RunResult]) {
+    const HEADER: &str = "| kind | detected | median | p90 | p99 | max |\n|---|---|---|---|---|---|\n";
+    out.push_str("### Latency (onset to alarm, ms) of the detected attacks\n\n");
+    out.push_str(HEADER);
     for k in AttackKind::ALL {
         let rs: Vec<&&RunResult> =
             sigma.iter().filter(|r| r.spec.attack.as_ref().is_some_and(|a| a.kind == k)).collect();
-        out.push_str(&lat_row(k.name().into(), rs));
+        out.push_str(&latency_row(k.name().into(), &rs));
     }
     out.push_str(
         "\nBy nominal magnitude, bias, sinusoid and noise (the ramp's latency is set by its rate, and the LTI attack \
-         settles at -F^-1 G x whatever its d0):\n\n| r | detected | median | p90 | p99 | max |\n|---|---|---|---|---|---|\n",
+         settles at -F^-1 G x whatever its d0):\n\n",
     );
+    out.push_str(&HEADER.replacen("kind", "r", 1));
     for b in 0..BINS.len() - 1 {
         let rs: Vec<&&RunResult> = sigma
             .iter()
@@ -941,10 +965,27 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
                 })
             })
             .collect();
-        out.push_str(&lat_row(bin_label(b), rs));
+        out.push_str(&latency_row(bin_label(b), &rs));
     }
     out.push('\n');
+}
 
+/// One latency row: the detection rate and the latency percentiles of `rs`.
+fn latency_row(name: String, rs: &[&&RunResult]) -> String {
+    let mut l: Vec<f64> = rs.iter().filter_map(|r| latency_ms(r)).collect();
+    l.sort_by(f64::total_cmp);
+    format!(
+        "| {name} | {} | {:.0} | {:.0} | {:.0} | {:.0} |\n",
+        fmt_rate(l.len(), rs.len()),
+        percentile(&l, 50.0),
+        percentile(&l, 90.0),
+        percentile(&l, 99.0),
+        l.last().copied().unwrap_or(f64::NAN)
+    )
+}
+
+/// The sentence the study's claims rest on.
+fn push_conclusion(out: &mut String, s: &Summary) {
     let fmt_opt = |x: Option<f64>| x.map(|m| format!("{m}")).unwrap_or_else(|| "none (the top bin missed some)".into());
     out.push_str(&format!(
         "**Every attack with r >= {} was detected** (kinds with a magnitude of their own); on the measured sustained \
@@ -954,49 +995,62 @@ pub fn report(results: &[RunResult], config: &Config) -> String {
         fmt_opt(s.detected_above_sustained),
         s.no_attack_false_alarms
     ));
+}
 
-    if s.evasion_runs > 0 {
-        out.push_str("### Beyond the assumption: the attacker also corrupts what Pi carries\n\n");
-        out.push_str("omega_j of one DG corrupted (bias, ramp or sinusoid, r in [1, 20]; no load steps) upstream of both layers, so Sigma and Pi agree, against the same corruption on Sigma only (every link leaving j). Detected = an alarm on a link leaving j.\n\n");
-        out.push_str("| experiment | detected | median max |omega_i - omega*| over the last 5 s (rad/s) | max |\n|---|---|---|---|\n");
-        let mut base: Vec<f64> =
-            results.iter().filter(|r| r.spec.experiment == Experiment::Quiet).map(|r| r.freq_dev_end).collect();
-        base.sort_by(f64::total_cmp);
-        out.push_str(&format!(
-            "| no attack ({} runs) | | {:.3} | {:.3} |\n",
-            base.len(),
-            percentile(&base, 50.0),
-            base.last().copied().unwrap_or(f64::NAN)
-        ));
-        for (e, name) in [
-            (Experiment::SenderSigmaOnly, "Sigma only (the paper's model)"),
-            (Experiment::Evasion, "Sigma and Pi consistently"),
-        ] {
-            for kind in [None, Some(AttackKind::Bias), Some(AttackKind::Ramp), Some(AttackKind::Sinusoid)] {
-                let rs: Vec<&RunResult> = results
-                    .iter()
-                    .filter(|r| {
-                        r.spec.experiment == e && (kind.is_none() || r.spec.attack.as_ref().map(|a| a.kind) == kind)
-                    })
-                    .collect();
-                let name = match kind {
-                    None => format!("{name}, all"),
-                    Some(k) => format!("{name}, {}", k.name()),
-                };
-                let d = rs.iter().filter(|r| r.t_detect.is_some()).count();
-                let mut dev: Vec<f64> = rs.iter().map(|r| r.freq_dev_end).collect();
-                dev.sort_by(f64::total_cmp);
-                out.push_str(&format!(
-                    "| {name} | {} | {:.3} | {:.3} |\n",
-                    fmt_rate(d, rs.len()),
-                    percentile(&dev, 50.0),
-                    dev.last().copied().unwrap_or(f64::NAN)
-                ));
-            }
+/// The evasion experiment: detection and frequency deviation with the
+/// corruption on Sigma only against on Sigma and Pi consistently.
+fn push_evasion(out: &mut String, results: &[RunResult]) {
+    out.push_str("### Beyond the assumption: the attacker also corrupts what Pi carries\n\n");
+    out.push_str(
+        "omega_j of one DG corrupted (bias, ramp or sinusoid, r in [1, 20]; no load steps) upstream of both layers, \
+         so Sigma and Pi agree, against the same corruption on Sigma only (every link leaving j). Detected = an alarm \
+         on a link leaving j.\n\n",
+    );
+    out.push_str(
+        "| experiment | detected | median max |omega_i - omega*| over the last 5 s (rad/s) | max |\n\
+         |---|---|---|---|\n",
+    );
+    let mut base: Vec<f64> =
+        results.iter().filter(|r| r.spec.experiment == Experiment::Quiet).map(|r| r.freq_dev_end).collect();
+    base.sort_by(f64::total_cmp);
+    out.push_str(&format!(
+        "| no attack ({} runs) | | {:.3} | {:.3} |\n",
+        base.len(),
+        percentile(&base, 50.0),
+        base.last().copied().unwrap_or(f64::NAN)
+    ));
+    for (e, name) in [
+        (Experiment::SenderSigmaOnly, "Sigma only (the paper's model)"),
+        (Experiment::Evasion, "Sigma and Pi consistently"),
+    ] {
+        for kind in [None, Some(AttackKind::Bias), Some(AttackKind::Ramp), Some(AttackKind::Sinusoid)] {
+            let rs: Vec<&RunResult> = results
+                .iter()
+                .filter(|r| {
+                    r.spec.experiment == e && (kind.is_none() || r.spec.attack.as_ref().map(|a| a.kind) == kind)
+                })
+                .collect();
+            let name = match kind {
+                None => format!("{name}, all"),
+                Some(k) => format!("{name}, {}", k.name()),
+            };
+            out.push_str(&evasion_row(&name, &rs));
         }
-        out.push('\n');
     }
-    out
+    out.push('\n');
+}
+
+/// One evasion row: detected, and the median and max frequency deviation.
+fn evasion_row(name: &str, rs: &[&RunResult]) -> String {
+    let d = rs.iter().filter(|r| r.t_detect.is_some()).count();
+    let mut dev: Vec<f64> = rs.iter().map(|r| r.freq_dev_end).collect();
+    dev.sort_by(f64::total_cmp);
+    format!(
+        "| {name} | {} | {:.3} | {:.3} |\n",
+        fmt_rate(d, rs.len()),
+        percentile(&dev, 50.0),
+        dev.last().copied().unwrap_or(f64::NAN)
+    )
 }
 
 /// `mgfmu detection-mc`: the study's tables, the throughput, and a CSV of
