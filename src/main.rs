@@ -248,7 +248,7 @@ impl RunArgs {
 
 fn run_system(mut args: RunArgs) -> Result<()> {
     use mgfmu_master::{guard, scenario::Scenario};
-    // FMUs may crash the process: run in a guarded child (src/master/guard.rs).
+    // FMUs may crash the process: run in a guarded child (crates/master/src/guard.rs).
     if guard::should_supervise() {
         std::process::exit(guard::supervise());
     }
@@ -298,7 +298,20 @@ struct DemoArgs {
 }
 
 fn demo(args: DemoArgs) -> Result<()> {
-    run::demo(&args.out, args.lib_dir.as_deref(), args.quiet, args.stop)
+    use mgfmu_master::guard;
+    // The same guarded child as `run`: an FMU that crashes ends the demo with
+    // the instance, call and time named, and the rows so far kept.
+    if guard::should_supervise() {
+        std::process::exit(guard::supervise());
+    }
+    guard::install_child_handlers();
+    match run::demo(&args.out, args.lib_dir.as_deref(), args.quiet, args.stop) {
+        Err(e) if guard::interrupted(None).is_some() => {
+            eprintln!("error: {e}");
+            std::process::exit(guard::EXIT_INTERRUPTED);
+        }
+        other => other,
+    }
 }
 
 #[derive(Args)]

@@ -65,3 +65,49 @@ fn the_four_case_studies_reproduce_the_recorded_results_in_every_sample() {
         assert_eq!(sha256(&out.path().join(file)), want, "{file} differs from the recorded run (the 5-s rows agree)");
     }
 }
+
+/// `mgfmu demo` runs in the guarded child as `run` does: Ctrl-C ends it
+/// after the step in progress, says where, keeps every completed row, and
+/// leaves its temporary folder empty.
+#[test]
+fn ctrl_c_stops_the_demo_after_the_step_in_progress_and_keeps_every_row() {
+    use std::time::{Duration, Instant};
+    let work = tempfile::tempdir().expect("temp dir");
+    let (out, tmp) = (work.path().join("out"), work.path().join("tmp"));
+    std::fs::create_dir(&tmp).expect("tmp");
+    let child = Command::new(env!("CARGO_BIN_EXE_mgfmu"))
+        .args(["demo", "--quiet", "--out"])
+        .arg(&out)
+        .arg("--lib-dir")
+        .arg(mgfmu_testkit::lib_dir())
+        .env("TMPDIR", &tmp)
+        .env_remove("MGFMU_NO_GUARD")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start mgfmu demo");
+    let first = out.join(CASES[0]).join("results.csv");
+    let start = Instant::now();
+    while std::fs::read_to_string(&first).map(|t| t.lines().count()).unwrap_or(0) < 100 {
+        assert!(start.elapsed() < Duration::from_secs(60), "the demo wrote no rows");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let ok = Command::new("kill").arg("-INT").arg(child.id().to_string()).status().expect("kill").success();
+    assert!(ok, "kill -INT failed");
+    let done = child.wait_with_output().expect("wait for mgfmu demo");
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(done.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted by SIGINT (Ctrl-C)") && err.contains("results.csv"), "{err}");
+    // Whichever case was running: its CSV is complete to its last row.
+    let interrupted = CASES
+        .iter()
+        .map(|c| out.join(c).join("results.csv"))
+        .filter(|p| p.is_file())
+        .last()
+        .expect("a case's results.csv");
+    let rows = mgfmu_master::observer::read_csv(&interrupted)
+        .unwrap_or_else(|e| panic!("{} is not readable to its end: {e}", interrupted.display()))
+        .rows();
+    assert!(rows > 0 && err.contains(&format!("{rows} completed rows")), "{rows} rows; {err}");
+    assert!(std::fs::read_dir(&tmp).expect("tmp").next().is_none(), "the guard left files in TMPDIR");
+}
