@@ -667,6 +667,43 @@ fn every_fmi2_function_is_in_the_export_list() {
     }
 }
 
+/// Each FMU's binary holds its own model and the export layer only: no
+/// other model's code and none of the importer's, master's or command
+/// line's crates (the cdylib crate's dependency tree, and the symbols of
+/// the binary the FMU carries).
+#[test]
+fn each_fmu_binary_holds_its_own_model_only() {
+    let foreign_crates = ["clap", "plotters", "indicatif", "zip", "fmi", "fmi-sys", "libloading", "tempfile"];
+    let models = ["mgfmu_attack", "mgfmu_controller", "mgfmu_plant"];
+    let others = ["mgfmu_master", "mgfmu_import", "mgfmu_check", "mgfmu_package", "mgfmu_system"];
+    for fmu in Fmu::all() {
+        let package = format!("mgfmu-{}-fmu", fmu.kind.name());
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let out = std::process::Command::new(cargo)
+            .args(["tree", "--offline", "-e", "normal", "--prefix", "none", "-p", &package])
+            .current_dir(mgfmu_testkit::workspace_root())
+            .output()
+            .expect("run cargo tree");
+        assert!(out.status.success(), "cargo tree -p {package}: {}", String::from_utf8_lossy(&out.stderr));
+        let tree = String::from_utf8_lossy(&out.stdout);
+        let crates: std::collections::BTreeSet<&str> =
+            tree.lines().filter_map(|l| l.split_whitespace().next()).collect();
+        assert!(crates.contains(&*format!("mgfmu-{}", fmu.kind.name())), "{package}: {crates:?}");
+        for c in foreign_crates.iter().chain(&["mgfmu-master", "mgfmu-import", "mgfmu-check", "mgfmu-package"]) {
+            assert!(!crates.contains(c), "{package} depends on {c}: {crates:?}");
+        }
+
+        let nm = std::process::Command::new("nm").arg(fmu.so_path()).output().expect("run nm");
+        assert!(nm.status.success(), "nm {}", fmu.so_path().display());
+        let symbols = String::from_utf8_lossy(&nm.stdout);
+        let own = format!("mgfmu_{}", fmu.kind.name());
+        assert!(symbols.contains(&own), "{}: no {own} symbols", fmu.kind.name());
+        for other in models.iter().filter(|m| **m != own).chain(&others) {
+            assert!(!symbols.contains(other), "{}: the binary holds {other} code", fmu.kind.name());
+        }
+    }
+}
+
 #[test]
 fn debug_logging_categories_filter_messages() {
     let fmu = attack_fmu();
