@@ -101,9 +101,9 @@ fn ctrl_c_stops_the_demo_after_the_step_in_progress_and_keeps_every_row() {
     // Whichever case was running: its CSV is complete to its last row.
     let interrupted = CASES
         .iter()
+        .rev()
         .map(|c| out.join(c).join("results.csv"))
-        .filter(|p| p.is_file())
-        .last()
+        .find(|p| p.is_file())
         .expect("a case's results.csv");
     let rows = mgfmu_master::observer::read_csv(&interrupted)
         .unwrap_or_else(|e| panic!("{} is not readable to its end: {e}", interrupted.display()))
