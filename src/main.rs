@@ -38,8 +38,8 @@ enum Command {
     /// Run an SSP system (a .ssp, or a folder with SystemStructure.ssd) with
     /// the Rust master; results.csv, the paper's figures and a summary go to --out.
     Run(RunArgs),
-    /// Export the reference FMUs and SSP, run the paper's four case studies
-    /// into DIR/<case>/ (results.csv, figures, summary) and print the summary table.
+    /// Export the reference FMUs and SSP, run the paper's four case studies and
+    /// the two reverse-engineered bias cases into DIR/<case>/ (results.csv, figures, summary) and print the summary table.
     Demo(DemoArgs),
     /// Check FMI 2.0 co-simulation FMUs (any tool's). Exit code: the number
     /// of errors over all files, capped at 255 (warnings do not count).

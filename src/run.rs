@@ -206,7 +206,8 @@ pub fn explain(e: &MasterError) -> String {
 }
 
 /// `mgfmu demo`: export the reference FMUs and SSP into `out/fmus`, run
-/// the four cases into `out/<case>/`, print and write the summary table.
+/// the built-in cases (the paper's four, then the two reverse-engineered
+/// bias cases) into `out/<case>/`, print and write the summary table.
 pub fn demo(out: &Path, lib_dir: Option<&Path>, quiet: bool, stop: Option<f64>) -> anyhow::Result<()> {
     let system = System::reference();
     let binaries = Binaries::host(&Kind::ALL, lib_dir)?;
@@ -219,7 +220,8 @@ pub fn demo(out: &Path, lib_dir: Option<&Path>, quiet: bool, stop: Option<f64>) 
         }
         println!("wrote {}", ssp.display());
     }
-    let mut markdown = String::from("# mgfmu demo: the paper's four case studies\n\n");
+    let mut markdown =
+        String::from("# mgfmu demo: the paper's four case studies, and two reverse-engineered bias cases\n\n");
     let mut all_text = String::new();
     for (name, _) in mgfmu_master::scenario::BUILT_IN {
         let scenario =

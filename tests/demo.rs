@@ -1,18 +1,24 @@
 //! `mgfmu demo` reproduces the recorded results of the paper's four case
-//! studies in every sample.
+//! studies, and of the two reverse-engineered bias cases, in every sample.
 //!
-//! tests/data/demo holds what the single-crate mgfmu (commit ae610c0, the
-//! last before the workspace split) wrote: the SHA-256 of each case's
-//! results.csv and of summary.md, and every 5-s row of each results.csv as
-//! text. A refactor must leave every written digit as it was; a model change
-//! that moves a result updates these files in the same commit, with the
-//! reason (`scripts/demo-fixture` rewrites them).
+//! tests/data/demo holds the SHA-256 of each case's results.csv and of
+//! summary.md, and every 5-s row of each results.csv as text. The four paper
+//! cases' CSVs are as the single-crate mgfmu (commit ae610c0, the last before
+//! the workspace split) wrote them; `summary-four-cases.md` is that commit's
+//! whole summary.md, whose four case sections the demo must still write
+//! verbatim. A refactor must leave every written digit as it was; a model
+//! change that moves a result updates these files in the same commit, with
+//! the reason (`scripts/demo-fixture` rewrites them).
 
 use sha2::{Digest, Sha256};
 use std::path::Path;
 use std::process::Command;
 
-const CASES: [&str; 4] = ["case1-no-aux", "case2-aux", "case3-load-steps", "case4-detection"];
+const CASES: [&str; 6] =
+    ["case1-no-aux", "case2-aux", "case3-load-steps", "case4-detection", "case1-bias-no-aux", "case2-bias-aux"];
+
+/// SHA-256 of the summary.md that commit ae610c0 wrote (its four cases).
+const FOUR_CASE_SUMMARY_SHA256: &str = "696ab659e4f1abc9a83ff680e75f8cb275d474803359b01c5fc6665101367f06";
 
 fn fixture() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/demo")
@@ -43,7 +49,7 @@ fn sha256(path: &Path) -> String {
 }
 
 #[test]
-fn the_four_case_studies_reproduce_the_recorded_results_in_every_sample() {
+fn the_case_studies_reproduce_the_recorded_results_in_every_sample() {
     let out = tempfile::tempdir().expect("temp dir");
     let status = Command::new(env!("CARGO_BIN_EXE_mgfmu"))
         .args(["demo", "--quiet", "--out"])
@@ -64,6 +70,14 @@ fn the_four_case_studies_reproduce_the_recorded_results_in_every_sample() {
         let (want, file) = line.split_once("  ").expect("`<sha256>  <file>` lines");
         assert_eq!(sha256(&out.path().join(file)), want, "{file} differs from the recorded run (the 5-s rows agree)");
     }
+
+    let four = fixture().join("summary-four-cases.md");
+    assert_eq!(sha256(&four), FOUR_CASE_SUMMARY_SHA256, "{} is not the recorded summary", four.display());
+    let four = std::fs::read_to_string(four).expect("recorded summary");
+    let sections = four.split_once("\n\n").expect("a title line").1;
+    let summary = std::fs::read_to_string(out.path().join("summary.md")).expect("summary.md");
+    let after_title = summary.split_once("\n\n").expect("a title line").1;
+    assert!(after_title.starts_with(sections), "the four paper cases' sections of summary.md changed");
 }
 
 /// `mgfmu demo` runs in the guarded child as `run` does: Ctrl-C ends it

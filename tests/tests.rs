@@ -6,5 +6,6 @@ mod config_errors;
 mod demo;
 mod faults;
 mod hostile;
+mod paper;
 mod python;
 mod sweep;

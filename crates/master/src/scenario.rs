@@ -97,11 +97,15 @@ pub enum ScenarioError {
 }
 
 /// The paper's case studies, as shipped under `scenarios/`.
-pub const BUILT_IN: [(&str, &str); 4] = [
+pub const BUILT_IN: [(&str, &str); 6] = [
     ("case1-no-aux", include_str!("../../../scenarios/case1-no-aux.toml")),
     ("case2-aux", include_str!("../../../scenarios/case2-aux.toml")),
     ("case3-load-steps", include_str!("../../../scenarios/case3-load-steps.toml")),
     ("case4-detection", include_str!("../../../scenarios/case4-detection.toml")),
+    // Reverse-engineered from the paper's reported figures, not its attack
+    // (the files say how); the paper's cases above stay the default.
+    ("case1-bias-no-aux", include_str!("../../../scenarios/case1-bias-no-aux.toml")),
+    ("case2-bias-aux", include_str!("../../../scenarios/case2-bias-aux.toml")),
 ];
 
 impl Scenario {

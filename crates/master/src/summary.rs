@@ -11,8 +11,13 @@
 //! signals = "plant.dg[*].omega" # globs over the CSV columns, space-separated
 //! window = [25.0, 30.0]         # s
 //! paper = 295.0                 # number, or text
+//! law = 295.0                   # optional: what a stated steady-state law predicts
 //! unit = "rad/s"
 //! ```
+//!
+//! `law` puts a third value beside ours and the paper's (the 1 + beta^2 law
+//! of the reverse-engineered bias cases); a case's table has that column only
+//! when one of its checks has a `law`.
 //!
 //! Metrics, over the rows with `window[0] <= t <= window[1]`:
 //! * `mean`: mean over time of the mean over the matching signals, times
@@ -89,6 +94,8 @@ pub struct PaperCheck {
     scale: Option<f64>,
     paper: Value,
     #[serde(default)]
+    law: Option<f64>,
+    #[serde(default)]
     unit: String,
     #[serde(default)]
     note: String,
@@ -99,6 +106,7 @@ pub struct CheckResult {
     label: String,
     ours: Value,
     paper: Value,
+    law: Option<f64>,
     /// ours - paper, where both are numbers.
     diff: Option<f64>,
     unit: String,
@@ -201,20 +209,38 @@ pub fn evaluate(checks: &[PaperCheck], rec: &Recorder) -> Vec<CheckResult> {
                 (Value::Number(a), Value::Number(b)) if a.is_finite() => Some(a - b),
                 _ => None,
             };
-            CheckResult { label: c.label.clone(), ours, paper: c.paper.clone(), diff, unit: c.unit.clone(), note }
+            CheckResult {
+                label: c.label.clone(),
+                ours,
+                paper: c.paper.clone(),
+                law: c.law,
+                diff,
+                unit: c.unit.clone(),
+                note,
+            }
         })
         .collect()
 }
 
+fn law_text(r: &CheckResult) -> String {
+    r.law.map(short).unwrap_or_else(|| "-".into())
+}
+
 /// A plain-text table: one line per check.
 pub fn table(case: &str, results: &[CheckResult]) -> String {
+    let with_law = results.iter().any(|r| r.law.is_some());
     let mut out = format!("{case}\n");
     let w = results.iter().map(|r| r.label.len()).max().unwrap_or(10).max(10);
-    out.push_str(&format!("  {:<w$}  {:>14}  {:>14}  {:>11}  {}\n", "figure", "ours", "paper", "difference", "unit"));
+    let law_head = if with_law { format!("  {:>14}", "law") } else { String::new() };
+    out.push_str(&format!(
+        "  {:<w$}  {:>14}  {:>14}{law_head}  {:>11}  {}\n",
+        "figure", "ours", "paper", "difference", "unit"
+    ));
     for r in results {
         let diff = r.diff.map(short).unwrap_or_else(|| "-".into());
+        let law = if with_law { format!("  {:>14}", law_text(r)) } else { String::new() };
         out.push_str(&format!(
-            "  {:<w$}  {:>14}  {:>14}  {:>11}  {}\n",
+            "  {:<w$}  {:>14}  {:>14}{law}  {:>11}  {}\n",
             r.label,
             r.ours.to_string(),
             r.paper.to_string(),
@@ -230,12 +256,16 @@ pub fn table(case: &str, results: &[CheckResult]) -> String {
 
 /// The same as a Markdown table (for the README and `summary.md`).
 pub fn markdown(case: &str, results: &[CheckResult]) -> String {
-    let mut out =
-        format!("### {case}\n\n| figure | ours | paper | difference | unit | note |\n|---|---|---|---|---|---|\n");
+    let with_law = results.iter().any(|r| r.law.is_some());
+    let (law_head, law_rule) = if with_law { (" law |", "---|") } else { ("", "") };
+    let mut out = format!(
+        "### {case}\n\n| figure | ours | paper |{law_head} difference | unit | note |\n|---|---|---|{law_rule}---|---|---|\n"
+    );
     for r in results {
         let diff = r.diff.map(short).unwrap_or_else(|| "-".into());
+        let law = if with_law { format!(" {} |", law_text(r)) } else { String::new() };
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} |{law} {} | {} | {} |\n",
             r.label,
             r.ours,
             r.paper,
@@ -280,6 +310,7 @@ mod tests {
             threshold: None,
             scale: None,
             paper: Value::Number(0.0),
+            law: None,
             unit: String::new(),
             note: String::new(),
         }
