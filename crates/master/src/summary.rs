@@ -349,4 +349,20 @@ mod tests {
         let e = measure(&check(Metric::Mean, [20.0, 30.0]), &r).unwrap_err();
         assert!(e.contains("no rows"), "{e}");
     }
+
+    #[test]
+    fn a_law_column_appears_only_when_a_check_states_a_law() {
+        let r = rec();
+        let plain = evaluate(&[check(Metric::Mean, [3.0, 5.0])], &r);
+        assert!(!table("c", &plain).contains("law") && !markdown("c", &plain).contains("law"));
+        assert!(markdown("c", &plain).contains("| figure | ours | paper | difference | unit | note |"));
+        let mut with = check(Metric::Mean, [3.0, 5.0]);
+        with.law = Some(301.5);
+        let results = evaluate(&[with, check(Metric::Mean, [0.0, 1.0])], &r);
+        let md = markdown("c", &results);
+        assert!(md.contains("| figure | ours | paper | law | difference | unit | note |"), "{md}");
+        assert!(md.contains("| 0.000 | 301.50 | 301.00 |") && md.contains("| 0.000 | - | 315.00 |"), "{md}");
+        let text = table("c", &results);
+        assert!(text.lines().nth(1).is_some_and(|h| h.contains("law")), "{text}");
+    }
 }
