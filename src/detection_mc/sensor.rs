@@ -138,6 +138,7 @@ impl SimModel for Sensor {
                 step_size: 1e-3,
                 tolerance: None,
             },
+            model_exchange: None,
         };
         let model = Sensor { config: config.clone(), dg, rng: config.seed ^ RNG_SALT };
         Ok(Built { model, table, info })

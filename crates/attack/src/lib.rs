@@ -119,6 +119,9 @@ fn info(config: &AttackConfig) -> ModelInfo {
             config.links.len()
         ),
         default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3, tolerance: None },
+        // Replay, delay and denial of service keep a history of what was
+        // sent at communication points: co-simulation only.
+        model_exchange: None,
     }
 }
 

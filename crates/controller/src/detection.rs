@@ -21,6 +21,14 @@
 //! round-off) at any step size, while |d| >= s for any corruption d. An
 //! alarm rises after s > threshold has held for the dwell time, and falls
 //! after s <= threshold has held as long.
+//!
+//! Model Exchange has no communication points: the statistic is the
+//! instantaneous s = |rx(t) - hat(t)| (`lag_steps` does not apply; the
+//! importer's solver sees every input at the time it evaluates), its
+//! threshold crossings are state events ([`indicator`] changes sign), and
+//! the dwell ends at a time event ([`Detector::event`]). So the alarm rises
+//! `dwell` after the crossing itself, where co-simulation counts whole
+//! steps from the first communication point at which s was above.
 
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -83,6 +91,10 @@ pub(crate) struct Detector {
     /// Last statistics, for the log.
     pub(crate) s_omega: f64,
     pub(crate) s_x: f64,
+    /// Model Exchange: which side of its threshold the statistic is on, and
+    /// since when (s).
+    exceeded: bool,
+    since: f64,
 }
 
 impl Default for Detector {
@@ -96,8 +108,16 @@ impl Default for Detector {
             t_alarm: -1.0,
             s_omega: 0.0,
             s_x: 0.0,
+            exceeded: false,
+            since: 0.0,
         }
     }
+}
+
+/// Model Exchange: the event indicator of a link from its residuals
+/// r = rx - hat: positive exactly while a statistic is above its threshold.
+pub(crate) fn indicator(set: &Settings, r_omega: f64, r_x: f64) -> f64 {
+    (r_omega.abs() - set.threshold_omega).max(r_x.abs() - set.threshold_mp_p)
 }
 
 fn nearest(rx: f64, now: f64, past: &VecDeque<f64>, lag: usize) -> f64 {
@@ -146,6 +166,39 @@ impl Detector {
         None
     }
 
+    /// Model Exchange, at an event at time t: the statistics of this
+    /// instant. Returns the alarm change (at t), and the time at which a
+    /// pending one is due if the statistic stays on its side (a time event).
+    pub(crate) fn event(
+        &mut self,
+        set: &Settings,
+        (rx_omega, hat_omega): (f64, f64),
+        (rx_x, hat_x): (f64, f64),
+        t: f64,
+    ) -> (Option<Event>, Option<f64>) {
+        self.s_omega = (rx_omega - hat_omega).abs();
+        self.s_x = (rx_x - hat_x).abs();
+        let exceeded = self.s_omega > set.threshold_omega || self.s_x > set.threshold_mp_p;
+        if exceeded != self.exceeded {
+            self.exceeded = exceeded;
+            self.since = t;
+        }
+        let mut change = None;
+        // The importer lands on the time event since + dwell up to rounding.
+        if self.exceeded != self.alarm && t - self.since >= set.dwell - 1e-12 * (1.0 + t.abs()) {
+            self.alarm = self.exceeded;
+            change = Some(if self.alarm {
+                if self.t_alarm < 0.0 {
+                    self.t_alarm = t;
+                }
+                Event::Rose
+            } else {
+                Event::Fell
+            });
+        }
+        (change, (self.exceeded != self.alarm).then_some(self.since + set.dwell))
+    }
+
     /// Detection disabled (no auxiliary layer): no alarm, no history, but
     /// the first alarm time is kept as a record.
     pub(crate) fn disable(&mut self) {
@@ -157,6 +210,37 @@ impl Detector {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The Model Exchange detector: an alarm `dwell` after the crossing,
+    /// a time event scheduled for it, a crossing back cancels it.
+    #[test]
+    fn model_exchange_events_and_dwell() {
+        let set = Settings { threshold_omega: 0.1, threshold_mp_p: 0.1, dwell: 5e-3, lag_steps: 1 };
+        let mut d = Detector::default();
+        assert!(indicator(&set, 0.05, -0.02) < 0.0);
+        assert!(indicator(&set, -0.15, 0.0) > 0.0 && indicator(&set, 0.0, 0.11) > 0.0);
+        assert_eq!(d.event(&set, (314.0, 314.0), (13.0, 13.0), 0.0), (None, None));
+        // The crossing at t = 1.0002: the alarm is due at 1.0052.
+        let (change, due) = d.event(&set, (312.0, 314.0), (13.0, 13.0), 1.0002);
+        assert_eq!(change, None);
+        let due = due.expect("a time event");
+        assert!((due - 1.0052).abs() < 1e-12, "{due}");
+        assert_eq!(d.event(&set, (312.0, 314.0), (13.0, 13.0), due), (Some(Event::Rose), None));
+        assert_eq!(d.t_alarm, due);
+        // Falls after it stays below for the dwell; a return above before
+        // that cancels the fall.
+        let (_, fall) = d.event(&set, (314.0, 314.0), (13.0, 13.0), 2.0);
+        assert!(fall.is_some());
+        assert_eq!(d.event(&set, (312.0, 314.0), (13.0, 13.0), 2.001), (None, None));
+        assert!(d.alarm);
+        let (_, fall) = d.event(&set, (314.0, 314.0), (13.0, 13.0), 3.0);
+        assert_eq!(d.event(&set, (314.0, 314.0), (13.0, 13.0), fall.unwrap()).0, Some(Event::Fell));
+        assert_eq!(d.t_alarm, due, "the first alarm time is kept");
+        // A zero dwell acts at the crossing itself.
+        let set0 = Settings { dwell: 0.0, ..set };
+        let mut d0 = Detector::default();
+        assert_eq!(d0.event(&set0, (314.0, 314.0), (13.0, 13.6), 0.5), (Some(Event::Rose), None));
+    }
 
     #[test]
     fn estimates_recover_the_true_values() {

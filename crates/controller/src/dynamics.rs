@@ -21,6 +21,9 @@
 //! off every beta term is dropped and z, zeta are held (the auxiliary nodes
 //! do not exist in the paper's case 1).
 //!
+//! Model Exchange hands the same right-hand side ([`Law::rhs`]) to the
+//! importer's solver, with the inputs as the importer sets them.
+//!
 //! Integration: the inputs are constant over a macro step, so the state
 //! y = (z, zeta, omega_n) obeys a linear ODE with constant forcing. It is
 //! advanced with classical fourth-order Runge-Kutta in `n_sub` equal
@@ -100,7 +103,7 @@ impl Law<'_> {
     }
 
     /// dy/dt for y = (z, zeta, omega_n); `scratch` holds 2n values.
-    fn rhs(&self, y: &[f64], inp: &Inputs, dy: &mut [f64], scratch: &mut [f64]) {
+    pub(crate) fn rhs(&self, y: &[f64], inp: &Inputs, dy: &mut [f64], scratch: &mut [f64]) {
         let n = self.n();
         let (u_omega, u_p) = scratch.split_at_mut(n);
         self.controls(y, inp, u_omega, u_p);

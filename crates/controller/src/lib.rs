@@ -7,6 +7,9 @@
 //!
 //! * `dynamics`: the control law (u_w, z, u_P, zeta, omega_n) and its RK4
 //!   integration over a macro step.
+//! * Model Exchange (at the end of this file): z, zeta and omega_n are the
+//!   continuous states, detection works through one event indicator per
+//!   link and time events for the dwell ([`detection`]).
 //! * [`detection`]: the Pi estimates, residuals and alarms per link.
 //! * `graph`: graph validation, Laplacian, connectivity checks.
 //! * [`bounds`]: the bounds of Theorems 1 and 2.
@@ -63,7 +66,8 @@ use detection::{Detector, Event, Settings};
 use dynamics::{Gains, Inputs, Law, Neighbour, Neighbours};
 use graph::{validate_pinning, Graph};
 use mgfmu_model::{
-    group, Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable, Vr,
+    group, Built, Declare, DefaultExperiment, EventUpdate, Log, ModelError, ModelExchange, ModelExchangeInfo,
+    ModelInfo, SimModel, Values, VariableTable, Vr,
 };
 use serde::{Deserialize, Serialize};
 
@@ -193,6 +197,8 @@ struct Vars {
     dg_in: Vec<DgInputs>,
     dg_out: Vec<DgOutputs>,
     link: Vec<LinkVars>,
+    /// der(dg[k].z), der(dg[k].zeta), der(dg[k].omega_n): y's order.
+    der: Vec<Vr<f64>>,
 }
 
 /// The controller's state between steps.
@@ -288,7 +294,8 @@ fn build(config: &ControllerConfig) -> Result<Built<Controller>, ModelError> {
         let (a, b) = (i + 1, j + 1);
         link.push(d.within(format!("rx[{a},{b}]"), |d| LinkVars::declare(d, a, b, config.omega_star))?);
     }
-    let vars = Vars { p, detection, dg_p, dg_in, dg_out, link };
+    let der = declare_derivatives(&mut d, &dg_in, &dg_out, &link, &links)?;
+    let vars = Vars { p, detection, dg_p, dg_in, dg_out, link, der };
     let n_edges = graph.edges().len();
     let n_links = links.len();
     let model = Controller {
@@ -318,8 +325,53 @@ fn build(config: &ControllerConfig) -> Result<Built<Controller>, ModelError> {
              per-link attack detection and optional link isolation"
         ),
         default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3, tolerance: None },
+        model_exchange: Some(ModelExchangeInfo { event_indicators: n_links }),
     };
     Ok(Built { model, table, info })
+}
+
+/// The state derivatives, in y's order, each with what it reads: its own
+/// and its graph neighbours' auxiliary states and measurements, and for
+/// omega_n what Sigma delivers to the DG.
+fn declare_derivatives(
+    d: &mut Declare<'_>,
+    dg_in: &[DgInputs],
+    dg_out: &[DgOutputs],
+    link: &[LinkVars],
+    links: &[(usize, usize)],
+) -> Result<Vec<Vr<f64>>, ModelError> {
+    let n = dg_out.len();
+    let into = |i: usize| links.iter().enumerate().filter(move |(_, &(r, _))| r == i).map(|(l, &(_, j))| (l, j));
+    let mut der = Vec::with_capacity(3 * n);
+    for i in 0..n {
+        let reads = [dg_out[i].z.vr(), dg_in[i].omega.vr()]
+            .into_iter()
+            .chain(into(i).flat_map(|(_, j)| [dg_out[j].z.vr(), dg_in[j].omega.vr()]))
+            .collect();
+        let what = format!("dz_{}/dt of Pi (rad/s2); 0 with aux_layer off", i + 1);
+        der.push(d.derivative(dg_out[i].z, what).unit("rad/s2").depends_on(reads).add()?);
+    }
+    for i in 0..n {
+        let reads = [dg_out[i].zeta.vr(), dg_in[i].mP_P.vr()]
+            .into_iter()
+            .chain(into(i).flat_map(|(_, j)| [dg_out[j].zeta.vr(), dg_in[j].mP_P.vr()]))
+            .collect();
+        let what = format!("dzeta_{}/dt of Pi (rad/s2); 0 with aux_layer off", i + 1);
+        der.push(d.derivative(dg_out[i].zeta, what).unit("rad/s2").depends_on(reads).add()?);
+    }
+    for i in 0..n {
+        let own = [dg_in[i].omega, dg_in[i].mP_P, dg_out[i].z, dg_out[i].zeta];
+        let reads = own
+            .iter()
+            .map(|v| v.vr())
+            .chain(into(i).flat_map(|(l, j)| {
+                [link[l].rx_omega.vr(), link[l].rx_mP_P.vr(), dg_out[j].z.vr(), dg_out[j].zeta.vr()]
+            }))
+            .collect();
+        let what = format!("domega_n_{}/dt = u_omega_{0} + u_P_{0} (rad/s2)", i + 1);
+        der.push(d.derivative(dg_out[i].omega_n, what).unit("rad/s2").depends_on(reads).add()?);
+    }
+    Ok(der)
 }
 
 fn check_gains(beta: f64, omega_star: f64, c_omega: f64, c_p: f64) -> Result<(), ModelError> {
@@ -461,6 +513,11 @@ impl Controller {
         let mut u_p = vec![0.0; n];
         law.controls(&self.y, &inp, &mut u_omega, &mut u_p);
         let v = &self.vars;
+        let mut dy = vec![0.0; 3 * n];
+        law.rhs(&self.y, &inp, &mut dy, &mut vec![0.0; 2 * n]);
+        for (&vr, &d) in v.der.iter().zip(&dy) {
+            values[vr] = d;
+        }
         for (i, dg) in v.dg_out.iter().enumerate() {
             values[dg.omega_n] = self.y[2 * n + i];
             values[dg.u_omega] = u_omega[i];
@@ -502,25 +559,35 @@ impl Controller {
             let x_hat = detection::mp_p_hat(beta, self.y[n + j], x[j]);
             let set = self.settings;
             let det = &mut self.detectors[l];
-            match det.step(&set, (rx_omega[l], w_hat), (rx_x[l], x_hat), t, h) {
-                Some(Event::Rose) => {
-                    let (so, sx) = (det.s_omega, det.s_x);
-                    let (i, j) = self.links[l];
-                    log.warning(&format!(
-                        "{}: attack alarm on link {}->{} at t = {} s (residual statistics {so:.4} rad/s on omega, \
-                         {sx:.4} rad/s on mP_P)",
-                        self.link_name(l),
-                        j + 1,
-                        i + 1,
-                        t + h
-                    ));
-                }
-                Some(Event::Fell) => {
-                    log.info(&format!("{}: alarm cleared at t = {} s", self.link_name(l), t + h));
-                }
-                None => {}
-            }
+            let change = det.step(&set, (rx_omega[l], w_hat), (rx_x[l], x_hat), t, h);
+            self.log_alarm(l, change, t + h, log);
         }
+    }
+
+    /// What an alarm change on link `l` at time `t` tells the log.
+    fn log_alarm(&self, l: usize, change: Option<Event>, t: f64, log: &mut dyn Log) {
+        let det = &self.detectors[l];
+        match change {
+            Some(Event::Rose) => {
+                let (so, sx) = (det.s_omega, det.s_x);
+                let (i, j) = self.links[l];
+                log.warning(&format!(
+                    "{}: attack alarm on link {}->{} at t = {t} s (residual statistics {so:.4} rad/s on omega, \
+                     {sx:.4} rad/s on mP_P)",
+                    self.link_name(l),
+                    j + 1,
+                    i + 1,
+                ));
+            }
+            Some(Event::Fell) => log.info(&format!("{}: alarm cleared at t = {t} s", self.link_name(l))),
+            None => {}
+        }
+    }
+
+    /// The Pi estimates (w_hat, x_hat) of link l's sender.
+    fn estimates(&self, m: &Measured, l: usize) -> (f64, f64) {
+        let (n, beta, j) = (self.n(), self.gains.beta, self.links[l].1);
+        (detection::omega_hat(beta, self.y[j], m.omega[j]), detection::mp_p_hat(beta, self.y[n + j], m.x[j]))
     }
 
     /// With `isolate` off every edge is back in the graph.
@@ -620,5 +687,76 @@ impl SimModel for Controller {
         }
         self.write_outputs(values, &m);
         Ok(())
+    }
+
+    fn model_exchange(&mut self) -> Option<&mut dyn ModelExchange> {
+        Some(self)
+    }
+}
+
+/// Model Exchange: y = (z, zeta, omega_n) is x; the event indicator of each
+/// link is positive while a residual statistic is above its threshold;
+/// alarms and isolation change at events only. What differs from
+/// co-simulation: the residual is compared at the same instant (no
+/// `lag_steps`), the dwell runs from the located crossing rather than from
+/// the first communication point above threshold, and `aux_layer` /
+/// `isolate` set in Event Mode act at that event's fmi2NewDiscreteStates.
+impl ModelExchange for Controller {
+    fn states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.y);
+    }
+
+    fn set_states(&mut self, x: &[f64]) {
+        self.y.copy_from_slice(x);
+    }
+
+    fn evaluate(&mut self, values: &mut Values, _t: f64, dx: &mut [f64], z: &mut [f64]) -> Result<(), ModelError> {
+        let m = self.read_inputs(values)?;
+        let law = Law { nb: &self.nb, pinning: &self.pinning, gains: self.gains };
+        let mut scratch = vec![0.0; 2 * self.n()];
+        law.rhs(&self.y, &m.inputs(), dx, &mut scratch);
+        for (l, zl) in z.iter_mut().enumerate() {
+            *zl = if self.gains.aux {
+                let (w_hat, x_hat) = self.estimates(&m, l);
+                detection::indicator(&self.settings, m.rx_omega[l] - w_hat, m.rx_x[l] - x_hat)
+            } else {
+                // Detection is off: no event to locate.
+                -1.0
+            };
+        }
+        self.write_outputs(values, &m);
+        Ok(())
+    }
+
+    fn update_discrete(&mut self, values: &mut Values, t: f64, log: &mut dyn Log) -> Result<EventUpdate, ModelError> {
+        let aux = values[self.vars.p.aux_layer];
+        if aux != self.gains.aux {
+            log.info(&format!("controller: auxiliary layer switched {} at t = {t} s", if aux { "on" } else { "off" }));
+            self.gains.aux = aux;
+        }
+        let m = self.read_inputs(values)?;
+        let isolate = values[self.vars.p.isolate];
+        if !isolate {
+            self.restore_all(t, log);
+        }
+        let mut next: Option<f64> = None;
+        if self.gains.aux {
+            for l in 0..self.links.len() {
+                let (w_hat, x_hat) = self.estimates(&m, l);
+                let set = self.settings;
+                let (change, due) = self.detectors[l].event(&set, (m.rx_omega[l], w_hat), (m.rx_x[l], x_hat), t);
+                self.log_alarm(l, change, t, log);
+                next = match (next, due) {
+                    (Some(a), Some(b)) => Some(a.min(b)),
+                    (a, b) => a.or(b),
+                };
+            }
+        } else {
+            self.detectors.iter_mut().for_each(Detector::disable);
+        }
+        if isolate {
+            self.isolate_alarmed(t, log);
+        }
+        Ok(EventUpdate { next_time_event: next, ..EventUpdate::default() })
     }
 }

@@ -229,10 +229,14 @@ pub unsafe fn instantiate<M: SimModel>(
             fail("instanceName is NULL".into());
             return None;
         }
-        if fmu_type != fmi2CoSimulation {
-            fail("this FMU supports Co-Simulation only (fmuType must be fmi2CoSimulation)".into());
-            return None;
-        }
+        let interface = match fmu_type {
+            t if t == fmi2CoSimulation => Interface::CoSimulation,
+            t if t == fmi2ModelExchange => Interface::ModelExchange,
+            other => {
+                fail(format!("fmuType = {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
+                return None;
+            }
+        };
         let Some(guid) = (unsafe { c_str(guid) }) else {
             fail("fmuGUID is NULL".into());
             return None;
@@ -242,7 +246,7 @@ pub unsafe fn instantiate<M: SimModel>(
             return None;
         };
         // An error is already logged by instantiate.
-        let instance = crate::instantiate::<M>(&name, guid, location, Interface::CoSimulation, logger).ok()?;
+        let instance = crate::instantiate::<M>(&name, guid, location, interface, logger).ok()?;
         register(instance)
     }));
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
@@ -639,56 +643,124 @@ pub unsafe fn get_string_status(c: fmi2Component, _s: fmi2StatusKind, value: *mu
 }
 
 // ---------------------------------------------------------------------------
-// Model Exchange: not offered; each answers fmi2Error and says so.
+// Model Exchange (an instance of a co-simulation-only FMU refuses each
+// with a line saying so)
 
-fn model_exchange(c: fmi2Component, function: Call) -> fmi2Status {
-    with_instance(c, function, |inst| match inst.check_state(function) {
-        Err(s) => s,
-        Ok(()) => inst.error(function, "is not implemented by this FMU"),
+pub fn enter_event_mode(c: fmi2Component) -> fmi2Status {
+    with_instance(c, Call::EnterEventMode, |inst| inst.enter_event_mode())
+}
+
+pub unsafe fn new_discrete_states(c: fmi2Component, info: *mut fmi2EventInfo) -> fmi2Status {
+    const F: Call = Call::NewDiscreteStates;
+    with_instance(c, F, |inst| {
+        if let Err(s) = inst.check_state(F) {
+            return s;
+        }
+        if info.is_null() {
+            return null_argument(inst, F, "fmi2EventInfo");
+        }
+        match inst.new_discrete_states() {
+            Ok(u) => {
+                let b = |x: bool| if x { fmi2True } else { fmi2False };
+                let out = fmi2EventInfo {
+                    newDiscreteStatesNeeded: b(u.again),
+                    terminateSimulation: b(u.terminate),
+                    nominalsOfContinuousStatesChanged: b(u.nominals_changed),
+                    valuesOfContinuousStatesChanged: b(u.states_changed),
+                    nextEventTimeDefined: b(u.next_time_event.is_some()),
+                    nextEventTime: u.next_time_event.unwrap_or(0.0),
+                };
+                // SAFETY: checked non-NULL; the importer's struct.
+                unsafe { *info = out };
+                Status::Ok
+            }
+            Err(s) => s,
+        }
     })
 }
 
-pub fn enter_event_mode(c: fmi2Component) -> fmi2Status {
-    model_exchange(c, Call::EnterEventMode)
-}
-
-pub unsafe fn new_discrete_states(c: fmi2Component, _info: *mut fmi2EventInfo) -> fmi2Status {
-    model_exchange(c, Call::NewDiscreteStates)
-}
-
 pub fn enter_continuous_time_mode(c: fmi2Component) -> fmi2Status {
-    model_exchange(c, Call::EnterContinuousTimeMode)
+    with_instance(c, Call::EnterContinuousTimeMode, |inst| inst.enter_continuous_time_mode())
 }
 
 pub unsafe fn completed_integrator_step(
     c: fmi2Component,
     _no_set_prior: fmi2Boolean,
-    _enter_event_mode: *mut fmi2Boolean,
-    _terminate: *mut fmi2Boolean,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate: *mut fmi2Boolean,
 ) -> fmi2Status {
-    model_exchange(c, Call::CompletedIntegratorStep)
+    const F: Call = Call::CompletedIntegratorStep;
+    with_instance(c, F, |inst| {
+        if let Err(s) = inst.check_state(F) {
+            return s;
+        }
+        if enter_event_mode.is_null() || terminate.is_null() {
+            return null_argument(inst, F, "enterEventMode or terminateSimulation");
+        }
+        match inst.completed_integrator_step() {
+            Ok((event, stop)) => {
+                // SAFETY: both checked non-NULL; the importer's variables.
+                unsafe {
+                    *enter_event_mode = fmi2Boolean::from(event);
+                    *terminate = fmi2Boolean::from(stop);
+                }
+                Status::Ok
+            }
+            Err(s) => s,
+        }
+    })
 }
 
-pub fn set_time(c: fmi2Component, _time: fmi2Real) -> fmi2Status {
-    model_exchange(c, Call::SetTime)
+pub fn set_time(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    with_instance(c, Call::SetTime, |inst| inst.set_time(time))
 }
 
-pub unsafe fn set_continuous_states(c: fmi2Component, _x: *const fmi2Real, _n: usize) -> fmi2Status {
-    model_exchange(c, Call::SetContinuousStates)
+/// A Model Exchange vector call: the state-machine gate first (so a call
+/// in the wrong state says that, whatever its arguments), then NULL.
+fn me_vector<T>(
+    c: fmi2Component,
+    function: Call,
+    what: &str,
+    data: Option<T>,
+    f: impl FnOnce(&mut Instance, T) -> Status,
+) -> fmi2Status {
+    with_instance(c, function, |inst| {
+        if let Err(s) = inst.check_state(function) {
+            return s;
+        }
+        match data {
+            Some(d) => f(inst, d),
+            None => null_argument(inst, function, what),
+        }
+    })
 }
 
-pub unsafe fn get_derivatives(c: fmi2Component, _dx: *mut fmi2Real, _n: usize) -> fmi2Status {
-    model_exchange(c, Call::GetDerivatives)
+pub unsafe fn set_continuous_states(c: fmi2Component, x: *const fmi2Real, n: usize) -> fmi2Status {
+    // SAFETY: the importer passes n states at x (or NULL with n = 0).
+    let x = unsafe { slice(x, n) };
+    me_vector(c, Call::SetContinuousStates, "x", x, |inst, x| inst.set_continuous_states(x))
 }
 
-pub unsafe fn get_event_indicators(c: fmi2Component, _z: *mut fmi2Real, _n: usize) -> fmi2Status {
-    model_exchange(c, Call::GetEventIndicators)
+pub unsafe fn get_derivatives(c: fmi2Component, dx: *mut fmi2Real, n: usize) -> fmi2Status {
+    // SAFETY: the importer passes room for n derivatives.
+    let dx = unsafe { slice_mut(dx, n) };
+    me_vector(c, Call::GetDerivatives, "derivatives", dx, |inst, dx| inst.get_derivatives(dx))
 }
 
-pub unsafe fn get_continuous_states(c: fmi2Component, _x: *mut fmi2Real, _n: usize) -> fmi2Status {
-    model_exchange(c, Call::GetContinuousStates)
+pub unsafe fn get_event_indicators(c: fmi2Component, z: *mut fmi2Real, n: usize) -> fmi2Status {
+    // SAFETY: the importer passes room for n indicators.
+    let z = unsafe { slice_mut(z, n) };
+    me_vector(c, Call::GetEventIndicators, "eventIndicators", z, |inst, z| inst.get_event_indicators(z))
 }
 
-pub unsafe fn get_nominals_of_continuous_states(c: fmi2Component, _x: *mut fmi2Real, _n: usize) -> fmi2Status {
-    model_exchange(c, Call::GetNominalsOfContinuousStates)
+pub unsafe fn get_continuous_states(c: fmi2Component, x: *mut fmi2Real, n: usize) -> fmi2Status {
+    // SAFETY: the importer passes room for n states.
+    let x = unsafe { slice_mut(x, n) };
+    me_vector(c, Call::GetContinuousStates, "x", x, |inst, x| inst.get_continuous_states(x))
+}
+
+pub unsafe fn get_nominals_of_continuous_states(c: fmi2Component, x: *mut fmi2Real, n: usize) -> fmi2Status {
+    // SAFETY: the importer passes room for n nominals.
+    let x = unsafe { slice_mut(x, n) };
+    me_vector(c, Call::GetNominalsOfContinuousStates, "x_nominal", x, |inst, x| inst.get_nominals(x))
 }

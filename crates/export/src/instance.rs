@@ -1,11 +1,18 @@
-//! One FMU instance in safe Rust: the FMI 2.0 state machine (its table is
-//! [`mgfmu_fmi2::Call::allowed_states`]), value access rules, stepping and
-//! FMU states. `ffi.rs` only translates C arguments into calls on this
-//! type; an in-process master drives it directly, under the same rules.
+//! One FMU instance in safe Rust: the FMI 2.0 state machines of
+//! co-simulation and Model Exchange (their table is
+//! [`mgfmu_fmi2::Call::allowed_states`]), value access rules, stepping,
+//! continuous states and events, and FMU states. `ffi.rs` only translates C
+//! arguments into calls on this type; an in-process master drives it
+//! directly, under the same rules.
+//!
+//! Model Exchange: the model is evaluated lazily. fmi2SetTime,
+//! fmi2SetContinuousStates and fmi2Set* mark the last evaluation stale; the
+//! next getter (values, derivatives, event indicators) or
+//! fmi2NewDiscreteStates evaluates the model once at (t, x, inputs).
 
 use crate::logger::{Category, Logger};
-use mgfmu_fmi2::{BaseType, Call, Causality, Interface, State, Status};
-use mgfmu_model::{Level, Log, Model, ModelError, SimModel, ValueType, Values, Variable, VariableTable};
+use mgfmu_fmi2::{BaseType, Call, Causality, Interface, State, Status, Variability};
+use mgfmu_model::{EventUpdate, Level, Log, Model, ModelError, SimModel, ValueType, Values, Variable, VariableTable};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -21,6 +28,22 @@ struct SavedState {
     stop_time: Option<f64>,
     values: Values,
     model: Box<dyn Model>,
+    me: MeCache,
+}
+
+/// Model Exchange: the derivatives and event indicators of the last
+/// evaluation, and whether they still hold for (t, x, inputs).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+struct MeCache {
+    dx: Vec<f64>,
+    z: Vec<f64>,
+    fresh: bool,
+}
+
+impl MeCache {
+    fn new(states: usize, indicators: usize) -> MeCache {
+        MeCache { dx: vec![0.0; states], z: vec![0.0; indicators], fresh: false }
+    }
 }
 
 /// A saved state as bytes (fmi2SerializeFMUstate).
@@ -34,9 +57,10 @@ struct SerializedState {
     stop_time: Option<f64>,
     values: Values,
     model: Vec<u8>,
+    me: MeCache,
 }
 
-const STATE_FORMAT: &str = "mgfmu-fmustate-2";
+const STATE_FORMAT: &str = "mgfmu-fmustate-3";
 
 pub struct Instance {
     pub name: String,
@@ -65,6 +89,12 @@ pub struct Instance {
     /// infinity with fmi2OK (finite but huge inputs can overflow a model's
     /// arithmetic).
     computed: Vec<(u32, usize)>,
+    /// Model Exchange: the cache of the last evaluation; the state
+    /// derivatives' value references (for messages) and the states'
+    /// nominals, in state-vector order.
+    me: MeCache,
+    derivative_vrs: Vec<u32>,
+    nominals: Vec<f64>,
 }
 
 /// Adapts the instance logger to the model-side `Log` trait.
@@ -169,6 +199,9 @@ impl CValue for CBool {
 fn settable(v: &Variable, state: State, x: Option<f64>) -> Result<bool, String> {
     let allowed = match state {
         Instantiated | InitializationMode => v.settable_before_init(),
+        // Section 3.2.3: between events only continuous inputs change;
+        // tunable parameters wait for Event Mode.
+        ContinuousTimeMode => v.causality == Causality::Input && v.variability == Variability::Continuous,
         _ => v.settable_during_run(),
     };
     if !allowed {
@@ -201,9 +234,14 @@ impl Instance {
         interface: Interface,
         model: Box<dyn Model>,
         table: VariableTable,
+        event_indicators: usize,
         logger: Logger,
     ) -> Instance {
         let values = table.start_values();
+        let states = table.states();
+        let nominals =
+            states.iter().map(|&(s, _)| table.get(s).and_then(|v| v.nominal).unwrap_or(1.0)).collect::<Vec<_>>();
+        let derivative_vrs = states.iter().map(|&(_, d)| d).collect();
         let computed = table
             .iter()
             .filter(|v| v.is_computed() && v.ty == BaseType::Real)
@@ -227,6 +265,9 @@ impl Instance {
             next_state_id: 1,
             c_strings: Vec::new(),
             computed,
+            me: MeCache::new(nominals.len(), event_indicators),
+            derivative_vrs,
+            nominals,
         }
     }
 
@@ -235,9 +276,27 @@ impl Instance {
     /// masters and tests that run models without loading a binary. Its
     /// GUID is the model's.
     pub fn in_process<M: SimModel>(name: &str, config: &M::Config, logger: Logger) -> Result<Instance, ModelError> {
+        Self::in_process_as::<M>(name, config, Interface::CoSimulation, logger)
+    }
+
+    /// As [`Instance::in_process`], for either interface; Model Exchange
+    /// only for a model that offers it.
+    pub fn in_process_as<M: SimModel>(
+        name: &str,
+        config: &M::Config,
+        interface: Interface,
+        logger: Logger,
+    ) -> Result<Instance, ModelError> {
         let built = M::build(config)?;
         let guid = mgfmu_model::guid(&built.info, &built.table);
-        Ok(Instance::new(name.to_string(), guid, Interface::CoSimulation, Box::new(built.model), built.table, logger))
+        let indicators = match (interface, built.info.model_exchange) {
+            (Interface::ModelExchange, None) => {
+                return Err(ModelError::new(format!("the {} model implements Co-Simulation only", M::KIND)))
+            }
+            (_, me) => me.map_or(0, |m| m.event_indicators),
+        };
+        let model = Box::new(built.model);
+        Ok(Instance::new(name.to_string(), guid, interface, model, built.table, indicators, logger))
     }
 
     /// The first computed value that is not finite, as `name = value`.
@@ -276,7 +335,17 @@ impl Instance {
     /// The state-machine gate every function passes first.
     pub(crate) fn check_state(&mut self, function: Call) -> Result<(), Status> {
         if function.interface() == Interface::ModelExchange && self.interface == Interface::CoSimulation {
-            return Err(self.error(function, "is a Model Exchange function; this FMU implements Co-Simulation only"));
+            let why = if self.derivative_vrs.is_empty() && self.me.z.is_empty() {
+                "is a Model Exchange function; this FMU implements Co-Simulation only"
+            } else {
+                "is a Model Exchange function; this instance was instantiated for Co-Simulation"
+            };
+            return Err(self.error(function, why));
+        }
+        if function.interface() == Interface::CoSimulation && self.interface == Interface::ModelExchange {
+            return Err(
+                self.error(function, "is a Co-Simulation function; this instance was instantiated for Model Exchange")
+            );
         }
         if function.allowed_in(self.state) {
             return Ok(());
@@ -285,7 +354,7 @@ impl Instance {
         let list: Vec<String> =
             function.allowed_states().iter().filter(|s| machine.contains(s)).map(|s| format!("{s:?}")).collect();
         let why = if list.is_empty() {
-            "is not supported by this FMU (synchronous co-simulation only)".to_string()
+            "is not supported by this FMU (no asynchronous co-simulation)".to_string()
         } else {
             format!("is not allowed in state {:?} (allowed in: {})", self.state, list.join(", "))
         };
@@ -331,6 +400,7 @@ impl Instance {
             Ok(()) => match self.non_finite_computed() {
                 None => {
                     self.init_dirty = false;
+                    self.me.fresh = false;
                     Status::Ok
                 }
                 Some(what) => self.error(function, format!("initialization failed: {what}")),
@@ -349,7 +419,8 @@ impl Instance {
         let s = self.run_initialize(F);
         if s == Status::Ok {
             self.time = self.start_time;
-            self.state = StepComplete;
+            // Model Exchange starts with the event iteration at startTime.
+            self.state = if self.is_model_exchange() { EventMode } else { StepComplete };
         }
         s
     }
@@ -368,6 +439,7 @@ impl Instance {
         }
         self.model = self.pristine.clone_box();
         self.values = self.table.start_values();
+        self.me = MeCache::new(self.me.dx.len(), self.me.z.len());
         self.time = 0.0;
         self.start_time = 0.0;
         self.stop_time = None;
@@ -418,7 +490,7 @@ impl Instance {
         if let Err(s) = self.check_vrs(function, vrs, T::Stored::BASE) {
             return s;
         }
-        if let Err(s) = self.refresh_in_initialization(function) {
+        if let Err(s) = self.refresh_in_initialization(function).and_then(|()| self.evaluate(function)) {
             return s;
         }
         let stored = T::Stored::storage(&self.values);
@@ -435,6 +507,7 @@ impl Instance {
         self.check_state(F)?;
         self.check_vrs(F, vrs, BaseType::String)?;
         self.refresh_in_initialization(F)?;
+        self.evaluate(F)?;
         Ok(vrs
             .iter()
             .map(|&vr| self.values.string[self.table.variables()[vr as usize].slot as usize].clone())
@@ -460,6 +533,7 @@ impl Instance {
         if self.state == InitializationMode {
             self.init_dirty = true;
         }
+        self.me.fresh = false;
     }
 
     /// fmi2SetReal, fmi2SetInteger, fmi2SetBoolean: all values are checked
@@ -562,6 +636,7 @@ impl Instance {
             stop_time: self.stop_time,
             values: self.values.clone(),
             model: self.model.clone_box(),
+            me: self.me.clone(),
         }
     }
 
@@ -610,6 +685,7 @@ impl Instance {
         self.stop_time = saved.stop_time;
         self.state = saved.state;
         self.init_dirty = saved.state == InitializationMode;
+        self.me = saved.me;
         Status::Ok
     }
 
@@ -643,6 +719,7 @@ impl Instance {
             stop_time: saved.stop_time,
             values: saved.values.clone(),
             model,
+            me: saved.me.clone(),
         };
         postcard::to_allocvec(&s).map_err(|e| self.error(F, format!("cannot serialize: {e}")))
     }
@@ -663,6 +740,7 @@ impl Instance {
             && s.values.integer.len() == fresh.integer.len()
             && s.values.boolean.len() == fresh.boolean.len()
             && s.values.string.len() == fresh.string.len();
+        let same_shape = same_shape && s.me.dx.len() == self.me.dx.len() && s.me.z.len() == self.me.z.len();
         if !same_shape {
             return Err(self.error(F, "the state has the wrong number of values"));
         }
@@ -677,8 +755,220 @@ impl Instance {
             stop_time: s.stop_time,
             values: s.values,
             model,
+            me: s.me,
         };
         Ok(self.store_state(saved))
+    }
+
+    // -----------------------------------------------------------------------
+    // Model Exchange
+
+    pub fn is_model_exchange(&self) -> bool {
+        self.interface == Interface::ModelExchange
+    }
+
+    /// The number of continuous states and of event indicators.
+    pub fn model_exchange_sizes(&self) -> (usize, usize) {
+        (self.me.dx.len(), self.me.z.len())
+    }
+
+    /// The first non-finite derivative or event indicator, as `name = value`.
+    fn non_finite_me(&self) -> Option<String> {
+        if let Some(k) = self.me.dx.iter().position(|x| !x.is_finite()) {
+            let name = self.table.get(self.derivative_vrs[k]).map_or("?", |v| v.name.as_str());
+            return Some(format!("`{name}` = {} is not finite", self.me.dx[k]));
+        }
+        let k = self.me.z.iter().position(|x| !x.is_finite())?;
+        Some(format!("event indicator {} = {} is not finite", k + 1, self.me.z[k]))
+    }
+
+    /// Model Exchange: evaluate the model at (t, x, inputs) unless the last
+    /// evaluation still holds. In Event and Continuous-Time Mode a failure
+    /// is the Error state (the model's values are spoilt); in
+    /// Initialization Mode the importer may fix a parameter and retry. In
+    /// Error the last values stand.
+    fn evaluate(&mut self, function: Call) -> Result<(), Status> {
+        let live = matches!(self.state, InitializationMode | EventMode | ContinuousTimeMode | Terminated);
+        if !self.is_model_exchange() || self.me.fresh || !live {
+            return Ok(());
+        }
+        let t = if self.state == InitializationMode { self.start_time } else { self.time };
+        let result = match self.model.model_exchange() {
+            Some(me) => me.evaluate(&mut self.values, t, &mut self.me.dx, &mut self.me.z),
+            None => Err(ModelError::new("the model has no Model Exchange interface")),
+        };
+        let failure = match result {
+            Ok(()) => self.non_finite_computed().or_else(|| self.non_finite_me()),
+            Err(ModelError(msg)) => Some(msg),
+        };
+        match failure {
+            None => {
+                self.me.fresh = true;
+                Ok(())
+            }
+            Some(what) => {
+                if matches!(self.state, EventMode | ContinuousTimeMode) {
+                    self.state = Error;
+                }
+                Err(self.error(function, format!("the model evaluation at t = {t:?} s failed: {what}")))
+            }
+        }
+    }
+
+    fn check_length(&mut self, function: Call, what: &str, given: usize, expected: usize) -> Result<(), Status> {
+        if given == expected {
+            Ok(())
+        } else {
+            Err(self.error(function, format!("{what} has {given} elements; this FMU has {expected}")))
+        }
+    }
+
+    fn enter(&mut self, function: Call, state: State) -> Status {
+        if let Err(s) = self.check_state(function) {
+            return s;
+        }
+        self.state = state;
+        Status::Ok
+    }
+
+    /// fmi2EnterEventMode.
+    pub fn enter_event_mode(&mut self) -> Status {
+        self.enter(Call::EnterEventMode, EventMode)
+    }
+
+    /// fmi2EnterContinuousTimeMode.
+    pub fn enter_continuous_time_mode(&mut self) -> Status {
+        self.enter(Call::EnterContinuousTimeMode, ContinuousTimeMode)
+    }
+
+    /// fmi2NewDiscreteStates: one pass of the model's discrete update at
+    /// the current time, after evaluating it there.
+    pub fn new_discrete_states(&mut self) -> Result<EventUpdate, Status> {
+        const F: Call = Call::NewDiscreteStates;
+        self.check_state(F)?;
+        self.evaluate(F)?;
+        let t = self.time;
+        let mut log = ModelLog(&mut self.logger);
+        let result = match self.model.model_exchange() {
+            Some(me) => me.update_discrete(&mut self.values, t, &mut log),
+            None => Err(ModelError::new("the model has no Model Exchange interface")),
+        };
+        // Discrete changes (an alarm, an isolated edge) change what the
+        // model computes.
+        self.me.fresh = false;
+        match result {
+            Ok(update) => match update.next_time_event {
+                Some(te) if !(te.is_finite() && te > t) => {
+                    self.state = Error;
+                    Err(self.error(F, format!("the model scheduled a time event at {te:?}, not after t = {t:?}")))
+                }
+                _ => Ok(update),
+            },
+            Err(ModelError(msg)) => {
+                self.state = Error;
+                Err(self.error(F, format!("the event update at t = {t:?} s failed: {msg}")))
+            }
+        }
+    }
+
+    /// fmi2CompletedIntegratorStep: (enterEventMode, terminateSimulation).
+    /// These models have nothing to do at an accepted step (their discrete
+    /// behaviour is all state and time events), so neither is asked for.
+    pub fn completed_integrator_step(&mut self) -> Result<(bool, bool), Status> {
+        self.check_state(Call::CompletedIntegratorStep)?;
+        Ok((false, false))
+    }
+
+    /// fmi2SetTime.
+    pub fn set_time(&mut self, t: f64) -> Status {
+        const F: Call = Call::SetTime;
+        if let Err(s) = self.check_state(F) {
+            return s;
+        }
+        if !t.is_finite() {
+            return self.error(F, format!("time = {t} is not finite"));
+        }
+        self.time = t;
+        self.me.fresh = false;
+        Status::Ok
+    }
+
+    /// fmi2SetContinuousStates: all are checked before any is taken.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        const F: Call = Call::SetContinuousStates;
+        if let Err(s) = self.check_state(F).and_then(|()| self.check_length(F, "x", x.len(), self.me.dx.len())) {
+            return s;
+        }
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            let (state, _) = self.table.states()[k];
+            let name = self.table.get(state).map_or("?", |v| v.name.as_str()).to_string();
+            return self.error(F, format!("x[{k}] (`{name}`) = {} is not finite; the states are rejected", x[k]));
+        }
+        if let Some(me) = self.model.model_exchange() {
+            me.set_states(x);
+        }
+        self.me.fresh = false;
+        Status::Ok
+    }
+
+    /// fmi2GetContinuousStates.
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Status {
+        const F: Call = Call::GetContinuousStates;
+        let n = self.me.dx.len();
+        if let Err(s) = self
+            .check_state(F)
+            .and_then(|()| self.check_length(F, "x", x.len(), n))
+            .and_then(|()| self.refresh_in_initialization(F))
+        {
+            return s;
+        }
+        if let Some(me) = self.model.model_exchange() {
+            me.states(x);
+        }
+        Status::Ok
+    }
+
+    /// fmi2GetDerivatives.
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {
+        const F: Call = Call::GetDerivatives;
+        let n = self.me.dx.len();
+        if let Err(s) = self
+            .check_state(F)
+            .and_then(|()| self.check_length(F, "derivatives", dx.len(), n))
+            .and_then(|()| self.evaluate(F))
+        {
+            return s;
+        }
+        dx.copy_from_slice(&self.me.dx);
+        Status::Ok
+    }
+
+    /// fmi2GetEventIndicators.
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Status {
+        const F: Call = Call::GetEventIndicators;
+        let n = self.me.z.len();
+        if let Err(s) = self
+            .check_state(F)
+            .and_then(|()| self.check_length(F, "eventIndicators", z.len(), n))
+            .and_then(|()| self.refresh_in_initialization(F))
+            .and_then(|()| self.evaluate(F))
+        {
+            return s;
+        }
+        z.copy_from_slice(&self.me.z);
+        Status::Ok
+    }
+
+    /// fmi2GetNominalsOfContinuousStates: the `nominal` of each state in
+    /// the model description.
+    pub fn get_nominals(&mut self, out: &mut [f64]) -> Status {
+        const F: Call = Call::GetNominalsOfContinuousStates;
+        let n = self.nominals.len();
+        if let Err(s) = self.check_state(F).and_then(|()| self.check_length(F, "x_nominal", out.len(), n)) {
+            return s;
+        }
+        out.copy_from_slice(&self.nominals);
+        Status::Ok
     }
 
     /// The model, when it is an `M` (in-process diagnostics and tests).
@@ -739,6 +1029,7 @@ mod tests {
                     step_size: 0.1,
                     tolerance: None,
                 },
+                model_exchange: None,
             };
             Ok(Built { model: Integrator { y: 0.0, u, fail, out }, table, info })
         }

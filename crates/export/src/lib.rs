@@ -57,11 +57,23 @@ fn instantiate<M: SimModel>(
     } else {
         None
     };
-    if let Some(msg) = mismatch {
-        logger.log(Status::Error, Category::Error, &format!("fmi2Instantiate: {msg}"));
-        return Err(msg);
-    }
-    Ok(Instance::new(name.to_string(), expected, interface, Box::new(built.model), built.table, logger))
+    let indicators = match (interface, built.info.model_exchange) {
+        (Interface::ModelExchange, None) => Err(
+            "fmuType is fmi2ModelExchange, but this FMU implements Co-Simulation only (its modelDescription has no \
+             <ModelExchange>)"
+                .to_string(),
+        ),
+        (_, me) => Ok(me.map_or(0, |m| m.event_indicators)),
+    };
+    let indicators = match (mismatch, indicators) {
+        (None, Ok(n)) => n,
+        (Some(msg), _) | (None, Err(msg)) => {
+            logger.log(Status::Error, Category::Error, &format!("fmi2Instantiate: {msg}"));
+            return Err(msg);
+        }
+    };
+    let model = Box::new(built.model);
+    Ok(Instance::new(name.to_string(), expected, interface, model, built.table, indicators, logger))
 }
 
 /// Export a model as an FMU binary: defines every function of

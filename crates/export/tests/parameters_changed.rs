@@ -42,6 +42,7 @@ impl SimModel for Counter {
             model_identifier: "counter".into(),
             description: "counts parameters_changed calls".into(),
             default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None },
+            model_exchange: None,
         };
         Ok(Built { model: Counter, table, info })
     }

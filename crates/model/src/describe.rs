@@ -4,13 +4,16 @@
 //! The XML states the co-simulation capabilities the export layer really
 //! has: variable communication step size, FMU state get/set and
 //! serialization; no input interpolation, no output derivatives, no
-//! directional derivatives, no asynchronous stepping.
+//! directional derivatives, no asynchronous stepping. A model with Model
+//! Exchange also gets `<ModelExchange>` (same modelIdentifier: one binary
+//! serves both), `derivative="..."` on its state derivatives, and
+//! `<Derivatives>` with their dependencies.
 
 use crate::model::ModelInfo;
 use crate::table::{Variable, VariableTable};
 use crate::values::Start;
 use mgfmu_fmi2::md::{self, ModelDescription, NamingConvention, ScalarVariable, Unknown, Unknowns};
-use mgfmu_fmi2::{variables, BaseType, Causality};
+use mgfmu_fmi2::{variables, BaseType, Causality, Initial};
 use serde::Serialize;
 
 /// The log categories the export layer understands (`fmi2SetDebugLogging`).
@@ -72,6 +75,10 @@ struct HashedVariable<'a> {
     description: &'a str,
     min: Option<f64>,
     max: Option<f64>,
+    /// Absent for variables that are no state derivative, so the GUIDs of
+    /// models without states are what they were.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    derivative_of: Option<u32>,
 }
 
 fn pascal(s: &str) -> &'static str {
@@ -109,6 +116,7 @@ impl<'a> From<&'a Variable> for HashedVariable<'a> {
             description: &v.description,
             min: v.min,
             max: v.max,
+            derivative_of: v.derivative_of,
         }
     }
 }
@@ -140,6 +148,8 @@ fn base_unit(unit: &str) -> Option<[i32; 8]> {
         "V.s" => [1, 2, -2, -1, 0, 0, 0, 0],
         "A.s" => [0, 0, 1, 1, 0, 0, 0, 0],
         "rad.s" => [0, 0, 1, 0, 0, 0, 0, 1],
+        "A/s" => [0, 0, -1, 1, 0, 0, 0, 0],
+        "var/s" => [1, 2, -4, 0, 0, 0, 0, 0],
         _ => return None,
     })
 }
@@ -162,6 +172,9 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
                 start: start.as_ref().and_then(Start::as_f64),
                 min: lo,
                 max: hi,
+                nominal: v.nominal,
+                // ScalarVariable indices are 1-based, value references 0-based.
+                derivative: v.derivative_of.map(|s| s + 1),
                 ..Default::default()
             }))
         }
@@ -215,6 +228,44 @@ pub fn model_description(info: &ModelInfo, table: &VariableTable) -> ModelDescri
         (!unknowns.is_empty()).then_some(Unknowns { unknowns })
     };
     let de = &info.default_experiment;
+    let states = table.states();
+    let derivatives: Vec<Unknown> = states
+        .iter()
+        .map(|&(_, d)| Unknown {
+            index: d + 1,
+            dependencies: table
+                .get(d)
+                .and_then(|v| v.dependencies.as_ref())
+                .map(|k| k.iter().map(|vr| vr + 1).collect()),
+            ..Default::default()
+        })
+        .collect();
+    // Section 2.2.8 (c): states and state derivatives with initial approx
+    // or calculated are initial unknowns too.
+    let calculated =
+        |vr: u32| table.get(vr).is_some_and(|v| matches!(v.initial, Some(Initial::Approx | Initial::Calculated)));
+    let mut initial: Vec<u32> = table
+        .iter()
+        .filter(|v| variables::is_initial_unknown(v.causality, v.initial))
+        .map(|v| v.vr)
+        .chain(states.iter().flat_map(|&(s, d)| [s, d]).filter(|&vr| calculated(vr)))
+        .collect();
+    initial.sort_unstable();
+    initial.dedup();
+    let initial_unknowns = (!initial.is_empty()).then(|| Unknowns {
+        unknowns: initial.iter().map(|&vr| Unknown { index: vr + 1, ..Default::default() }).collect(),
+    });
+    let model_exchange = info.model_exchange.map(|_| md::ModelExchange {
+        model_identifier: info.model_identifier.clone(),
+        needs_execution_tool: Some(false),
+        // fmi2CompletedIntegratorStep has nothing to do in these models.
+        completed_integrator_step_not_needed: Some(true),
+        can_be_instantiated_only_once_per_process: Some(false),
+        can_not_use_memory_management_functions: Some(true),
+        can_get_and_set_fmu_state: Some(true),
+        can_serialize_fmu_state: Some(true),
+        provides_directional_derivative: Some(false),
+    });
     ModelDescription {
         fmi_version: "2.0".into(),
         model_name: info.model_name.clone(),
@@ -223,7 +274,8 @@ pub fn model_description(info: &ModelInfo, table: &VariableTable) -> ModelDescri
         version: Some(VERSION.into()),
         generation_tool: Some(GENERATION_TOOL.into()),
         variable_naming_convention: Some(NamingConvention::Structured),
-        number_of_event_indicators: Some(0),
+        number_of_event_indicators: Some(info.model_exchange.map_or(0, |m| m.event_indicators as u32)),
+        model_exchange,
         co_simulation: Some(md::CoSimulation {
             model_identifier: info.model_identifier.clone(),
             needs_execution_tool: Some(false),
@@ -253,8 +305,8 @@ pub fn model_description(info: &ModelInfo, table: &VariableTable) -> ModelDescri
         model_variables: md::ModelVariables { variables: table.iter().map(scalar_variable).collect() },
         model_structure: md::ModelStructure {
             outputs: index_of(&|v| v.causality == Causality::Output),
-            derivatives: None,
-            initial_unknowns: index_of(&|v| variables::is_initial_unknown(v.causality, v.initial)),
+            derivatives: (!derivatives.is_empty()).then_some(Unknowns { unknowns: derivatives }),
+            initial_unknowns,
         },
         ..Default::default()
     }
@@ -264,7 +316,8 @@ pub fn model_description(info: &ModelInfo, table: &VariableTable) -> ModelDescri
 mod tests {
     use super::*;
     use crate::model::DefaultExperiment;
-    use crate::table::Declare;
+    use crate::table::{Declare, TableError};
+    use crate::values::Vr;
 
     fn sample() -> (ModelInfo, VariableTable) {
         let mut t = VariableTable::new();
@@ -279,6 +332,7 @@ mod tests {
             model_identifier: "t".into(),
             description: "d".into(),
             default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 1e-3, tolerance: None },
+            model_exchange: None,
         };
         (info, t)
     }
@@ -296,6 +350,47 @@ mod tests {
         assert!(xml.contains(r#"<Unit name="rad/s">"#), "{xml}");
         assert!(xml.contains(r#"<DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.001"/>"#), "{xml}");
         assert_eq!(ModelDescription::from_xml(&xml).unwrap(), model_description(&info, &t));
+    }
+
+    #[test]
+    fn model_exchange_adds_its_element_states_and_derivatives() {
+        let (mut info, mut t) = sample();
+        let plain_guid = guid(&info, &t);
+        let mut d = Declare::new(&mut t);
+        let x = d.real("x", "a state (rad)").output().unit("rad").nominal(2.0).add().unwrap();
+        let u = t.vr::<f64>("tx[1].omega").unwrap();
+        let mut d = Declare::new(&mut t);
+        d.derivative(x, "dx/dt (rad/s)").unit("rad/s").depends_on(vec![x.vr(), u.vr()]).add().unwrap();
+        info.model_exchange = Some(crate::ModelExchangeInfo { event_indicators: 3 });
+        let md = model_description(&info, &t);
+        let xml = md.to_xml();
+        assert!(xml.contains(r#"numberOfEventIndicators="3""#), "{xml}");
+        assert!(xml.contains(r#"<ModelExchange modelIdentifier="t""#), "{xml}");
+        assert!(xml.contains(r#"<CoSimulation modelIdentifier="t""#), "{xml}");
+        assert!(xml.contains(r#"name="der(x)" valueReference="5""#), "{xml}");
+        assert!(xml.contains(r#"<Real unit="rad/s" derivative="5"/>"#), "{xml}");
+        assert!(xml.contains(r#"<Real unit="rad" nominal="2.0"/>"#), "{xml}");
+        assert!(xml.contains("<Derivatives>\n      <Unknown index=\"6\" dependencies=\"1 5\"/>"), "{xml}");
+        let initial: Vec<u32> = md.model_structure.initial_unknowns().iter().map(|u| u.index).collect();
+        assert_eq!(initial, vec![2, 5, 6], "the output, the state (also an output) and its derivative");
+        assert_eq!(t.states(), vec![(4, 5)]);
+        assert_eq!(ModelDescription::from_xml(&xml).unwrap(), md);
+        assert_ne!(guid(&info, &t), plain_guid);
+        // A table without derivatives hashes as it always has.
+        let (info0, t0) = sample();
+        assert_eq!(guid(&info0, &t0), plain_guid);
+    }
+
+    #[test]
+    fn derivative_declarations_are_checked() {
+        let (_, mut t) = sample();
+        let y = t.vr::<f64>("rx[2,1].omega").unwrap();
+        let on = Vr::<f64>::new(t.vr::<bool>("on").unwrap().vr(), 0);
+        let mut d = Declare::new(&mut t);
+        d.derivative(y, "").unit("rad/s2").add().unwrap();
+        assert!(matches!(d.derivative(y, "").add(), Err(TableError::Duplicate(_))));
+        assert!(matches!(d.derivative(on, "").add(), Err(TableError::Derivative { .. })), "not a continuous Real");
+        assert!(matches!(d.derivative(Vr::new(99, 0), "").add(), Err(TableError::BadName(_))), "no such state");
     }
 
     #[test]

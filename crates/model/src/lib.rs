@@ -10,6 +10,8 @@
 //!   that declares them, for variables that exist once per DG, link or bus.
 //! * `model`: the [`SimModel`] trait: build from a configuration,
 //!   initialize, step; FMU states are clones of the model and its values.
+//!   A model with continuous states also implements [`ModelExchange`]
+//!   (states, derivatives, event indicators, the discrete update).
 //! * [`describe`]: the `modelDescription.xml` ([`mgfmu_fmi2::ModelDescription`])
 //!   and the GUID, both derived from the table.
 
@@ -19,7 +21,10 @@ mod table;
 mod values;
 
 pub use describe::{guid, model_description};
-pub use model::{Built, DefaultExperiment, Level, Log, Model, ModelError, ModelInfo, SimModel, VecLog};
+pub use model::{
+    Built, DefaultExperiment, EventUpdate, Level, Log, Model, ModelError, ModelExchange, ModelExchangeInfo, ModelInfo,
+    SimModel, VecLog,
+};
 pub use table::{Declare, Spec, TableError, Variable, VariableTable};
 pub use values::{Start, ValueType, Values, Vr};
 

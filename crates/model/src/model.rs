@@ -71,6 +71,54 @@ pub struct ModelInfo {
     pub model_identifier: String,
     pub description: String,
     pub default_experiment: DefaultExperiment,
+    /// `Some` when the model also offers Model Exchange (it implements
+    /// [`ModelExchange`]; its states are the table's `der(...)` variables).
+    pub model_exchange: Option<ModelExchangeInfo>,
+}
+
+/// What `<ModelExchange>` needs beyond the variable table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ModelExchangeInfo {
+    /// `numberOfEventIndicators`: the length of the vector
+    /// [`ModelExchange::evaluate`] fills.
+    pub event_indicators: usize,
+}
+
+/// What one pass of event iteration (`fmi2NewDiscreteStates`) found.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EventUpdate {
+    /// Another pass is needed at this instant (newDiscreteStatesNeeded).
+    pub again: bool,
+    /// The model asks the importer to stop (terminateSimulation).
+    pub terminate: bool,
+    /// The continuous states were changed (valuesOfContinuousStatesChanged).
+    pub states_changed: bool,
+    /// The nominals were changed (nominalsOfContinuousStatesChanged).
+    pub nominals_changed: bool,
+    /// The next time event, if one is scheduled (nextEventTime).
+    pub next_time_event: Option<f64>,
+}
+
+/// The Model Exchange view of a model: continuous states the importer's
+/// solver integrates, their derivatives, event indicators whose sign
+/// changes are state events, and the discrete update at events. The state
+/// vector x is in the order of [`VariableTable::states`]; its length and
+/// that of the indicators are fixed by the table and [`ModelExchangeInfo`],
+/// and the states' nominals are the table's (declared once, written to the
+/// XML).
+pub trait ModelExchange {
+    /// x as the model holds it (after initialization: the initial state).
+    fn states(&self, x: &mut [f64]);
+    /// Take x from the importer's solver.
+    fn set_states(&mut self, x: &[f64]);
+    /// At time `t`, with the states and the inputs in `values`: every
+    /// computed variable into `values`, dx/dt into `dx`, the event
+    /// indicators into `z`. Must depend only on (t, x, values, the discrete
+    /// state), so the importer may call it at any trial point.
+    fn evaluate(&mut self, values: &mut Values, t: f64, dx: &mut [f64], z: &mut [f64]) -> Result<(), ModelError>;
+    /// Event Mode at time `t`: one pass of the discrete update (alarms,
+    /// tunable parameters set in Event Mode take effect here).
+    fn update_discrete(&mut self, values: &mut Values, t: f64, log: &mut dyn Log) -> Result<EventUpdate, ModelError>;
 }
 
 /// A model ready to be instantiated or described: its state, its variables
@@ -110,6 +158,14 @@ pub trait SimModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// parameters between steps drops the cache here and reads them again
     /// at its next step; one that reads everything every step ignores it.
     fn parameters_changed(&mut self) {}
+
+    /// The model's Model Exchange interface; `None` (the default) for a
+    /// co-simulation-only model. A model that returns `Some` declares its
+    /// states with [`crate::Declare::derivative`] and sets
+    /// [`ModelInfo::model_exchange`].
+    fn model_exchange(&mut self) -> Option<&mut dyn ModelExchange> {
+        None
+    }
 }
 
 /// The object-safe view of a [`SimModel`] that the export layer drives, so
@@ -118,6 +174,7 @@ pub trait Model: Send {
     fn initialize(&mut self, values: &mut Values, t_start: f64, log: &mut dyn Log) -> Result<(), ModelError>;
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError>;
     fn parameters_changed(&mut self);
+    fn model_exchange(&mut self) -> Option<&mut dyn ModelExchange>;
     fn clone_box(&self) -> Box<dyn Model>;
     /// The state as bytes, for FMU-state serialization.
     fn to_bytes(&self) -> Result<Vec<u8>, ModelError>;
@@ -137,6 +194,9 @@ impl<T: SimModel> Model for T {
     }
     fn parameters_changed(&mut self) {
         SimModel::parameters_changed(self)
+    }
+    fn model_exchange(&mut self) -> Option<&mut dyn ModelExchange> {
+        SimModel::model_exchange(self)
     }
     fn clone_box(&self) -> Box<dyn Model> {
         Box::new(self.clone())

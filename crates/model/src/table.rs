@@ -42,6 +42,16 @@ pub struct Variable {
     /// Bounds, written as `min`/`max` and enforced by `fmi2Set*`.
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// A positive scale of the value (`nominal`): for continuous states,
+    /// what fmi2GetNominalsOfContinuousStates answers.
+    pub nominal: Option<f64>,
+    /// For the derivative of a continuous-time state (Model Exchange): the
+    /// state's value reference, written as `derivative="index"`.
+    pub derivative_of: Option<u32>,
+    /// For a state derivative: the inputs and states it depends on (value
+    /// references, ascending), for `<Derivatives>`; `None` means on all of
+    /// them (what a dense row says more compactly).
+    pub dependencies: Option<Vec<u32>>,
 }
 
 impl Variable {
@@ -78,6 +88,8 @@ pub enum TableError {
     Start { name: String, problem: &'static str },
     #[error("variable `{0}`: the name does not follow the structured naming convention")]
     BadName(String),
+    #[error("variable `{name}`: {problem}")]
+    Derivative { name: String, problem: String },
 }
 
 /// The declarations of one model, in value-reference order.
@@ -153,12 +165,48 @@ impl VariableTable {
         values
     }
 
+    /// The continuous-time states as (state, derivative) value references,
+    /// in the order of `<Derivatives>` (ascending derivative index), which
+    /// is the order of the Model Exchange state vector x.
+    pub fn states(&self) -> Vec<(u32, u32)> {
+        self.vars.iter().filter_map(|v| v.derivative_of.map(|s| (s, v.vr))).collect()
+    }
+
+    fn check_derivative(&self, d: &Declaration) -> Result<(), TableError> {
+        let Some(state) = d.derivative_of else { return Ok(()) };
+        let bad = |problem: String| Err(TableError::Derivative { name: d.name.clone(), problem });
+        let Some(s) = self.vars.get(state as usize) else {
+            return bad(format!("its state (value reference {state}) is not declared before it"));
+        };
+        if d.name != format!("der({})", s.name) {
+            return bad(format!("the derivative of `{}` is named `der({})`", s.name, s.name));
+        }
+        if s.ty != BaseType::Real || s.variability != Variability::Continuous {
+            return bad(format!("its state `{}` is not a continuous Real", s.name));
+        }
+        if self.vars.iter().any(|v| v.derivative_of == Some(state)) {
+            return bad(format!("`{}` already has a derivative", s.name));
+        }
+        if let Some(k) = d.dependencies.iter().flatten().find(|&&k| self.vars.get(k as usize).is_none()) {
+            return bad(format!("dependency {k} is not a declared value reference"));
+        }
+        Ok(())
+    }
+
     fn add(&mut self, d: Declaration) -> Result<(u32, u32), TableError> {
         if self.by_name.contains_key(&d.name) {
             return Err(TableError::Duplicate(d.name));
         }
-        if !is_structured_name(&d.name) {
+        let plain = match d.derivative_of {
+            Some(_) => d.name.strip_prefix("der(").and_then(|n| n.strip_suffix(')')).unwrap_or(""),
+            None => d.name.as_str(),
+        };
+        if !is_structured_name(plain) {
             return Err(TableError::BadName(d.name));
+        }
+        self.check_derivative(&d)?;
+        if d.nominal.is_some_and(|x| !(x.is_finite() && x > 0.0)) {
+            return Err(TableError::Start { name: d.name, problem: "the nominal is not positive and finite" });
         }
         let variability = d.variability.unwrap_or(match d.causality {
             Causality::Parameter | Causality::CalculatedParameter => Variability::Fixed,
@@ -212,6 +260,9 @@ impl VariableTable {
             description: d.description,
             min: d.min,
             max: d.max,
+            nominal: d.nominal,
+            derivative_of: d.derivative_of,
+            dependencies: d.dependencies,
         });
         Ok((vr, slot))
     }
@@ -230,6 +281,9 @@ struct Declaration {
     description: String,
     min: Option<f64>,
     max: Option<f64>,
+    nominal: Option<f64>,
+    derivative_of: Option<u32>,
+    dependencies: Option<Vec<u32>>,
 }
 
 /// Declares variables into a table, under a name prefix.
@@ -274,9 +328,23 @@ impl<'t> Declare<'t> {
                 description: description.into(),
                 min: None,
                 max: None,
+                nominal: None,
+                derivative_of: None,
+                dependencies: None,
             },
             _type: PhantomData,
         }
+    }
+
+    /// The time derivative `der(<state>)` of a continuous-time state (a
+    /// local computed by the model), for Model Exchange. Declared at the
+    /// top level whatever the prefix, since its name is the state's.
+    pub fn derivative(&mut self, state: Vr<f64>, description: impl Into<String>) -> Spec<'_, f64> {
+        let name = self.table.get(state.vr()).map_or_else(String::new, |s| format!("der({})", s.name));
+        let mut spec = self.spec::<f64>("", description);
+        spec.d.name = name;
+        spec.d.derivative_of = Some(state.vr());
+        spec
     }
 
     pub fn real(&mut self, name: &str, description: impl Into<String>) -> Spec<'_, f64> {
@@ -360,6 +428,23 @@ impl<T: ValueType> Spec<'_, T> {
 
     pub fn max(mut self, max: f64) -> Self {
         self.d.max = Some(max);
+        self
+    }
+
+    /// The variable's scale (a continuous state's nominal); must be
+    /// positive and finite.
+    pub fn nominal(mut self, nominal: f64) -> Self {
+        self.d.nominal = Some(nominal);
+        self
+    }
+
+    /// What a state derivative depends on (value references of inputs and
+    /// states); sorted and deduplicated here. Not calling it means it
+    /// depends on every input and state.
+    pub fn depends_on(mut self, mut knowns: Vec<u32>) -> Self {
+        knowns.sort_unstable();
+        knowns.dedup();
+        self.d.dependencies = Some(knowns);
         self
     }
 

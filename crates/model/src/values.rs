@@ -87,9 +87,8 @@ impl<T> Vr<T> {
         Vr { vr, slot, _type: PhantomData }
     }
 
-    /// The FMI value reference.
-    #[cfg(test)]
-    pub(crate) fn vr(self) -> u32 {
+    /// The FMI value reference (what dependency lists name).
+    pub fn vr(self) -> u32 {
         self.vr
     }
 

@@ -20,6 +20,7 @@
 //! Load scale s enters as Gamma = s/L0 at fixed rho = R0/L0, so s = 0 is
 //! an open load, not a division by zero.
 
+use crate::exchange::{Known, StateInfo};
 use crate::integrate::{substeps, Rk4};
 use crate::network::{y_rl, Network, Stamps};
 use crate::powerflow::OperatingPoint;
@@ -60,6 +61,8 @@ pub(crate) struct Dq {
     /// the reference system). Derived from the network: rebuilt when empty.
     #[serde(skip)]
     coef: Coef,
+    /// dx/dt at x as of the last `outputs` (what Model Exchange reports).
+    pub(crate) dx: Vec<f64>,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -143,6 +146,7 @@ impl Dq {
             p_inst: vec![0.0; n],
             rk: Rk4::default(),
             coef: Coef::of(net),
+            dx: Vec::new(),
         })
     }
 
@@ -293,7 +297,7 @@ impl Dq {
 
     pub(crate) fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
         // Evaluating f at the state gives the algebraic bus voltages.
-        self.derivative(net, inp)?;
+        self.dx = self.derivative(net, inp)?;
         let n = net.n_dg();
         let off = NX_DG * n;
         let x = &self.x;
@@ -322,4 +326,64 @@ impl Dq {
         out.p_load = net.load.iter().enumerate().map(|(k, l)| (v[l.bus] * cur(n + nl + k).conj()).re).collect();
         Ok(())
     }
+}
+
+/// The states of x in order, for Model Exchange: what each is, and what
+/// its derivative reads. A DG block reads itself, its feeder current and
+/// its set-points (the angle also DG1's frequency); a branch current reads
+/// the bus voltages, which the KCL solve makes depend on every current,
+/// every DG voltage and angle, omega_com and every load scale.
+pub(crate) fn state_layout(net: &Network) -> Vec<StateInfo> {
+    const BLOCK: [(&str, &str, &str, &str); NX_DG] = [
+        ("delta", "rad", "rad/s", "angle of the DG frame against DG1's"),
+        ("P_f", "W", "W/s", "filtered active power (peak-dq, whatever power_convention says)"),
+        ("Q_f", "var", "var/s", "filtered reactive power (peak-dq)"),
+        ("phi_d", "V.s", "V", "voltage PI integrator, d axis"),
+        ("phi_q", "V.s", "V", "voltage PI integrator, q axis"),
+        ("gamma_d", "A.s", "A", "current PI integrator, d axis"),
+        ("gamma_q", "A.s", "A", "current PI integrator, q axis"),
+        ("i_ld", "A", "A/s", "filter inductor current, d axis"),
+        ("i_lq", "A", "A/s", "filter inductor current, q axis"),
+        ("v_od", "V", "V/s", "filter capacitor voltage, d axis"),
+        ("v_oq", "V", "V/s", "filter capacitor voltage, q axis"),
+    ];
+    let n = net.n_dg();
+    let off = NX_DG * n;
+    let branches = n + net.line.len() + net.load.len();
+    let mut states = Vec::with_capacity(off + 2 * branches);
+    for i in 0..n {
+        let own: Vec<Known> = (NX_DG * i..NX_DG * (i + 1))
+            .chain([off + 2 * i, off + 2 * i + 1])
+            .map(Known::State)
+            .chain([Known::OmegaN(i), Known::VN(i)])
+            .collect();
+        for (k, &(name, unit, der, what)) in BLOCK.iter().enumerate() {
+            let reads = match (k, i) {
+                // delta_1' = omega_1 - omega_com is identically 0.
+                (DELTA, 0) => vec![],
+                (DELTA, _) => vec![Known::OmegaN(i), Known::State(NX_DG * i + PF), Known::OmegaN(0), Known::State(PF)],
+                _ => own.clone(),
+            };
+            let what = format!("{what} of DG{}", i + 1);
+            states.push(StateInfo::new(format!("dg[{}].{name}", i + 1), unit, der, what, reads));
+        }
+    }
+    let network: Vec<Known> = (off..off + 2 * branches)
+        .chain((0..n).flat_map(|i| [NX_DG * i + DELTA, NX_DG * i + VO_D, NX_DG * i + VO_Q]))
+        .chain([PF])
+        .map(Known::State)
+        .chain([Known::OmegaN(0)])
+        .chain((0..net.load.len()).map(Known::Scale))
+        .collect();
+    let names = (1..=n)
+        .map(|i| (format!("feeder[{i}]"), format!("current from DG{i} through its coupling inductor and feeder")))
+        .chain((1..=net.line.len()).map(|k| (format!("line[{k}]"), format!("current of line {k}, from -> to"))))
+        .chain((1..=net.load.len()).map(|k| (format!("load[{k}]"), format!("current into load L{k}"))));
+    for (name, what) in names {
+        for part in ["re", "im"] {
+            let what = format!("{what}, {part} part in the common frame (DG1's) (A, peak phase)");
+            states.push(StateInfo::new(format!("{name}.i_{part}"), "A", "A/s", what, network.clone()));
+        }
+    }
+    states
 }

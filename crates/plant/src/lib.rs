@@ -7,6 +7,8 @@
 //! * `powerflow`: the droop power flow a run starts from, and
 //!   [`steady_state`], the secondary-controlled equilibrium.
 //! * `phasor` (fidelity 1) and `dq` (fidelity 2, Pogaku et al. 2007).
+//! * `exchange`: Model Exchange, both fidelities' states and derivatives
+//!   for the importer's solver.
 //!
 //! Powers: internally every P and Q is v_d*i_d + v_q*i_q (and v_q*i_d -
 //! v_d*i_q) of peak-phase dq quantities (S = V I^*, peak phasors), which is
@@ -17,6 +19,7 @@
 
 mod config;
 mod dq;
+mod exchange;
 mod integrate;
 mod network;
 mod phasor;
@@ -34,7 +37,8 @@ pub use powerflow::OperatingPoint;
 pub use sparse::Ldl;
 
 use mgfmu_model::{
-    group, Built, Declare, DefaultExperiment, Log, ModelError, ModelInfo, SimModel, Values, VariableTable, Vr,
+    group, Built, Declare, DefaultExperiment, Log, ModelError, ModelExchange, ModelExchangeInfo, ModelInfo, SimModel,
+    Values, VariableTable, Vr,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -195,6 +199,7 @@ struct Vars {
     bus: Vec<BusOutput>,
     load_out: Vec<LoadOutput>,
     p_loss: Vr<f64>,
+    states: exchange::StateVars,
 }
 
 impl Vars {
@@ -222,13 +227,13 @@ impl Vars {
             .max(2.0)
             .add()?;
         let h_max_phasor = d
-            .real("solver.h_max_phasor", "largest internal RK4 substep of the phasor fidelity (s)")
+            .real("solver.h_max_phasor", "largest internal RK4 substep of the phasor fidelity in co-simulation (s)")
             .parameter(1e-3)
             .unit("s")
             .min(0.0)
             .add()?;
         let h_max_dq = d
-            .real("solver.h_max_dq", "largest internal RK4 substep of the averaged dq fidelity (s)")
+            .real("solver.h_max_dq", "largest internal RK4 substep of the averaged dq fidelity in co-simulation (s)")
             .parameter(5e-5)
             .unit("s")
             .min(0.0)
@@ -268,7 +273,26 @@ impl Vars {
             .output()
             .unit("W")
             .add()?;
-        Ok(Vars { fidelity, convention, h_max_phasor, h_max_dq, droop, setpoints, load_in, dg, bus, load_out, p_loss })
+        let inputs = exchange::InputVrs {
+            omega_n: setpoints.iter().map(|s| s.omega_n).collect(),
+            v_n: setpoints.iter().map(|s| s.v_n).collect(),
+            scale: load_in.iter().map(|l| l.scale).collect(),
+        };
+        let states = exchange::declare(d, net, &config.steady, &inputs)?;
+        Ok(Vars {
+            fidelity,
+            convention,
+            h_max_phasor,
+            h_max_dq,
+            droop,
+            setpoints,
+            load_in,
+            dg,
+            bus,
+            load_out,
+            p_loss,
+            states,
+        })
     }
 }
 
@@ -289,6 +313,9 @@ pub struct Plant {
     omega_n: Vec<f64>,
     v_n: Vec<f64>,
     scale: Vec<f64>,
+    /// Model Exchange: x as the importer last set it; the part of the
+    /// fidelity not chosen is held here.
+    held: Vec<f64>,
     /// The secondary-controlled point of the start values: the power flow
     /// of `initialize` starts from it (for the start set-points it is the
     /// answer). Part of the configuration, so not of the FMU state.
@@ -363,6 +390,7 @@ impl Plant {
             values[vr.P] = f * o.p_load[k];
         }
         values[self.vr.p_loss] = f * o.p_loss;
+        self.write_states(values);
     }
 }
 
@@ -381,6 +409,7 @@ impl SimModel for Plant {
         }
         let mut table = VariableTable::new();
         let vr = Vars::declare(&mut Declare::new(&mut table), config, &base)?;
+        let n_states = vr.states.len();
         let info = ModelInfo {
             kind: Self::KIND,
             model_name: format!("mgfmu plant: droop-controlled islanded microgrid `{}`", config.system),
@@ -395,6 +424,7 @@ impl SimModel for Plant {
                 base.load.len()
             ),
             default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 1e-3, tolerance: None },
+            model_exchange: Some(ModelExchangeInfo { event_indicators: 0 }),
         };
         let plant = Plant {
             net: base.clone(),
@@ -408,6 +438,7 @@ impl SimModel for Plant {
             omega_n: vec![],
             v_n: vec![],
             scale: vec![],
+            held: vec![0.0; n_states],
             steady: Some(Arc::new(config.steady.clone())),
         };
         Ok(Built { model: plant, table, info })
@@ -477,12 +508,14 @@ impl SimModel for Plant {
             }
             self.net = net;
             self.init_key = Some(key);
+            self.held.iter_mut().for_each(|x| *x = 0.0);
         }
         let inp = Inputs { omega_n: &self.omega_n, v_n: &self.v_n, scale: &self.scale };
         if let Some(s) = self.state.as_mut() {
             s.outputs(&self.net, &inp, &mut self.out)?;
         }
         self.write_outputs(values);
+        self.write_held(values);
         Ok(())
     }
 
@@ -496,5 +529,9 @@ impl SimModel for Plant {
         state.outputs(&self.net, &inp, &mut self.out)?;
         self.write_outputs(values);
         Ok(())
+    }
+
+    fn model_exchange(&mut self) -> Option<&mut dyn ModelExchange> {
+        Some(self)
     }
 }

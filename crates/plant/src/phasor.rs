@@ -8,6 +8,7 @@
 //! state at any common frequency is a rest point. The inner voltage loop is
 //! taken as ideal: the capacitor voltage is E_i at angle delta_i.
 
+use crate::exchange::{Known, StateInfo};
 use crate::integrate::{substeps, Rk4};
 use crate::network::{phasor_losses_and_loads, Network, PhasorFlow, PhasorNet};
 use crate::powerflow::OperatingPoint;
@@ -24,6 +25,8 @@ pub(crate) struct Phasor {
     flow: PhasorFlow,
     e_c: Vec<C64>,
     rk: Rk4,
+    /// dx/dt at x as of the last `outputs` (what Model Exchange reports).
+    dx: Vec<f64>,
 }
 
 fn omega_com(net: &Network, inp: &Inputs<'_>, x: &[f64]) -> f64 {
@@ -36,7 +39,8 @@ impl Phasor {
         let mut x = op.delta.clone();
         x.extend_from_slice(&op.p);
         x.extend_from_slice(&op.q);
-        Ok(Phasor { x, pn: PhasorNet::new(net)?, flow: PhasorFlow::default(), e_c: Vec::new(), rk: Rk4::default() })
+        let dx = vec![0.0; x.len()];
+        Ok(Phasor { x, pn: PhasorNet::new(net)?, flow: PhasorFlow::default(), e_c: Vec::new(), rk: Rk4::default(), dx })
     }
 
     /// Solve the network for state x; leaves the flow in `self.flow`.
@@ -78,8 +82,15 @@ impl Phasor {
         let n = net.n_dg();
         let x = &self.x;
         let w = Self::network(&mut self.pn, &mut self.flow, &mut self.e_c, net, inp, x)?;
+        let wc = net.inv.omega_c;
+        self.dx.resize(x.len(), 0.0);
         out.clear();
         for (i, d) in net.dg.iter().enumerate() {
+            // The right-hand side of `step`, at the state itself.
+            let s = self.e_c[i] * self.flow.i_dg[i].conj();
+            self.dx[i] = inp.omega_n[i] - d.m_p * x[n + i] - w;
+            self.dx[n + i] = wc * (s.re - x[n + i]);
+            self.dx[2 * n + i] = wc * (s.im - x[2 * n + i]);
             out.omega.push(inp.omega_n[i] - d.m_p * x[n + i]);
             out.p.push(x[n + i]);
             out.q.push(x[2 * n + i]);
@@ -93,4 +104,53 @@ impl Phasor {
         out.p_load = loads;
         Ok(())
     }
+}
+
+impl Phasor {
+    pub(crate) fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    pub(crate) fn x_mut(&mut self) -> &mut [f64] {
+        &mut self.x
+    }
+
+    pub(crate) fn dx(&self) -> &[f64] {
+        &self.dx
+    }
+}
+
+/// The states of x in order, for Model Exchange: what each is, and what
+/// its derivative reads.
+pub(crate) fn state_layout(net: &Network) -> Vec<StateInfo> {
+    let n = net.n_dg();
+    let everything_the_network_sees: Vec<Known> = (0..n)
+        .flat_map(|k| [Known::State(k), Known::State(2 * n + k), Known::VN(k)])
+        .chain([Known::State(n), Known::OmegaN(0)])
+        .chain((0..net.load.len()).map(Known::Scale))
+        .collect();
+    let mut states = Vec::with_capacity(3 * n);
+    for i in 0..n {
+        // delta_1' = omega_1 - omega_com is identically 0: DG1 is the frame.
+        let reads = if i == 0 {
+            vec![]
+        } else {
+            vec![Known::OmegaN(i), Known::State(n + i), Known::OmegaN(0), Known::State(n)]
+        };
+        let what = format!("angle of DG{}'s voltage against DG1's (rad)", i + 1);
+        states.push(StateInfo::new(format!("dg[{}].delta", i + 1), "rad", "rad/s", what, reads));
+    }
+    for (k, (name, unit, der, what)) in
+        [("P_f", "W", "W/s", "filtered active power"), ("Q_f", "var", "var/s", "filtered reactive power")]
+            .into_iter()
+            .enumerate()
+    {
+        for i in 0..n {
+            let mut reads = everything_the_network_sees.clone();
+            reads.push(Known::State((k + 1) * n + i));
+            let what = format!("{what} of DG{} (peak-dq {unit}, whatever power_convention says)", i + 1);
+            states.push(StateInfo::new(format!("dg[{}].{name}", i + 1), unit, der, what, reads));
+        }
+    }
+    states
 }
