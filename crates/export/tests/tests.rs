@@ -3,6 +3,9 @@
 //! against the standard's headers.
 
 mod abi;
+mod agreement;
 mod fmi_export;
 mod fuzz;
+mod me_fuzz;
+mod model_exchange;
 mod parameters_changed;

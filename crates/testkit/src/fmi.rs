@@ -253,3 +253,102 @@ pub fn free_state(fmu: &Fmu, c: fmi2Component, mut s: fmi2FMUstate) {
         unsafe { fmu.c().fmi2FreeFMUstate(c, &mut s) };
     }
 }
+
+/// Instantiate for Model Exchange (the plant and the controller offer it).
+pub fn instantiate_me(fmu: &Fmu, env: &LogEnv) -> fmi2Component {
+    let callbacks = env.callbacks();
+    let (name, guid, location) = (cstr(&format!("{}1", fmu.kind.name())), cstr(&fmu.guid), cstr(&fmu.resource_uri()));
+    let c = unsafe {
+        fmu.c().fmi2Instantiate(
+            name.as_ptr(),
+            fmi2Type_fmi2ModelExchange,
+            guid.as_ptr(),
+            location.as_ptr(),
+            &callbacks,
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null(), "{}: Model Exchange instantiate failed: {:?}", fmu.kind.name(), env.take());
+    c
+}
+
+impl Fmu {
+    /// (number of continuous states, number of event indicators), from the
+    /// variable table and the model description.
+    pub fn me_sizes(&self) -> (usize, usize) {
+        (self.table.states().len(), super::xml_attr(&self.xml, "numberOfEventIndicators").parse().expect("a count"))
+    }
+
+    /// Does the model description offer Model Exchange?
+    pub fn has_model_exchange(&self) -> bool {
+        self.xml.contains("<ModelExchange ")
+    }
+}
+
+/// The states of the Model Exchange state machine (FMI 2.0 figure 3.2.3)
+/// that an instance reaches through the C interface (Error through a model
+/// evaluation that fails).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MeSt {
+    Instantiated,
+    Init,
+    Event,
+    Continuous,
+    Terminated,
+    Error,
+}
+
+impl MeSt {
+    pub const ALL: [MeSt; 6] =
+        [MeSt::Instantiated, MeSt::Init, MeSt::Event, MeSt::Continuous, MeSt::Terminated, MeSt::Error];
+
+    /// `I N V C T E`.
+    pub fn letter(self) -> char {
+        match self {
+            MeSt::Instantiated => 'I',
+            MeSt::Init => 'N',
+            MeSt::Event => 'V',
+            MeSt::Continuous => 'C',
+            MeSt::Terminated => 'T',
+            MeSt::Error => 'E',
+        }
+    }
+}
+
+/// Walk a fresh Model Exchange instance into `st`. Error: inputs that
+/// fmi2SetReal accepts in Continuous-Time Mode but the model refuses, then
+/// fmi2GetDerivatives (which evaluates the model).
+pub fn reach_me(fmu: &Fmu, env: &LogEnv, st: MeSt) -> fmi2Component {
+    let c = instantiate_me(fmu, env);
+    let f = fmu.c();
+    let (nx, _) = fmu.me_sizes();
+    unsafe {
+        if st != MeSt::Instantiated {
+            assert_eq!(f.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(f.fmi2EnterInitializationMode(c), OK);
+        }
+        if !matches!(st, MeSt::Instantiated | MeSt::Init) {
+            assert_eq!(f.fmi2ExitInitializationMode(c), OK, "{:?}", env.take());
+        }
+        if matches!(st, MeSt::Continuous | MeSt::Error) {
+            let mut info = std::mem::zeroed::<fmi2EventInfo>();
+            assert_eq!(f.fmi2NewDiscreteStates(c, &mut info), OK, "{:?}", env.take());
+            assert_eq!(f.fmi2EnterContinuousTimeMode(c), OK, "{:?}", env.take());
+        }
+        if st == MeSt::Terminated {
+            assert_eq!(f.fmi2Terminate(c), OK);
+        }
+        if st == MeSt::Error {
+            let sets = fmu.failing_step_inputs().expect("a failing input");
+            assert_eq!(set_typed(fmu, c, &sets), OK, "{:?}", env.take());
+            env.take();
+            let mut dx = vec![0.0; nx];
+            assert_eq!(f.fmi2GetDerivatives(c, dx.as_mut_ptr(), nx), ERROR, "{}: must fail", fmu.kind.name());
+            let log = env.take();
+            assert_eq!(errors(&log).len(), 1, "{}: one line saying why: {log:?}", fmu.kind.name());
+        }
+    }
+    env.take();
+    c
+}
