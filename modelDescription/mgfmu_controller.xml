@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="mgfmu controller (reference)" guid="{2ee50717-3412-c856-3f0b-24db99b9d1bb}" description="Cyber-resilient distributed secondary control of 4 DGs: leader-follower frequency control and leaderless power sharing over the control layer Sigma with the hidden auxiliary layer Pi, per-link attack detection and optional link isolation" version="0.1.0" generationTool="mgfmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="mgfmu controller (reference)" guid="{cdf7f870-9bdf-5217-2ddc-00628546f166}" description="Cyber-resilient distributed secondary control of 4 DGs: leader-follower frequency control and leaderless power sharing over the control layer Sigma with the hidden auxiliary layer Pi, per-link attack detection and optional link isolation" version="0.1.0" generationTool="mgfmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="8">
+  <ModelExchange modelIdentifier="mgfmu_controller" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="mgfmu_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1"/>
@@ -407,6 +408,42 @@
     <ScalarVariable name="rx[4,3].isolated" valueReference="126" description="edge {4,3} removed from Sigma and Pi (either direction alarmed)" causality="output" variability="discrete">
       <Boolean/>
     </ScalarVariable>
+    <ScalarVariable name="der(dg[1].z)" valueReference="127" description="dz_1/dt of Pi (rad/s2); 0 with aux_layer off" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="39"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dg[2].z)" valueReference="128" description="dz_2/dt of Pi (rad/s2); 0 with aux_layer off" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="44"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dg[3].z)" valueReference="129" description="dz_3/dt of Pi (rad/s2); 0 with aux_layer off" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="49"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dg[4].z)" valueReference="130" description="dz_4/dt of Pi (rad/s2); 0 with aux_layer off" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="54"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dg[1].zeta)" valueReference="131" description="dzeta_1/dt of Pi (rad/s2); 0 with aux_layer off" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="40"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dg[2].zeta)" valueReference="132" description="dzeta_2/dt of Pi (rad/s2); 0 with aux_layer off" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="45"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dg[3].zeta)" valueReference="133" description="dzeta_3/dt of Pi (rad/s2); 0 with aux_layer off" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dg[4].zeta)" valueReference="134" description="dzeta_4/dt of Pi (rad/s2); 0 with aux_layer off" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="55"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dg[1].omega_n)" valueReference="135" description="domega_n_1/dt = u_omega_1 + u_P_1 (rad/s2)" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="36"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dg[2].omega_n)" valueReference="136" description="domega_n_2/dt = u_omega_2 + u_P_2 (rad/s2)" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="41"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dg[3].omega_n)" valueReference="137" description="domega_n_3/dt = u_omega_3 + u_P_3 (rad/s2)" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="46"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(dg[4].omega_n)" valueReference="138" description="domega_n_4/dt = u_omega_4 + u_P_4 (rad/s2)" causality="local" variability="continuous">
+      <Real unit="rad/s2" derivative="51"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -487,6 +524,20 @@
       <Unknown index="126"/>
       <Unknown index="127"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="128" dependencies="28 30 34 39 44 54"/>
+      <Unknown index="129" dependencies="28 30 32 39 44 49"/>
+      <Unknown index="130" dependencies="30 32 34 44 49 54"/>
+      <Unknown index="131" dependencies="28 32 34 39 49 54"/>
+      <Unknown index="132" dependencies="29 31 35 40 45 55"/>
+      <Unknown index="133" dependencies="29 31 33 40 45 50"/>
+      <Unknown index="134" dependencies="31 33 35 45 50 55"/>
+      <Unknown index="135" dependencies="29 33 35 40 50 55"/>
+      <Unknown index="136" dependencies="28 29 39 40 44 45 54 55 56 57 65 66"/>
+      <Unknown index="137" dependencies="30 31 39 40 44 45 49 50 74 75 83 84"/>
+      <Unknown index="138" dependencies="32 33 44 45 49 50 54 55 92 93 101 102"/>
+      <Unknown index="139" dependencies="34 35 39 40 49 50 54 55 110 111 119 120"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="36"/>
       <Unknown index="37"/>
@@ -564,6 +615,18 @@
       <Unknown index="125"/>
       <Unknown index="126"/>
       <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
+      <Unknown index="139"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
