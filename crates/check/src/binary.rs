@@ -174,8 +174,19 @@ impl Loaded {
 
     /// fmi2Instantiate for co-simulation, with the counting memory callbacks.
     pub(crate) fn instantiate(&self, name: &str, guid: &str, logging_on: bool) -> Result<Instance, InstantiateError> {
+        self.instantiate_as(Interface::CoSimulation, name, guid, logging_on)
+    }
+
+    /// fmi2Instantiate for either interface, with the counting memory callbacks.
+    pub(crate) fn instantiate_as(
+        &self,
+        interface: Interface,
+        name: &str,
+        guid: &str,
+        logging_on: bool,
+    ) -> Result<Instance, InstantiateError> {
         let options = Options {
-            interface: Some(Interface::CoSimulation),
+            interface: Some(interface),
             logging_on,
             memory: Some((Some(counting_allocate), Some(counting_free))),
             recorder: None,

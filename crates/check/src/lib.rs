@@ -21,6 +21,7 @@
 mod archive;
 mod binary;
 mod md;
+mod me;
 pub mod probe;
 mod report;
 mod run;
@@ -83,6 +84,9 @@ fn check_fmu(path: &Path, options: &Options) -> Report {
         probe::run_child(exe, "state", root, &options.run, options.timeout, &mut report);
     } else {
         report.skip("FMU state: canGetAndSetFMUstate is not declared");
+    }
+    if md.model_exchange.is_some() {
+        probe::run_child(exe, "me", root, &options.run, options.timeout, &mut report);
     }
     for (name, _, _) in run::ILLEGAL {
         probe::run_child(exe, &format!("illegal:{name}"), root, &options.run, options.timeout, &mut report);

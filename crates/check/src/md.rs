@@ -85,6 +85,60 @@ pub(crate) fn check(md: &ModelDescription, map: &SourceMap, findings: &mut Vec<F
     check_types(md, findings);
     check_variables(md, map, findings);
     check_model_structure(md, map, findings);
+    check_model_exchange(md, map, findings);
+}
+
+/// Model Exchange (sections 2.2.7, 2.2.8, 3.1): a state derivative and its
+/// state are continuous, each state has one derivative, a derivative's
+/// dependencies are states or inputs, and `<ModelExchange>` states its
+/// number of event indicators.
+fn check_model_exchange(md: &ModelDescription, map: &SourceMap, findings: &mut Vec<Finding>) {
+    let vars = md.variables();
+    let mut seen: Vec<(u32, usize)> = Vec::new();
+    let mut states: Vec<u32> = Vec::new();
+    for (k, v) in vars.iter().enumerate() {
+        let source = map.variable(k);
+        let Some(d) = v.derivative().filter(|_| source.readable("derivative")) else { continue };
+        let Some(state) = md.variable_at(d) else { continue };
+        let at = format!("ScalarVariable \"{}\"", v.name);
+        if variability_of(v, source).is_some_and(|x| x != Variability::Continuous) {
+            findings.error("FMI2 2.2.7", &at, "a state derivative (derivative=...) must have variability continuous");
+        }
+        let state_source = map.variable(d as usize - 1);
+        if variability_of(state, state_source).is_some_and(|x| x != Variability::Continuous) {
+            let message = format!("its state \"{}\" is not continuous; a continuous-time state must be", state.name);
+            findings.error("FMI2 2.2.7", &at, message);
+        }
+        if let Some(&(_, first)) = seen.iter().find(|(s, _)| *s == d) {
+            let message = format!(
+                "\"{}\" is already the derivative of \"{}\"; a state has one derivative",
+                vars[first].name, state.name
+            );
+            findings.error("FMI2 2.2.7", &at, message);
+        } else {
+            seen.push((d, k));
+        }
+        states.push(d);
+    }
+    for u in md.model_structure.derivatives() {
+        let Some(v) = md.variable_at(u.index) else { continue };
+        for &dep in u.dependencies.iter().flatten() {
+            let Some(known) = md.variable_at(dep) else { continue };
+            let is_input = causality_of(known, map.variable(dep as usize - 1)) == Some(Causality::Input);
+            if !(is_input || states.contains(&dep)) {
+                let message =
+                    format!("dependency {dep} (\"{}\") is neither an input nor a continuous-time state", known.name);
+                findings.error("FMI2 2.2.8", format!("ModelStructure/Derivatives: \"{}\"", v.name), message);
+            }
+        }
+    }
+    if md.model_exchange.is_some() && md.number_of_event_indicators.is_none() && map.has_model_structure {
+        findings.warning(
+            "FMI2 2.2.1",
+            "fmiModelDescription",
+            "<ModelExchange> without numberOfEventIndicators: importers assume 0",
+        );
+    }
 }
 
 /// Whether the reader reported a required attribute of an element missing.
@@ -604,6 +658,47 @@ mod tests {
   </ModelStructure>
 </fmiModelDescription>
 "#;
+
+    /// GOOD with a state x (index 5) and its derivative der(x) (index 6),
+    /// offered for Model Exchange.
+    fn good_me() -> String {
+        GOOD.replace(
+            "<CoSimulation",
+            "<ModelExchange modelIdentifier=\"m\"/>\n  <CoSimulation",
+        )
+        .replace("guid=\"{1}\"", "guid=\"{1}\" numberOfEventIndicators=\"1\"")
+        .replace(
+            "</ModelVariables>",
+            "  <ScalarVariable name=\"der(x)\" valueReference=\"5\"><Real derivative=\"5\"/></ScalarVariable>\n  </ModelVariables>",
+        )
+        .replace("<InitialUnknowns>", "<Derivatives><Unknown index=\"6\" dependencies=\"1 5\"/></Derivatives>\n    <InitialUnknowns>")
+        .replace("<Unknown index=\"4\"/></InitialUnknowns>", "<Unknown index=\"4\"/><Unknown index=\"6\"/></InitialUnknowns>")
+    }
+
+    #[test]
+    fn model_exchange_rules() {
+        let good = good_me();
+        let r = run(&good);
+        assert!(r.findings.is_empty(), "{}", r.text());
+        expect(&good.replace("dependencies=\"1 5\"", "dependencies=\"2 5\""), "FMI2 2.2.8", "neither an input nor");
+        expect(
+            &good.replace(
+                "initial=\"exact\"><Real start=\"0\"/>",
+                "variability=\"discrete\" initial=\"exact\"><Real start=\"0\"/>",
+            ),
+            "FMI2 2.2.7",
+            "is not continuous",
+        );
+        let twice = good
+            .replace(
+                "</ModelVariables>",
+                "  <ScalarVariable name=\"der(x).b\" valueReference=\"6\"><Real derivative=\"5\"/></ScalarVariable>\n  </ModelVariables>",
+            )
+            .replace("dependencies=\"1 5\"/>", "dependencies=\"1 5\"/><Unknown index=\"7\"/>")
+            .replace("<Unknown index=\"6\"/></InitialUnknowns>", "<Unknown index=\"6\"/><Unknown index=\"7\"/></InitialUnknowns>");
+        expect(&twice, "FMI2 2.2.7", "a state has one derivative");
+        expect(&good.replace(" numberOfEventIndicators=\"1\"", ""), "FMI2 2.2.1", "numberOfEventIndicators");
+    }
 
     #[test]
     fn a_correct_description_has_no_findings() {

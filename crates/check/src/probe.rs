@@ -351,7 +351,8 @@ pub fn child_main(probe: &str, root: &Path, settings: RunSettings) -> i32 {
             return 0;
         }
     };
-    let Some(binary) = binary_path(&model.md, root) else {
+    let binary = if probe == "me" { me_binary_path(&model.md, root) } else { binary_path(&model.md, root) };
+    let Some(binary) = binary else {
         out.skip(&format!("probe {probe}: no binary"));
         out.done();
         return 0;
@@ -360,6 +361,7 @@ pub fn child_main(probe: &str, root: &Path, settings: RunSettings) -> i32 {
         "binary" => super::binary::probe(&model, &binary, root, !settings.preload.is_empty(), &mut out),
         "run" => super::run::run_probe(&model, &binary, root, &settings, &mut out),
         "state" => super::run::state_probe(&model, &binary, root, &settings, &mut out),
+        "me" => super::me::me_probe(&model, &binary, root, &settings, &mut out),
         other => match other.strip_prefix("illegal:") {
             Some(name) => super::run::illegal_probe(name, &model, &binary, root, &settings, &mut out),
             None => out.error("mgfmu", format!("probe {probe}"), "unknown probe"),
@@ -371,7 +373,16 @@ pub fn child_main(probe: &str, root: &Path, settings: RunSettings) -> i32 {
 
 /// The CoSimulation binary for this machine's platform, if the FMU has it.
 fn binary_path(md: &ModelDescription, root: &Path) -> Option<PathBuf> {
-    let id = md.co_simulation.as_ref().map(|k| k.model_identifier.as_str()).filter(|id| !id.is_empty())?;
+    host_binary(md.co_simulation.as_ref().map(|k| k.model_identifier.as_str()), root)
+}
+
+/// The ModelExchange binary for this machine's platform, if the FMU has it.
+fn me_binary_path(md: &ModelDescription, root: &Path) -> Option<PathBuf> {
+    host_binary(md.model_exchange.as_ref().map(|k| k.model_identifier.as_str()), root)
+}
+
+fn host_binary(id: Option<&str>, root: &Path) -> Option<PathBuf> {
+    let id = id.filter(|id| !id.is_empty())?;
     let p = root.join(Platform::host()?.binary_path(id));
     p.is_file().then_some(p)
 }
