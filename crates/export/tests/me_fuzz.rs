@@ -56,16 +56,38 @@ enum Op {
     Terminate,
     Reset,
     EnterEvent,
-    NewDiscrete { null: bool },
+    NewDiscrete {
+        null: bool,
+    },
     EnterContinuous,
-    Completed { null: bool },
+    Completed {
+        null: bool,
+    },
     SetTime(Num),
-    SetStates { len: i8, poison: Option<Num>, scale: f64 },
-    GetDerivatives { len: i8, null: bool },
-    GetIndicators { len: i8 },
-    GetStates { len: i8 },
-    GetNominals { len: i8 },
-    SetInput { which: usize, value: Num },
+    SetStates {
+        len: i8,
+        poison: Option<Num>,
+        scale: f64,
+    },
+    GetDerivatives {
+        len: i8,
+        null: bool,
+    },
+    GetIndicators {
+        len: i8,
+    },
+    GetStates {
+        len: i8,
+    },
+    GetNominals {
+        len: i8,
+    },
+    SetInput {
+        which: usize,
+        value: Num,
+    },
+    /// Inputs fmi2SetReal accepts but the model refuses when it evaluates.
+    SetFailing,
     GetOutputs,
     DoStep,
     StateRoundTrip,
@@ -99,6 +121,7 @@ fn op() -> impl Strategy<Value = Op> {
         2 => len().prop_map(|len| Op::GetStates { len }),
         1 => len().prop_map(|len| Op::GetNominals { len }),
         4 => (0usize..64, num()).prop_map(|(which, value)| Op::SetInput { which, value }),
+        1 => Just(Op::SetFailing),
         2 => Just(Op::GetOutputs),
         1 => Just(Op::DoStep),
         1 => Just(Op::StateRoundTrip),
@@ -125,7 +148,7 @@ fn allowed(op: &Op) -> (&'static str, &'static str) {
         Op::GetStates { .. } => ("fmi2GetContinuousStates", "NVCTE"),
         Op::GetNominals { .. } => ("fmi2GetNominalsOfContinuousStates", "IVCTE"),
         // Continuous Real inputs.
-        Op::SetInput { .. } => ("fmi2SetReal", "INVC"),
+        Op::SetInput { .. } | Op::SetFailing => ("fmi2SetReal", "INVC"),
         Op::GetOutputs => ("fmi2GetReal", "NVCTE"),
         Op::DoStep => ("fmi2DoStep", ""),
         Op::StateRoundTrip => ("fmi2GetFMUstate", "INVCTE"),
@@ -220,6 +243,10 @@ fn call(fmu: &Fmu, c: fmi2Component, st: char, op: &Op) -> (fmi2Status, bool, bo
                 let x = value.value(start);
                 let bad = !x.is_finite() || lo.is_some_and(|lo| x < lo) || hi.is_some_and(|hi| x > hi);
                 (f.fmi2SetReal(c, &vr, 1, &x), bad, false)
+            }
+            Op::SetFailing => {
+                let sets = fmu.failing_step_inputs().expect("failing inputs");
+                (set_typed(fmu, c, &sets), false, false)
             }
             Op::GetOutputs => {
                 let vrs: Vec<u32> = fmu
