@@ -173,8 +173,61 @@ fn our_fmus_pass_with_zero_findings() {
         }
         assert!(checks.iter().any(|c| c.starts_with("run 0 -> ")), "{checks:?}");
         assert_eq!(checks.iter().filter(|c| c.starts_with("illegal:")).count(), 9, "{checks:?}");
+        // The plant and the controller also run in Model Exchange, with the
+        // checker's own integrator; the attack FMU is co-simulation only.
+        let me = checks.iter().find(|c| c.starts_with("Model Exchange: "));
+        let offers_me = Fmu::read(&f).xml().contains("<ModelExchange ");
+        assert_eq!(me.is_some(), offers_me, "{}: {checks:?}", f.display());
+        if let Some(me) = me {
+            assert!(me.contains("reached t = "), "{me}");
+        }
     }
     drop(dir);
+}
+
+/// Model Exchange defects in copies of the controller FMU: a wrong
+/// numberOfEventIndicators (the binary refuses the vector length: found by
+/// the ME run) and a derivative depending on an output (a model
+/// description rule).
+#[test]
+fn model_exchange_defects_are_flagged() {
+    let (dir, fmus) = testkit::export(&[Kind::Controller]);
+    let original = Fmu::read(&fmus[0]);
+    let xml = original.xml();
+    let args = short_run(&xml);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let n: usize = testkit::xml_attr(&xml, "numberOfEventIndicators").parse().expect("a count");
+    let wrong_count = replace_first(
+        &xml,
+        &format!("numberOfEventIndicators=\"{n}\""),
+        &format!("numberOfEventIndicators=\"{}\"", n + 1),
+    );
+    let at = xml.find("<Derivatives>").expect("Derivatives");
+    let derivatives = &xml[at..];
+    let first = &derivatives[derivatives.find("dependencies=\"").expect("dependencies")..];
+    let first = &first[..first[14..].find('"').expect("quote") + 15];
+    // An output that is no state (z, zeta and omega_n are outputs and states).
+    let output_index = xml
+        .split("<ScalarVariable ")
+        .skip(1)
+        .enumerate()
+        .map(|(k, v)| (k + 1, v))
+        .find(|(k, v)| v.contains("causality=\"output\"") && !xml.contains(&format!("derivative=\"{k}\"")))
+        .expect("an output that is no state")
+        .0;
+    let on_output =
+        format!("{}{}", &xml[..at], replace_first(derivatives, first, &format!("dependencies=\"{output_index}\"")));
+    for (name, copy, rule, needle) in [
+        ("wrong numberOfEventIndicators", wrong_count, "FMI2 3.2", "fmi2GetEventIndicators"),
+        ("a derivative depending on an output", on_output, "FMI2 2.2.8", "neither an input nor"),
+    ] {
+        let path = original.with_xml(copy).write(&dir.path().join("broken.fmu"));
+        let (code, json) = check(&path, &args);
+        let hit = findings(&json)
+            .iter()
+            .any(|(sev, r, w, m)| sev == "error" && r == rule && (m.contains(needle) || w.contains(needle)));
+        assert!(hit && code > 0, "{name}: expected error [{rule}] `{needle}`, exit {code}:\n{}", show(&json));
+    }
 }
 
 /// One deliberately broken copy and the finding it must produce.

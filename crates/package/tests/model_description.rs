@@ -4,7 +4,7 @@
 
 use fmi_schema::fmi2::Fmi2ModelDescription;
 use mgfmu_fmi2::variables::is_initial_unknown;
-use mgfmu_fmi2::Causality;
+use mgfmu_fmi2::{Causality, Initial};
 use mgfmu_package as package;
 use mgfmu_system::{Kind, System};
 
@@ -65,8 +65,27 @@ fn xml_parses_back_with_fmi_schema() {
             let var = parsed[unknown.index as usize - 1];
             assert_eq!(table.by_name(&var.name).unwrap().causality, Causality::Output);
         }
-        let n_initial = table.iter().filter(|v| is_initial_unknown(v.causality, v.initial)).count();
-        assert_eq!(md.model_structure.initial_unknowns.unknowns.len(), n_initial);
+        // Outputs and calculated parameters, and (Model Exchange) states and
+        // derivatives with initial approx or calculated (section 2.2.8).
+        let states = table.states();
+        let approx_or_calculated =
+            |vr: &u32| table.get(*vr).is_some_and(|v| matches!(v.initial, Some(Initial::Approx | Initial::Calculated)));
+        let mut initial: Vec<u32> =
+            table.iter().filter(|v| is_initial_unknown(v.causality, v.initial)).map(|v| v.vr).collect();
+        initial.extend(states.iter().flat_map(|&(x, dx)| [x, dx]).filter(approx_or_calculated));
+        initial.sort_unstable();
+        initial.dedup();
+        let listed: Vec<u32> = md.model_structure.initial_unknowns.unknowns.iter().map(|u| u.index - 1).collect();
+        assert_eq!(listed, initial, "{kind:?}");
+        // Model Exchange: the same binary, and every state derivative listed.
+        let me = md.model_exchange.as_ref();
+        assert_eq!(me.is_some(), kind != Kind::Attack, "{kind:?}: the attack FMU is co-simulation only");
+        if let Some(me) = me {
+            assert_eq!(me.model_identifier, kind.model_identifier());
+            let listed: Vec<u32> = md.model_structure.derivatives.unknowns.iter().map(|u| u.index - 1).collect();
+            assert_eq!(listed, states.iter().map(|s| s.1).collect::<Vec<_>>(), "{kind:?}");
+            assert!(!states.is_empty(), "{kind:?}");
+        }
         // Every variable has a description; every Real that has a physical unit declares it.
         for v in table.iter() {
             assert!(!v.description.trim().is_empty(), "{kind:?}: `{}` has no description", v.name);
