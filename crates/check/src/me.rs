@@ -223,11 +223,15 @@ fn run(me: &mut Me<'_>, model: &Model, start: f64, stop: f64, h: f64) -> Result<
     let mut x = me.states(t)?;
     let mut z = me.indicators(t)?;
     let (mut steps, mut state_events, mut time_events, mut step_events) = (0u64, 0, 0, 0);
-    while t < stop - 1e-9 * h && !stopped {
-        let mut t1 = (t + h).min(stop);
+    // The grid start + k h (no drift from adding h), cut at time events.
+    let mut k = 0u64;
+    while t < stop && !stopped {
+        let grid = start + (k + 1) as f64 * h;
+        let mut t1 = if stop - grid <= 1e-9 * h { stop } else { grid };
         let timed = next_time_event.is_some_and(|te| te <= t1);
-        if let Some(te) = next_time_event.filter(|_| timed) {
-            t1 = te;
+        match next_time_event.filter(|_| timed) {
+            Some(te) if te < t1 => t1 = te,
+            _ => k += 1,
         }
         x = me.rk4(t, &x, t1 - t)?;
         t = t1;

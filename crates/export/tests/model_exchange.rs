@@ -446,3 +446,87 @@ fn the_attack_fmu_is_co_simulation_only() {
         assert!(errors(&log).iter().any(|m| m.contains("instantiated for Co-Simulation")), "{log:?}");
     }
 }
+
+/// Detection in Model Exchange: a corruption of what link 4->1 delivers,
+/// switched on at an event, makes that link's event indicator (and only
+/// it) positive; the event iteration schedules a time event `dwell` later,
+/// where the alarm rises; switched off, the alarm falls `dwell` after.
+#[test]
+fn detection_through_state_and_time_events() {
+    let fmu = Fmu::export(Kind::Controller);
+    let f = fmu.c();
+    let env = LogEnv::new(None);
+    let (nx, nz) = fmu.me_sizes();
+    let c = reach_me(&fmu, &env, MeSt::Continuous);
+    let rx = fmu.vr("rx[1,4].omega");
+    let (alarm, t_alarm) = (fmu.vr("rx[1,4].alarm"), fmu.vr("rx[1,4].t_alarm"));
+    let dwell = match fmu.var("detection.dwell").start {
+        Some(Start::Real(d)) => d,
+        ref other => panic!("dwell start {other:?}"),
+    };
+    let mut t = 0.0;
+    let mut x = vec![0.0; nx];
+    let mut dx = vec![0.0; nx];
+    let mut z = vec![0.0; nz];
+    unsafe {
+        assert_eq!(f.fmi2GetContinuousStates(c, x.as_mut_ptr(), nx), OK);
+        // Explicit Euler to `to` in steps of at most 1 ms, landing on it.
+        let mut integrate = |t: &mut f64, to: f64, x: &mut Vec<f64>| {
+            while *t < to - 1e-12 {
+                let h = (to - *t).min(1e-3);
+                assert_eq!(f.fmi2GetDerivatives(c, dx.as_mut_ptr(), nx), OK);
+                x.iter_mut().zip(&dx).for_each(|(x, d)| *x += h * d);
+                *t = if to - (*t + h) < 1e-12 { to } else { *t + h };
+                assert_eq!(f.fmi2SetTime(c, *t), OK);
+                assert_eq!(f.fmi2SetContinuousStates(c, x.as_ptr(), nx), OK);
+            }
+        };
+        let event = |change: Option<f64>| -> fmi2EventInfo {
+            assert_eq!(f.fmi2EnterEventMode(c), OK);
+            if let Some(v) = change {
+                assert_eq!(f.fmi2SetReal(c, &rx, 1, &v), OK);
+            }
+            let mut info = std::mem::zeroed::<fmi2EventInfo>();
+            assert_eq!(f.fmi2NewDiscreteStates(c, &mut info), OK);
+            assert_eq!(info.newDiscreteStatesNeeded, 0);
+            assert_eq!(f.fmi2EnterContinuousTimeMode(c), OK);
+            info
+        };
+        let flag = |vr: u32| {
+            let mut b = 0;
+            assert_eq!(f.fmi2GetBoolean(c, &vr, 1, &mut b), OK);
+            b != 0
+        };
+        integrate(&mut t, 0.5, &mut x);
+        assert_eq!(f.fmi2GetEventIndicators(c, z.as_mut_ptr(), nz), OK);
+        assert!(z.iter().all(|v| *v < 0.0), "no corruption, no positive indicator: {z:?}");
+        let honest = get_real(&fmu, c, rx);
+        let on = event(Some(honest + 1.0));
+        assert_eq!(on.nextEventTimeDefined, 1, "the dwell is a time event");
+        assert!((on.nextEventTime - (0.5 + dwell)).abs() < 1e-12, "{}", on.nextEventTime);
+        assert_eq!(f.fmi2GetEventIndicators(c, z.as_mut_ptr(), nz), OK);
+        assert_eq!(z.iter().filter(|v| **v > 0.0).count(), 1, "only link 4->1's indicator: {z:?}");
+        assert!(!flag(alarm), "not before the dwell");
+        integrate(&mut t, on.nextEventTime, &mut x);
+        let risen = event(None);
+        assert!(flag(alarm), "the alarm rises at the time event");
+        assert_eq!(get_real(&fmu, c, t_alarm), on.nextEventTime);
+        assert_eq!(risen.nextEventTimeDefined, 0, "nothing pending");
+        let others: Vec<u32> = fmu.table.iter().filter(|v| v.name.ends_with(".alarm")).map(|v| v.vr).collect();
+        assert_eq!(others.iter().filter(|&&vr| flag(vr)).count(), 1, "no other link alarmed");
+        // Honest again at t = 1 s: the indicator crosses back at the event,
+        // and the alarm falls a dwell later.
+        integrate(&mut t, 1.0, &mut x);
+        let off = event(Some(honest));
+        assert_eq!(off.nextEventTimeDefined, 1);
+        assert!((off.nextEventTime - (1.0 + dwell)).abs() < 1e-12, "{}", off.nextEventTime);
+        assert!(flag(alarm), "still up during the dwell");
+        integrate(&mut t, off.nextEventTime, &mut x);
+        event(None);
+        assert!(!flag(alarm), "the alarm falls");
+        assert_eq!(get_real(&fmu, c, t_alarm), on.nextEventTime, "the first alarm time is kept");
+        f.fmi2FreeInstance(c);
+    }
+    let log = env.take();
+    assert!(errors(&log).is_empty(), "{log:?}");
+}
