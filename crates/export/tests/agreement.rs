@@ -149,7 +149,12 @@ struct Me<'a> {
     evaluations: usize,
 }
 
-impl Me<'_> {
+/// An ODE for [`dopri`].
+trait Rhs {
+    fn f(&mut self, t: f64, x: &[f64], dx: &mut [f64]);
+}
+
+impl Rhs for Me<'_> {
     /// dx/dt at (t, x), with the outputs wired to the inputs first (the
     /// controller's outputs are states: no algebraic loop).
     fn f(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
@@ -167,7 +172,9 @@ impl Me<'_> {
         }
         self.evaluations += 1;
     }
+}
 
+impl Me<'_> {
     fn wire(&self) {
         pass((self.ctrl, self.cc), (self.plant, self.cp), &self.w.to_plant);
         pass((self.plant, self.cp), (self.ctrl, self.cc), &self.w.to_controller);
@@ -243,7 +250,7 @@ const E: [f64; 7] =
     [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
 
 /// Integrate from t0 to t1 (no event inside); returns the state at t1.
-fn dopri(me: &mut Me, t0: f64, t1: f64, x0: &[f64], h: &mut f64, rtol: f64, nominal: &[f64]) -> Vec<f64> {
+fn dopri(me: &mut impl Rhs, t0: f64, t1: f64, x0: &[f64], h: &mut f64, rtol: f64, nominal: &[f64]) -> Vec<f64> {
     let n = x0.len();
     let (mut t, mut x) = (t0, x0.to_vec());
     let mut k = vec![vec![0.0; n]; 7];
@@ -397,4 +404,114 @@ fn model_exchange_agrees_with_co_simulation() {
     let p2 = names.iter().position(|n| n == "dg[2].P").expect("dg[2].P");
     let (before, after) = (me.samples[(T_STEP / OUTPUT) as usize][p2], me.samples[last][p2]);
     assert!((after - before).abs() > 0.05 * before.abs(), "{before} -> {after}");
+}
+
+/// The plant alone in Model Exchange (its inputs held by the importer).
+struct PlantOnly<'a> {
+    fmu: &'a Fmu,
+    c: fmi2Component,
+}
+
+impl Rhs for PlantOnly<'_> {
+    fn f(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+        let f = self.fmu.c();
+        unsafe {
+            assert_eq!(f.fmi2SetTime(self.c, t), OK);
+            assert_eq!(f.fmi2SetContinuousStates(self.c, x.as_ptr(), x.len()), OK);
+            assert_eq!(f.fmi2GetDerivatives(self.c, dx.as_mut_ptr(), dx.len()), OK);
+        }
+    }
+}
+
+/// The averaged-dq fidelity (parameter `fidelity` = 2) through the same
+/// Model Exchange interface: the plant alone, set-points held, case 3's
+/// load step at 20 ms; Dormand-Prince at rtol 1e-10 against co-simulation
+/// at h = 1e-4 (which integrates with RK4 substeps of solver.h_max_dq and
+/// has no coupling here, so the two differ by integration error only).
+#[test]
+fn averaged_dq_model_exchange_agrees_with_co_simulation() {
+    const STEP_AT: f64 = 0.02;
+    const END: f64 = 0.1;
+    const EVERY: f64 = 1e-3;
+    let plant = Fmu::export(Kind::Plant);
+    let f = plant.c();
+    let env = LogEnv::new(None);
+    let fidelity = plant.vr("fidelity");
+    let (_, obs) = observed(&plant);
+    let (scale, stepped) = load_step(&plant);
+    let dq = |c: fmi2Component| unsafe {
+        init(&plant, c, END);
+        assert_eq!(f.fmi2SetInteger(c, &fidelity, 1, &2), OK);
+        assert_eq!(f.fmi2ExitInitializationMode(c), OK, "{:?}", env.take());
+    };
+    // Co-simulation.
+    let cs = ready(&plant, &env);
+    dq(cs);
+    let h = 1e-4;
+    let mut cs_samples = vec![get(&plant, cs, &obs)];
+    let n = (END / h).round() as usize;
+    for k in 0..n {
+        if k == (STEP_AT / h).round() as usize {
+            set(&plant, cs, &scale, &stepped);
+        }
+        assert_eq!(unsafe { f.fmi2DoStep(cs, k as f64 * h, h, 1) }, OK);
+        if (k + 1) % (EVERY / h).round() as usize == 0 {
+            cs_samples.push(get(&plant, cs, &obs));
+        }
+    }
+    // Model Exchange.
+    let me = instantiate_me(&plant, &env);
+    dq(me);
+    let nx = plant.me_sizes().0;
+    let mut info = unsafe { std::mem::zeroed::<fmi2EventInfo>() };
+    let mut x = vec![0.0; nx];
+    let mut nominal = vec![0.0; nx];
+    unsafe {
+        assert_eq!(f.fmi2NewDiscreteStates(me, &mut info), OK);
+        assert_eq!(f.fmi2EnterContinuousTimeMode(me), OK);
+        assert_eq!(f.fmi2GetContinuousStates(me, x.as_mut_ptr(), nx), OK);
+        assert_eq!(f.fmi2GetNominalsOfContinuousStates(me, nominal.as_mut_ptr(), nx), OK);
+    }
+    let mut ode = PlantOnly { fmu: &plant, c: me };
+    let mut me_samples = vec![get(&plant, me, &obs)];
+    let (mut t, mut hh) = (0.0, 1e-6);
+    for k in 1..=(END / EVERY).round() as usize {
+        let t1 = k as f64 * EVERY;
+        x = dopri(&mut ode, t, t1, &x, &mut hh, 1e-10, &nominal);
+        t = t1;
+        ode.f(t, &x, &mut vec![0.0; nx]);
+        if (t - STEP_AT).abs() < 1e-12 {
+            unsafe {
+                assert_eq!(f.fmi2EnterEventMode(me), OK);
+                set(&plant, me, &scale, &stepped);
+                assert_eq!(f.fmi2NewDiscreteStates(me, &mut info), OK);
+                assert_eq!(f.fmi2EnterContinuousTimeMode(me), OK);
+            }
+        }
+        me_samples.push(get(&plant, me, &obs));
+    }
+    unsafe {
+        f.fmi2FreeInstance(cs);
+        f.fmi2FreeInstance(me);
+    }
+    assert!(errors(&env.take()).is_empty());
+    let (names, _) = observed(&plant);
+    let worst: Vec<f64> = (0..names.len())
+        .map(|s| {
+            me_samples
+                .iter()
+                .zip(&cs_samples)
+                .map(|(a, b)| (a[s] - b[s]).abs() / a[s].abs().max(b[s].abs()).max(1e-300))
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    println!("averaged dq, plant alone, load step at {STEP_AT} s, to {END} s: largest relative difference");
+    for (name, w) in names.iter().zip(&worst) {
+        println!("{name:>12} {w:.3e}");
+    }
+    let p2 = names.iter().position(|n| n == "dg[2].P").expect("dg[2].P");
+    let at_step = (STEP_AT / EVERY).round() as usize;
+    let moved = (me_samples[me_samples.len() - 1][p2] - me_samples[at_step][p2]).abs();
+    assert!(moved > 0.05 * me_samples[at_step][p2].abs(), "the load step moves the power");
+    assert!(worst.iter().all(|w| *w <= 1e-6), "{worst:?}");
 }
