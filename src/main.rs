@@ -7,6 +7,7 @@
 
 mod bench;
 mod detection_mc;
+mod federate;
 mod plot;
 mod run;
 
@@ -47,6 +48,10 @@ enum Command {
     /// Print the performance tables (docs/performance.md): master overhead
     /// against FMPy and libcosim, case 3 real-time factor, scale, sweeps.
     Bench(BenchArgs),
+    /// Run some components of an SSP system as one HELICS value federate;
+    /// the connections to the other components are HELICS publications and
+    /// inputs (docs/federation.md).
+    Federate(FederateArgs),
     /// Run a grid or Monte Carlo set of scenarios on an SSP system in
     /// parallel; one CSV row per run (see src/bench/sweep.rs for the file).
     Sweep(SweepArgs),
@@ -72,6 +77,7 @@ impl Command {
             Command::Demo(args) => demo(args),
             Command::Check(args) => check(args),
             Command::Bench(args) => bench_tables(args),
+            Command::Federate(args) => federate(args),
             Command::Sweep(args) => sweep(args),
             Command::BenchScale(args) => bench_scale(args),
             Command::DetectionMc(args) => detection_monte_carlo(args),
@@ -363,6 +369,86 @@ fn bench_tables(args: BenchArgs) -> Result<()> {
         std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
     }
     Ok(())
+}
+
+#[derive(Args)]
+struct FederateArgs {
+    /// The whole system: `.ssp`, a folder holding SystemStructure.ssd, or a `.ssd`.
+    system: PathBuf,
+    /// The components this federate runs (SSP instance names).
+    #[arg(long, num_args = 1.., value_delimiter = ',', required = true)]
+    components: Vec<String>,
+    /// The federate's name in the federation (unique in it).
+    #[arg(long)]
+    name: String,
+    /// A scenario TOML file or a built-in name; its events for the
+    /// components of other federates are left to them.
+    #[arg(long)]
+    scenario: Option<String>,
+    /// results.csv (and summary.txt) of this federate's components go here.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// HELICS core type; the broker must use the same.
+    #[arg(long, default_value = "zmq", value_parser = federate::parse_core)]
+    core: mgfmu_helics::CoreType,
+    /// The broker's address (zmq: `tcp://HOST:PORT`, tcp: `HOST:PORT`); default: the local default port.
+    #[arg(long)]
+    broker_address: Option<String>,
+    /// libhelics (default: $MGFMU_HELICS_LIB, then the `helics` Python package of $MGFMU_PYTHON or python3).
+    #[arg(long)]
+    helics_lib: Option<PathBuf>,
+    /// The longest wait (s) for the broker or a peer federate before giving up with an error.
+    #[arg(long, default_value = "30", value_parser = federate::parse_timeout)]
+    timeout: std::time::Duration,
+    /// Start time (s); default: scenario, then the SSP's DefaultExperiment.
+    #[arg(long)]
+    start: Option<f64>,
+    /// Stop time (s); default: scenario, then the SSP's DefaultExperiment.
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Macro step (s), the federate's period; every federate must use the same.
+    #[arg(long)]
+    step: Option<f64>,
+    /// Seconds between CSV rows (a multiple of the step); default: every step.
+    #[arg(long)]
+    output_interval: Option<f64>,
+    /// Record these variables (globs over `instance.variable`) instead of every output.
+    #[arg(long, num_args = 1..)]
+    outputs: Vec<String>,
+    /// No progress bar, no FMU info messages, HELICS errors only.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn federate(args: FederateArgs) -> Result<()> {
+    let scenario = match &args.scenario {
+        Some(s) => mgfmu_master::scenario::Scenario::find(s)?,
+        None => mgfmu_master::scenario::Scenario::default(),
+    };
+    let options = mgfmu_master::RunOptions {
+        start: args.start,
+        stop: args.stop,
+        step: args.step,
+        output_interval: args.output_interval,
+        algorithm: mgfmu_master::AlgorithmKind::Jacobi,
+        initial_inputs: mgfmu_master::InitialInputs::Outputs,
+        outputs: args.outputs,
+        csv: None,
+        fmu_logging: true,
+    };
+    federate::federate(federate::FederateJob {
+        system: args.system,
+        components: args.components,
+        name: args.name,
+        scenario,
+        options,
+        out: args.out,
+        core: args.core,
+        broker_address: args.broker_address,
+        helics_lib: args.helics_lib,
+        timeout: args.timeout,
+        quiet: args.quiet,
+    })
 }
 
 #[derive(Args)]

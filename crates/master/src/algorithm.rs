@@ -13,9 +13,18 @@
 //! * [`Jacobi`]: every component's inputs are set from the outputs at t,
 //!   then all step, then outputs are exchanged (libcosim's fixed-step
 //!   algorithm, and FMPy's `simulate_ssp`).
+//! * `federation::Federated`: Jacobi over the components of one federate,
+//!   the others' outputs arriving over a bus (HELICS).
+//!
+//! The coupling can also have a boundary: inputs whose values come from
+//! outside the execution (set with the other connected inputs) and
+//! outputs that are read for outside with the others (see
+//! [`Coupling::attach_boundary`]).
 
+use crate::execution::RunError;
 use crate::slave::Slave;
 use crate::system::CheckedSystem;
+use mgfmu_fmi2::md::ScalarVariable;
 use mgfmu_fmi2::BaseType;
 use mgfmu_import::CallError;
 use std::time::{Duration, Instant};
@@ -54,14 +63,49 @@ impl AlgorithmKind {
 
 /// How a macro step moves data and steps the slaves.
 pub(crate) trait Algorithm: Send {
+    /// Once, after the slaves are made: anything the coupling must know.
+    fn prepare(&mut self, _coupling: &mut Coupling) {}
+
+    /// In initialization mode: move the outputs to the inputs. By default
+    /// once, in the coupling's order, each component's sources read just
+    /// before its inputs are set.
+    fn exchange_initial(&mut self, coupling: &mut Coupling) -> Result<(), RunError> {
+        exchange_in_order(coupling).map_err(RunError::from)
+    }
+
+    /// After initialization, with the outputs read: ready for the first step.
+    fn start(&mut self, _coupling: &mut Coupling) -> Result<(), RunError> {
+        Ok(())
+    }
+
     /// One macro step from `t` to `t + h`.
-    fn step(&mut self, coupling: &mut Coupling, t: f64, h: f64) -> Result<(), CallError>;
+    fn step(&mut self, coupling: &mut Coupling, t: f64, h: f64) -> Result<(), RunError>;
+
+    /// The run is over: complete (`failure` None) or not. A complete run's
+    /// problem here is only reported: every row is already written.
+    fn finish(&mut self, _failure: Option<&str>) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// The initialization exchange of a whole system: in the coupling's order,
+/// each component's sources are read (in initialization mode), then its
+/// inputs set.
+pub(crate) fn exchange_in_order(c: &mut Coupling) -> Result<(), CallError> {
+    for i in 0..c.order.len() {
+        let k = c.order[i];
+        for f in c.sources_of(k) {
+            c.get_outputs(f)?;
+        }
+        c.set_inputs(k)?;
+    }
+    Ok(())
 }
 
 struct GaussSeidel;
 
 impl Algorithm for GaussSeidel {
-    fn step(&mut self, c: &mut Coupling, t: f64, h: f64) -> Result<(), CallError> {
+    fn step(&mut self, c: &mut Coupling, t: f64, h: f64) -> Result<(), RunError> {
         for i in 0..c.order.len() {
             let k = c.order[i];
             c.set_inputs(k)?;
@@ -72,10 +116,10 @@ impl Algorithm for GaussSeidel {
     }
 }
 
-struct Jacobi;
+pub(crate) struct Jacobi;
 
-impl Algorithm for Jacobi {
-    fn step(&mut self, c: &mut Coupling, t: f64, h: f64) -> Result<(), CallError> {
+impl Jacobi {
+    pub(crate) fn step_all(c: &mut Coupling, t: f64, h: f64) -> Result<(), CallError> {
         for i in 0..c.order.len() {
             c.set_inputs(c.order[i])?;
         }
@@ -86,6 +130,12 @@ impl Algorithm for Jacobi {
             c.get_outputs(c.order[i])?;
         }
         Ok(())
+    }
+}
+
+impl Algorithm for Jacobi {
+    fn step(&mut self, c: &mut Coupling, t: f64, h: f64) -> Result<(), RunError> {
+        Ok(Jacobi::step_all(c, t, h)?)
     }
 }
 
@@ -157,6 +207,25 @@ struct Ports {
     /// (component, index into that component's sources of the same kind).
     inputs: [Group; 3],
     input_from: [Vec<(usize, usize)>; 3],
+    /// Its inputs fed from outside the execution, by kind, with the index
+    /// of each one's value in `Coupling::external_in`.
+    external: [Group; 3],
+    external_from: [Vec<usize>; 3],
+}
+
+impl Ports {
+    /// The index of output `vr` among the sources of kind `k`, added if new.
+    fn source(&mut self, k: usize, vr: u32) -> usize {
+        let src = &mut self.sources[k];
+        match src.vrs.iter().position(|&v| v == vr) {
+            Some(i) => i,
+            None => {
+                src.vrs.push(vr);
+                src.vals.push(0.0);
+                src.vrs.len() - 1
+            }
+        }
+    }
 }
 
 /// The slaves of an execution and how data moves between them.
@@ -167,6 +236,14 @@ pub(crate) struct Coupling {
     ibuf: Vec<i32>,
     /// Time spent inside fmi2DoStep, all components together.
     pub(crate) in_do_step: Duration,
+    /// The values of the inputs fed from outside (the boundary), set by
+    /// whoever brings them before `set_inputs`.
+    pub(crate) external_in: Vec<f64>,
+    /// Where each output read for outside is: (component, kind, index
+    /// into that component's sources).
+    external_out: Vec<(usize, usize, usize)>,
+    /// Time spent waiting for the outside (a federation's grants).
+    pub(crate) in_exchange: Duration,
 }
 
 impl Coupling {
@@ -174,34 +251,59 @@ impl Coupling {
         let mut ports: Vec<Ports> = (0..system.components.len()).map(|_| Ports::default()).collect();
         for c in &system.connections {
             let k = kind_of(c.from.base_type()) as usize;
-            let src = &mut ports[c.from_component].sources[k];
-            let vr = c.from.value_reference;
-            let idx = match src.vrs.iter().position(|&v| v == vr) {
-                Some(i) => i,
-                None => {
-                    src.vrs.push(vr);
-                    src.vals.push(0.0);
-                    src.vrs.len() - 1
-                }
-            };
+            let idx = ports[c.from_component].source(k, c.from.value_reference);
             let dst = &mut ports[c.to_component];
             dst.inputs[k].vrs.push(c.to.value_reference);
             dst.inputs[k].vals.push(0.0);
             dst.input_from[k].push((c.from_component, idx));
         }
-        Coupling { slaves, ports, order: system.connection_order(), ibuf: Vec::new(), in_do_step: Duration::ZERO }
+        Coupling {
+            slaves,
+            ports,
+            order: system.connection_order(),
+            ibuf: Vec::new(),
+            in_do_step: Duration::ZERO,
+            external_in: Vec::new(),
+            external_out: Vec::new(),
+            in_exchange: Duration::ZERO,
+        }
     }
 
-    /// The components in the algorithm's order.
-    pub(crate) fn order(&self) -> &[usize] {
-        &self.order
+    /// Give the coupling a boundary: `inputs` (component, input) take
+    /// their values from `external_in` (in this order), `outputs`
+    /// (component, output) are read with the other sources and handed out
+    /// by [`Coupling::external_outputs`] (in this order).
+    pub(crate) fn attach_boundary(&mut self, inputs: &[(usize, ScalarVariable)], outputs: &[(usize, ScalarVariable)]) {
+        for (i, (c, var)) in inputs.iter().enumerate() {
+            let k = kind_of(var.base_type()) as usize;
+            let p = &mut self.ports[*c];
+            p.external[k].vrs.push(var.value_reference);
+            p.external[k].vals.push(0.0);
+            p.external_from[k].push(i);
+        }
+        self.external_in = vec![0.0; inputs.len()];
+        self.external_out = outputs
+            .iter()
+            .map(|(c, var)| {
+                let k = kind_of(var.base_type()) as usize;
+                (*c, k, self.ports[*c].source(k, var.value_reference))
+            })
+            .collect();
+    }
+
+    /// The boundary's outputs as last read, into `out` (one per output).
+    pub(crate) fn external_outputs(&self, out: &mut [f64]) {
+        for (o, &(c, k, idx)) in out.iter_mut().zip(&self.external_out) {
+            *o = self.ports[c].sources[k].vals[idx];
+        }
     }
 
     pub(crate) fn slave(&mut self, c: usize) -> &mut dyn Slave {
         self.slaves[c].as_mut()
     }
 
-    /// Set component `c`'s connected inputs from the latest outputs read.
+    /// Set component `c`'s connected inputs from the latest outputs read,
+    /// and its boundary inputs from `external_in`.
     pub(crate) fn set_inputs(&mut self, c: usize) -> Result<(), CallError> {
         for k in KINDS {
             let ki = k as usize;
@@ -213,6 +315,16 @@ impl Coupling {
                 self.ports[c].inputs[ki].vals[i] = self.ports[from].sources[ki].vals[idx];
             }
             write(self.slaves[c].as_mut(), k, &self.ports[c].inputs[ki], &mut self.ibuf)?;
+        }
+        for k in KINDS {
+            let ki = k as usize;
+            if self.ports[c].external[ki].vrs.is_empty() {
+                continue;
+            }
+            for i in 0..self.ports[c].external_from[ki].len() {
+                self.ports[c].external[ki].vals[i] = self.external_in[self.ports[c].external_from[ki][i]];
+            }
+            write(self.slaves[c].as_mut(), k, &self.ports[c].external[ki], &mut self.ibuf)?;
         }
         Ok(())
     }

@@ -88,6 +88,8 @@ pub struct RunStats {
     pub wall: Duration,
     /// Time spent inside fmi2DoStep, all components together.
     pub in_do_step: Duration,
+    /// Time spent waiting for the rest of a federation (zero outside one).
+    pub in_exchange: Duration,
     final_time: f64,
 }
 
@@ -113,6 +115,9 @@ pub(crate) enum RunError {
     /// SIGINT or SIGTERM; the step in progress was completed.
     #[error("{0}")]
     Interrupted(Interruption),
+    /// The federation this execution is a federate of.
+    #[error("{0}")]
+    Federation(String),
 }
 
 /// A run that stopped early: the error, and how far it got.
@@ -150,12 +155,14 @@ pub(crate) struct Execution<'a> {
 impl<'a> Execution<'a> {
     /// Instantiate every component and plan the data exchange. Events at
     /// or before the start time are applied as start values.
+    /// `algorithm`: instead of the one `settings` names.
     pub(crate) fn new(
         system: &'a CheckedSystem,
         settings: Settings,
         mut events: Vec<TimedSet>,
         columns: &[Column],
         recorder: Option<Arc<CallRecorder>>,
+        algorithm: Option<Box<dyn Algorithm>>,
     ) -> Result<Self, RunError> {
         if !(settings.step.is_finite() && settings.step > 0.0) {
             return Err(RunError::Setup(format!("the step size {} must be positive", settings.step)));
@@ -178,12 +185,14 @@ impl<'a> Execution<'a> {
         for c in &system.components {
             slaves.push(c.instantiate(settings.fmu_logging, recorder.as_ref()).map_err(RunError::Setup)?);
         }
-        let coupling = Coupling::new(system, slaves);
+        let mut coupling = Coupling::new(system, slaves);
+        let mut algorithm = algorithm.unwrap_or_else(|| settings.algorithm.build());
+        algorithm.prepare(&mut coupling);
         let time = settings.start;
         Ok(Execution {
             system,
             coupling,
-            algorithm: settings.algorithm.build(),
+            algorithm,
             settings,
             events,
             next_event: 0,
@@ -243,9 +252,12 @@ impl<'a> Execution<'a> {
 
     /// Setup, parameters, initialization; records the row at the start time.
     pub(crate) fn initialize(&mut self, observer: &mut dyn Observer, hooks: &mut dyn Hooks) -> Result<(), RunError> {
-        observer.start(&self.names)?;
-        let r = self.initialize_inner(observer);
+        let r = observer.start(&self.names).map_err(RunError::from).and_then(|_| self.initialize_inner(observer));
         self.drain_messages(hooks);
+        if let Err(e) = &r {
+            // Tell the algorithm's peers, if it has any; the error is the run's.
+            let _ = self.algorithm.finish(Some(&e.to_string()));
+        }
         r
     }
 
@@ -275,14 +287,7 @@ impl<'a> Execution<'a> {
             s.enter_initialization_mode()?;
         }
         if self.settings.initial_inputs == InitialInputs::Outputs {
-            for i in 0..self.coupling.order().len() {
-                let c = self.coupling.order()[i];
-                // The sources of c's inputs, read now (in initialization mode).
-                for f in self.coupling.sources_of(c) {
-                    self.coupling.get_outputs(f)?;
-                }
-                self.coupling.set_inputs(c)?;
-            }
+            self.algorithm.exchange_initial(&mut self.coupling)?;
         }
         for s in &mut self.coupling.slaves {
             s.exit_initialization_mode()?;
@@ -293,6 +298,7 @@ impl<'a> Execution<'a> {
         if self.settings.initial_inputs == InitialInputs::Zero {
             self.coupling.zero_outputs();
         }
+        self.algorithm.start(&mut self.coupling)?;
         self.record(start, observer)
     }
 
@@ -313,13 +319,11 @@ impl<'a> Execution<'a> {
             let result = self
                 .apply_events_due(t)
                 .map_err(RunError::from)
-                .and_then(|_| self.algorithm.step(&mut self.coupling, t, h_k).map_err(RunError::from))
+                .and_then(|_| self.algorithm.step(&mut self.coupling, t, h_k))
                 .and_then(|_| if recorded { self.record(t_next, observer) } else { Ok(()) });
             self.drain_messages(hooks);
             if let Err(error) = result {
-                self.stats.wall = wall.elapsed();
-                self.stats.in_do_step = self.coupling.in_do_step;
-                return Err(Failure { error, stopped_at: t, rows: self.stats.rows });
+                return Err(self.failed(error, t, wall));
             }
             self.stats.steps = k + 1;
             self.time = t_next;
@@ -328,12 +332,11 @@ impl<'a> Execution<'a> {
                 // The last completed step is reported even between output rows.
                 let flushed = if recorded { Ok(()) } else { self.record(t_next, observer) };
                 self.drain_messages(hooks);
-                self.stats.wall = wall.elapsed();
-                self.stats.in_do_step = self.coupling.in_do_step;
-                if let Err(error) = flushed {
-                    return Err(Failure { error, stopped_at: t_next, rows: self.stats.rows });
-                }
-                return Err(Failure { error: RunError::Interrupted(why), stopped_at: t_next, rows: self.stats.rows });
+                let error = match flushed {
+                    Err(error) => error,
+                    Ok(()) => RunError::Interrupted(why),
+                };
+                return Err(self.failed(error, t_next, wall));
             }
         }
         for s in &mut self.coupling.slaves {
@@ -349,10 +352,26 @@ impl<'a> Execution<'a> {
                 }
             }
         }
+        if let Err(e) = self.algorithm.finish(None) {
+            hooks.message(&Message { instance: self.system.name.clone(), status: Status::Warning, message: e });
+        }
         self.drain_messages(hooks);
-        self.stats.wall = wall.elapsed();
-        self.stats.in_do_step = self.coupling.in_do_step;
+        self.take_times(wall);
         self.stats.final_time = self.time;
         Ok(self.stats.clone())
+    }
+
+    fn take_times(&mut self, wall: Instant) {
+        self.stats.wall = wall.elapsed();
+        self.stats.in_do_step = self.coupling.in_do_step;
+        self.stats.in_exchange = self.coupling.in_exchange;
+    }
+
+    /// A run that stopped at `at`: the algorithm is told (a federate's
+    /// peers learn why), the times are taken.
+    fn failed(&mut self, error: RunError, at: f64, wall: Instant) -> Failure {
+        let _ = self.algorithm.finish(Some(&format!("{error} (at t = {at} s)")));
+        self.take_times(wall);
+        Failure { error, stopped_at: at, rows: self.stats.rows }
     }
 }

@@ -18,11 +18,16 @@
 //! * [`guard`] (unix): runs in a guarded child process; crashes, Ctrl-C and
 //!   SIGTERM are reported with the instance, call and time, the rows up to
 //!   the last completed step kept and the temporary files removed.
+//! * [`federation`]: some of a system's components as one federate of a
+//!   co-simulation federation (HELICS), the connections to the others over
+//!   a [`Bus`](federation::Bus).
 //!
-//! [`run`] ties them together for `mgfmu run` and `mgfmu demo`.
+//! [`run`] ties them together for `mgfmu run` and `mgfmu demo`;
+//! [`federation::Plan::run`] for `mgfmu federate`.
 
 mod algorithm;
 pub mod execution;
+pub mod federation;
 #[cfg(unix)]
 pub mod guard;
 pub mod observer;
@@ -72,6 +77,8 @@ pub enum MasterError {
     Settings(String),
     #[error(transparent)]
     Observer(#[from] observer::ObserverError),
+    #[error("{0}")]
+    Federation(String),
     /// Boxed: the failure carries the call that failed and its log; the
     /// other variants are a few strings.
     #[error("{failure}")]
@@ -223,22 +230,46 @@ pub fn run_checked(
     let settings = settings(system, scenario, opts)?;
     let events = resolve_events(system, scenario, settings.start)?;
     let columns = observer::select_columns(system, &opts.outputs)?;
+    let job = Job { settings, events, columns, csv: opts.csv.clone(), algorithm: None };
+    execute(system, job, progress, hooks, recorder)
+}
+
+/// What [`execute`] runs: the resolved settings, events and columns, and
+/// the algorithm if not the one the settings name.
+struct Job {
+    settings: Settings,
+    events: Vec<TimedSet>,
+    columns: Vec<observer::Column>,
+    csv: Option<PathBuf>,
+    algorithm: Option<Box<dyn algorithm::Algorithm>>,
+}
+
+/// Instantiate, initialize and run; the rows go to memory, the CSV if
+/// any, and `progress`.
+fn execute(
+    system: &CheckedSystem,
+    job: Job,
+    progress: &mut dyn Observer,
+    hooks: &mut dyn Hooks,
+    recorder: Option<std::sync::Arc<mgfmu_import::CallRecorder>>,
+) -> Result<Outcome, MasterError> {
+    let Job { settings, events, columns, csv: csv_path, algorithm } = job;
     let mut memory = Recorder::default();
-    let mut csv = opts.csv.as_deref().map(CsvWriter::new);
+    let mut csv = csv_path.as_deref().map(CsvWriter::new);
     let mut observers = Observers::new().with(&mut memory).with(progress);
     if let Some(c) = csv.as_mut() {
         observers.push(c);
     }
     let failed = |error: RunError, at: f64, rows: usize| MasterError::Failed {
         failure: Box::new(Failure { error, stopped_at: at, rows }),
-        csv: opts.csv.clone(),
+        csv: csv_path.clone(),
     };
-    let mut ex = Execution::new(system, settings.clone(), events, &columns, recorder)
+    let mut ex = Execution::new(system, settings.clone(), events, &columns, recorder, algorithm)
         .map_err(|e| failed(e, settings.start, 0))?;
     ex.initialize(&mut observers, hooks).map_err(|e| failed(e, settings.start, 0))?;
     let stats = ex
         .run(&mut observers, hooks)
-        .map_err(|failure| MasterError::Failed { failure: Box::new(failure), csv: opts.csv.clone() })?;
+        .map_err(|failure| MasterError::Failed { failure: Box::new(failure), csv: csv_path.clone() })?;
     drop(ex);
     drop(observers);
     Ok(Outcome { recorder: memory, stats, settings })

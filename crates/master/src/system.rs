@@ -171,6 +171,28 @@ impl CheckedSystem {
         best
     }
 
+    /// The system of components `owned` (indices, kept in this order) and
+    /// the connections among them; connections to the other components are
+    /// left to the caller (a federate's boundary).
+    pub(crate) fn subset(&self, owned: &[usize]) -> CheckedSystem {
+        let index = |c: usize| owned.iter().position(|&o| o == c);
+        let connections = self
+            .connections
+            .iter()
+            .filter_map(|c| {
+                let (from_component, to_component) = (index(c.from_component)?, index(c.to_component)?);
+                Some(Connection { from_component, to_component, ..c.clone() })
+            })
+            .collect();
+        CheckedSystem {
+            name: self.name.clone(),
+            components: owned.iter().map(|&c| self.components[c].clone()).collect(),
+            connections,
+            experiment: self.experiment.clone(),
+            package: None,
+        }
+    }
+
     /// The components in Gauss-Seidel order: by first appearance in the
     /// connection list (start element before end element), then those in
     /// no connection, in element order.

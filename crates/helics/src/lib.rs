@@ -1,0 +1,42 @@
+//! HELICS (GMLC's co-simulation framework) for mgfmu: a value federate over
+//! the C API of a libhelics opened at run time.
+//!
+//! * `api`: the functions of `helics.h` that are used, resolved from the
+//!   library after checking it is HELICS 3 ([`Helics::open`]).
+//! * `find`: where the library is: `--helics-lib`, `$MGFMU_HELICS_LIB`, or
+//!   the `helics` Python package (the PyPI wheel) ([`locate`]).
+//! * `federate`: [`Federate`], a value federate whose every wait has a
+//!   deadline.
+//!
+//! Nothing here links against HELICS: a build without it works, and only
+//! the code that joins a federation needs the library.
+
+mod api;
+mod federate;
+mod find;
+
+pub use api::{Helics, SUPPORTED_MAJOR};
+pub use federate::{Config, CoreType, Federate, ValueType};
+pub use find::{broker_beside, locate, LIB_ENV, PYTHON_ENV};
+
+use std::path::PathBuf;
+
+#[derive(Debug, thiserror::Error)]
+pub enum HelicsError {
+    #[error("cannot load libhelics {}: {message}", path.display())]
+    Load { path: PathBuf, message: String },
+    #[error(
+        "{} is HELICS {found}; mgfmu needs HELICS {SUPPORTED_MAJOR}.x (tested with 3.6.1, `pip install helics==3.6.1`)",
+        path.display()
+    )]
+    Version { path: PathBuf, found: String },
+    #[error("no libhelics found: {0}")]
+    NotFound(String),
+    #[error("{0}")]
+    Argument(String),
+    /// A HELICS call that reported an error; `when` is empty or ends in a space.
+    #[error("HELICS federate `{federate}`: {call} {when}failed: {message} (HELICS error code {code})")]
+    Call { federate: String, call: &'static str, when: String, code: i32, message: String },
+    #[error("HELICS federate `{federate}`: {call} {when}got no answer within {seconds} s: {hint}")]
+    Timeout { federate: String, call: &'static str, when: String, seconds: f64, hint: String },
+}
