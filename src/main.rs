@@ -420,7 +420,18 @@ struct FederateArgs {
     quiet: bool,
 }
 
+/// A federate that failed leaves at once (see
+/// `mgfmu_helics::exit_immediately`): HELICS may still be waiting for a
+/// dead peer.
 fn federate(args: FederateArgs) -> Result<()> {
+    if let Err(e) = federate_inner(args) {
+        eprintln!("error: {e:#}");
+        mgfmu_helics::exit_immediately(1);
+    }
+    Ok(())
+}
+
+fn federate_inner(args: FederateArgs) -> Result<()> {
     let scenario = match &args.scenario {
         Some(s) => mgfmu_master::scenario::Scenario::find(s)?,
         None => mgfmu_master::scenario::Scenario::default(),

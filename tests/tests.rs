@@ -1,10 +1,12 @@
 //! The mgfmu command line, end to end: check, run and its failure modes,
-//! hostile archives, Python FMUs, sweeps, configuration errors.
+//! hostile archives, Python FMUs, HELICS federations, sweeps, configuration
+//! errors.
 
 mod check;
 mod config_errors;
 mod demo;
 mod faults;
+mod federation;
 mod hostile;
 mod python;
 mod sweep;

@@ -102,6 +102,11 @@ pub struct Federate {
     mode: Mode,
     /// The last granted time (s of HELICS time).
     time: f64,
+    /// An asynchronous call timed out and is still pending inside HELICS:
+    /// every further call on the federate would wait for it (HELICS
+    /// completes a pending request first, without a deadline), so none is
+    /// made.
+    stuck: bool,
 }
 
 // SAFETY: a HELICS federate object may be used from any thread, one call
@@ -218,6 +223,7 @@ impl Federate {
                 inputs: Vec::new(),
                 mode: Mode::Startup,
                 time: 0.0,
+                stuck: false,
             })
         }
     }
@@ -292,7 +298,7 @@ impl Federate {
     /// Poll the pending asynchronous call until it completes or the
     /// deadline passes. Spins briefly (a localhost grant takes tens of
     /// microseconds), then yields, then sleeps in growing steps.
-    fn wait(&self, call: &'static str, hint: &str) -> Result<(), HelicsError> {
+    fn wait(&mut self, call: &'static str, hint: &str) -> Result<(), HelicsError> {
         let started = Instant::now();
         let mut polls = 0u32;
         loop {
@@ -310,6 +316,7 @@ impl Federate {
             }
             let waited = started.elapsed();
             if waited > self.timeout {
+                self.stuck = true;
                 return Err(HelicsError::Timeout {
                     federate: self.name.clone(),
                     call,
@@ -318,7 +325,7 @@ impl Federate {
                     hint: hint.to_string(),
                 });
             }
-            if waited < Duration::from_micros(500) {
+            if waited < Duration::from_millis(5) {
                 std::thread::yield_now();
             } else {
                 std::thread::sleep((waited / 8).clamp(Duration::from_micros(20), Duration::from_millis(5)));
@@ -472,7 +479,7 @@ impl Federate {
     /// End the federation for everyone with `message` (the peers' calls
     /// fail with it). Best effort: the federate may already be broken.
     pub fn global_error(&mut self, message: &str) {
-        if self.mode == Mode::Closed {
+        if self.mode == Mode::Closed || self.stuck {
             return;
         }
         let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
@@ -489,6 +496,15 @@ impl Federate {
         if self.mode == Mode::Closed {
             return Ok(());
         }
+        if self.stuck {
+            return Err(HelicsError::Call {
+                federate: self.name.clone(),
+                call: "helicsFederateDisconnect",
+                when: self.when(),
+                code: 0,
+                message: "not attempted: an earlier call timed out and is still pending".into(),
+            });
+        }
         let mut e = CError::new();
         // SAFETY: a live federate handle.
         unsafe { (self.h.api.disconnect_async)(self.fed, &mut e) };
@@ -503,6 +519,11 @@ impl Federate {
 
 impl Drop for Federate {
     fn drop(&mut self) {
+        if self.stuck {
+            // Freeing it would wait for the pending call; the process is
+            // ending with the error.
+            return;
+        }
         if self.mode != Mode::Closed {
             // Not finalized: an error path. Leave without waiting long.
             self.timeout = self.timeout.min(Duration::from_secs(2));

@@ -40,3 +40,19 @@ pub enum HelicsError {
     #[error("HELICS federate `{federate}`: {call} {when}got no answer within {seconds} s: {hint}")]
     Timeout { federate: String, call: &'static str, when: String, seconds: f64, hint: String },
 }
+
+/// End the process now, without running the exit handlers. After a HELICS
+/// call timed out, libhelics' static destructors wait for that call (for
+/// ever, if the peer is dead): a federate that gives up must leave this
+/// way, once its results and messages are written.
+pub fn exit_immediately(code: i32) -> ! {
+    use std::io::Write;
+    let _ = std::io::stdout().flush();
+    let _ = std::io::stderr().flush();
+    extern "C" {
+        // C's `_exit` (POSIX, and the Windows CRT): no atexit handlers.
+        fn _exit(code: std::ffi::c_int) -> !;
+    }
+    // SAFETY: `_exit` takes any status and does not return.
+    unsafe { _exit(code) }
+}
