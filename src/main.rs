@@ -55,6 +55,10 @@ enum Command {
     /// Run a grid or Monte Carlo set of scenarios on an SSP system in
     /// parallel; one CSV row per run (see src/bench/sweep.rs for the file).
     Sweep(SweepArgs),
+    /// Merge the CSVs of a sweep's shards (`mgfmu sweep --shard K/N`) into
+    /// the CSV of the whole sweep, rows in run order.
+    #[command(name = "sweep-merge")]
+    SweepMerge(SweepMergeArgs),
     /// Internal: one size of `mgfmu bench` table 3, in a child process.
     #[command(name = "__bench-scale", hide = true)]
     BenchScale(BenchScaleArgs),
@@ -79,6 +83,7 @@ impl Command {
             Command::Bench(args) => bench_tables(args),
             Command::Federate(args) => federate(args),
             Command::Sweep(args) => sweep(args),
+            Command::SweepMerge(args) => sweep_merge(args),
             Command::BenchScale(args) => bench_scale(args),
             Command::DetectionMc(args) => detection_monte_carlo(args),
             Command::CheckProbe(args) => check_probe(args),
@@ -501,6 +506,35 @@ fn sweep(args: SweepArgs) -> Result<()> {
         o.runs as f64 / o.wall_s,
         out.display()
     );
+    Ok(())
+}
+
+#[derive(Args)]
+struct SweepMergeArgs {
+    /// The shards' CSVs, in any order.
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// The merged CSV.
+    #[arg(long)]
+    out: PathBuf,
+    /// The sweep file: every one of its runs must be in a shard.
+    #[arg(long)]
+    sweep: Option<PathBuf>,
+}
+
+fn sweep_merge(args: SweepMergeArgs) -> Result<()> {
+    let expected = match &args.sweep {
+        Some(f) => Some(bench::sweep::SweepFile::from_file(f)?.runs().len()),
+        None => None,
+    };
+    let mut shards = Vec::new();
+    for p in &args.shards {
+        let text = std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+        shards.push((p.display().to_string(), text));
+    }
+    let merged = bench::sweep::merge_shards(&shards, expected)?;
+    std::fs::write(&args.out, &merged).with_context(|| format!("cannot write {}", args.out.display()))?;
+    println!("{} runs from {} shard(s); wrote {}", merged.lines().count() - 1, shards.len(), args.out.display());
     Ok(())
 }
 

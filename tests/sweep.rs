@@ -93,14 +93,40 @@ fn a_sweep_runs_every_scenario_in_order_on_any_thread_count_and_splits_into_shar
         assert!(dev > 0.0 && dev < 5.0, "max frequency deviation {dev}");
     }
 
-    // Shards 1/2 and 2/2 together are the whole sweep, each run once.
-    let mut merged = Vec::new();
-    for k in 1..=2 {
-        let part = sweep(&ssp, &file, 2, Some((k, 2)), dir.path(), &format!("shard{k}"));
-        merged.extend(rows(&part.csv));
+    // Three shard processes, merged by `mgfmu sweep-merge` (given in the
+    // wrong order), are the whole sweep, each run once, in run order.
+    let mut parts = Vec::new();
+    for k in 1..=3 {
+        let part = sweep(&ssp, &file, 1, Some((k, 3)), dir.path(), &format!("shard{k}"));
+        assert_eq!(part.runs, [2, 1, 1][k - 1], "shard {k}/3");
+        parts.push(dir.path().join(format!("shard{k}.csv")));
     }
-    merged.sort_by_key(|r| r[0].parse::<usize>().unwrap());
-    assert_eq!(strip(&merged), strip(&r1));
+    let merged_csv = dir.path().join("merged.csv");
+    let merge = Command::new(env!("CARGO_BIN_EXE_mgfmu"))
+        .arg("sweep-merge")
+        .args([&parts[2], &parts[0], &parts[1]])
+        .arg("--sweep")
+        .arg(&file)
+        .arg("--out")
+        .arg(&merged_csv)
+        .output()
+        .expect("run mgfmu sweep-merge");
+    assert!(merge.status.success(), "sweep-merge: {}", String::from_utf8_lossy(&merge.stderr));
+    let merged = std::fs::read(&merged_csv).unwrap();
+    assert_eq!(merged.split(|&b| b == b'\n').next(), one.csv.split(|&b| b == b'\n').next(), "the header");
+    assert_eq!(strip(&rows(&merged)), strip(&r1));
+    // A shard left out is an error naming its runs.
+    let short = Command::new(env!("CARGO_BIN_EXE_mgfmu"))
+        .arg("sweep-merge")
+        .args([&parts[0], &parts[1]])
+        .arg("--sweep")
+        .arg(&file)
+        .arg("--out")
+        .arg(dir.path().join("short.csv"))
+        .output()
+        .expect("run mgfmu sweep-merge");
+    assert!(!short.status.success());
+    assert!(String::from_utf8_lossy(&short.stderr).contains("runs 2"), "{}", String::from_utf8_lossy(&short.stderr));
 }
 
 #[test]

@@ -29,7 +29,10 @@
 //!
 //! Runs are numbered 0.. in the file's order; `--shard K/N` takes the runs
 //! whose number is K-1 modulo N, so N machines cover the sweep between them
-//! and their CSVs concatenate (each row carries its run number). Workers
+//! and their CSVs concatenate (each row carries its run number):
+//! `mgfmu sweep-merge` checks the shards' headers, that no run is there
+//! twice (and, given the sweep file, that none is missing) and writes the
+//! rows in run order, the unsharded sweep's CSV. Workers
 //! are threads; each loads the system once (its own unpacked FMUs and
 //! libraries) and runs its share one after another, so no two runs share
 //! an instance.
@@ -537,9 +540,78 @@ pub fn run_sweep(
     Ok(SweepOutcome { runs: written, failed, wall_s: started.elapsed().as_secs_f64(), threads })
 }
 
+/// The CSVs of a sweep's shards (name, text) as the one CSV of the whole
+/// sweep: rows in run order under the one header. `expected_runs`: the
+/// sweep's run count, when every run must be present.
+pub fn merge_shards(shards: &[(String, String)], expected_runs: Option<usize>) -> Result<String, SweepError> {
+    let bad = |path: &str, message: String| SweepError::File { path: path.to_string(), message };
+    let mut rows: BTreeMap<usize, (&str, &str)> = BTreeMap::new();
+    for (name, text) in shards {
+        let mut lines = text.lines();
+        match lines.next() {
+            Some(h) if h == CSV_HEADER => {}
+            Some(h) => return Err(bad(name, format!("the header is not an mgfmu sweep CSV's: `{h}`"))),
+            None => return Err(bad(name, "empty: not an mgfmu sweep CSV".into())),
+        }
+        for (i, line) in lines.enumerate().filter(|(_, l)| !l.is_empty()) {
+            let run = line
+                .split(',')
+                .next()
+                .and_then(|r| r.parse::<usize>().ok())
+                .ok_or_else(|| bad(name, format!("line {}: no run number in the first field: `{line}`", i + 2)))?;
+            if let Some((other, _)) = rows.insert(run, (name, line)) {
+                return Err(bad(name, format!("run {run} is also in {other}: are two shards the same K/N?")));
+            }
+        }
+    }
+    if let Some(n) = expected_runs {
+        let missing: Vec<String> = (0..n).filter(|r| !rows.contains_key(r)).map(|r| r.to_string()).collect();
+        if !missing.is_empty() {
+            let shown = missing.iter().take(20).cloned().collect::<Vec<_>>().join(", ");
+            return Err(SweepError::System(format!(
+                "{} of the sweep's {n} runs are in no shard (runs {shown}{}): a shard is missing or failed",
+                missing.len(),
+                if missing.len() > 20 { ", ..." } else { "" }
+            )));
+        }
+        if let Some((&run, (name, _))) = rows.range(n..).next() {
+            return Err(bad(name, format!("run {run} is not a run of the sweep (it has {n})")));
+        }
+    }
+    let mut out = String::with_capacity(shards.iter().map(|(_, t)| t.len()).sum());
+    out.push_str(CSV_HEADER);
+    out.push('\n');
+    for (_, line) in rows.values() {
+        out.push_str(line);
+        out.push('\n');
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn shards_merge_in_run_order_and_gaps_or_repeats_are_errors() {
+        let shard = |rows: &[usize]| {
+            let mut t = format!("{CSV_HEADER}\n");
+            for r in rows {
+                t.push_str(&format!("{r},1,bias,1,4->1,1,0.1,1,0,0.05,314,0.5,\"\"\n"));
+            }
+            t
+        };
+        let parts = vec![("a".to_string(), shard(&[0, 2])), ("b".to_string(), shard(&[1, 3]))];
+        let merged = merge_shards(&parts, Some(4)).unwrap();
+        let runs: Vec<&str> = merged.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+        assert_eq!(runs, ["0", "1", "2", "3"]);
+        assert_eq!(merged.lines().next(), Some(CSV_HEADER));
+        assert!(merge_shards(&parts, Some(5)).unwrap_err().to_string().contains("runs 4"));
+        let twice = vec![parts[0].clone(), parts[0].clone()];
+        assert!(merge_shards(&twice, None).unwrap_err().to_string().contains("run 0 is also in a"));
+        let foreign = vec![("c".to_string(), "time,x\n0,1\n".to_string())];
+        assert!(merge_shards(&foreign, None).unwrap_err().to_string().contains("header"));
+    }
 
     fn file(text: &str) -> SweepFile {
         SweepFile::from_toml(text, "test").unwrap()
