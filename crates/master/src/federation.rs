@@ -142,11 +142,9 @@ impl Plan {
         for c in &system.connections {
             let key = format!("{}.{}", system.components[c.from_component].name, c.from.name);
             match (local(c.from_component), local(c.to_component)) {
-                (Some(from), None) => {
-                    if !publications.iter().any(|p| p.key == key) {
-                        let component = system.components[c.from_component].name.clone();
-                        publications.push(Port { key, component, variable: c.from.clone(), local: from });
-                    }
+                (Some(from), None) if !publications.iter().any(|p| p.key == key) => {
+                    let component = system.components[c.from_component].name.clone();
+                    publications.push(Port { key, component, variable: c.from.clone(), local: from });
                 }
                 (None, Some(to)) => {
                     let component = system.components[c.to_component].name.clone();

@@ -1,4 +1,5 @@
 //! The master library: loading and checking systems, running them, the
 //! coupling algorithms, failures that name what failed.
 
+mod federation;
 mod master;
