@@ -199,6 +199,47 @@ fn xml(args: XmlArgs) -> Result<()> {
     Ok(())
 }
 
+/// The times and the recorded columns of `run` and `federate`.
+#[derive(Args)]
+struct ExperimentArgs {
+    /// Start time (s); default: scenario, then the SSP's DefaultExperiment.
+    #[arg(long)]
+    start: Option<f64>,
+    /// Stop time (s); default: scenario, then the SSP's DefaultExperiment.
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Macro step (s); default: scenario, then the SSP's osp:FixedStepAlgorithm. In a
+    /// federation it is the federate's period: every federate must use the same.
+    #[arg(long)]
+    step: Option<f64>,
+    /// Seconds between CSV rows (a multiple of the step); default: every step.
+    #[arg(long)]
+    output_interval: Option<f64>,
+    /// Record these variables (globs over `instance.variable`) instead of every output.
+    #[arg(long, num_args = 1..)]
+    outputs: Vec<String>,
+}
+
+impl ExperimentArgs {
+    fn options(
+        &mut self,
+        algorithm: mgfmu_master::AlgorithmKind,
+        initial_inputs: mgfmu_master::InitialInputs,
+    ) -> mgfmu_master::RunOptions {
+        mgfmu_master::RunOptions {
+            start: self.start,
+            stop: self.stop,
+            step: self.step,
+            output_interval: self.output_interval,
+            algorithm,
+            initial_inputs,
+            outputs: std::mem::take(&mut self.outputs),
+            csv: None,
+            fmu_logging: true,
+        }
+    }
+}
+
 #[derive(Args)]
 struct RunArgs {
     /// The system: `.ssp`, a folder holding SystemStructure.ssd, or a `.ssd`.
@@ -209,15 +250,8 @@ struct RunArgs {
     scenario: Option<String>,
     #[arg(long, default_value = "out")]
     out: PathBuf,
-    /// Start time (s); default: scenario, then the SSP's DefaultExperiment.
-    #[arg(long)]
-    start: Option<f64>,
-    /// Stop time (s); default: scenario, then the SSP's DefaultExperiment.
-    #[arg(long)]
-    stop: Option<f64>,
-    /// Macro step (s); default: scenario, then the SSP's osp:FixedStepAlgorithm.
-    #[arg(long)]
-    step: Option<f64>,
+    #[command(flatten)]
+    experiment: ExperimentArgs,
     /// Co-simulation algorithm.
     #[arg(long, default_value = "gauss-seidel", value_parser = run::parse_algorithm)]
     algorithm: mgfmu_master::AlgorithmKind,
@@ -225,12 +259,6 @@ struct RunArgs {
     /// `zero`: connected inputs are 0.0 for the first step (FMPy's simulate_ssp).
     #[arg(long, default_value = "outputs", value_parser = run::parse_initial_inputs)]
     initial_inputs: mgfmu_master::InitialInputs,
-    /// Seconds between CSV rows (a multiple of the step); default: every step.
-    #[arg(long)]
-    output_interval: Option<f64>,
-    /// Record these variables (globs over `instance.variable`) instead of every output.
-    #[arg(long, num_args = 1..)]
-    outputs: Vec<String>,
     /// No progress bar and no FMU info messages (warnings and errors still show).
     #[arg(long)]
     quiet: bool,
@@ -243,17 +271,7 @@ impl RunArgs {
     /// The master's options; the rest of the arguments say what to run and
     /// where its results go.
     fn options(&mut self) -> mgfmu_master::RunOptions {
-        mgfmu_master::RunOptions {
-            start: self.start,
-            stop: self.stop,
-            step: self.step,
-            output_interval: self.output_interval,
-            algorithm: self.algorithm,
-            initial_inputs: self.initial_inputs,
-            outputs: std::mem::take(&mut self.outputs),
-            csv: None,
-            fmu_logging: true,
-        }
+        self.experiment.options(self.algorithm, self.initial_inputs)
     }
 }
 
@@ -405,21 +423,8 @@ struct FederateArgs {
     /// The longest wait (s) for the broker or a peer federate before giving up with an error.
     #[arg(long, default_value = "30", value_parser = federate::parse_timeout)]
     timeout: std::time::Duration,
-    /// Start time (s); default: scenario, then the SSP's DefaultExperiment.
-    #[arg(long)]
-    start: Option<f64>,
-    /// Stop time (s); default: scenario, then the SSP's DefaultExperiment.
-    #[arg(long)]
-    stop: Option<f64>,
-    /// Macro step (s), the federate's period; every federate must use the same.
-    #[arg(long)]
-    step: Option<f64>,
-    /// Seconds between CSV rows (a multiple of the step); default: every step.
-    #[arg(long)]
-    output_interval: Option<f64>,
-    /// Record these variables (globs over `instance.variable`) instead of every output.
-    #[arg(long, num_args = 1..)]
-    outputs: Vec<String>,
+    #[command(flatten)]
+    experiment: ExperimentArgs,
     /// No progress bar, no FMU info messages, HELICS errors only.
     #[arg(long)]
     quiet: bool,
@@ -436,22 +441,12 @@ fn federate(args: FederateArgs) -> Result<()> {
     Ok(())
 }
 
-fn federate_inner(args: FederateArgs) -> Result<()> {
+fn federate_inner(mut args: FederateArgs) -> Result<()> {
     let scenario = match &args.scenario {
         Some(s) => mgfmu_master::scenario::Scenario::find(s)?,
         None => mgfmu_master::scenario::Scenario::default(),
     };
-    let options = mgfmu_master::RunOptions {
-        start: args.start,
-        stop: args.stop,
-        step: args.step,
-        output_interval: args.output_interval,
-        algorithm: mgfmu_master::AlgorithmKind::Jacobi,
-        initial_inputs: mgfmu_master::InitialInputs::Outputs,
-        outputs: args.outputs,
-        csv: None,
-        fmu_logging: true,
-    };
+    let options = args.experiment.options(mgfmu_master::AlgorithmKind::Jacobi, mgfmu_master::InitialInputs::Outputs);
     federate::federate(federate::FederateJob {
         system: args.system,
         components: args.components,

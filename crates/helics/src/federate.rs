@@ -125,6 +125,16 @@ struct Joined(Handle, Option<(i32, String)>);
 // SAFETY: handed back once, then used by the receiving thread alone.
 unsafe impl Send for Joined {}
 
+/// A time as HELICS keeps it (integer nanoseconds), for messages: 3.518,
+/// not 3.5180000000000002.
+fn ns(t: f64) -> f64 {
+    if t.abs() < 1e15 {
+        (t * 1e9).round() / 1e9
+    } else {
+        t
+    }
+}
+
 fn cstring(s: &str, what: &str) -> Result<CString, HelicsError> {
     CString::new(s).map_err(|_| HelicsError::Argument(format!("{what} `{s}` contains a NUL character")))
 }
@@ -241,7 +251,7 @@ impl Federate {
         match self.mode {
             Mode::Startup => "before initialization ".into(),
             Mode::Initializing => "in initialization ".into(),
-            Mode::Executing | Mode::Closed => format!("at t = {} s ", self.time),
+            Mode::Executing | Mode::Closed => format!("at t = {} s ", ns(self.time)),
         }
     }
 
@@ -416,8 +426,9 @@ impl Federate {
         unsafe { (self.h.api.request_time_async)(self.fed, t, &mut e) };
         self.check("helicsFederateRequestTimeAsync", &e)?;
         let hint = format!(
-            "no grant of t = {t} s: a peer federate stopped advancing (it died, hangs in a step, or is slower than \
+            "no grant of t = {} s: a peer federate stopped advancing (it died, hangs in a step, or is slower than \
              --timeout) or the broker at {} is gone",
+            ns(t),
             self.broker
         );
         self.wait("helicsFederateRequestTime", &hint)?;
@@ -429,9 +440,9 @@ impl Federate {
             return Err(HelicsError::Call {
                 federate: self.name.clone(),
                 call: "helicsFederateRequestTime",
-                when: format!("at t = {} s ", self.time),
+                when: format!("at t = {} s ", ns(self.time)),
                 code: 0,
-                message: format!("requested t = {t} s, granted t = {granted} s{why}"),
+                message: format!("requested t = {} s, granted t = {} s{why}", ns(t), ns(granted)),
             });
         }
         self.time = t;

@@ -56,3 +56,30 @@ pub fn exit_immediately(code: i32) -> ! {
     // SAFETY: `_exit` takes any status and does not return.
     unsafe { _exit(code) }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn a_missing_or_foreign_library_is_an_error_that_says_which() {
+        let missing = Path::new("/nonexistent/libhelics.so");
+        let e = locate(Some(missing)).unwrap_err().to_string();
+        assert!(e.contains("/nonexistent/libhelics.so (from --helics-lib) is not a file"), "{e}");
+        // A file that is not a shared library at all.
+        let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.toml");
+        match Helics::open(&manifest) {
+            Err(HelicsError::Load { path, .. }) => assert_eq!(path, manifest),
+            Err(e) => panic!("{e}"),
+            Ok(_) => panic!("Cargo.toml opened as libhelics"),
+        }
+    }
+
+    #[test]
+    fn core_types_by_name() {
+        assert_eq!(CoreType::from_name("zmq"), Some(CoreType::Zmq));
+        assert_eq!(CoreType::from_name("tcp").map(CoreType::name), Some("tcp"));
+        assert_eq!(CoreType::from_name("mpi"), None);
+    }
+}
