@@ -173,7 +173,7 @@ fn two_federates_against_jacobi(
 
 #[test]
 fn case3_as_two_federates_equals_the_single_process_jacobi_run_to_its_end() {
-    let (pa, _, single) = two_federates_against_jacobi(24310, "case3-load-steps", None, Duration::from_secs(600));
+    let (pa, _, single) = two_federates_against_jacobi(24300, "case3-load-steps", None, Duration::from_secs(600));
     assert_eq!(pa.time.last().copied(), Some(90.0), "case 3 runs to its end");
     // The load steps moved the DG powers: the comparison is not of constants.
     let p1 = single.column("plant.dg[1].P").unwrap();
@@ -184,7 +184,7 @@ fn case3_as_two_federates_equals_the_single_process_jacobi_run_to_its_end() {
 #[test]
 fn case4_alarm_in_a_federation_is_the_single_process_alarm() {
     // The alarm comes 10 s in; 12 s covers it.
-    let (_, ctl, single) = two_federates_against_jacobi(24320, "case4-detection", Some("12"), Duration::from_secs(300));
+    let (_, ctl, single) = two_federates_against_jacobi(24400, "case4-detection", Some("12"), Duration::from_secs(300));
     let alarm = ctl.column("controller.rx[1,4].alarm").expect("the alarm of link 4->1");
     let first = alarm.iter().position(|&a| a != 0.0).expect("link 4->1 alarms");
     assert!((10.0..11.0).contains(&ctl.time[first]), "alarm at {} s", ctl.time[first]);
@@ -200,7 +200,7 @@ fn case4_alarm_in_a_federation_is_the_single_process_alarm() {
 fn a_python_helics_federate_replaces_the_attack_fmu_and_its_corruption_reaches_the_controller() {
     let h = helics();
     let (dir, ssp) = reference_ssp();
-    let port = 24330;
+    let port = 24500;
     let _broker = Broker::start(&h, 3, port);
     let args = ["--stop", "1", "--step", "0.001"];
     let (plant_out, ctl_out) = (dir.path().join("plant"), dir.path().join("ctl"));
@@ -259,7 +259,7 @@ fn a_python_helics_federate_replaces_the_attack_fmu_and_its_corruption_reaches_t
 fn a_killed_federate_makes_the_other_exit_with_an_error_in_bounded_time() {
     let h = helics();
     let (dir, ssp) = reference_ssp();
-    let port = 24340;
+    let port = 24700;
     let _broker = Broker::start(&h, 2, port);
     let args = ["--scenario", "case3-load-steps", "--timeout", "5"];
     let pa = federate(&h, &ssp, "plant,attack", "plant-attack", port, &dir.path().join("pa"), &args);
@@ -282,9 +282,9 @@ fn no_broker_is_an_error_naming_the_address_not_a_hang() {
     let h = helics();
     let (dir, ssp) = reference_ssp();
     let args = ["--stop", "1", "--timeout", "2"];
-    let fed = federate(&h, &ssp, "controller", "controller", 24350, &dir.path().join("ctl"), &args);
+    let fed = federate(&h, &ssp, "controller", "controller", 24800, &dir.path().join("ctl"), &args);
     let (out, _) = finish(fed, "a federate without a broker", Duration::from_secs(60));
     let msg = text(&out);
     assert!(!out.status.success(), "{msg}");
-    assert!(msg.contains("tcp://127.0.0.1:24350") && msg.contains("helics_broker"), "{msg}");
+    assert!(msg.contains("tcp://127.0.0.1:24800") && msg.contains("helics_broker"), "{msg}");
 }
