@@ -7,6 +7,7 @@
 
 mod bench;
 mod detection_mc;
+mod federate;
 mod plot;
 mod run;
 
@@ -47,9 +48,17 @@ enum Command {
     /// Print the performance tables (docs/performance.md): master overhead
     /// against FMPy and libcosim, case 3 real-time factor, scale, sweeps.
     Bench(BenchArgs),
+    /// Run some components of an SSP system as one HELICS value federate;
+    /// the connections to the other components are HELICS publications and
+    /// inputs (docs/federation.md).
+    Federate(FederateArgs),
     /// Run a grid or Monte Carlo set of scenarios on an SSP system in
     /// parallel; one CSV row per run (see src/bench/sweep.rs for the file).
     Sweep(SweepArgs),
+    /// Merge the CSVs of a sweep's shards (`mgfmu sweep --shard K/N`) into
+    /// the CSV of the whole sweep, rows in run order.
+    #[command(name = "sweep-merge")]
+    SweepMerge(SweepMergeArgs),
     /// Internal: one size of `mgfmu bench` table 3, in a child process.
     #[command(name = "__bench-scale", hide = true)]
     BenchScale(BenchScaleArgs),
@@ -72,7 +81,9 @@ impl Command {
             Command::Demo(args) => demo(args),
             Command::Check(args) => check(args),
             Command::Bench(args) => bench_tables(args),
+            Command::Federate(args) => federate(args),
             Command::Sweep(args) => sweep(args),
+            Command::SweepMerge(args) => sweep_merge(args),
             Command::BenchScale(args) => bench_scale(args),
             Command::DetectionMc(args) => detection_monte_carlo(args),
             Command::CheckProbe(args) => check_probe(args),
@@ -188,6 +199,47 @@ fn xml(args: XmlArgs) -> Result<()> {
     Ok(())
 }
 
+/// The times and the recorded columns of `run` and `federate`.
+#[derive(Args)]
+struct ExperimentArgs {
+    /// Start time (s); default: scenario, then the SSP's DefaultExperiment.
+    #[arg(long)]
+    start: Option<f64>,
+    /// Stop time (s); default: scenario, then the SSP's DefaultExperiment.
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Macro step (s); default: scenario, then the SSP's osp:FixedStepAlgorithm. In a
+    /// federation it is the federate's period: every federate must use the same.
+    #[arg(long)]
+    step: Option<f64>,
+    /// Seconds between CSV rows (a multiple of the step); default: every step.
+    #[arg(long)]
+    output_interval: Option<f64>,
+    /// Record these variables (globs over `instance.variable`) instead of every output.
+    #[arg(long, num_args = 1..)]
+    outputs: Vec<String>,
+}
+
+impl ExperimentArgs {
+    fn options(
+        &mut self,
+        algorithm: mgfmu_master::AlgorithmKind,
+        initial_inputs: mgfmu_master::InitialInputs,
+    ) -> mgfmu_master::RunOptions {
+        mgfmu_master::RunOptions {
+            start: self.start,
+            stop: self.stop,
+            step: self.step,
+            output_interval: self.output_interval,
+            algorithm,
+            initial_inputs,
+            outputs: std::mem::take(&mut self.outputs),
+            csv: None,
+            fmu_logging: true,
+        }
+    }
+}
+
 #[derive(Args)]
 struct RunArgs {
     /// The system: `.ssp`, a folder holding SystemStructure.ssd, or a `.ssd`.
@@ -198,15 +250,8 @@ struct RunArgs {
     scenario: Option<String>,
     #[arg(long, default_value = "out")]
     out: PathBuf,
-    /// Start time (s); default: scenario, then the SSP's DefaultExperiment.
-    #[arg(long)]
-    start: Option<f64>,
-    /// Stop time (s); default: scenario, then the SSP's DefaultExperiment.
-    #[arg(long)]
-    stop: Option<f64>,
-    /// Macro step (s); default: scenario, then the SSP's osp:FixedStepAlgorithm.
-    #[arg(long)]
-    step: Option<f64>,
+    #[command(flatten)]
+    experiment: ExperimentArgs,
     /// Co-simulation algorithm.
     #[arg(long, default_value = "gauss-seidel", value_parser = run::parse_algorithm)]
     algorithm: mgfmu_master::AlgorithmKind,
@@ -214,12 +259,6 @@ struct RunArgs {
     /// `zero`: connected inputs are 0.0 for the first step (FMPy's simulate_ssp).
     #[arg(long, default_value = "outputs", value_parser = run::parse_initial_inputs)]
     initial_inputs: mgfmu_master::InitialInputs,
-    /// Seconds between CSV rows (a multiple of the step); default: every step.
-    #[arg(long)]
-    output_interval: Option<f64>,
-    /// Record these variables (globs over `instance.variable`) instead of every output.
-    #[arg(long, num_args = 1..)]
-    outputs: Vec<String>,
     /// No progress bar and no FMU info messages (warnings and errors still show).
     #[arg(long)]
     quiet: bool,
@@ -232,17 +271,7 @@ impl RunArgs {
     /// The master's options; the rest of the arguments say what to run and
     /// where its results go.
     fn options(&mut self) -> mgfmu_master::RunOptions {
-        mgfmu_master::RunOptions {
-            start: self.start,
-            stop: self.stop,
-            step: self.step,
-            output_interval: self.output_interval,
-            algorithm: self.algorithm,
-            initial_inputs: self.initial_inputs,
-            outputs: std::mem::take(&mut self.outputs),
-            csv: None,
-            fmu_logging: true,
-        }
+        self.experiment.options(self.algorithm, self.initial_inputs)
     }
 }
 
@@ -379,6 +408,74 @@ fn bench_tables(args: BenchArgs) -> Result<()> {
 }
 
 #[derive(Args)]
+struct FederateArgs {
+    /// The whole system: `.ssp`, a folder holding SystemStructure.ssd, or a `.ssd`.
+    system: PathBuf,
+    /// The components this federate runs (SSP instance names).
+    #[arg(long, num_args = 1.., value_delimiter = ',', required = true)]
+    components: Vec<String>,
+    /// The federate's name in the federation (unique in it).
+    #[arg(long)]
+    name: String,
+    /// A scenario TOML file or a built-in name; its events for the
+    /// components of other federates are left to them.
+    #[arg(long)]
+    scenario: Option<String>,
+    /// results.csv (and summary.txt) of this federate's components go here.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// HELICS core type; the broker must use the same.
+    #[arg(long, default_value = "zmq", value_parser = federate::parse_core)]
+    core: mgfmu_helics::CoreType,
+    /// The broker's address (zmq: `tcp://HOST:PORT`, tcp: `HOST:PORT`); default: the local default port.
+    #[arg(long)]
+    broker_address: Option<String>,
+    /// libhelics (default: $MGFMU_HELICS_LIB, then the `helics` Python package of $MGFMU_PYTHON or python3).
+    #[arg(long)]
+    helics_lib: Option<PathBuf>,
+    /// The longest wait (s) for the broker or a peer federate before giving up with an error.
+    #[arg(long, default_value = "30", value_parser = federate::parse_timeout)]
+    timeout: std::time::Duration,
+    #[command(flatten)]
+    experiment: ExperimentArgs,
+    /// No progress bar, no FMU info messages, HELICS errors only.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// A federate that failed leaves at once (see
+/// `mgfmu_helics::exit_immediately`): HELICS may still be waiting for a
+/// dead peer.
+fn federate(args: FederateArgs) -> Result<()> {
+    if let Err(e) = federate_inner(args) {
+        eprintln!("error: {e:#}");
+        mgfmu_helics::exit_immediately(1);
+    }
+    Ok(())
+}
+
+fn federate_inner(mut args: FederateArgs) -> Result<()> {
+    let scenario = match &args.scenario {
+        Some(s) => mgfmu_master::scenario::Scenario::find(s)?,
+        None => mgfmu_master::scenario::Scenario::default(),
+    };
+    let options = args.experiment.options(mgfmu_master::AlgorithmKind::Jacobi, mgfmu_master::InitialInputs::Outputs);
+    federate::federate(federate::FederateJob {
+        system: args.system,
+        components: args.components,
+        name: args.name,
+        scenario,
+        options,
+        out: args.out,
+        core: args.core,
+        broker_address: args.broker_address,
+        helics_lib: args.helics_lib,
+        timeout: args.timeout,
+        quiet: args.quiet,
+    })
+}
+
+#[derive(Args)]
 struct SweepArgs {
     /// The system (.ssp).
     system: PathBuf,
@@ -417,6 +514,35 @@ fn sweep(args: SweepArgs) -> Result<()> {
         o.runs as f64 / o.wall_s,
         out.display()
     );
+    Ok(())
+}
+
+#[derive(Args)]
+struct SweepMergeArgs {
+    /// The shards' CSVs, in any order.
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// The merged CSV.
+    #[arg(long)]
+    out: PathBuf,
+    /// The sweep file: every one of its runs must be in a shard.
+    #[arg(long)]
+    sweep: Option<PathBuf>,
+}
+
+fn sweep_merge(args: SweepMergeArgs) -> Result<()> {
+    let expected = match &args.sweep {
+        Some(f) => Some(bench::sweep::SweepFile::from_file(f)?.runs().len()),
+        None => None,
+    };
+    let mut shards = Vec::new();
+    for p in &args.shards {
+        let text = std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+        shards.push((p.display().to_string(), text));
+    }
+    let merged = bench::sweep::merge_shards(&shards, expected)?;
+    std::fs::write(&args.out, &merged).with_context(|| format!("cannot write {}", args.out.display()))?;
+    println!("{} runs from {} shard(s); wrote {}", merged.lines().count() - 1, shards.len(), args.out.display());
     Ok(())
 }
 
