@@ -322,6 +322,45 @@ struct CheckArgs {
     /// libpython for pythonfmu FMUs; repeatable.
     #[arg(long)]
     preload: Vec<PathBuf>,
+    /// FMUs checked at once (each in its own confined probes).
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
+    /// Also write a JUnit XML report (one testsuite per FMU, one testcase
+    /// per check group) for CI test reporters.
+    #[arg(long)]
+    junit: Option<PathBuf>,
+    #[command(flatten)]
+    sandbox: SandboxArgs,
+}
+
+/// The confinement of the processes that load FMU binaries (crates/sandbox).
+#[derive(Args, Clone)]
+struct SandboxArgs {
+    /// Load the FMU binaries unconfined: network, every file this user may
+    /// write, new programs and processes, no resource limits.
+    #[arg(long)]
+    no_sandbox: bool,
+    /// Address-space limit of a confined process, MiB.
+    #[arg(long, value_name = "MIB", default_value_t = mgfmu_check::Limits::DEFAULT_ADDRESS_SPACE >> 20)]
+    memory_limit: u64,
+    /// CPU-time limit of a confined process, s (check: default the
+    /// --timeout; run and sweep: none).
+    #[arg(long, value_name = "S")]
+    cpu_limit: Option<u64>,
+    /// Largest file a confined process may write, MiB.
+    #[arg(long, value_name = "MIB", default_value_t = mgfmu_check::Limits::DEFAULT_FILE_SIZE >> 20)]
+    file_size_limit: u64,
+}
+
+impl SandboxArgs {
+    /// The limits, or `None` with --no-sandbox.
+    fn limits(&self) -> Option<mgfmu_check::Limits> {
+        (!self.no_sandbox).then_some(mgfmu_check::Limits {
+            address_space: Some(self.memory_limit << 20),
+            cpu_seconds: self.cpu_limit,
+            file_size: Some(self.file_size_limit << 20),
+        })
+    }
 }
 
 /// Exits with the checker's code (the number of errors).
@@ -329,9 +368,12 @@ fn check(args: CheckArgs) -> Result<()> {
     let options = mgfmu_check::Options {
         run: mgfmu_check::RunSettings { stop: args.stop, step: args.step, preload: args.preload },
         timeout: std::time::Duration::from_secs_f64(args.timeout.max(0.1)),
+        sandbox: args.sandbox.limits(),
+        jobs: args.jobs.max(1),
         ..Default::default()
     };
-    std::process::exit(mgfmu_check::cli(&args.files, args.json, &options));
+    let output = mgfmu_check::Output { json: args.json, junit: args.junit };
+    std::process::exit(mgfmu_check::cli(&args.files, &output, &options));
 }
 
 #[derive(Args)]

@@ -84,6 +84,7 @@ pub(crate) fn check(md: &ModelDescription, map: &SourceMap, findings: &mut Vec<F
     check_default_experiment(md, findings);
     check_types(md, findings);
     check_variables(md, map, findings);
+    check_alias_sets(md, map, findings);
     check_model_structure(md, map, findings);
 }
 
@@ -245,6 +246,52 @@ fn check_variables(md: &ModelDescription, map: &SourceMap, findings: &mut Vec<Fi
         }
         if let Some(ty) = ty {
             check_type_attributes(md, v, source, ty, &at, findings);
+        }
+    }
+}
+
+/// Section 2.2.7: variables of one base type with one valueReference are an
+/// alias set (they are one value). Of a set at most one variable may be set
+/// by the environment (an input or a parameter), and at most one that is
+/// not a constant may have a start value (two would be two initial values
+/// of one value).
+fn check_alias_sets(md: &ModelDescription, map: &SourceMap, findings: &mut Vec<Finding>) {
+    let mut sets: HashMap<(u32, BaseType), Vec<usize>> = HashMap::new();
+    for (k, v) in md.variables().iter().enumerate() {
+        let source = map.variable(k);
+        let Some(ty) = base_type_of(v, source) else { continue };
+        if source.readable("valueReference") {
+            sets.entry((v.value_reference, ty)).or_default().push(k);
+        }
+    }
+    let mut sets: Vec<_> = sets.into_iter().filter(|(_, ks)| ks.len() > 1).collect();
+    sets.sort_by_key(|(_, ks)| ks[0]);
+    for ((vr, ty), members) in sets {
+        let variable = |k: usize| &md.variables()[k];
+        let settable = |k: usize| {
+            let source = map.variable(k);
+            matches!(causality_of(variable(k), source), Some(Causality::Input | Causality::Parameter))
+        };
+        let has_start = |k: usize| {
+            let t = variable(k).ty();
+            t.start_f64().is_some() || t.string.is_some_and(|s| s.start.is_some())
+        };
+        let not_constant = |k: usize| variability_of(variable(k), map.variable(k)) != Some(Variability::Constant);
+        let rules: [(&dyn Fn(usize) -> bool, &str); 2] = [
+            (&settable, "may be set by the environment (causality input or parameter)"),
+            (&|k| has_start(k) && not_constant(k), "has a start value and is not a constant"),
+        ];
+        for (rule, what) in rules {
+            let mut offending = members.iter().copied().filter(|&k| rule(k));
+            let Some(first) = offending.next() else { continue };
+            for k in offending {
+                let message = format!(
+                    "is an alias of {} ({ty:?} valueReference {vr}) and, like it, {what}: an alias set has at most one \
+                     such variable",
+                    map.variable_location(md, first)
+                );
+                findings.error("FMI2 2.2.7", map.variable_location(md, k), message);
+            }
         }
     }
 }
@@ -618,6 +665,32 @@ mod tests {
             "expected [{rule}] `{needle}`:\n{}",
             r.text()
         );
+    }
+
+    #[test]
+    fn alias_sets_have_one_start_value_and_one_settable_variable() {
+        // x takes u[1]'s valueReference: two start values for one value.
+        let two_starts = GOOD.replace(r#"name="x" valueReference="4""#, r#"name="x" valueReference="0""#);
+        let r = run(&two_starts);
+        let alias: Vec<_> = r.findings.iter().filter(|f| f.message.contains("alias")).collect();
+        assert_eq!(alias.len(), 1, "{}", r.text());
+        assert!(alias[0].location.contains("\"x\"") && alias[0].message.contains("start value"), "{}", r.text());
+        // An input and a parameter sharing an Integer valueReference: both settable.
+        let settable = GOOD.replace(
+            r#"<ScalarVariable name="k" valueReference="2" causality="parameter" variability="fixed"><Integer start="3"/>"#,
+            r#"<ScalarVariable name="k" valueReference="2" causality="parameter" variability="fixed"><Integer start="3"/></ScalarVariable>
+    <ScalarVariable name="n" valueReference="2" causality="input"><Integer/>"#,
+        );
+        let r = run(&settable);
+        assert!(r.findings.iter().any(|f| f.message.contains("set by the environment")), "{}", r.text());
+        // An alias without a start value of its own is fine; so is a shared
+        // valueReference across base types (different values).
+        let fine = GOOD.replace(r#"name="'q x'.b" valueReference="3""#, r#"name="'q x'.b" valueReference="4""#);
+        let r = run(&fine);
+        assert!(!r.findings.iter().any(|f| f.message.contains("alias")), "{}", r.text());
+        let typed = GOOD.replace(r#"name="k" valueReference="2""#, r#"name="k" valueReference="0""#);
+        let r = run(&typed);
+        assert!(!r.findings.iter().any(|f| f.message.contains("alias")), "{}", r.text());
     }
 
     #[test]

@@ -14,6 +14,7 @@ use mgfmu_fmi2::md::ScalarVariable;
 use mgfmu_fmi2::strict::{self, SourceMap};
 use mgfmu_fmi2::{BaseType, Causality, Initial, ModelDescription};
 use mgfmu_import::binary::Platform;
+use mgfmu_sandbox::Policy;
 use std::io::{BufRead, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
@@ -22,6 +23,10 @@ use std::time::{Duration, Instant};
 
 /// The hidden subcommand the checker re-executes itself with.
 pub const COMMAND: &str = "__check-probe";
+
+/// The rule of a finding about the confinement: a refused call, or a
+/// sandbox that could not be set up.
+pub(crate) const SANDBOX_RULE: &str = "mgfmu sandbox";
 
 /// The writer a probe reports through (JSON lines on stdout).
 pub(crate) struct Out {
@@ -89,16 +94,26 @@ pub struct RunSettings {
     pub preload: Vec<PathBuf>,
 }
 
+/// Where and how the probes of one FMU run.
+pub(crate) struct ProbeEnv<'a> {
+    /// The executable that understands [`COMMAND`].
+    pub(crate) exe: &'a Path,
+    /// The unpacked FMU.
+    pub(crate) root: &'a Path,
+    pub(crate) settings: &'a RunSettings,
+    pub(crate) timeout: Duration,
+    /// The confinement and the probe's scratch folder (its `TMPDIR`, the only
+    /// folder it may write); `None` runs the probes unconfined.
+    pub(crate) sandbox: Option<(&'a Policy, &'a Path)>,
+}
+
 /// Run one probe in a child and merge what it said into `report`.
-pub(crate) fn run_child(
-    exe: &Path,
-    probe: &str,
-    root: &Path,
-    settings: &RunSettings,
-    timeout: Duration,
-    report: &mut Report,
-) {
-    let mut cmd = probe_command(exe, probe, root, settings);
+pub(crate) fn run_child(env: &ProbeEnv, probe: &str, report: &mut Report) {
+    let (exe, timeout) = (env.exe, env.timeout);
+    let mut cmd = probe_command(exe, probe, env.root, env.settings);
+    if let Some((policy, scratch)) = env.sandbox {
+        cmd.env(mgfmu_sandbox::POLICY_ENV, mgfmu_sandbox::policy_to_env(policy)).env("TMPDIR", scratch);
+    }
     let where_ = format!("probe {probe}");
     let mut child = match spawn(&mut cmd) {
         Ok(c) => c,
@@ -112,9 +127,26 @@ pub(crate) fn run_child(
     let status = wait_or_kill(&mut child, timeout, &where_, report);
     let lines = out_thread.join().unwrap_or_default();
     let stderr = err_thread.join().unwrap_or_default();
+    // The sandbox's supervisor logs each refused call to the probe's stderr.
+    let denials = mgfmu_sandbox::read_denials(&stderr);
+    if !denials.is_empty() {
+        let message = format!(
+            "the FMU attempted what a confined FMU may not; refused (the call failed with EPERM): {}",
+            mgfmu_sandbox::describe(&denials)
+        );
+        report.error(SANDBOX_RULE, where_.clone(), message);
+    }
     let Some(last_at) = merge_probe_lines(&lines, &where_, report) else { return };
-    let tail: String =
-        stderr.lines().rev().take(3).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join(" | ");
+    let tail: String = stderr
+        .lines()
+        .filter(|l| !l.starts_with("denied "))
+        .rev()
+        .take(3)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect::<Vec<_>>()
+        .join(" | ");
     let stderr_note = if tail.is_empty() { String::new() } else { format!("; stderr: {tail}") };
     let how = match status {
         None => format!("did not finish within {} s (hang?)", timeout.as_secs_f64()),
@@ -212,6 +244,11 @@ fn merge_probe_lines(lines: &[String], where_: &str, report: &mut Report) -> Opt
             report.checked(c);
         } else if let Some(s) = v.get("skip").and_then(|s| s.as_str()) {
             report.skip(s);
+        } else if let Some(sandbox) = v.get("sandbox") {
+            report.sandbox_applied(
+                sandbox.get("in_force").and_then(|s| s.as_str()).unwrap_or_default(),
+                sandbox.get("missing").and_then(|m| m.as_array()).into_iter().flatten().filter_map(|m| m.as_str()),
+            );
         } else if v.get("done").is_some() {
             done = true;
         }
@@ -255,6 +292,9 @@ fn signal_name(sig: i32) -> &'static str {
         8 => " (SIGFPE)",
         9 => " (SIGKILL)",
         11 => " (SIGSEGV)",
+        24 => " (SIGXCPU: the CPU-time limit)",
+        25 => " (SIGXFSZ: the file-size limit)",
+        31 => " (SIGSYS)",
         _ => "",
     }
 }
@@ -343,6 +383,19 @@ fn setup(root: &Path, settings: &RunSettings) -> Result<Model, SetupError> {
 /// The child side: `mgfmu __check-probe NAME DIR`. Returns the exit code.
 pub fn child_main(probe: &str, root: &Path, settings: RunSettings) -> i32 {
     let mut out = Out::stdout();
+    // Confined before anything of the FMU is loaded (the preloads too), while
+    // this process is still single-threaded.
+    match mgfmu_sandbox::apply_from_env(2) {
+        Ok(None) => {}
+        Ok(Some(applied)) => out.line(serde_json::json!({
+            "sandbox": { "in_force": applied.summary(), "missing": applied.missing_lines() }
+        })),
+        Err(e) => {
+            out.error(SANDBOX_RULE, format!("probe {probe}"), format!("not run: the sandbox cannot be set up: {e}"));
+            out.done();
+            return 0;
+        }
+    }
     let model = match setup(root, &settings) {
         Ok(m) => m,
         Err(e) => {
@@ -392,7 +445,9 @@ mod tests {
 
     fn run(exe: &Path, timeout: Duration) -> Report {
         let mut r = Report::new("t.fmu");
-        run_child(exe, "run", Path::new("/nonexistent"), &RunSettings::default(), timeout, &mut r);
+        let settings = RunSettings::default();
+        let env = ProbeEnv { exe, root: Path::new("/nonexistent"), settings: &settings, timeout, sandbox: None };
+        run_child(&env, "run", &mut r);
         r
     }
 

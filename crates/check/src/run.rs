@@ -49,6 +49,22 @@ fn timing(md: &ModelDescription, settings: &RunSettings, out: &mut Out) -> Optio
     Some(Timing { start, stop, step })
 }
 
+/// Why the run's times are unusable, when they are: the probes that run
+/// the experiment would each report it again.
+pub(crate) fn unusable_times(md: &ModelDescription, settings: &RunSettings) -> Option<String> {
+    let de = md.default_experiment.unwrap_or_default();
+    let start = de.start_time.unwrap_or(0.0);
+    let stop = settings.stop.or(de.stop_time).unwrap_or(start + 1.0);
+    let step = settings.step.or(de.step_size).unwrap_or((stop - start) / 100.0);
+    let ok = stop > start && step > 0.0 && step.is_finite() && stop.is_finite();
+    (!ok).then(|| {
+        format!(
+            "not run: no experiment from startTime = {start} to stopTime = {stop} with step {step} \
+             (the DefaultExperiment's error under FMI2 2.2.5, or --stop/--step)"
+        )
+    })
+}
+
 /// A value read back from the FMU.
 #[derive(Debug, Clone, PartialEq)]
 enum Value {

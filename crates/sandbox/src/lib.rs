@@ -278,6 +278,15 @@ pub fn policy_from_env() -> Result<Option<Policy>, String> {
     }
 }
 
+/// The child side of [`POLICY_ENV`]: when the parent put a policy there,
+/// log refused calls to `log_fd` and [`apply`] it. `Ok(None)`: no policy
+/// (the parent ran without a sandbox).
+pub fn apply_from_env(log_fd: i32) -> Result<Option<Applied>, String> {
+    let Some(policy) = policy_from_env()? else { return Ok(None) };
+    log_denials_to(log_fd);
+    Ok(Some(apply(&policy)))
+}
+
 /// The policy as the value of [`POLICY_ENV`].
 pub fn policy_to_env(policy: &Policy) -> String {
     serde_json::to_string(policy).unwrap_or_default()
