@@ -472,3 +472,40 @@ fn a_pythonfmu_fmu_is_checked() {
         "the binary checks ran: {checks}"
     );
 }
+
+/// One defect, one error: a DefaultExperiment whose startTime is after its
+/// stopTime is the 2.2.5 error alone (the probes that would run that
+/// experiment are skipped and say why), and a valueReference that is not an
+/// unsigned integer is the reader's error alone.
+#[test]
+fn one_defect_gives_one_error() {
+    let (dir, fmus) = testkit::export(&[Kind::Attack]);
+    let original = Fmu::read(&fmus[0]);
+    let xml = original.xml();
+    let de_start = xml.find("<DefaultExperiment").expect("DefaultExperiment");
+    let de_end = de_start + xml[de_start..].find("/>").expect("end") + 2;
+    let backwards = format!(
+        "{}<DefaultExperiment startTime=\"20\" stopTime=\"10\" stepSize=\"0.001\"/>{}",
+        &xml[..de_start],
+        &xml[de_end..]
+    );
+    let first_vr = &xml[xml.find("valueReference=\"").expect("a valueReference")..];
+    let first_vr = &first_vr[..first_vr[16..].find('"').expect("closing quote") + 17];
+    let negative = replace_first(&xml, first_vr, "valueReference=\"-1\"");
+    for (name, xml, rule) in [("backwards", backwards, "FMI2 2.2.5"), ("negative-vr", negative, "FMI2")] {
+        let path = original.with_xml(xml).write(&dir.path().join(format!("{name}.fmu")));
+        let (code, json) = check(&path, &[]);
+        let all = findings(&json);
+        let errors: Vec<_> = all.iter().filter(|f| f.0 == "error").collect();
+        assert_eq!(errors.len(), 1, "{name}: one defect, one error:\n{}", show(&json));
+        assert!(errors[0].1.starts_with(rule), "{name}:\n{}", show(&json));
+        assert_eq!(code, 1, "{name}");
+        if name == "backwards" {
+            let skipped = json["reports"][0]["skipped"].as_array().unwrap();
+            assert!(
+                skipped.iter().any(|s| s.as_str().unwrap_or_default().starts_with("run: not run: no experiment")),
+                "{skipped:?}"
+            );
+        }
+    }
+}

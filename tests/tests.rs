@@ -7,4 +7,5 @@ mod demo;
 mod faults;
 mod hostile;
 mod python;
+mod sandbox;
 mod sweep;

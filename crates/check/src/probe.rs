@@ -128,7 +128,10 @@ pub(crate) fn run_child(env: &ProbeEnv, probe: &str, report: &mut Report) {
     let lines = out_thread.join().unwrap_or_default();
     let stderr = err_thread.join().unwrap_or_default();
     // The sandbox's supervisor logs each refused call to the probe's stderr.
-    let denials = mgfmu_sandbox::read_denials(&stderr);
+    // Each refused call once per FMU: every probe instantiates, and would
+    // report the same attempt again.
+    let denials: Vec<_> =
+        mgfmu_sandbox::read_denials(&stderr).into_iter().filter(|d| report.first_denial_of(&d.call)).collect();
     if !denials.is_empty() {
         let message = format!(
             "the FMU attempted what a confined FMU may not; refused (the call failed with EPERM): {}",

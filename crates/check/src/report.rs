@@ -26,6 +26,9 @@ pub(crate) struct Report {
     /// One line per protection the kernel did not allow.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub(crate) sandbox_missing: Vec<String>,
+    /// The system calls the sandbox refused, reported once each.
+    #[serde(skip)]
+    denied: Vec<String>,
     /// The check groups in order, each with the end of its findings (those
     /// since the previous group) and, when it did not run, why.
     #[serde(skip)]
@@ -83,6 +86,15 @@ impl Report {
     pub(crate) fn skip_group(&mut self, name: &str, why: &str) {
         self.skip(format!("{name}: {why}"));
         self.groups.push(Group { name: name.to_string(), end: self.findings.len(), skipped: Some(why.to_string()) });
+    }
+
+    /// True the first time the sandbox's refusal of `call` is seen.
+    pub(crate) fn first_denial_of(&mut self, call: &str) -> bool {
+        let first = !self.denied.iter().any(|c| c == call);
+        if first {
+            self.denied.push(call.to_string());
+        }
+        first
     }
 
     /// What a probe said about its confinement (every probe says the same).

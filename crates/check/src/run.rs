@@ -232,6 +232,13 @@ fn read_all(instance: &mut Instance, model: &Model, when: &str, out: &mut Out) -
     let n = model.variables().len();
     let mut values = Vec::with_capacity(n);
     for k in 0..n {
+        if model.value_reference(k).is_none() || model.base_type(k).is_none() {
+            // The model description's error already says why: one defect, one error.
+            let what = "its valueReference or type could not be read (the model description's error)";
+            out.skip(&format!("reading {}: {what}", model.location(k)));
+            values.push(None);
+            continue;
+        }
         match read(instance, model, k) {
             Ok(x) => {
                 if let Value::Real(r) = x {

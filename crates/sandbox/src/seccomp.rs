@@ -307,7 +307,19 @@ pub(crate) fn apply() -> Result<String, String> {
     let listener = listener as libc::c_int;
     let refused = REFUSED.len() + BY_ARGUMENT.len();
     // A thread of the filtered process: it only reads the listener.
-    let started = std::thread::Builder::new().name("mgfmu-sandbox".into()).spawn(move || supervise(listener));
+    // It must be waiting before we return: a fork() in the caller holds
+    // libc's malloc locks while its refused clone waits for the
+    // supervisor, and a supervisor still starting (which allocates) would
+    // wait for those locks for ever.
+    let (ready, is_ready) = std::sync::mpsc::sync_channel::<()>(1);
+    let started = std::thread::Builder::new().name("mgfmu-sandbox".into()).spawn(move || {
+        let _ = ready.send(());
+        drop(ready);
+        supervise(listener)
+    });
+    if started.is_ok() {
+        let _ = is_ready.recv();
+    }
     if let Err(e) = started {
         // SAFETY: our descriptor; without a reader the kernel answers ENOSYS.
         unsafe { libc::close(listener) };
