@@ -226,6 +226,8 @@ struct RunArgs {
     /// Do not draw the figures.
     #[arg(long)]
     no_plots: bool,
+    #[command(flatten)]
+    sandbox: SandboxArgs,
 }
 
 impl RunArgs {
@@ -258,6 +260,10 @@ fn run_system(mut args: RunArgs) -> Result<()> {
         None => Scenario::default(),
     };
     let options = args.options();
+    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let system_folder = args.system.parent().filter(|_| args.system.is_file()).map(Path::to_path_buf);
+    let read: Vec<PathBuf> = std::iter::once(args.system.clone()).chain(system_folder).collect();
+    guard::confine_child(args.sandbox.limits(), &read, std::slice::from_ref(&args.out));
     let report = match run::run_into(&args.system, &scenario, options, &args.out, !args.no_plots, args.quiet) {
         Ok(r) => r,
         Err(e) if guard::interrupted(None).is_some() => {
@@ -425,9 +431,15 @@ struct SweepArgs {
     shard: Option<(usize, usize)>,
     #[arg(long)]
     quiet: bool,
+    #[command(flatten)]
+    sandbox: SandboxArgs,
 }
 
 fn sweep(args: SweepArgs) -> Result<()> {
+    // Confined in a child before anything is read (see confine_sweep).
+    if let Some(code) = confine_sweep(&args)? {
+        std::process::exit(code);
+    }
     let file = bench::sweep::SweepFile::from_file(&args.sweep)?;
     let in_shard = |index| args.shard.is_none_or(|s| bench::sweep::in_shard(index, s));
     let specs: Vec<_> = file.runs().into_iter().filter(|r| in_shard(r.index)).collect();
@@ -447,6 +459,73 @@ fn sweep(args: SweepArgs) -> Result<()> {
         out.display()
     );
     Ok(())
+}
+
+/// Set in the child that runs a confined sweep: its scratch folder.
+const SWEEP_CHILD_ENV: &str = "MGFMU_SWEEP_CHILD";
+
+/// The sweep's worker threads load the FMUs, so the process that runs them
+/// is confined as a whole (one namespace, filter and Landlock domain for
+/// all of them) rather than one child per worker: the threat is an FMU
+/// reaching the machine, not one run reaching another run of the same
+/// FMUs, and threads keep the sweep's shared, read-once system. This
+/// process (the parent) makes a scratch folder, runs itself again in it as
+/// the confined child, then reports what the sandbox refused and removes
+/// the folder (which the child cannot: it may write only inside it).
+/// `Ok(None)`: this is the child, or --no-sandbox; go on and run here.
+fn confine_sweep(args: &SweepArgs) -> Result<Option<i32>> {
+    let Some(limits) = args.sandbox.limits() else {
+        eprintln!("sandbox: off (--no-sandbox): the FMU binaries run with every right of this user");
+        return Ok(None);
+    };
+    if let Some(scratch) = std::env::var_os(SWEEP_CHILD_ENV).map(PathBuf::from) {
+        let log = std::fs::OpenOptions::new().append(true).open(scratch.join("denials.log"))?;
+        let mut policy = mgfmu_sandbox::Policy::new(limits).with_python_environment();
+        policy.read.extend([args.system.clone(), args.sweep.clone()]);
+        policy.read.extend(args.system.parent().filter(|_| args.system.is_file()).map(Path::to_path_buf));
+        policy.write.push(scratch);
+        // The results CSV, created empty by the parent.
+        policy.write.push(args.out.clone());
+        use std::os::fd::AsRawFd;
+        mgfmu_sandbox::log_denials_to(log.as_raw_fd());
+        // Open for the life of the process: the supervisor writes to it.
+        std::mem::forget(log);
+        for line in mgfmu_sandbox::apply(&policy).missing_lines() {
+            eprintln!("{line}");
+        }
+        return Ok(None);
+    }
+    let scratch =
+        tempfile::Builder::new().prefix("mgfmu-sweep-").tempdir().context("cannot create a scratch folder")?;
+    let log = scratch.path().join("denials.log");
+    std::fs::File::create(&log).with_context(|| format!("cannot create {}", log.display()))?;
+    std::fs::File::create(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let status = std::process::Command::new(std::env::current_exe().context("cannot find this program")?)
+        .args(std::env::args_os().skip(1))
+        .env(SWEEP_CHILD_ENV, scratch.path())
+        .env("TMPDIR", scratch.path())
+        .status()
+        .context("cannot start the confined sweep")?;
+    let denials = mgfmu_sandbox::read_denials(&std::fs::read_to_string(&log).unwrap_or_default());
+    if !denials.is_empty() {
+        eprintln!(
+            "sandbox: an FMU attempted what a confined FMU may not; refused (the call failed with EPERM): {}",
+            mgfmu_sandbox::describe(&denials)
+        );
+    }
+    use std::os::unix::process::ExitStatusExt;
+    let code = match (status.code(), status.signal()) {
+        (Some(c), _) => c,
+        (None, sig) => {
+            let sig = sig.unwrap_or(0);
+            eprintln!(
+                "error: the confined sweep died with signal {sig}; the rows written so far are in {}",
+                args.out.display()
+            );
+            128 + sig
+        }
+    };
+    Ok(Some(code))
 }
 
 #[derive(Args)]

@@ -68,14 +68,13 @@ impl Default for Options {
 }
 
 /// The confinement of one FMU's probes: they read the unpacked FMU, the
-/// preloaded libraries and an embedded Python's installation, and write
-/// only their scratch folder.
+/// preloaded libraries with their installations and an embedded Python's
+/// installation, and write only their scratch folder.
 fn probe_policy(limits: &Limits, root: &Path, scratch: &Path, options: &Options) -> Policy {
     let mut limits = *limits;
     limits.cpu_seconds = limits.cpu_seconds.or(Some(options.timeout.as_secs() + 1));
-    let mut policy = Policy::new(limits).with_python_environment();
+    let mut policy = Policy::new(limits).with_python_environment().with_libraries(&options.run.preload);
     policy.read.push(root.to_path_buf());
-    policy.read.extend(options.run.preload.iter().cloned());
     policy.write.push(scratch.to_path_buf());
     policy
 }

@@ -249,6 +249,33 @@ extern "C" fn on_interrupt(sig: c_int) {
     unsafe { _exit(EXIT_INTERRUPTED) }
 }
 
+/// In the guarded child, before any FMU is unpacked or loaded and while the
+/// process is single-threaded: confine it ([`mgfmu_sandbox`]) to reading
+/// `read` and the system's libraries and writing its `TMPDIR` (the
+/// guard's folder, where the FMUs are unpacked) and `write` (the output
+/// folder). Refused calls go to the record, which the parent reports.
+/// `limits` `None` (`--no-sandbox`) or an unguarded run: nothing is done,
+/// and the run says so on stderr.
+pub fn confine_child(limits: Option<mgfmu_sandbox::Limits>, read: &[PathBuf], write: &[PathBuf]) {
+    let Some(limits) = limits else {
+        eprintln!("sandbox: off (--no-sandbox): the FMU binaries run with every right of this user");
+        return;
+    };
+    if std::env::var_os(CHILD_ENV).is_none() {
+        eprintln!("sandbox: off ({NO_GUARD_ENV}: the run is not in a guarded child, which is what is confined)");
+        return;
+    }
+    let mut policy = mgfmu_sandbox::Policy::new(limits).with_python_environment();
+    policy.read.extend(read.iter().cloned());
+    policy.write.push(std::env::temp_dir());
+    policy.write.extend(write.iter().cloned());
+    mgfmu_sandbox::log_denials_to(RECORD_FD.load(Ordering::SeqCst));
+    let applied = mgfmu_sandbox::apply(&policy);
+    for line in applied.missing_lines() {
+        eprintln!("{line}");
+    }
+}
+
 /// In the child (or an unguarded run): open the record, install the
 /// handlers. Idempotent.
 pub fn install_child_handlers() {
@@ -426,6 +453,13 @@ pub fn supervise() -> i32 {
     CHILD_PID.store(0, Ordering::SeqCst);
     use std::os::unix::process::ExitStatusExt;
     let rec = read_record(&record);
+    let denials = mgfmu_sandbox::read_denials(&std::fs::read_to_string(&record).unwrap_or_default());
+    if !denials.is_empty() {
+        eprintln!(
+            "sandbox: an FMU attempted what a confined FMU may not; refused (the call failed with EPERM): {}",
+            mgfmu_sandbox::describe(&denials)
+        );
+    }
     let code = match (status.code(), status.signal()) {
         (Some(c), _) if !(c == EXIT_INTERRUPTED && rec.last.as_ref().is_some_and(|l| l.tag == "interrupt")) => c,
         (code, sig) => {

@@ -141,6 +141,27 @@ impl Policy {
         if let Some(p) = std::env::var_os("PYTHONPATH") {
             self.read.extend(std::env::split_paths(&p).filter(|p| !p.as_os_str().is_empty()));
         }
+        // A libpython the host process preloads for pythonfmu: its
+        // installation (the standard library beside it).
+        if let Some(p) = std::env::var("LD_PRELOAD").ok().filter(|p| !p.is_empty()) {
+            let libraries: Vec<PathBuf> = p.split([':', ' ']).filter(|l| !l.is_empty()).map(PathBuf::from).collect();
+            self = self.with_libraries(&libraries);
+        }
+        self
+    }
+
+    /// Also readable: each library a host process loads before the FMU
+    /// (`--preload`, `LD_PRELOAD`) and the installation it belongs to, the
+    /// parent of its folder (`/opt/python3.11/lib/libpython3.11.so` ->
+    /// `/opt/python3.11`, which holds libpython's standard library).
+    pub fn with_libraries(mut self, libraries: &[PathBuf]) -> Policy {
+        for library in libraries {
+            let library = std::fs::canonicalize(library).unwrap_or_else(|_| library.clone());
+            if let Some(prefix) = library.parent().and_then(Path::parent).filter(|p| p.parent().is_some()) {
+                self.read.push(prefix.to_path_buf());
+            }
+            self.read.push(library);
+        }
         self
     }
 }
