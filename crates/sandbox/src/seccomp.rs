@@ -83,7 +83,7 @@ const BY_ARGUMENT: &[Entry] = &[(libc::SYS_clone, "clone", PROCESS), (libc::SYS_
 
 #[cfg(any(target_arch = "x86_64", target_arch = "aarch64"))]
 fn named(nr: i64) -> (&'static str, &'static str) {
-    REFUSED.iter().chain(BY_ARGUMENT).find(|(n, _, _)| i64::from(*n) == nr).map_or(("syscall", ESCAPE), |e| (e.1, e.2))
+    REFUSED.iter().chain(BY_ARGUMENT).find(|(n, _, _)| *n == nr).map_or(("syscall", ESCAPE), |e| (e.1, e.2))
 }
 
 static LOG_FD: AtomicI32 = AtomicI32::new(-1);

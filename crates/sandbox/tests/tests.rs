@@ -2,8 +2,7 @@
 //! test selected, `SANDBOX_CHILD` set): what it refuses, what it lets
 //! through, and that each refused system call reaches the denial log.
 
-use mgfmu_sandbox::{apply, log_denials_to, read_denials, Limits, Policy, Protection};
-use std::io::{Read, Write};
+use mgfmu_sandbox::{apply, log_denials_to, read_denials, Limits, Policy};
 use std::os::fd::AsRawFd;
 use std::path::Path;
 use std::process::Command;
@@ -72,8 +71,6 @@ fn a_confined_child_is_refused_what_it_must_not_do_and_keeps_the_rest() {
     std::fs::create_dir_all(&scratch).unwrap();
     std::fs::create_dir_all(&outside).unwrap();
     std::fs::write(outside.join("secret.txt"), "secret").unwrap();
-    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
-    let _ = listener; // The child tries port 9: refused before any packet either way.
     let log = root.path().join("denials.log");
     let text = in_child("a_confined_child_is_refused_what_it_must_not_do_and_keeps_the_rest", &scratch, &outside, &log);
     eprintln!("{text}");
@@ -105,5 +102,4 @@ fn a_confined_child_is_refused_what_it_must_not_do_and_keeps_the_rest() {
     // harness runs this test on a thread of its own.
     assert!(!text.contains("sandbox: no "), "{text}");
     assert!(text.contains("network namespace ("), "{text}");
-    let _ = (Protection::FileSystem, std::io::stdout().flush(), std::io::empty().read(&mut [0u8; 1]));
 }
