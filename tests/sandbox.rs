@@ -170,3 +170,59 @@ fn hostile_fmus_are_contained_and_reported_and_the_junit_report_is_valid() {
     assert_eq!(xml.matches("<testsuite ").count(), ATTEMPTS.len(), "one testsuite per FMU");
     assert!(xml.contains(r#"<failure type="mgfmu sandbox""#), "{xml}");
 }
+
+/// `mgfmu run` confines its guarded child the same way: a hostile FMU in a
+/// one-component system is refused, the run ends with the refusal reported
+/// and nothing outside the run's folders changes.
+#[test]
+fn mgfmu_run_confines_its_child_too() {
+    use mgfmu_import::ssp::{self, ComponentDef, Connector, Experiment, Ssd};
+    let work = tempfile::tempdir().unwrap();
+    let (outside, tmp) = (work.path().join("outside"), work.path().join("tmp"));
+    std::fs::create_dir_all(&outside).unwrap();
+    std::fs::create_dir_all(&tmp).unwrap();
+    std::fs::write(outside.join("secret.txt"), "the secret").unwrap();
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    listener.set_nonblocking(true).unwrap();
+    let port = listener.local_addr().unwrap().port();
+    let before = snapshot(&outside);
+    for (attempt, name, evidence) in [
+        (1, "write-outside", "hostile: writing"),
+        (3, "connect", "refused (the call failed with EPERM): socket (open a network socket"),
+        (4, "system", "refused (the call failed with EPERM): clone (start a process"),
+    ] {
+        let sys = work.path().join(name);
+        std::fs::create_dir_all(&sys).unwrap();
+        hostile_fmu(&sys, attempt, "hostile", &outside, port);
+        let ssd = Ssd {
+            name: name.into(),
+            system_name: name.into(),
+            components: vec![ComponentDef {
+                name: "hostile".into(),
+                source: "hostile.fmu".into(),
+                connectors: vec![Connector { name: "y".into(), kind: "output".into(), var_type: None }],
+                parameters: vec![],
+            }],
+            connections: vec![],
+            experiment: Experiment { start: Some(0.0), stop: Some(0.1), step: Some(0.01) },
+        };
+        std::fs::write(sys.join(ssp::SSD_FILE), ssp::write_ssd(&ssd)).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_mgfmu"))
+            .arg("run")
+            .arg(&sys)
+            .arg("--out")
+            .arg(work.path().join(format!("out-{name}")))
+            .args(["--quiet", "--no-plots"])
+            .env("TMPDIR", &tmp)
+            .env_remove("MGFMU_NO_GUARD")
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_ne!(out.status.code(), Some(0), "{name}: the FMU could not instantiate, so the run fails:\n{stderr}");
+        assert!(stderr.contains(evidence), "{name}: no `{evidence}` in:\n{stderr}");
+        assert!(!stderr.contains("sandbox: no "), "{stderr}");
+        assert!(std::fs::read_dir(&tmp).unwrap().next().is_none(), "{name}: files left in TMPDIR");
+    }
+    assert_eq!(snapshot(&outside), before, "a file outside the allowed folders changed");
+    assert!(matches!(listener.accept(), Err(e) if e.kind() == std::io::ErrorKind::WouldBlock), "the listener was reached");
+}
