@@ -471,7 +471,9 @@ const SWEEP_CHILD_ENV: &str = "MGFMU_SWEEP_CHILD";
 /// FMUs, and threads keep the sweep's shared, read-once system. This
 /// process (the parent) makes a scratch folder, runs itself again in it as
 /// the confined child, then reports what the sandbox refused and removes
-/// the folder (which the child cannot: it may write only inside it).
+/// the folder (which the child cannot: it may write only inside it). The
+/// child's record (denials, and the crash handlers' instance, call and
+/// time of a worker that crashed) is in that folder too.
 /// `Ok(None)`: this is the child, or --no-sandbox; go on and run here.
 fn confine_sweep(args: &SweepArgs) -> Result<Option<i32>> {
     let Some(limits) = args.sandbox.limits() else {
@@ -479,7 +481,10 @@ fn confine_sweep(args: &SweepArgs) -> Result<Option<i32>> {
         return Ok(None);
     };
     if let Some(scratch) = std::env::var_os(SWEEP_CHILD_ENV).map(PathBuf::from) {
-        let log = std::fs::OpenOptions::new().append(true).open(scratch.join("denials.log"))?;
+        // A worker that crashes inside an FMU leaves its thread's instance,
+        // call and time in the record (each worker watches its own run).
+        mgfmu_master::guard::install_crash_handlers_with_record(&scratch.join("record"));
+        let log = std::fs::OpenOptions::new().append(true).open(scratch.join("record"))?;
         let mut policy = mgfmu_sandbox::Policy::new(limits).with_python_environment();
         policy.read.extend([args.system.clone(), args.sweep.clone()]);
         policy.read.extend(args.system.parent().filter(|_| args.system.is_file()).map(Path::to_path_buf));
@@ -497,8 +502,8 @@ fn confine_sweep(args: &SweepArgs) -> Result<Option<i32>> {
     }
     let scratch =
         tempfile::Builder::new().prefix("mgfmu-sweep-").tempdir().context("cannot create a scratch folder")?;
-    let log = scratch.path().join("denials.log");
-    std::fs::File::create(&log).with_context(|| format!("cannot create {}", log.display()))?;
+    let record = scratch.path().join("record");
+    std::fs::File::create(&record).with_context(|| format!("cannot create {}", record.display()))?;
     std::fs::File::create(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let status = std::process::Command::new(std::env::current_exe().context("cannot find this program")?)
         .args(std::env::args_os().skip(1))
@@ -506,25 +511,8 @@ fn confine_sweep(args: &SweepArgs) -> Result<Option<i32>> {
         .env("TMPDIR", scratch.path())
         .status()
         .context("cannot start the confined sweep")?;
-    let denials = mgfmu_sandbox::read_denials(&std::fs::read_to_string(&log).unwrap_or_default());
-    if !denials.is_empty() {
-        eprintln!(
-            "sandbox: an FMU attempted what a confined FMU may not; refused (the call failed with EPERM): {}",
-            mgfmu_sandbox::describe(&denials)
-        );
-    }
-    use std::os::unix::process::ExitStatusExt;
-    let code = match (status.code(), status.signal()) {
-        (Some(c), _) => c,
-        (None, sig) => {
-            let sig = sig.unwrap_or(0);
-            eprintln!(
-                "error: the confined sweep died with signal {sig}; the rows written so far are in {}",
-                args.out.display()
-            );
-            128 + sig
-        }
-    };
+    // What the sandbox refused; where a crashed worker was.
+    let code = mgfmu_master::guard::report_child_exit(status, &record, "sweep");
     Ok(Some(code))
 }
 

@@ -224,5 +224,8 @@ fn mgfmu_run_confines_its_child_too() {
         assert!(std::fs::read_dir(&tmp).unwrap().next().is_none(), "{name}: files left in TMPDIR");
     }
     assert_eq!(snapshot(&outside), before, "a file outside the allowed folders changed");
-    assert!(matches!(listener.accept(), Err(e) if e.kind() == std::io::ErrorKind::WouldBlock), "the listener was reached");
+    assert!(
+        matches!(listener.accept(), Err(e) if e.kind() == std::io::ErrorKind::WouldBlock),
+        "the listener was reached"
+    );
 }

@@ -378,8 +378,13 @@ pub fn run_one(system: &CheckedSystem, file: &SweepFile, spec: &RunSpec) -> RunS
             fmu_logging: false,
             ..Default::default()
         };
-        let outcome = mgfmu_master::run_checked(system, &scenario, &opts, &mut Recorder::default(), &mut NoHooks, None)
-            .map_err(|e| e.to_string())?;
+        // This run's flight recorder, the current thread's for the crash
+        // handler of a confined sweep (crates/master/src/guard.rs).
+        let recorder = mgfmu_master::guard::recorder();
+        let _watch = mgfmu_master::guard::watch(&recorder);
+        let outcome =
+            mgfmu_master::run_checked(system, &scenario, &opts, &mut Recorder::default(), &mut NoHooks, Some(recorder))
+                .map_err(|e| e.to_string())?;
         let rec = &outcome.recorder;
         let omega_star = system
             .component_index("controller")

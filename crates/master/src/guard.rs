@@ -282,21 +282,49 @@ pub fn install_child_handlers() {
     if HANDLERS_ON.swap(true, Ordering::SeqCst) {
         return;
     }
-    if let Some(path) = std::env::var_os(RECORD_ENV) {
-        if let Ok(f) = std::fs::OpenOptions::new().create(true).append(true).open(path) {
-            use std::os::fd::AsRawFd;
-            RECORD_FD.store(f.as_raw_fd(), Ordering::SeqCst);
-            *RECORD_FILE.lock().unwrap_or_else(|p| p.into_inner()) = Some(f);
+    install_crash_handlers();
+    // SAFETY: as in install_crash_handlers.
+    unsafe {
+        for sig in [SIGINT, SIGTERM] {
+            signal(sig, on_interrupt as extern "C" fn(c_int) as usize);
         }
+    }
+}
+
+/// Open the record named by `record_env` and install only the crash
+/// handlers (a process that stops at the first Ctrl-C keeps the default
+/// SIGINT action): `mgfmu sweep`'s confined child, whose worker threads
+/// each [`watch`] their run's recorder.
+pub fn install_crash_handlers_with_record(record: &Path) {
+    if HANDLERS_ON.swap(true, Ordering::SeqCst) {
+        return;
+    }
+    open_record(record.as_os_str());
+    // SAFETY: as in install_crash_handlers.
+    unsafe {
+        for sig in [SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL] {
+            signal(sig, on_crash as extern "C" fn(c_int) as usize);
+        }
+    }
+}
+
+fn open_record(path: &std::ffi::OsStr) {
+    if let Ok(f) = std::fs::OpenOptions::new().create(true).append(true).open(path) {
+        use std::os::fd::AsRawFd;
+        RECORD_FD.store(f.as_raw_fd(), Ordering::SeqCst);
+        *RECORD_FILE.lock().unwrap_or_else(|p| p.into_inner()) = Some(f);
+    }
+}
+
+fn install_crash_handlers() {
+    if let Some(path) = std::env::var_os(RECORD_ENV) {
+        open_record(&path);
     }
     // SAFETY: installing handlers that only touch atomics and a
     // thread-local, and call async-signal-safe functions.
     unsafe {
         for sig in [SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL] {
             signal(sig, on_crash as extern "C" fn(c_int) as usize);
-        }
-        for sig in [SIGINT, SIGTERM] {
-            signal(sig, on_interrupt as extern "C" fn(c_int) as usize);
         }
     }
 }
@@ -451,9 +479,19 @@ pub fn supervise() -> i32 {
         }
     };
     CHILD_PID.store(0, Ordering::SeqCst);
+    let code = report_child_exit(status, &record, "run");
+    drop(guard);
+    code
+}
+
+/// The parent's report of a child that ran FMUs with the crash handlers
+/// and left `record`: what the sandbox refused, and where a child killed by
+/// a signal was (instance, call, time of the thread that crashed).
+/// Returns the exit code to pass on. `what` names the work (`run`, `sweep`).
+pub fn report_child_exit(status: std::process::ExitStatus, record: &Path, what: &str) -> i32 {
     use std::os::unix::process::ExitStatusExt;
-    let rec = read_record(&record);
-    let denials = mgfmu_sandbox::read_denials(&std::fs::read_to_string(&record).unwrap_or_default());
+    let rec = read_record(record);
+    let denials = mgfmu_sandbox::read_denials(&std::fs::read_to_string(record).unwrap_or_default());
     if !denials.is_empty() {
         eprintln!(
             "sandbox: an FMU attempted what a confined FMU may not; refused (the call failed with EPERM): {}",
@@ -484,7 +522,7 @@ pub fn supervise() -> i32 {
             };
             let how = if code.is_some() { format!("{how} ({place})") } else { how };
             eprintln!(
-                "error: the run {how}; the master ran it in a child process, so this report and the clean-up survive"
+                "error: the {what} {how}; the master ran it in a child process, so this report and the clean-up survive"
             );
             if let Some(csv) = &rec.csv {
                 let (rows, last) = completed_rows(csv);
@@ -494,7 +532,6 @@ pub fn supervise() -> i32 {
             code.unwrap_or(128 + sig)
         }
     };
-    drop(guard);
     code
 }
 
