@@ -265,6 +265,8 @@ struct RunArgs {
     /// Do not draw the figures.
     #[arg(long)]
     no_plots: bool,
+    #[command(flatten)]
+    sandbox: SandboxArgs,
 }
 
 impl RunArgs {
@@ -287,6 +289,10 @@ fn run_system(mut args: RunArgs) -> Result<()> {
         None => Scenario::default(),
     };
     let options = args.options();
+    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let system_folder = args.system.parent().filter(|_| args.system.is_file()).map(Path::to_path_buf);
+    let read: Vec<PathBuf> = std::iter::once(args.system.clone()).chain(system_folder).collect();
+    guard::confine_child(args.sandbox.limits(), &read, std::slice::from_ref(&args.out));
     let report = match run::run_into(&args.system, &scenario, options, &args.out, !args.no_plots, args.quiet) {
         Ok(r) => r,
         Err(e) if guard::interrupted(None).is_some() => {
@@ -364,6 +370,45 @@ struct CheckArgs {
     /// libpython for pythonfmu FMUs; repeatable.
     #[arg(long)]
     preload: Vec<PathBuf>,
+    /// FMUs checked at once (each in its own confined probes).
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
+    /// Also write a JUnit XML report (one testsuite per FMU, one testcase
+    /// per check group) for CI test reporters.
+    #[arg(long)]
+    junit: Option<PathBuf>,
+    #[command(flatten)]
+    sandbox: SandboxArgs,
+}
+
+/// The confinement of the processes that load FMU binaries (crates/sandbox).
+#[derive(Args, Clone)]
+struct SandboxArgs {
+    /// Load the FMU binaries unconfined: network, every file this user may
+    /// write, new programs and processes, no resource limits.
+    #[arg(long)]
+    no_sandbox: bool,
+    /// Address-space limit of a confined process, MiB.
+    #[arg(long, value_name = "MIB", default_value_t = mgfmu_check::Limits::DEFAULT_ADDRESS_SPACE >> 20)]
+    memory_limit: u64,
+    /// CPU-time limit of a confined process, s (check: default the
+    /// --timeout; run and sweep: none).
+    #[arg(long, value_name = "S")]
+    cpu_limit: Option<u64>,
+    /// Largest file a confined process may write, MiB.
+    #[arg(long, value_name = "MIB", default_value_t = mgfmu_check::Limits::DEFAULT_FILE_SIZE >> 20)]
+    file_size_limit: u64,
+}
+
+impl SandboxArgs {
+    /// The limits, or `None` with --no-sandbox.
+    fn limits(&self) -> Option<mgfmu_check::Limits> {
+        (!self.no_sandbox).then_some(mgfmu_check::Limits {
+            address_space: Some(self.memory_limit << 20),
+            cpu_seconds: self.cpu_limit,
+            file_size: Some(self.file_size_limit << 20),
+        })
+    }
 }
 
 /// Exits with the checker's code (the number of errors).
@@ -371,9 +416,12 @@ fn check(args: CheckArgs) -> Result<()> {
     let options = mgfmu_check::Options {
         run: mgfmu_check::RunSettings { stop: args.stop, step: args.step, preload: args.preload },
         timeout: std::time::Duration::from_secs_f64(args.timeout.max(0.1)),
+        sandbox: args.sandbox.limits(),
+        jobs: args.jobs.max(1),
         ..Default::default()
     };
-    std::process::exit(mgfmu_check::cli(&args.files, args.json, &options));
+    let output = mgfmu_check::Output { json: args.json, junit: args.junit };
+    std::process::exit(mgfmu_check::cli(&args.files, &output, &options));
 }
 
 #[derive(Args)]
@@ -493,9 +541,15 @@ struct SweepArgs {
     shard: Option<(usize, usize)>,
     #[arg(long)]
     quiet: bool,
+    #[command(flatten)]
+    sandbox: SandboxArgs,
 }
 
 fn sweep(args: SweepArgs) -> Result<()> {
+    // Confined in a child before anything is read (see confine_sweep).
+    if let Some(code) = confine_sweep(&args)? {
+        std::process::exit(code);
+    }
     let file = bench::sweep::SweepFile::from_file(&args.sweep)?;
     let in_shard = |index| args.shard.is_none_or(|s| bench::sweep::in_shard(index, s));
     let specs: Vec<_> = file.runs().into_iter().filter(|r| in_shard(r.index)).collect();
@@ -515,6 +569,61 @@ fn sweep(args: SweepArgs) -> Result<()> {
         out.display()
     );
     Ok(())
+}
+
+/// Set in the child that runs a confined sweep: its scratch folder.
+const SWEEP_CHILD_ENV: &str = "MGFMU_SWEEP_CHILD";
+
+/// The sweep's worker threads load the FMUs, so the process that runs them
+/// is confined as a whole (one namespace, filter and Landlock domain for
+/// all of them) rather than one child per worker: the threat is an FMU
+/// reaching the machine, not one run reaching another run of the same
+/// FMUs, and threads keep the sweep's shared, read-once system. This
+/// process (the parent) makes a scratch folder, runs itself again in it as
+/// the confined child, then reports what the sandbox refused and removes
+/// the folder (which the child cannot: it may write only inside it). The
+/// child's record (denials, and the crash handlers' instance, call and
+/// time of a worker that crashed) is in that folder too.
+/// `Ok(None)`: this is the child, or --no-sandbox; go on and run here.
+fn confine_sweep(args: &SweepArgs) -> Result<Option<i32>> {
+    let Some(limits) = args.sandbox.limits() else {
+        eprintln!("sandbox: off (--no-sandbox): the FMU binaries run with every right of this user");
+        return Ok(None);
+    };
+    if let Some(scratch) = std::env::var_os(SWEEP_CHILD_ENV).map(PathBuf::from) {
+        // A worker that crashes inside an FMU leaves its thread's instance,
+        // call and time in the record (each worker watches its own run).
+        mgfmu_master::guard::install_crash_handlers_with_record(&scratch.join("record"));
+        let log = std::fs::OpenOptions::new().append(true).open(scratch.join("record"))?;
+        let mut policy = mgfmu_sandbox::Policy::new(limits).with_python_environment();
+        policy.read.extend([args.system.clone(), args.sweep.clone()]);
+        policy.read.extend(args.system.parent().filter(|_| args.system.is_file()).map(Path::to_path_buf));
+        policy.write.push(scratch);
+        // The results CSV, created empty by the parent.
+        policy.write.push(args.out.clone());
+        use std::os::fd::AsRawFd;
+        mgfmu_sandbox::log_denials_to(log.as_raw_fd());
+        // Open for the life of the process: the supervisor writes to it.
+        std::mem::forget(log);
+        for line in mgfmu_sandbox::apply(&policy).missing_lines() {
+            eprintln!("{line}");
+        }
+        return Ok(None);
+    }
+    let scratch =
+        tempfile::Builder::new().prefix("mgfmu-sweep-").tempdir().context("cannot create a scratch folder")?;
+    let record = scratch.path().join("record");
+    std::fs::File::create(&record).with_context(|| format!("cannot create {}", record.display()))?;
+    std::fs::File::create(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let status = std::process::Command::new(std::env::current_exe().context("cannot find this program")?)
+        .args(std::env::args_os().skip(1))
+        .env(SWEEP_CHILD_ENV, scratch.path())
+        .env("TMPDIR", scratch.path())
+        .status()
+        .context("cannot start the confined sweep")?;
+    // What the sandbox refused; where a crashed worker was.
+    let code = mgfmu_master::guard::report_child_exit(status, &record, "sweep");
+    Ok(Some(code))
 }
 
 #[derive(Args)]

@@ -10,4 +10,5 @@ mod federation;
 mod hostile;
 mod paper;
 mod python;
+mod sandbox;
 mod sweep;

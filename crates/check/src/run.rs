@@ -49,6 +49,22 @@ fn timing(md: &ModelDescription, settings: &RunSettings, out: &mut Out) -> Optio
     Some(Timing { start, stop, step })
 }
 
+/// Why the run's times are unusable, when they are: the probes that run
+/// the experiment would each report it again.
+pub(crate) fn unusable_times(md: &ModelDescription, settings: &RunSettings) -> Option<String> {
+    let de = md.default_experiment.unwrap_or_default();
+    let start = de.start_time.unwrap_or(0.0);
+    let stop = settings.stop.or(de.stop_time).unwrap_or(start + 1.0);
+    let step = settings.step.or(de.step_size).unwrap_or((stop - start) / 100.0);
+    let ok = stop > start && step > 0.0 && step.is_finite() && stop.is_finite();
+    (!ok).then(|| {
+        format!(
+            "not run: no experiment from startTime = {start} to stopTime = {stop} with step {step} \
+             (the DefaultExperiment's error under FMI2 2.2.5, or --stop/--step)"
+        )
+    })
+}
+
 /// A value read back from the FMU.
 #[derive(Debug, Clone, PartialEq)]
 enum Value {
@@ -216,6 +232,13 @@ fn read_all(instance: &mut Instance, model: &Model, when: &str, out: &mut Out) -
     let n = model.variables().len();
     let mut values = Vec::with_capacity(n);
     for k in 0..n {
+        if model.value_reference(k).is_none() || model.base_type(k).is_none() {
+            // The model description's error already says why: one defect, one error.
+            let what = "its valueReference or type could not be read (the model description's error)";
+            out.skip(&format!("reading {}: {what}", model.location(k)));
+            values.push(None);
+            continue;
+        }
         match read(instance, model, k) {
             Ok(x) => {
                 if let Value::Real(r) = x {

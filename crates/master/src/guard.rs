@@ -249,27 +249,82 @@ extern "C" fn on_interrupt(sig: c_int) {
     unsafe { _exit(EXIT_INTERRUPTED) }
 }
 
+/// In the guarded child, before any FMU is unpacked or loaded and while the
+/// process is single-threaded: confine it ([`mgfmu_sandbox`]) to reading
+/// `read` and the system's libraries and writing its `TMPDIR` (the
+/// guard's folder, where the FMUs are unpacked) and `write` (the output
+/// folder). Refused calls go to the record, which the parent reports.
+/// `limits` `None` (`--no-sandbox`) or an unguarded run: nothing is done,
+/// and the run says so on stderr.
+pub fn confine_child(limits: Option<mgfmu_sandbox::Limits>, read: &[PathBuf], write: &[PathBuf]) {
+    let Some(limits) = limits else {
+        eprintln!("sandbox: off (--no-sandbox): the FMU binaries run with every right of this user");
+        return;
+    };
+    if std::env::var_os(CHILD_ENV).is_none() {
+        eprintln!("sandbox: off ({NO_GUARD_ENV}: the run is not in a guarded child, which is what is confined)");
+        return;
+    }
+    let mut policy = mgfmu_sandbox::Policy::new(limits).with_python_environment();
+    policy.read.extend(read.iter().cloned());
+    policy.write.push(std::env::temp_dir());
+    policy.write.extend(write.iter().cloned());
+    mgfmu_sandbox::log_denials_to(RECORD_FD.load(Ordering::SeqCst));
+    let applied = mgfmu_sandbox::apply(&policy);
+    for line in applied.missing_lines() {
+        eprintln!("{line}");
+    }
+}
+
 /// In the child (or an unguarded run): open the record, install the
 /// handlers. Idempotent.
 pub fn install_child_handlers() {
     if HANDLERS_ON.swap(true, Ordering::SeqCst) {
         return;
     }
-    if let Some(path) = std::env::var_os(RECORD_ENV) {
-        if let Ok(f) = std::fs::OpenOptions::new().create(true).append(true).open(path) {
-            use std::os::fd::AsRawFd;
-            RECORD_FD.store(f.as_raw_fd(), Ordering::SeqCst);
-            *RECORD_FILE.lock().unwrap_or_else(|p| p.into_inner()) = Some(f);
+    install_crash_handlers();
+    // SAFETY: as in install_crash_handlers.
+    unsafe {
+        for sig in [SIGINT, SIGTERM] {
+            signal(sig, on_interrupt as extern "C" fn(c_int) as usize);
         }
+    }
+}
+
+/// Open the record named by `record_env` and install only the crash
+/// handlers (a process that stops at the first Ctrl-C keeps the default
+/// SIGINT action): `mgfmu sweep`'s confined child, whose worker threads
+/// each [`watch`] their run's recorder.
+pub fn install_crash_handlers_with_record(record: &Path) {
+    if HANDLERS_ON.swap(true, Ordering::SeqCst) {
+        return;
+    }
+    open_record(record.as_os_str());
+    // SAFETY: as in install_crash_handlers.
+    unsafe {
+        for sig in [SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL] {
+            signal(sig, on_crash as extern "C" fn(c_int) as usize);
+        }
+    }
+}
+
+fn open_record(path: &std::ffi::OsStr) {
+    if let Ok(f) = std::fs::OpenOptions::new().create(true).append(true).open(path) {
+        use std::os::fd::AsRawFd;
+        RECORD_FD.store(f.as_raw_fd(), Ordering::SeqCst);
+        *RECORD_FILE.lock().unwrap_or_else(|p| p.into_inner()) = Some(f);
+    }
+}
+
+fn install_crash_handlers() {
+    if let Some(path) = std::env::var_os(RECORD_ENV) {
+        open_record(&path);
     }
     // SAFETY: installing handlers that only touch atomics and a
     // thread-local, and call async-signal-safe functions.
     unsafe {
         for sig in [SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL] {
             signal(sig, on_crash as extern "C" fn(c_int) as usize);
-        }
-        for sig in [SIGINT, SIGTERM] {
-            signal(sig, on_interrupt as extern "C" fn(c_int) as usize);
         }
     }
 }
@@ -424,8 +479,25 @@ pub fn supervise() -> i32 {
         }
     };
     CHILD_PID.store(0, Ordering::SeqCst);
+    let code = report_child_exit(status, &record, "run");
+    drop(guard);
+    code
+}
+
+/// The parent's report of a child that ran FMUs with the crash handlers
+/// and left `record`: what the sandbox refused, and where a child killed by
+/// a signal was (instance, call, time of the thread that crashed).
+/// Returns the exit code to pass on. `what` names the work (`run`, `sweep`).
+pub fn report_child_exit(status: std::process::ExitStatus, record: &Path, what: &str) -> i32 {
     use std::os::unix::process::ExitStatusExt;
-    let rec = read_record(&record);
+    let rec = read_record(record);
+    let denials = mgfmu_sandbox::read_denials(&std::fs::read_to_string(record).unwrap_or_default());
+    if !denials.is_empty() {
+        eprintln!(
+            "sandbox: an FMU attempted what a confined FMU may not; refused (the call failed with EPERM): {}",
+            mgfmu_sandbox::describe(&denials)
+        );
+    }
     let code = match (status.code(), status.signal()) {
         (Some(c), _) if !(c == EXIT_INTERRUPTED && rec.last.as_ref().is_some_and(|l| l.tag == "interrupt")) => c,
         (code, sig) => {
@@ -450,7 +522,7 @@ pub fn supervise() -> i32 {
             };
             let how = if code.is_some() { format!("{how} ({place})") } else { how };
             eprintln!(
-                "error: the run {how}; the master ran it in a child process, so this report and the clean-up survive"
+                "error: the {what} {how}; the master ran it in a child process, so this report and the clean-up survive"
             );
             if let Some(csv) = &rec.csv {
                 let (rows, last) = completed_rows(csv);
@@ -460,7 +532,6 @@ pub fn supervise() -> i32 {
             code.unwrap_or(128 + sig)
         }
     };
-    drop(guard);
     code
 }
 
