@@ -11,15 +11,41 @@
 //! frequency is fixed at omega* and the set-points are what is sought
 //! (the secondary-controlled equilibrium; then omega_n_i = omega* + c).
 //!
-//! Newton's method with a finite-difference Jacobian (2n network solves)
-//! and a dense LU. The Jacobian is reused (chord steps) while the residual
-//! keeps falling fast, because for large n the O(n^3) LU dominates; this
-//! runs once per initialization.
+//! Newton's method. The reduced Jacobian over x is dense (every DG sees
+//! every other through the network), so it is never formed: the Newton
+//! system is solved over the sparse full system instead, x together with
+//! the bus voltages V, whose KCL rows are exact at every iterate, so the
+//! step in x is the reduced Newton step. Its matrix has the bus admittance
+//! pattern plus two rows per DG; the one dense column (s: every droop row and,
+//! through the reactances, every KCL row depends on omega) is a rank-one
+//! update (Sherman-Morrison). Cost per Jacobian: O(buses) with the fill of
+//! a near-tree network, where the finite-difference dense LU it replaced was
+//! O(n^3) (2 s at 1024 DGs, out of reach at 10,000). Small systems (up to
+//! [`DENSE_MAX_DG`] DGs) keep the finite-difference dense Jacobian, which
+//! costs nothing there, so the recorded case studies' start points are
+//! unchanged to the last bit. The Jacobian is reused (chord steps) while the
+//! residual keeps falling fast.
 
-use crate::network::{Network, PhasorFlow, PhasorNet};
-use crate::sparse::C64;
+use crate::network::{y_rl, Network, PhasorFlow, PhasorNet};
+use crate::sparse::{Lu, C64};
 use mgfmu_model::ModelError;
 use nalgebra::{DMatrix, DVector};
+
+/// A factored Newton matrix: dense for small systems, sparse otherwise.
+enum NewtonMatrix {
+    Dense(nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>),
+    Sparse(SparseNewton),
+}
+
+impl NewtonMatrix {
+    /// The Newton step J^-1 r; None when J is singular.
+    fn solve(&mut self, r: &[f64]) -> Option<Vec<f64>> {
+        match self {
+            NewtonMatrix::Dense(lu) => lu.solve(&DVector::from_column_slice(r)).map(|v| v.as_slice().to_vec()),
+            NewtonMatrix::Sparse(s) => s.solve(r),
+        }
+    }
+}
 
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Mode<'a> {
@@ -50,7 +76,15 @@ struct Problem<'a> {
     pn: PhasorNet,
     flow: PhasorFlow,
     e_c: Vec<C64>,
+    /// The analysed pattern of the sparse Newton matrix, built on first use.
+    full: Option<Lu>,
+    /// Systems of up to this many DGs use the dense Newton matrix.
+    dense_max_dg: usize,
 }
+
+/// Up to this many DGs the Newton matrix is the dense finite-difference
+/// Jacobian (below ~100 unknowns a dense LU is as fast as any sparse one).
+const DENSE_MAX_DG: usize = 16;
 
 impl Problem<'_> {
     fn n(&self) -> usize {
@@ -107,7 +141,7 @@ pub(crate) fn solve(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64]) -
 /// (angles, voltages, frequency) instead of the flat start. The plant's
 /// initialization starts from the secondary-controlled point it computed for
 /// its start values: with those set-points it already is the solution, and
-/// no Jacobian (O(n^3) at 1000 DGs) is formed. Falls back to the flat start
+/// no Jacobian is formed. Falls back to the flat start
 /// if Newton fails from the guess.
 pub(crate) fn solve_from(
     net: &Network,
@@ -125,24 +159,37 @@ pub(crate) fn solve_from(
             Mode::Droop { .. } => g.omega,
             Mode::Secondary { .. } => g.omega_n[0] - g.omega,
         };
-        if let Ok(op) = newton(net, mode, v_n, scale, x, false) {
+        if let Ok(op) = newton(net, mode, v_n, scale, Some(x), DENSE_MAX_DG) {
             return Ok(op);
         }
     }
-    newton(net, mode, v_n, scale, Vec::new(), true)
+    newton(net, mode, v_n, scale, None, DENSE_MAX_DG)
 }
 
+/// Newton from `start` (None: the flat start).
 fn newton(
     net: &Network,
     mode: Mode<'_>,
     v_n: &[f64],
     scale: &[f64],
-    start: Vec<f64>,
-    flat: bool,
+    start: Option<Vec<f64>>,
+    dense_max_dg: usize,
 ) -> Result<OperatingPoint, ModelError> {
-    let mut pb =
-        Problem { net, mode, v_n, scale, pn: PhasorNet::new(net)?, flow: PhasorFlow::default(), e_c: Vec::new() };
-    let x = if flat { pb.flat_start()? } else { start };
+    let mut pb = Problem {
+        net,
+        mode,
+        v_n,
+        scale,
+        pn: PhasorNet::new(net)?,
+        flow: PhasorFlow::default(),
+        e_c: Vec::new(),
+        full: None,
+        dense_max_dg,
+    };
+    let x = match start {
+        Some(x) => x,
+        None => pb.flat_start()?,
+    };
     let x = pb.converge(x)?;
     pb.operating_point(&x)
 }
@@ -207,13 +254,12 @@ impl Problem<'_> {
                 break;
             }
             if lu.is_none() {
-                lu = Some(jacobian(self, &x, &r)?.lu());
+                lu = Some(self.newton_matrix(&x, &r)?);
                 fresh = true;
             }
-            let rhs = DVector::from_column_slice(&r);
             let dx = lu
-                .as_ref()
-                .and_then(|f| f.solve(&rhs))
+                .as_mut()
+                .and_then(|f| f.solve(&r))
                 .ok_or_else(|| ModelError::new("plant: the power-flow Jacobian is singular"))?;
             match self.line_search(&x, &dx, res, &mut x_trial, &mut r_trial) {
                 Some((res_trial, t)) => {
@@ -223,11 +269,11 @@ impl Problem<'_> {
                     res = res_trial;
                     fresh = false;
                     if !fast || t < 1.0 {
-                        lu = None;
+                        self.recycle(lu.take());
                     }
                 }
                 // A stale Jacobian: rebuild it at x and try again.
-                None if !fresh => lu = None,
+                None if !fresh => self.recycle(lu.take()),
                 None => break,
             }
         }
@@ -248,7 +294,7 @@ impl Problem<'_> {
     fn line_search(
         &mut self,
         x: &[f64],
-        dx: &DVector<f64>,
+        dx: &[f64],
         res: f64,
         x_trial: &mut [f64],
         r_trial: &mut [f64],
@@ -316,6 +362,200 @@ fn jacobian(pb: &mut Problem<'_>, x: &[f64], r0: &[f64]) -> Result<DMatrix<f64>,
     Ok(j)
 }
 
+impl Problem<'_> {
+    /// The Newton matrix at `x` (whose residual is `r`), factored.
+    fn newton_matrix(&mut self, x: &[f64], r: &[f64]) -> Result<NewtonMatrix, ModelError> {
+        if self.n() <= self.dense_max_dg {
+            return Ok(NewtonMatrix::Dense(jacobian(self, x, r)?.lu()));
+        }
+        self.sparse_newton(x).map(NewtonMatrix::Sparse)
+    }
+
+    /// Keep the analysed sparse pattern of a Newton matrix that is dropped.
+    fn recycle(&mut self, m: Option<NewtonMatrix>) {
+        if let Some(NewtonMatrix::Sparse(s)) = m {
+            self.full = Some(s.lu);
+        }
+    }
+
+    /// The analytic Newton matrix over (x, V) at `x`. Unknown order: DG i
+    /// owns positions 2i (its angle; for DG1, s) and 2i + 1 (its voltage),
+    /// paired with its P and Q rows; bus b owns 2n + 2b, 2n + 2b + 1 (Re, Im
+    /// of V_b), paired with the Re and Im of its KCL. The s column outside
+    /// DG1's P row is the rank-one part.
+    fn sparse_newton(&mut self, x: &[f64]) -> Result<SparseNewton, ModelError> {
+        let mut r = vec![0.0; x.len()];
+        // The flow (bus voltages, currents) at x itself.
+        self.residual(x, &mut r)?;
+        let (net, n, nb) = (self.net, self.n(), self.net.n_bus);
+        let dim = 2 * n + 2 * nb;
+        let bus = |b: usize| 2 * n + 2 * b;
+        let mut lu = match self.full.take() {
+            Some(lu) => lu,
+            None => {
+                let mut pairs = Vec::with_capacity(5 * n + nb + 4 * net.line.len());
+                for (i, d) in net.dg.iter().enumerate() {
+                    let (p, q, v) = (2 * i, 2 * i + 1, bus(d.bus));
+                    pairs.extend([(p, q), (p, v), (p, v + 1), (q, v), (q, v + 1)]);
+                }
+                pairs.extend((0..nb).map(|b| (bus(b), bus(b) + 1)));
+                for l in &net.line {
+                    let (a, c) = (bus(l.from), bus(l.to));
+                    pairs.extend([(a, c), (a, c + 1), (a + 1, c), (a + 1, c + 1)]);
+                }
+                Lu::analyse(dim, &pairs)
+            }
+        };
+        lu.clear();
+        let omega = self.omega(x);
+        let mut u = vec![0.0; dim];
+        let mut m = FullMatrix { lu: &mut lu, missing: None };
+        for (i, d) in net.dg.iter().enumerate() {
+            let (e_c, v, i_c) = (self.e_c[i], self.flow.v_bus[d.bus], self.flow.i_dg[i]);
+            let y = y_rl(d.r, d.l, omega);
+            let (p, q, vb) = (2 * i, 2 * i + 1, bus(d.bus));
+            // dS for a change u_e of E_i and u_v of V_b (S = E conj(y (E - V))).
+            let ds = |u_e: C64, u_v: C64| u_e * i_c.conj() + e_c * (y * (u_e - u_v)).conj();
+            let (delta, _) = self.unpack(x, i);
+            let mut cols = vec![(q, C64::from_polar(1.0, delta), 1.0)];
+            if i > 0 {
+                cols.push((p, C64::new(-e_c.im, e_c.re), 0.0));
+            }
+            for (col, u_e, dq_self) in cols {
+                let s = ds(u_e, C64::ZERO);
+                m.add(p, col, s.re);
+                m.add(q, col, dq_self + d.n_q * s.im);
+                m.add_c(vb, col, -(y * u_e));
+            }
+            for (col, u_v) in [(vb, C64::new(1.0, 0.0)), (vb + 1, C64::new(0.0, 1.0))] {
+                let s = ds(C64::ZERO, u_v);
+                m.add(p, col, s.re);
+                m.add(q, col, d.n_q * s.im);
+            }
+            m.add_lin(vb, vb, y);
+            // The s column.
+            match self.mode {
+                Mode::Droop { .. } => {
+                    let dy = y * y * C64::new(0.0, -d.l);
+                    let s = e_c * (dy * (e_c - v)).conj();
+                    u[p] += 1.0 / d.m_p + s.re;
+                    u[q] += d.n_q * s.im;
+                    let f = dy * (v - e_c);
+                    u[vb] += f.re;
+                    u[vb + 1] += f.im;
+                }
+                Mode::Secondary { .. } => u[p] -= 1.0 / d.m_p,
+            }
+        }
+        for l in &net.line {
+            let y = y_rl(l.r, l.l, omega);
+            let (a, c) = (bus(l.from), bus(l.to));
+            m.add_lin(a, a, y);
+            m.add_lin(c, c, y);
+            m.add_lin(a, c, -y);
+            m.add_lin(c, a, -y);
+            if let Mode::Droop { .. } = self.mode {
+                let f = y * y * C64::new(0.0, -l.l) * (self.flow.v_bus[l.from] - self.flow.v_bus[l.to]);
+                u[a] += f.re;
+                u[a + 1] += f.im;
+                u[c] -= f.re;
+                u[c + 1] -= f.im;
+            }
+        }
+        for (ld, &sc) in net.load.iter().zip(self.scale) {
+            let y = y_rl(ld.r, ld.l, omega).scale(sc);
+            let b = bus(ld.bus);
+            m.add_lin(b, b, y);
+            if let Mode::Droop { .. } = self.mode {
+                let f = y * y * C64::new(0.0, -ld.l) * self.flow.v_bus[ld.bus];
+                // y' = d/domega (s / (r + j omega l)) = -j l s / (r + j omega l)^2 = -j l y^2 / s.
+                let f = f.scale(1.0 / sc);
+                u[b] += f.re;
+                u[b + 1] += f.im;
+            }
+        }
+        // DG1's P row of the s column stays in the sparse matrix (its pivot).
+        m.add(0, 0, u[0]);
+        u[0] = 0.0;
+        if let Some((i, j)) = m.missing {
+            return Err(ModelError::new(format!("plant: power-flow Jacobian entry ({i}, {j}) outside its pattern")));
+        }
+        lu.factor().map_err(|k| {
+            ModelError::new(format!(
+                "plant: the power-flow Jacobian has a vanishing pivot at unknown {k} of {dim} (the operating point \
+                 is singular or the network data degenerate)"
+            ))
+        })?;
+        let mut work = Vec::with_capacity(dim);
+        lu.solve(&mut u, &mut work);
+        Ok(SparseNewton { lu, w: u, work, b: vec![0.0; dim], n })
+    }
+}
+
+/// Assembly into the sparse Newton matrix; a pattern miss (a bug) is kept
+/// and reported once.
+struct FullMatrix<'a> {
+    lu: &'a mut Lu,
+    missing: Option<(usize, usize)>,
+}
+
+impl FullMatrix<'_> {
+    fn add(&mut self, row: usize, col: usize, v: f64) {
+        if let Err(at) = self.lu.add(row, col, v) {
+            self.missing.get_or_insert(at);
+        }
+    }
+
+    /// A complex contribution c * (real unknown `col`) to the KCL row pair at `row`.
+    fn add_c(&mut self, row: usize, col: usize, c: C64) {
+        self.add(row, col, c.re);
+        self.add(row + 1, col, c.im);
+    }
+
+    /// A complex-linear c * V to the KCL row pair at `row`, V at `col`, `col` + 1.
+    fn add_lin(&mut self, row: usize, col: usize, c: C64) {
+        self.add_c(row, col, c);
+        self.add_c(row, col + 1, C64::new(-c.im, c.re));
+    }
+}
+
+/// The factored sparse Newton matrix M (s column only in DG1's P row) and
+/// w = M^-1 u for the rest of the s column u: J = M + u e_0^T.
+struct SparseNewton {
+    lu: Lu,
+    w: Vec<f64>,
+    work: Vec<f64>,
+    b: Vec<f64>,
+    n: usize,
+}
+
+impl SparseNewton {
+    fn solve(&mut self, r: &[f64]) -> Option<Vec<f64>> {
+        let n = self.n;
+        self.b.iter_mut().for_each(|v| *v = 0.0);
+        for i in 0..n {
+            self.b[2 * i] = r[i];
+            self.b[2 * i + 1] = r[n + i];
+        }
+        self.lu.solve(&mut self.b, &mut self.work);
+        let denom = 1.0 + self.w[0];
+        if !denom.is_finite() || denom.abs() < 1e-12 {
+            return None;
+        }
+        let t = self.b[0] / denom;
+        let z = |k: usize| self.b[k] - self.w[k] * t;
+        let mut dx = vec![0.0; 2 * n];
+        for i in 1..n {
+            dx[i - 1] = z(2 * i);
+        }
+        for i in 0..n {
+            dx[n - 1 + i] = z(2 * i + 1);
+        }
+        dx[2 * n - 1] = z(0);
+        dx.iter().all(|v| v.is_finite()).then_some(dx)
+    }
+}
+
 #[cfg(test)]
 mod warm_start_tests {
     use super::*;
@@ -345,5 +585,84 @@ mod warm_start_tests {
         bad.delta.pop();
         let ignored = solve_from(&net, Mode::Droop { omega_n: &sec.omega_n }, &v_n, &scale, Some(&bad)).unwrap();
         assert!(close(&flat, &ignored) < 1e-12);
+    }
+
+    /// `copies` of the reference network, each copy's bus 1 tied to the
+    /// next copy's in a ring: a meshed system of 4 * copies DGs.
+    fn replicated(copies: usize) -> Network {
+        let base = crate::testing::reference_network();
+        let mut net = base.clone();
+        let nb = base.n_bus;
+        net.dg.clear();
+        net.line.clear();
+        net.load.clear();
+        net.n_bus = nb * copies;
+        for c in 0..copies {
+            let o = c * nb;
+            net.dg.extend(base.dg.iter().map(|d| crate::network::DgSite { bus: d.bus + o, ..d.clone() }));
+            net.line.extend(base.line.iter().map(|l| crate::network::LineSite {
+                from: l.from + o,
+                to: l.to + o,
+                ..l.clone()
+            }));
+            net.load.extend(base.load.iter().map(|l| crate::network::LoadSite { bus: l.bus + o, ..l.clone() }));
+            let tie = &base.line[c % base.line.len()];
+            net.line.push(crate::network::LineSite { from: o, to: ((c + 1) % copies) * nb, r: tie.r, l: tie.l });
+        }
+        net
+    }
+
+    fn both(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64]) -> (OperatingPoint, OperatingPoint) {
+        let dense = newton(net, mode, v_n, scale, None, usize::MAX).unwrap();
+        let sparse = newton(net, mode, v_n, scale, None, 0).unwrap();
+        (dense, sparse)
+    }
+
+    /// The analytic sparse Newton matrix gives the finite-difference dense
+    /// Jacobian's steps, and both converge to one point, in both modes, on
+    /// the reference network and a meshed 40-DG one.
+    #[test]
+    fn the_sparse_newton_matrix_is_the_jacobian() {
+        for net in [crate::testing::reference_network(), replicated(10)] {
+            let n = net.n_dg();
+            let (v_n, scale) = (vec![net.v_ref; n], vec![1.2; net.load.len()]);
+            let (d_sec, s_sec) = both(&net, Mode::Secondary { omega: net.omega_star }, &v_n, &scale);
+            assert!(close(&d_sec, &s_sec) < 1e-9, "secondary, {n} DGs: {}", close(&d_sec, &s_sec));
+            let mut omega_n = d_sec.omega_n.clone();
+            omega_n[n - 1] += 0.5;
+            let (d, s) = both(&net, Mode::Droop { omega_n: &omega_n }, &v_n, &scale);
+            assert!(close(&d, &s) < 1e-9, "droop, {n} DGs: {}", close(&d, &s));
+            assert!((d.omega - net.omega_star).abs() > 1e-3, "the droop case moves omega: {}", d.omega);
+            // One step from the flat start, both matrices.
+            for mode in [Mode::Secondary { omega: net.omega_star }, Mode::Droop { omega_n: &omega_n }] {
+                let mut pb = Problem {
+                    net: &net,
+                    mode,
+                    v_n: &v_n,
+                    scale: &scale,
+                    pn: PhasorNet::new(&net).unwrap(),
+                    flow: PhasorFlow::default(),
+                    e_c: Vec::new(),
+                    full: None,
+                    dense_max_dg: 0,
+                };
+                let x = pb.flat_start().unwrap();
+                let mut r = vec![0.0; x.len()];
+                pb.residual(&x, &mut r).unwrap();
+                let sparse = pb.newton_matrix(&x, &r).unwrap().solve(&r).unwrap();
+                pb.dense_max_dg = usize::MAX;
+                let dense = pb.newton_matrix(&x, &r).unwrap().solve(&r).unwrap();
+                let scale_of = |v: &[f64]| v.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+                for (part, range) in [("angles", 0..n - 1), ("voltages", n - 1..2 * n - 1), ("s", 2 * n - 1..2 * n)] {
+                    let (a, b) = (&sparse[range.clone()], &dense[range]);
+                    let diff = a.iter().zip(b).fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
+                    assert!(
+                        diff <= 1e-4 * scale_of(b) + 1e-12,
+                        "{n} DGs {mode:?} {part}: {diff:e} of {:e}",
+                        scale_of(b)
+                    );
+                }
+            }
+        }
     }
 }

@@ -133,59 +133,9 @@ impl Ldl {
     /// Analyse the pattern given by the off-diagonal pairs (i, j), i != j,
     /// of an n x n symmetric matrix; every diagonal entry is assumed present.
     pub(crate) fn analyse(n: usize, offdiag: &[(usize, usize)]) -> Ldl {
-        let perm = minimum_degree(n, offdiag);
-        let mut inv = vec![0; n];
-        for (k, &i) in perm.iter().enumerate() {
-            inv[i] = k;
-        }
-        let mut cols: Vec<Vec<usize>> = (0..n).map(|k| vec![k]).collect();
-        for &(i, j) in offdiag {
-            let (a, b) = (inv[i], inv[j]);
-            let (r, c) = if a < b { (a, b) } else { (b, a) };
-            cols[c].push(r);
-        }
-        let mut a_ptr = Vec::with_capacity(n + 1);
-        let mut a_row = Vec::new();
-        a_ptr.push(0);
-        for col in cols.iter_mut() {
-            col.sort_unstable();
-            col.dedup();
-            a_row.extend_from_slice(col);
-            a_ptr.push(a_row.len());
-        }
-        let mut entry_of = Vec::with_capacity(a_row.len());
-        for c in 0..n {
-            for p in a_ptr[c]..a_ptr[c + 1] {
-                let r = a_row[p];
-                let (i, j) = (perm[r], perm[c]);
-                entry_of.push(((i.min(j), i.max(j)), p));
-            }
-        }
-        entry_of.sort_unstable();
-        // Elimination tree and column counts (Davis' LDL symbolic).
-        let mut parent = vec![NONE; n];
-        let mut flag = vec![NONE; n];
-        let mut lnz = vec![0usize; n];
-        for k in 0..n {
-            flag[k] = k;
-            for p in a_ptr[k]..a_ptr[k + 1] {
-                let mut i = a_row[p];
-                if i < k {
-                    while flag[i] != k {
-                        if parent[i] == NONE {
-                            parent[i] = k;
-                        }
-                        lnz[i] += 1;
-                        flag[i] = k;
-                        i = parent[i];
-                    }
-                }
-            }
-        }
-        let mut l_ptr = vec![0; n + 1];
-        for k in 0..n {
-            l_ptr[k + 1] = l_ptr[k] + lnz[k];
-        }
+        let sym = Symbolic::of(n, offdiag);
+        let entry_of = sym.entries();
+        let Symbolic { perm, inv, a_ptr, a_row, parent, l_ptr } = sym;
         let nnz_l = l_ptr[n];
         Ldl {
             n,
@@ -343,6 +293,237 @@ impl Ldl {
     }
 }
 
+/// The symbolic analysis of a symmetric pattern, shared by [`Ldl`] and
+/// [`Lu`]: a minimum-degree order, the upper triangle of the permuted
+/// pattern by column, and the elimination tree with the column pointers of
+/// the factor (Davis' LDL symbolic; an LU without pivoting of a matrix with
+/// this pattern has L and U^T of the same pattern).
+struct Symbolic {
+    perm: Vec<usize>,
+    inv: Vec<usize>,
+    a_ptr: Vec<usize>,
+    a_row: Vec<usize>,
+    parent: Vec<usize>,
+    l_ptr: Vec<usize>,
+}
+
+impl Symbolic {
+    fn of(n: usize, offdiag: &[(usize, usize)]) -> Symbolic {
+        let perm = minimum_degree(n, offdiag);
+        let mut inv = vec![0; n];
+        for (k, &i) in perm.iter().enumerate() {
+            inv[i] = k;
+        }
+        let mut cols: Vec<Vec<usize>> = (0..n).map(|k| vec![k]).collect();
+        for &(i, j) in offdiag {
+            let (a, b) = (inv[i], inv[j]);
+            let (r, c) = if a < b { (a, b) } else { (b, a) };
+            cols[c].push(r);
+        }
+        let mut a_ptr = Vec::with_capacity(n + 1);
+        let mut a_row = Vec::new();
+        a_ptr.push(0);
+        for col in cols.iter_mut() {
+            col.sort_unstable();
+            col.dedup();
+            a_row.extend_from_slice(col);
+            a_ptr.push(a_row.len());
+        }
+        let mut parent = vec![NONE; n];
+        let mut flag = vec![NONE; n];
+        let mut lnz = vec![0usize; n];
+        for k in 0..n {
+            flag[k] = k;
+            for p in a_ptr[k]..a_ptr[k + 1] {
+                let mut i = a_row[p];
+                if i < k {
+                    while flag[i] != k {
+                        if parent[i] == NONE {
+                            parent[i] = k;
+                        }
+                        lnz[i] += 1;
+                        flag[i] = k;
+                        i = parent[i];
+                    }
+                }
+            }
+        }
+        let mut l_ptr = vec![0; n + 1];
+        for k in 0..n {
+            l_ptr[k + 1] = l_ptr[k] + lnz[k];
+        }
+        Symbolic { perm, inv, a_ptr, a_row, parent, l_ptr }
+    }
+
+    /// Sorted (original i, j), i <= j, of every stored entry, and its
+    /// position among the permuted upper entries.
+    fn entries(&self) -> Vec<((usize, usize), usize)> {
+        let mut entry_of = Vec::with_capacity(self.a_row.len());
+        for c in 0..self.perm.len() {
+            for p in self.a_ptr[c]..self.a_ptr[c + 1] {
+                let (i, j) = (self.perm[self.a_row[p]], self.perm[c]);
+                entry_of.push(((i.min(j), i.max(j)), p));
+            }
+        }
+        entry_of.sort_unstable();
+        entry_of
+    }
+
+    /// The rows i < k of row k of the factor, in topological order, at
+    /// `pattern[top..n]`: the etree reach of column k's upper entries.
+    fn reach(&self, k: usize, flag: &mut [usize], pattern: &mut [usize]) -> usize {
+        let n = self.perm.len();
+        let mut top = n;
+        flag[k] = k;
+        for p in self.a_ptr[k]..self.a_ptr[k + 1] {
+            let mut i = self.a_row[p];
+            let mut len = 0;
+            while flag[i] != k {
+                pattern[len] = i;
+                len += 1;
+                flag[i] = k;
+                i = self.parent[i];
+            }
+            while len > 0 {
+                top -= 1;
+                len -= 1;
+                pattern[top] = pattern[len];
+            }
+        }
+        top
+    }
+}
+
+/// A sparse LU without pivoting, A = L D U (L, U unit triangular), of a
+/// real matrix whose pattern is symmetric and whose values need not be:
+/// the power-flow Jacobian over the DG unknowns and the bus voltages. Its
+/// diagonal is dominant enough by construction (each DG's P row paired
+/// with its angle, Q with its voltage, each bus's KCL with its voltage), and
+/// a vanishing pivot is reported rather than pivoted around.
+pub(crate) struct Lu {
+    sym: Symbolic,
+    /// Upper (row <= col) and lower (col >= row, transposed) entries of the
+    /// permuted matrix at the positions of `sym.a_row`.
+    a_up: Vec<f64>,
+    a_lo: Vec<f64>,
+    /// Sorted (original i, j), i <= j, and their position in `a_up`.
+    entry_of: Vec<((usize, usize), usize)>,
+    l_row: Vec<usize>,
+    /// L(row, col) and U(col, row) at the same slot of column col.
+    l_val: Vec<f64>,
+    u_val: Vec<f64>,
+    d: Vec<f64>,
+}
+
+impl Lu {
+    pub(crate) fn analyse(n: usize, offdiag: &[(usize, usize)]) -> Lu {
+        let sym = Symbolic::of(n, offdiag);
+        let entry_of = sym.entries();
+        let nnz_a = sym.a_row.len();
+        let nnz_l = sym.l_ptr[n];
+        Lu {
+            a_up: vec![0.0; nnz_a],
+            a_lo: vec![0.0; nnz_a],
+            entry_of,
+            l_row: vec![0; nnz_l],
+            l_val: vec![0.0; nnz_l],
+            u_val: vec![0.0; nnz_l],
+            d: vec![0.0; n],
+            sym,
+        }
+    }
+
+    /// Add `v` to entry (i, j), which must be in the analysed pattern.
+    pub(crate) fn add(&mut self, i: usize, j: usize, v: f64) -> Result<(), (usize, usize)> {
+        let key = (i.min(j), i.max(j));
+        let k = self.entry_of.binary_search_by(|e| e.0.cmp(&key)).map_err(|_| (i, j))?;
+        let p = self.entry_of[k].1;
+        // Row <= column in the permuted order: the upper value.
+        if self.sym.inv[i] <= self.sym.inv[j] {
+            self.a_up[p] += v;
+        } else {
+            self.a_lo[p] += v;
+        }
+        Ok(())
+    }
+
+    pub(crate) fn clear(&mut self) {
+        self.a_up.iter_mut().chain(self.a_lo.iter_mut()).for_each(|v| *v = 0.0);
+    }
+
+    /// Up-looking numeric LU: row k of L and column k of U from two sparse
+    /// triangular solves over the etree reach. Fails (with the original
+    /// index) when a pivot vanishes.
+    pub(crate) fn factor(&mut self) -> Result<(), usize> {
+        let n = self.d.len();
+        let (mut yu, mut yl) = (vec![0.0; n], vec![0.0; n]);
+        let (mut flag, mut pattern, mut lnz) = (vec![NONE; n], vec![0; n], vec![0usize; n]);
+        let sym = &self.sym;
+        for k in 0..n {
+            let top = sym.reach(k, &mut flag, &mut pattern);
+            for p in sym.a_ptr[k]..sym.a_ptr[k + 1] {
+                let i = sym.a_row[p];
+                yu[i] += self.a_up[p];
+                if i != k {
+                    yl[i] += self.a_lo[p];
+                }
+            }
+            let mut dk = yu[k];
+            yu[k] = 0.0;
+            for &i in &pattern[top..n] {
+                let (ui, li) = (yu[i], yl[i]);
+                yu[i] = 0.0;
+                yl[i] = 0.0;
+                let p2 = sym.l_ptr[i] + lnz[i];
+                for p in sym.l_ptr[i]..p2 {
+                    let r = self.l_row[p];
+                    yu[r] -= self.l_val[p] * ui;
+                    yl[r] -= self.u_val[p] * li;
+                }
+                let di = self.d[i];
+                dk -= li * ui / di;
+                self.l_row[p2] = k;
+                self.l_val[p2] = li / di;
+                self.u_val[p2] = ui / di;
+                lnz[i] += 1;
+            }
+            if !dk.is_finite() || dk == 0.0 {
+                return Err(sym.perm[k]);
+            }
+            self.d[k] = dk;
+        }
+        Ok(())
+    }
+
+    /// Solve A x = b in place (original ordering).
+    pub(crate) fn solve(&self, b: &mut [f64], work: &mut Vec<f64>) {
+        let sym = &self.sym;
+        let n = self.d.len();
+        work.clear();
+        work.extend((0..n).map(|k| b[sym.perm[k]]));
+        let x = work;
+        for j in 0..n {
+            let xj = x[j];
+            for p in sym.l_ptr[j]..sym.l_ptr[j + 1] {
+                x[self.l_row[p]] -= self.l_val[p] * xj;
+            }
+        }
+        for j in 0..n {
+            x[j] /= self.d[j];
+        }
+        for j in (0..n).rev() {
+            let mut xj = x[j];
+            for p in sym.l_ptr[j]..sym.l_ptr[j + 1] {
+                xj -= self.u_val[p] * x[self.l_row[p]];
+            }
+            x[j] = xj;
+        }
+        for i in 0..n {
+            b[i] = x[sym.inv[i]];
+        }
+    }
+}
+
 /// Minimum-degree elimination order on the graph of the pattern, with
 /// explicit fill edges. Build-time only; a bucket of degrees keeps it fast
 /// on the low-degree graphs of distribution networks.
@@ -426,5 +607,36 @@ mod tests {
         let edges: Vec<(usize, usize)> = (1..n).map(|i| (i, (i - 1) / 3)).collect();
         let m = Ldl::analyse(n, &edges);
         assert_eq!(m.factor_nnz(), n - 1);
+    }
+
+    /// An unsymmetric real matrix on a symmetric mesh pattern: the LU
+    /// without pivoting reproduces a known solution.
+    #[test]
+    fn lu_solves_an_unsymmetric_matrix() {
+        let n = 40;
+        let mut edges: Vec<(usize, usize)> = (1..n).map(|i| (i, (i * 7 + 3) % i)).collect();
+        edges.extend([(5, 17), (9, 28), (30, 2)]);
+        let mut m = Lu::analyse(n, &edges);
+        let mut dense = vec![vec![0.0; n]; n];
+        for (k, &(i, j)) in edges.iter().enumerate() {
+            let (a, b) = (-1.0 - 0.1 * k as f64, 0.5 - 0.07 * k as f64);
+            for (r, c, v) in [(i, j, a), (j, i, b)] {
+                m.add(r, c, v).unwrap();
+                dense[r][c] += v;
+            }
+        }
+        for i in 0..n {
+            let d = 4.0 + dense[i].iter().map(|v: &f64| v.abs()).sum::<f64>();
+            m.add(i, i, d).unwrap();
+            dense[i][i] += d;
+        }
+        assert_eq!(m.add(0, 39, 1.0), Err((0, 39)), "outside the pattern");
+        m.factor().unwrap();
+        let x_true: Vec<f64> = (0..n).map(|i| i as f64 - 0.3 * (i * i) as f64).collect();
+        let mut b: Vec<f64> = (0..n).map(|i| (0..n).map(|j| dense[i][j] * x_true[j]).sum()).collect();
+        m.solve(&mut b, &mut Vec::new());
+        for i in 0..n {
+            assert!((b[i] - x_true[i]).abs() < 1e-9 * (1.0 + x_true[i].abs()), "{i}: {} vs {}", b[i], x_true[i]);
+        }
     }
 }
