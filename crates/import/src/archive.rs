@@ -297,15 +297,22 @@ impl Unpacker<'_> {
 /// SSP 1.0 files never have one; a DTD is where entity declarations live,
 /// and nested entities are how an entity bomb expands to gigabytes.
 pub fn refuse_dtd(xml: &[u8]) -> Result<(), String> {
-    for needle in [&b"<!DOCTYPE"[..], &b"<!ENTITY"[..]] {
-        if let Some(p) = xml.windows(needle.len()).position(|w| w.eq_ignore_ascii_case(needle)) {
-            let line = xml[..p].iter().filter(|&&b| b == b'\n').count() + 1;
-            return Err(format!(
-                "line {line}: a document type declaration ({}) is not allowed: FMI and SSP files have none, and \
-                 entity declarations are how an XML entity bomb works",
-                String::from_utf8_lossy(needle)
-            ));
-        }
+    const NEEDLES: [&[u8]; 2] = [b"<!DOCTYPE", b"<!ENTITY"];
+    let at =
+        |p: usize| NEEDLES.into_iter().find(|n| xml.get(p..p + n.len()).is_some_and(|w| w.eq_ignore_ascii_case(n)));
+    // One pass over the `<` (a memchr search on text: the descriptions of
+    // large systems are tens of MB).
+    let found = match std::str::from_utf8(xml) {
+        Ok(text) => text.match_indices('<').find_map(|(p, _)| at(p).map(|n| (p, n))),
+        Err(_) => (0..xml.len()).find_map(|p| at(p).map(|n| (p, n))),
+    };
+    if let Some((p, needle)) = found {
+        let line = xml[..p].iter().filter(|&&b| b == b'\n').count() + 1;
+        return Err(format!(
+            "line {line}: a document type declaration ({}) is not allowed: FMI and SSP files have none, and \
+             entity declarations are how an XML entity bomb works",
+            String::from_utf8_lossy(needle)
+        ));
     }
     Ok(())
 }
@@ -361,5 +368,9 @@ mod tests {
         assert!(refuse_dtd(b"<?xml version=\"1.0\"?>\n<a/>").is_ok());
         let e = refuse_dtd(b"<?xml version=\"1.0\"?>\n<!DOCTYPE a [<!ENTITY x \"y\">]>\n<a>&x;</a>").unwrap_err();
         assert!(e.starts_with("line 2:") && e.contains("entity bomb"), "{e}");
+        // Any case, and in bytes that are not UTF-8.
+        let e = refuse_dtd(b"<a>\xff\n\n<!entity x 'y'></a>").unwrap_err();
+        assert!(e.starts_with("line 3:") && e.contains("<!ENTITY"), "{e}");
+        assert!(refuse_dtd(b"<a>\xff<!-- comment --><![CDATA[x]]></a>").is_ok());
     }
 }

@@ -185,7 +185,8 @@ impl Library {
 pub struct Fmu {
     pub path: PathBuf,
     unpacked: Arc<Unpacked>,
-    md: ModelDescription,
+    /// Shared with the master's components (a large one is tens of MB).
+    md: std::sync::Arc<ModelDescription>,
     binary: PathBuf,
     library: OnceLock<Arc<Library>>,
 }
@@ -278,7 +279,7 @@ impl Fmu {
         Ok(Arc::new(Fmu {
             path: path.to_path_buf(),
             unpacked: Arc::new(Unpacked { dir }),
-            md,
+            md: std::sync::Arc::new(md),
             binary,
             library: OnceLock::new(),
         }))
@@ -286,6 +287,11 @@ impl Fmu {
 
     pub fn model_description(&self) -> &ModelDescription {
         &self.md
+    }
+
+    /// The model description, shared rather than copied.
+    pub fn shared_model_description(&self) -> std::sync::Arc<ModelDescription> {
+        self.md.clone()
     }
 
     /// `fmuResourceLocation` for this FMU.

@@ -229,9 +229,12 @@ fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
     let ssd = &package.ssd;
     let components: Vec<Component> =
         ssd.components.iter().enumerate().map(|(ci, c)| open_component(&package, ci, c)).collect::<Result<_, _>>()?;
+    let declared = Declared::of(ssd);
     let mut connections: Vec<Connection> = Vec::new();
+    let mut fed = HashMap::new();
     for (di, def) in ssd.connections.iter().enumerate() {
-        let connection = check_connection(ssd, &package.lines, &components, &connections, di, def)?;
+        let connection = check_connection(ssd, &declared, &package.lines, &components, &connections, &fed, di, def)?;
+        fed.insert((connection.to_component, connection.to.value_reference), connections.len());
         connections.push(connection);
     }
     let name = if ssd.name.is_empty() { ssd.system_name.clone() } else { ssd.name.clone() };
@@ -255,7 +258,7 @@ fn open_component(package: &SspPackage, ci: usize, c: &ComponentDef) -> Result<C
         return Err(cerr(format!("the FMU {} does not exist", path.display())));
     }
     let fmu = Fmu::open_with(&path, &package.limits).map_err(|e| cerr(e.to_string()))?;
-    let md = Arc::new(fmu.model_description().clone());
+    let md = fmu.shared_model_description();
     let mut component = Component::new(&c.name, md, Source::Fmu(fmu));
     for (ki, k) in c.connectors.iter().enumerate() {
         let kline = lines.connectors.get(ci).and_then(|l| l.get(ki));
@@ -315,11 +318,26 @@ fn check_parameter(component: &Component, p: &Parameter) -> Result<(ScalarVariab
 
 /// The `di`-th connection of the SSD: from an output to an input of the
 /// same type (not String), the input fed by no earlier connection.
+/// The connector names each SSD component declares, for lookups by name
+/// (a large system has thousands of connectors per component).
+struct Declared<'a>(Vec<std::collections::HashSet<&'a str>>);
+
+impl<'a> Declared<'a> {
+    fn of(ssd: &'a Ssd) -> Declared<'a> {
+        Declared(ssd.components.iter().map(|c| c.connectors.iter().map(|k| k.name.as_str()).collect()).collect())
+    }
+}
+
+/// `fed`: (component, value reference) of each earlier connection's input,
+/// and that connection's index in `earlier`.
+#[allow(clippy::too_many_arguments)]
 fn check_connection(
     ssd: &Ssd,
+    declared: &Declared<'_>,
     lines: &SsdLines,
     components: &[Component],
     earlier: &[Connection],
+    fed: &HashMap<(usize, u32), usize>,
     di: usize,
     def: &ConnectionDef,
 ) -> Result<Connection, SystemError> {
@@ -328,7 +346,7 @@ fn check_connection(
         at(lines, lines.connections.get(di), SystemError::Connection { connection: shown.clone(), message })
     };
     let end = |element: &str, connector: &str, role: &str| {
-        connection_end(ssd, components, element, connector, role).map_err(err)
+        connection_end(ssd, declared, components, element, connector, role).map_err(err)
     };
     let (fi, from) = end(&def.start_element, &def.start_connector, "start")?;
     let (ti, to) = end(&def.end_element, &def.end_connector, "end")?;
@@ -350,7 +368,7 @@ fn check_connection(
     if matches!(from.base_type(), Some(VarType::String) | None) {
         return Err(err("String connections are not supported".into()));
     }
-    if let Some(other) = earlier.iter().find(|c| c.to_component == ti && c.to.value_reference == to.value_reference) {
+    if let Some(other) = fed.get(&(ti, to.value_reference)).map(|&k| &earlier[k]) {
         return Err(err(format!("the input is already fed by {}", other.def)));
     }
     Ok(Connection { def: def.clone(), from_component: fi, from, to_component: ti, to })
@@ -360,6 +378,7 @@ fn check_connection(
 /// connector it declares that is a variable of its FMU.
 fn connection_end(
     ssd: &Ssd,
+    declared: &Declared<'_>,
     components: &[Component],
     element: &str,
     connector: &str,
@@ -370,7 +389,7 @@ fn connection_end(
         .iter()
         .position(|c| c.name == element)
         .ok_or_else(|| format!("there is no component `{element}` (the {role})"))?;
-    let declared = ssd.components[ci].connectors.iter().any(|k| k.name == connector);
+    let declared = declared.0[ci].contains(connector);
     let comp = &components[ci];
     match (declared, comp.variable(connector)) {
         (true, Some(v)) => Ok((ci, v.clone())),

@@ -31,16 +31,16 @@ const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// FMU whose resources were edited or whose XML belongs to another build is
 /// refused at `fmi2Instantiate`.
 pub fn guid(info: &ModelInfo, table: &VariableTable) -> String {
-    let mut bytes = Vec::new();
-    bytes.extend_from_slice(info.kind.as_bytes());
-    bytes.push(0);
-    bytes.extend_from_slice(info.model_identifier.as_bytes());
-    bytes.push(0);
+    let mut h = Fnv2 { a: 0xcbf2_9ce4_8422_2325, b: 0x6c62_272e_07bb_0142 };
+    h.feed(info.kind.as_bytes());
+    h.feed(&[0]);
+    h.feed(info.model_identifier.as_bytes());
+    h.feed(&[0]);
     // serde_json writes f64 in the shortest round-trip form: deterministic.
+    // Streamed into the hash: the JSON of a 100,000-variable table is 30 MB.
     let hashed = Hashed { vars: table.iter().map(HashedVariable::from).collect() };
-    bytes.extend_from_slice(serde_json::to_string(&hashed).unwrap_or_default().as_bytes());
-    let a = fnv1a64(&bytes, 0xcbf2_9ce4_8422_2325);
-    let b = fnv1a64(&bytes, 0x6c62_272e_07bb_0142);
+    let _ = serde_json::to_writer(&mut h, &hashed);
+    let Fnv2 { a, b } = h;
     format!(
         "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
         a >> 32,
@@ -113,8 +113,30 @@ impl<'a> From<&'a Variable> for HashedVariable<'a> {
     }
 }
 
-fn fnv1a64(bytes: &[u8], seed: u64) -> u64 {
-    bytes.iter().fold(seed, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
+/// Two FNV-1a 64 hashes (different seeds) of one byte stream.
+struct Fnv2 {
+    a: u64,
+    b: u64,
+}
+
+impl Fnv2 {
+    fn feed(&mut self, bytes: &[u8]) {
+        const PRIME: u64 = 0x0000_0100_0000_01b3;
+        for &x in bytes {
+            self.a = (self.a ^ u64::from(x)).wrapping_mul(PRIME);
+            self.b = (self.b ^ u64::from(x)).wrapping_mul(PRIME);
+        }
+    }
+}
+
+impl std::io::Write for Fnv2 {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.feed(buf);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
 }
 
 /// SI base-unit exponents (kg, m, s, A, K, mol, cd, rad) of the units our
