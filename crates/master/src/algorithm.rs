@@ -235,9 +235,16 @@ impl Coupling {
         r
     }
 
-    /// The components whose outputs feed `c`'s inputs.
+    /// The components whose outputs feed `c`'s inputs, each once (a
+    /// component feeding thousands of inputs is read once, not per input).
     pub(crate) fn sources_of(&self, c: usize) -> Vec<usize> {
-        self.ports[c].input_from.iter().flatten().map(|&(f, _)| f).collect()
+        let mut from: Vec<usize> = Vec::new();
+        for &(f, _) in self.ports[c].input_from.iter().flatten() {
+            if !from.contains(&f) {
+                from.push(f);
+            }
+        }
+        from
     }
 
     /// Every connected value as if the outputs were all 0.0 (FMPy's start).
