@@ -345,8 +345,8 @@ struct BenchArgs {
     /// Python with fmpy and libcosimpy (default: MGFMU_PYTHON, .venv/bin/python, python3).
     #[arg(long)]
     python: Option<PathBuf>,
-    /// Largest generated system of table 3.
-    #[arg(long, default_value_t = 1024)]
+    /// Largest generated system of table 3 (of 4, 16, 64, 256, 1024, 10000).
+    #[arg(long, default_value_t = 10000)]
     max_dg: usize,
     /// Also write the tables (markdown) to this file.
     #[arg(long)]

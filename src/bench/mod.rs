@@ -428,13 +428,16 @@ pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&
     let ssp = export_system(&system, library, dir)?;
     let export_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
+    let cpu1 = cpu_seconds();
     let checked = mgfmu_master::system::load(&ssp)?;
+    let load_s = t1.elapsed().as_secs_f64();
     let links = system.communication.directed_links().len();
     let opts = quiet_opts(stop, step, "plant.dg[1].omega");
     let o =
         mgfmu_master::run_checked(&checked, &Scenario::default(), &opts, &mut Recorder::default(), &mut NoHooks, None)
             .map_err(|e| anyhow!("{e}"))?;
     let total = t1.elapsed().as_secs_f64();
+    let cpu_total = cpu_seconds().zip(cpu1).map(|(b, a)| b - a);
     let run_s = o.stats.wall.as_secs_f64();
     Ok(serde_json::json!({
         "n": n,
@@ -442,7 +445,11 @@ pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&
         "links": links,
         "connections": checked.connections.len(),
         "export_s": export_s,
+        "load_s": load_s,
         "init_s": total - run_s,
+        // CPU (all threads) of load + init + run: on a busy machine the wall
+        // figures above include waiting for a core.
+        "load_init_run_cpu_s": cpu_total,
         "run_s": run_s,
         "in_do_step_s": o.stats.in_do_step.as_secs_f64(),
         "sim_s": stop,
@@ -460,10 +467,10 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
         "### 3. Scale: generated systems, phasor, the full three-FMU co-simulation, 10 simulated s at h = 10 ms\n"
     )?;
     writeln!(t, "Machine: {}\n", machine())?;
-    writeln!(t, "| DGs | buses | Sigma links | connections | export (s) | load + init (s) | run 10 s (s) | wall per simulated s (s) | per DG and simulated s (ms) | relative to n log n | peak memory (MB) |")?;
-    writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|")?;
+    writeln!(t, "| DGs | buses | Sigma links | connections | export (s) | load + init (s) | run 10 s (s) | wall per simulated s (s) | per DG and simulated s (ms) | relative to n log n | total (s) | load + init + run CPU (s) | peak memory (MB) |")?;
+    writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|---|---|")?;
     let mut base: Option<f64> = None;
-    for n in [4usize, 16, 64, 256, 1024].into_iter().filter(|&n| n <= opts.max_dg) {
+    for n in [4usize, 16, 64, 256, 1024, 10_000].into_iter().filter(|&n| n <= opts.max_dg) {
         let dir = opts.dir.join(format!("scale_{n}"));
         let mut cmd = std::process::Command::new(&exe);
         cmd.args([
@@ -485,7 +492,7 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
         let Some(line) = text.lines().rev().find(|l| l.starts_with('{')) else {
             writeln!(
                 t,
-                "| {n} | failed: {} | | | | | | | | | |",
+                "| {n} | failed: {} | | | | | | | | | | | |",
                 String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or("no output")
             )?;
             continue;
@@ -498,7 +505,7 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
         let b = *base.get_or_insert(rel);
         writeln!(
             t,
-            "| {n} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.4} | {:.3} | {:.2} | {:.0} |",
+            "| {n} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.4} | {:.3} | {:.2} | {:.2} | {:.2} | {:.0} |",
             f("buses"),
             f("links"),
             f("connections"),
@@ -508,11 +515,14 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
             per_s,
             per_s / n as f64 * 1e3,
             rel / b,
+            f("export_s") + f("init_s") + f("run_s"),
+            f("load_init_run_cpu_s"),
             f("peak_mb")
         )?;
         let _ = std::fs::remove_dir_all(&dir);
     }
-    writeln!(t, "\n'relative to n log n': (wall per simulated s) / (n log2 n), divided by the 4-DG value; it stays at or below 1 while the cost grows no faster than n log n.")?;
+    writeln!(t, "\n'relative to n log n': (wall per simulated s) / (n log2 n), divided by the 4-DG value; it stays at or below 1 while the cost grows no faster than n log n. 'CPU' is load + init + run in CPU seconds (wall figures on a busy machine include waiting for a core).")?;
+    writeln!(t, "\nGoals: load + init of 1024 DGs <= 0.3 s; 10,000 DGs export, load, initialize and simulate 10 s within 60 s in total, peak memory <= 4 GB.")?;
     Ok(t)
 }
 
