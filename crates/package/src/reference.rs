@@ -66,14 +66,17 @@ pub(crate) fn reference_ssd_of(system: &System, configs: &[ModelConfig], stop: f
         message,
     })?;
     let step = [&plant, &attack, &controller].iter().map(|m| m.0.default_experiment.step_size).fold(0.0_f64, f64::max);
+    // (element, connector) of every connected input: a set, because a large
+    // system has tens of thousands of inputs and of connections.
+    let fed: std::collections::HashSet<(&str, &str)> =
+        conns.iter().map(|c| (c.end_element.as_str(), c.end_connector.as_str())).collect();
     let mut components = Vec::new();
     // Element order = Gauss-Seidel order = the paper's signal path.
     for (kind, model) in [(Kind::Plant, &plant), (Kind::Attack, &attack), (Kind::Controller, &controller)] {
         let name = instance_name(kind);
         let mut connectors = Vec::new();
         for v in model.1.iter() {
-            let connected_input = v.causality == Causality::Input
-                && conns.iter().any(|c| c.end_element == name && c.end_connector == v.name);
+            let connected_input = v.causality == Causality::Input && fed.contains(&(name, v.name.as_str()));
             if connected_input || v.causality == Causality::Output {
                 connectors.push(Connector {
                     name: v.name.clone(),
