@@ -34,7 +34,7 @@ use nalgebra::{DMatrix, DVector};
 /// A factored Newton matrix: dense for small systems, sparse otherwise.
 enum NewtonMatrix {
     Dense(nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>),
-    Sparse(SparseNewton),
+    Sparse(Box<SparseNewton>),
 }
 
 impl NewtonMatrix {
@@ -368,7 +368,7 @@ impl Problem<'_> {
         if self.n() <= self.dense_max_dg {
             return Ok(NewtonMatrix::Dense(jacobian(self, x, r)?.lu()));
         }
-        self.sparse_newton(x).map(NewtonMatrix::Sparse)
+        self.sparse_newton(x).map(|s| NewtonMatrix::Sparse(Box::new(s)))
     }
 
     /// Keep the analysed sparse pattern of a Newton matrix that is dropped.
