@@ -214,9 +214,13 @@ struct RunArgs {
     /// `zero`: connected inputs are 0.0 for the first step (FMPy's simulate_ssp).
     #[arg(long, default_value = "outputs", value_parser = run::parse_initial_inputs)]
     initial_inputs: mgfmu_master::InitialInputs,
-    /// Seconds between CSV rows (a multiple of the step); default: every step.
+    /// Seconds between result rows (a multiple of the step); default: every step.
     #[arg(long)]
     output_interval: Option<f64>,
+    /// The result file: results.csv, or results.parquet (columnar, for
+    /// pandas, polars and Arrow).
+    #[arg(long, default_value = "csv", value_parser = run::parse_format)]
+    format: mgfmu_master::output::Format,
     /// Record these variables (globs over `instance.variable`) instead of every output.
     #[arg(long, num_args = 1..)]
     outputs: Vec<String>,
@@ -240,7 +244,8 @@ impl RunArgs {
             algorithm: self.algorithm,
             initial_inputs: self.initial_inputs,
             outputs: std::mem::take(&mut self.outputs),
-            csv: None,
+            results: None,
+            format: self.format,
             fmu_logging: true,
         }
     }
@@ -274,7 +279,7 @@ fn run_system(mut args: RunArgs) -> Result<()> {
     if !args.quiet {
         println!(
             "wrote {} ({} rows) and {} figure file(s) in {}",
-            report.csv.display(),
+            report.results.display(),
             report.outcome.stats.rows,
             report.figures.len(),
             args.out.display()

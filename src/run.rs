@@ -18,6 +18,10 @@ pub fn parse_algorithm(s: &str) -> Result<AlgorithmKind, String> {
     AlgorithmKind::from_name(s).ok_or_else(|| format!("unknown algorithm `{s}` (gauss-seidel or jacobi)"))
 }
 
+pub fn parse_format(s: &str) -> Result<mgfmu_master::output::Format, String> {
+    mgfmu_master::output::Format::from_name(s).ok_or_else(|| format!("unknown format `{s}` (csv or parquet)"))
+}
+
 pub fn parse_initial_inputs(s: &str) -> Result<InitialInputs, String> {
     match s {
         "outputs" => Ok(InitialInputs::Outputs),
@@ -124,13 +128,15 @@ impl Observer for ConsoleProgress<'_> {
 /// What `mgfmu run` writes into its folder.
 pub struct RunReport {
     pub outcome: Outcome,
-    pub csv: PathBuf,
+    /// results.csv or results.parquet.
+    pub results: PathBuf,
     pub figures: Vec<PathBuf>,
     pub skipped_figures: Vec<String>,
     pub summary: Option<(Vec<summary::CheckResult>, String)>,
 }
 
-/// Run a system with a scenario into `out` (results.csv, figures, summary.txt).
+/// Run a system with a scenario into `out` (results.csv or
+/// results.parquet, figures, summary.txt).
 pub fn run_into(
     system: &Path,
     scenario: &Scenario,
@@ -139,13 +145,13 @@ pub fn run_into(
     plots: bool,
     quiet: bool,
 ) -> Result<RunReport, MasterError> {
-    let csv = out.join("results.csv");
-    opts.csv = Some(csv.clone());
+    let results = out.join(opts.format.file_name());
+    opts.results = Some(results.clone());
     let label = if scenario.name.is_empty() { "run".to_string() } else { scenario.name.clone() };
     let checked = mgfmu_master::system::load(system)?;
     let settings = mgfmu_master::settings(&checked, scenario, &opts)?;
     let console = Console::new(&label, settings.start, settings.stop, quiet);
-    let recorder = guarded_recorder(&csv);
+    let recorder = guarded_recorder();
     let _watch = watch(&recorder);
     let result = mgfmu_master::run_checked(
         &checked,
@@ -173,7 +179,7 @@ pub fn run_into(
             .map_err(|source| MasterError::Observer(ObserverError::Io { path: path.display().to_string(), source }))?;
         Some((results, text))
     };
-    Ok(RunReport { outcome, csv, figures, skipped_figures, summary })
+    Ok(RunReport { outcome, results, figures, skipped_figures, summary })
 }
 
 pub fn run_stats_line(o: &Outcome) -> String {
@@ -194,11 +200,11 @@ pub fn run_stats_line(o: &Outcome) -> String {
 /// that none were written, when it failed before the first).
 pub fn explain(e: &MasterError) -> String {
     match e {
-        MasterError::Failed { failure, csv: Some(csv) } if csv.is_file() && failure.rows > 0 => {
-            format!("{}\nthe rows up to the last completed step are in {}", failure, csv.display())
+        MasterError::Failed { failure, results: Some(path) } if path.is_file() && failure.rows > 0 => {
+            format!("{}\nthe rows up to the last completed step are in {}", failure, path.display())
         }
-        MasterError::Failed { failure, csv: Some(csv) } if csv.is_file() => {
-            format!("{failure}\nno row was completed; {} holds the header only", csv.display())
+        MasterError::Failed { failure, results: Some(path) } if path.is_file() => {
+            format!("{failure}\nno row was completed; {} holds the columns only", path.display())
         }
         MasterError::Failed { failure, .. } => format!("{failure}\nno results were written"),
         other => other.to_string(),
@@ -254,16 +260,15 @@ pub fn demo(out: &Path, lib_dir: Option<&Path>, quiet: bool, stop: Option<f64>) 
     Ok(())
 }
 
-/// The run's flight recorder; in the guarded child its instance names and
-/// the CSV's path go to the record the parent reads.
+/// The run's flight recorder; in the guarded child its instance names go
+/// to the record the parent reads.
 #[cfg(unix)]
-fn guarded_recorder(csv: &Path) -> Arc<CallRecorder> {
-    mgfmu_master::guard::record_csv(csv);
+fn guarded_recorder() -> Arc<CallRecorder> {
     mgfmu_master::guard::recorder()
 }
 
 #[cfg(not(unix))]
-fn guarded_recorder(_csv: &Path) -> Arc<CallRecorder> {
+fn guarded_recorder() -> Arc<CallRecorder> {
     Arc::new(CallRecorder::default())
 }
 

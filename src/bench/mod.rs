@@ -332,7 +332,7 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
                     } else {
                         vec!["plant.dg[*].P".into(), "plant.dg[*].omega".into(), "controller.rx[*].t_alarm".into()]
                     },
-                    csv: with_csv.then(|| csv.clone()),
+                    results: with_csv.then(|| csv.clone()),
                     fmu_logging: false,
                     ..Default::default()
                 };

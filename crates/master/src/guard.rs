@@ -7,6 +7,9 @@
 //!   with `TMPDIR` pointing into a folder the parent owns. Whatever kills
 //!   the child, the parent removes that folder (the unpacked FMUs) and
 //!   reports. `MGFMU_NO_GUARD=1` runs in one process.
+//! * **Rows.** The child hands each completed row to the parent over a
+//!   pipe (`crate::handoff`); the parent writes the result file, finishes
+//!   it whatever way the child ended, and reports how many rows it holds.
 //! * **Flight recorder.** Each execution has its own
 //!   [`CallRecorder`](mgfmu_import::CallRecorder), noted before every fmi2
 //!   call; [`watch`] makes it the current thread's. In the child, a handler
@@ -19,7 +22,7 @@
 //! * **Ctrl-C / SIGTERM.** The first one marks where the current thread's
 //!   execution was and sets a flag; every execution stops after the step in
 //!   progress ([`interrupted`]), the rows up to it are on disk (each row is
-//!   flushed as it completes), the temporary folders are removed by the
+//!   handed to the parent as it completes), the temporary folders are removed by the
 //!   normal drops, and the exit code is 130. A second one (an FMU that never
 //!   returns) writes the record and exits at once; the parent then reports
 //!   and cleans. The parent forwards SIGINT/SIGTERM to the child, so
@@ -31,12 +34,13 @@
 //! declared here rather than adding a crate.
 
 use crate::execution::Interruption;
+use crate::handoff;
 use mgfmu_fmi2::Call;
 use mgfmu_import::CallRecorder;
 use std::cell::Cell;
 use std::ffi::c_int;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicI32, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
@@ -104,11 +108,6 @@ fn record_line(line: &str) {
         let _ = writeln!(f, "{line}");
         let _ = f.flush();
     }
-}
-
-/// Note where the CSV goes, for the parent's report.
-pub fn record_csv(path: &Path) {
-    record_line(&format!("csv {}", path.display()));
 }
 
 /// A recorder whose instance names go into the record file.
@@ -308,7 +307,6 @@ fn signal_name(sig: i32) -> &'static str {
 struct Record {
     /// (recorder, instance) -> name.
     names: std::collections::HashMap<(u64, usize), String>,
-    csv: Option<PathBuf>,
     last: Option<Last>,
 }
 
@@ -337,7 +335,6 @@ fn read_record(path: &Path) -> Record {
                     }
                 }
             }
-            (Some("csv"), Some(p)) => r.csv = Some(PathBuf::from(p)),
             (Some(tag @ ("crash" | "interrupt")), Some(rest)) => {
                 let f: Vec<&str> = rest.split(' ').collect();
                 if f.len() == 6 {
@@ -356,22 +353,6 @@ fn read_record(path: &Path) -> Record {
         }
     }
     r
-}
-
-/// Completed rows in a results CSV (lines after the header; a torn last
-/// line is not counted), and the time of the last one.
-fn completed_rows(csv: &Path) -> (usize, Option<f64>) {
-    let text = std::fs::read_to_string(csv).unwrap_or_default();
-    let mut rows = 0;
-    let mut last = None;
-    for line in text.split_inclusive('\n').skip(1) {
-        if !line.ends_with('\n') {
-            break;
-        }
-        rows += 1;
-        last = line.split(',').next().and_then(|t| t.trim().parse::<f64>().ok());
-    }
-    (rows, last)
 }
 
 /// The parent: run this program again with the same arguments as a
@@ -400,6 +381,18 @@ pub fn supervise() -> i32 {
     };
     let mut cmd = std::process::Command::new(exe);
     cmd.args(std::env::args_os().skip(1)).env(CHILD_ENV, "1").env(RECORD_ENV, &record).env("TMPDIR", &tmp);
+    // The rows come back over a pipe; without one the child writes the file.
+    let rows = match handoff::pipe() {
+        Ok((reader, writer)) => {
+            use std::os::fd::AsRawFd;
+            cmd.env(handoff::ROWS_FD_ENV, writer.as_raw_fd().to_string());
+            Some((reader, writer))
+        }
+        Err(e) => {
+            eprintln!("warning: no pipe for the rows ({e}); the guarded child writes the result file itself");
+            None
+        }
+    };
     let mut child = match cmd.spawn() {
         Ok(c) => c,
         Err(e) => {
@@ -407,6 +400,11 @@ pub fn supervise() -> i32 {
             return 1;
         }
     };
+    // Only the child holds the write end now.
+    let receiver = rows.and_then(|(reader, writer)| {
+        drop(writer);
+        handoff::Receiver::spawn(reader).ok()
+    });
     CHILD_PID.store(child.id() as i32, Ordering::SeqCst);
     // SAFETY: the handler only reads an atomic and calls kill(2).
     unsafe {
@@ -424,6 +422,7 @@ pub fn supervise() -> i32 {
         }
     };
     CHILD_PID.store(0, Ordering::SeqCst);
+    let received = receiver.map(handoff::Receiver::finish).unwrap_or_default();
     use std::os::unix::process::ExitStatusExt;
     let rec = read_record(&record);
     let code = match (status.code(), status.signal()) {
@@ -452,13 +451,21 @@ pub fn supervise() -> i32 {
             eprintln!(
                 "error: the run {how}; the master ran it in a child process, so this report and the clean-up survive"
             );
-            if let Some(csv) = &rec.csv {
-                let (rows, last) = completed_rows(csv);
-                let upto = last.map(|t| format!(", up to t = {t} s")).unwrap_or_default();
-                eprintln!("the rows up to the last completed step are in {} ({rows} rows{upto})", csv.display());
+            if let Some(path) = &received.path {
+                let rows = received.rows;
+                let upto = received.last_time.map(|t| format!(", up to t = {t} s")).unwrap_or_default();
+                eprintln!("the rows up to the last completed step are in {} ({rows} rows{upto})", path.display());
             }
             code.unwrap_or(128 + sig)
         }
+    };
+    let code = match &received.error {
+        Some(e) => {
+            let path = received.path.as_ref().map_or("the result file".to_string(), |p| p.display().to_string());
+            eprintln!("error: cannot write {path}: {e}");
+            code.max(1)
+        }
+        None => code,
     };
     drop(guard);
     code
@@ -476,28 +483,16 @@ mod tests {
         let call = Call::DoStep.index();
         std::fs::write(
             &p,
-            format!(
-                "instance 3 0 plant\ninstance 3 1 crasher\ncsv /x/results.csv\ncrash 6 3 1 {call} 1 {:x}\n",
-                t.to_bits()
-            ),
+            format!("instance 3 0 plant\ninstance 3 1 crasher\ncrash 6 3 1 {call} 1 {:x}\n", t.to_bits()),
         )
         .unwrap();
         let r = read_record(&p);
         assert_eq!(r.names[&(3, 1)], "crasher");
-        assert_eq!(r.csv.as_deref(), Some(Path::new("/x/results.csv")));
         let last = r.last.unwrap();
         assert_eq!(
             (last.tag.as_str(), last.signal, last.recorder, last.instance, last.call, last.in_call, last.time),
             ("crash", 6, 3, 1, call, true, 0.25)
         );
-    }
-
-    #[test]
-    fn torn_rows_do_not_count() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("r.csv");
-        std::fs::write(&p, "time,a\n0,1\n0.5,2\n1.0,").unwrap();
-        assert_eq!(completed_rows(&p), (2, Some(0.5)));
     }
 
     #[test]

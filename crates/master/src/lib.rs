@@ -11,13 +11,15 @@
 //!   Gauss-Seidel and Jacobi over one exchange plan.
 //! * [`execution`]: the `Execution` that owns the
 //!   slaves, the algorithm, the scenario's timed changes and the observers.
-//! * [`observer`]: the [`Observer`](observer::Observer) trait; the CSV, the
-//!   rows in memory.
+//! * [`observer`]: the [`Observer`](observer::Observer) trait; the rows in
+//!   memory.
+//! * [`output`]: the result files, CSV and Parquet.
 //! * [`scenario`]: timed events from TOML; the paper's four cases built in.
 //! * [`summary`]: the paper's figures measured on the rows.
 //! * [`guard`] (unix): runs in a guarded child process; crashes, Ctrl-C and
 //!   SIGTERM are reported with the instance, call and time, the rows up to
-//!   the last completed step kept and the temporary files removed.
+//!   the last completed step kept and the temporary files removed; the
+//!   child hands its rows to the parent (`handoff`), which writes the file.
 //!
 //! [`run`] ties them together for `mgfmu run` and `mgfmu demo`.
 
@@ -25,7 +27,10 @@ mod algorithm;
 pub mod execution;
 #[cfg(unix)]
 pub mod guard;
+#[cfg(unix)]
+mod handoff;
 pub mod observer;
+pub mod output;
 pub mod scenario;
 mod slave;
 pub mod summary;
@@ -37,7 +42,8 @@ use execution::{Failure, RunStats, Settings};
 pub use execution::{Hooks, InitialInputs, NoHooks};
 pub use slave::Message;
 
-use observer::{CsvWriter, Observer, Observers, Recorder};
+use observer::{Observer, Observers, Recorder};
+use output::{ColumnKind, Format};
 use scenario::Scenario;
 use std::path::{Path, PathBuf};
 use system::CheckedSystem;
@@ -49,14 +55,16 @@ pub struct RunOptions {
     pub start: Option<f64>,
     pub stop: Option<f64>,
     pub step: Option<f64>,
-    /// Seconds between CSV rows; default every macro step.
+    /// Seconds between recorded rows; default every macro step.
     pub output_interval: Option<f64>,
     pub algorithm: AlgorithmKind,
     pub initial_inputs: InitialInputs,
     /// `--outputs` patterns; empty = every output.
     pub outputs: Vec<String>,
-    /// Where results.csv goes; None = no CSV (in memory only).
-    pub csv: Option<PathBuf>,
+    /// The result file; None = the rows in memory only.
+    pub results: Option<PathBuf>,
+    /// The result file's format.
+    pub format: Format,
     pub fmu_logging: bool,
 }
 
@@ -75,7 +83,7 @@ pub enum MasterError {
     /// Boxed: the failure carries the call that failed and its log; the
     /// other variants are a few strings.
     #[error("{failure}")]
-    Failed { failure: Box<Failure>, csv: Option<PathBuf> },
+    Failed { failure: Box<Failure>, results: Option<PathBuf> },
 }
 
 /// A finished run.
@@ -210,7 +218,17 @@ pub fn run(
     run_checked(&system, scenario, opts, progress, hooks, None)
 }
 
-/// Run a checked system: the rows go to memory, to `opts.csv` if given,
+/// The result file's observer: handed to the guarding parent when this is
+/// its child, else written here.
+fn result_file(path: &Path, format: Format, kinds: Vec<ColumnKind>) -> Box<dyn Observer> {
+    #[cfg(unix)]
+    if let Some(pipe) = handoff::take_pipe() {
+        return Box::new(handoff::HandoffWriter::new(pipe, path, format, kinds));
+    }
+    output::writer(path, format, kinds)
+}
+
+/// Run a checked system: the rows go to memory, to `opts.results` if given,
 /// and to `progress`; `recorder` notes every fmi2 call (the crash guard).
 pub fn run_checked(
     system: &CheckedSystem,
@@ -224,22 +242,23 @@ pub fn run_checked(
     let events = resolve_events(system, scenario, settings.start)?;
     let columns = observer::select_columns(system, &opts.outputs)?;
     let mut memory = Recorder::default();
-    let mut csv = opts.csv.as_deref().map(CsvWriter::new);
+    let kinds = columns.iter().map(|c| ColumnKind::of(c.var.base_type())).collect();
+    let mut file = opts.results.as_deref().map(|p| result_file(p, opts.format, kinds));
     let mut observers = Observers::new().with(&mut memory).with(progress);
-    if let Some(c) = csv.as_mut() {
-        observers.push(c);
+    if let Some(f) = file.as_mut() {
+        observers.push(f.as_mut());
     }
-    let failed = |error: RunError, at: f64, rows: usize| MasterError::Failed {
-        failure: Box::new(Failure { error, stopped_at: at, rows }),
-        csv: opts.csv.clone(),
-    };
-    let mut ex = Execution::new(system, settings.clone(), events, &columns, recorder)
-        .map_err(|e| failed(e, settings.start, 0))?;
-    ex.initialize(&mut observers, hooks).map_err(|e| failed(e, settings.start, 0))?;
-    let stats = ex
-        .run(&mut observers, hooks)
-        .map_err(|failure| MasterError::Failed { failure: Box::new(failure), csv: opts.csv.clone() })?;
-    drop(ex);
+    let failed = |failure: Failure| MasterError::Failed { failure: Box::new(failure), results: opts.results.clone() };
+    let at_start = |error: RunError| Failure { error, stopped_at: settings.start, rows: 0 };
+    let result =
+        Execution::new(system, settings.clone(), events, &columns, recorder).map_err(at_start).and_then(|mut ex| {
+            ex.initialize(&mut observers, hooks).map_err(at_start)?;
+            ex.run(&mut observers, hooks)
+        });
+    // The file gets its last rows (and a Parquet footer) also after a failure.
+    let finished = observers.finish();
     drop(observers);
+    let stats = result.map_err(failed)?;
+    finished?;
     Ok(Outcome { recorder: memory, stats, settings })
 }

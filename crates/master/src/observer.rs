@@ -3,8 +3,8 @@
 //! hands the row to each observer; [`Observer::step_complete`] hears every
 //! communication point (progress, interruption).
 //!
-//! * `CsvWriter`: `results.csv`, written and flushed row by row.
 //! * [`Recorder`]: the rows in memory (plots, summaries, tests).
+//! * the result files, CSV and Parquet: [`crate::output`].
 //! * `Observers`: several at once.
 //!
 //! Columns are `time` and then `instance.variable`, the names FMPy's
@@ -15,16 +15,11 @@
 //! character, everything else, brackets included, is literal; a pattern
 //! without a dot matches the variable name in every component).
 //!
-//! Each row is written and flushed as soon as its communication point is
-//! complete, so a run that fails loses no completed row. Numbers are
-//! written in Rust's shortest round-trip form, so the CSV holds the FMUs'
-//! values exactly.
 
 use crate::system::CheckedSystem;
 use mgfmu_fmi2::md::ScalarVariable;
 use mgfmu_fmi2::{BaseType, Causality};
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// One recorded column.
 #[derive(Debug, Clone)]
@@ -120,6 +115,11 @@ pub trait Observer {
     fn row(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError>;
     /// After every communication point (recorded or not).
     fn step_complete(&mut self, _t: f64) {}
+    /// After the last row, also of a run that failed: write out what is
+    /// held.
+    fn finish(&mut self) -> Result<(), ObserverError> {
+        Ok(())
+    }
 }
 
 /// Several observers, each told in turn.
@@ -152,6 +152,18 @@ impl Observer for Observers<'_> {
     }
     fn step_complete(&mut self, t: f64) {
         self.list.iter_mut().for_each(|o| o.step_complete(t))
+    }
+    /// Every observer is finished, even after one fails; the first error
+    /// is returned.
+    fn finish(&mut self) -> Result<(), ObserverError> {
+        let mut first = Ok(());
+        for o in &mut self.list {
+            let r = o.finish();
+            if first.is_ok() {
+                first = r;
+            }
+        }
+        first
     }
 }
 
@@ -198,81 +210,6 @@ impl Recorder {
             .filter(|(n, _)| glob_match(pattern, n))
             .map(|(n, d)| (n.as_str(), d.as_slice()))
             .collect()
-    }
-}
-
-/// `results.csv`, each row flushed as it completes.
-pub(crate) struct CsvWriter {
-    path: PathBuf,
-    out: Option<std::io::BufWriter<std::fs::File>>,
-    /// The line being formatted (reused: no allocation per row).
-    line: String,
-    rows: usize,
-}
-
-fn fmt_num(out: &mut String, x: f64) {
-    use std::fmt::Write as _;
-    // Writing into a String cannot fail.
-    let _ = if x.is_finite() && x == x.trunc() && x.abs() < 1e15 {
-        write!(out, "{}", x as i64)
-    } else {
-        write!(out, "{x:?}")
-    };
-}
-
-impl CsvWriter {
-    /// The file is created (with its folder) when the execution starts.
-    pub(crate) fn new(path: &Path) -> CsvWriter {
-        CsvWriter { path: path.to_path_buf(), out: None, line: String::new(), rows: 0 }
-    }
-
-    fn io(&self) -> impl Fn(std::io::Error) -> ObserverError + '_ {
-        |source| ObserverError::Io { path: self.path.display().to_string(), source }
-    }
-}
-
-impl Observer for CsvWriter {
-    fn start(&mut self, names: &[String]) -> Result<(), ObserverError> {
-        if let Some(dir) = self.path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(self.io())?;
-        }
-        let mut w = std::io::BufWriter::new(std::fs::File::create(&self.path).map_err(self.io())?);
-        let header: Vec<String> =
-            std::iter::once("time".to_string()).chain(names.iter().map(|n| csv_field(n))).collect();
-        writeln!(w, "{}", header.join(",")).and_then(|_| w.flush()).map_err(self.io())?;
-        self.out = Some(w);
-        Ok(())
-    }
-
-    /// Append one row and flush it to disk (a write(2) per row: the price of
-    /// losing no completed row if the process dies).
-    fn row(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError> {
-        use std::fmt::Write as _;
-        let line = &mut self.line;
-        line.clear();
-        let _ = write!(line, "{t:?}");
-        for &v in values {
-            line.push(',');
-            fmt_num(line, v);
-        }
-        line.push('\n');
-        let path = &self.path;
-        let io = |source| ObserverError::Io { path: path.display().to_string(), source };
-        match &mut self.out {
-            Some(w) => w.write_all(line.as_bytes()).and_then(|_| w.flush()).map_err(io)?,
-            None => return Err(io(std::io::Error::other("the CSV was not started"))),
-        }
-        self.rows += 1;
-        Ok(())
-    }
-}
-
-fn csv_field(s: &str) -> String {
-    // FMI names may contain commas (`rx[1,4].omega`): quote them (RFC 4180).
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
     }
 }
 
@@ -347,13 +284,14 @@ mod tests {
         let path = dir.path().join("r.csv");
         let names = vec!["a.rx[1,4].omega".to_string(), "a.y".to_string()];
         let mut r = Recorder::default();
-        let mut csv = CsvWriter::new(&path);
+        let mut csv = crate::output::csv::CsvWriter::new(&path);
         let mut both = Observers::new().with(&mut r).with(&mut csv);
         both.start(&names).unwrap();
         both.row(0.0, &[314.0, 0.1 + 0.2]).unwrap();
         both.row(1e-3, &[-1.25e-12, 3.0]).unwrap();
+        both.finish().unwrap();
         drop(both);
-        // Flushed: readable before the recorder is dropped.
+        // Written at finish: readable before the writer is dropped.
         let back = read_csv(&path).unwrap();
         assert_eq!(back.names, r.names);
         assert_eq!(back.time, r.time);

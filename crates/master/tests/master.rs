@@ -156,7 +156,7 @@ fn run(ssp: &Path, scenario: &Scenario, opts: &RunOptions) -> Result<Outcome, Ma
 fn reference_system_runs_and_writes_every_output() {
     let ex = export_reference();
     let csv = ex.dir.path().join("out/results.csv");
-    let opts = RunOptions { stop: Some(0.5), csv: Some(csv.clone()), ..Default::default() };
+    let opts = RunOptions { stop: Some(0.5), results: Some(csv.clone()), ..Default::default() };
     let out = run(&ex.ssp, &Scenario::default(), &opts).expect("run");
     assert_eq!(out.settings.step, 1e-3, "the step comes from the SSP's osp annotation");
     assert_eq!(out.stats.steps, 500);
