@@ -35,6 +35,9 @@ enum Command {
     Bounds(BoundsArgs),
     /// Write the generated modelDescription.xml of each model into a folder.
     Xml(XmlArgs),
+    /// Write a synthetic meshed system of N DGs (the one `mgfmu bench`'s
+    /// scale table uses) as a system file for `mgfmu export --system`.
+    Generate(GenerateArgs),
     /// Run an SSP system (a .ssp, or a folder with SystemStructure.ssd) with
     /// the Rust master; results.csv, the paper's figures and a summary go to --out.
     Run(RunArgs),
@@ -48,7 +51,8 @@ enum Command {
     /// against FMPy and libcosim, case 3 real-time factor, scale, sweeps.
     Bench(BenchArgs),
     /// Run a grid or Monte Carlo set of scenarios on an SSP system in
-    /// parallel; one CSV row per run (see src/bench/sweep.rs for the file).
+    /// parallel; one CSV row per run. The sweep file's format: docs/master.md
+    /// ("Sweeps"); an example: scenarios/sweeps/beta-kind-grid.toml.
     Sweep(SweepArgs),
     /// Internal: one size of `mgfmu bench` table 3, in a child process.
     #[command(name = "__bench-scale", hide = true)]
@@ -68,6 +72,7 @@ impl Command {
             Command::Export(args) => export(args),
             Command::Bounds(args) => bounds(args),
             Command::Xml(args) => xml(args),
+            Command::Generate(args) => generate(args),
             Command::Run(args) => run_system(args),
             Command::Demo(args) => demo(args),
             Command::Check(args) => check(args),
@@ -189,6 +194,45 @@ fn xml(args: XmlArgs) -> Result<()> {
 }
 
 #[derive(Args)]
+struct GenerateArgs {
+    /// Number of DGs (at least 1).
+    #[arg(long)]
+    dgs: usize,
+    /// Seed of the random meshed network and line data; the benchmark uses 7.
+    #[arg(long, default_value_t = 7)]
+    seed: u64,
+    /// The system file (TOML); default: print it.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn generate(args: GenerateArgs) -> Result<()> {
+    anyhow::ensure!(args.dgs >= 1, "--dgs must be at least 1");
+    let system = bench::scale_system(args.dgs, args.seed);
+    let text = system.to_toml();
+    let Some(path) = &args.out else {
+        print!("{text}");
+        return Ok(());
+    };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    std::fs::write(path, &text).with_context(|| format!("cannot write {}", path.display()))?;
+    // Read back as `mgfmu export --system` will.
+    System::from_file(path).context("the generated system does not read back (a bug)")?;
+    println!(
+        "wrote {} ({} DGs, {} buses, {} lines, {} communication edges); export it with `mgfmu export --system {}`",
+        path.display(),
+        system.electrical.dg.len(),
+        system.electrical.buses,
+        system.electrical.line.len(),
+        system.communication.edges.len(),
+        path.display()
+    );
+    Ok(())
+}
+
+#[derive(Args)]
 struct RunArgs {
     /// The system: `.ssp`, a folder holding SystemStructure.ssd, or a `.ssd`.
     system: PathBuf,
@@ -221,6 +265,11 @@ struct RunArgs {
     /// pandas, polars and Arrow).
     #[arg(long, default_value = "csv", value_parser = run::parse_format)]
     format: mgfmu_master::output::Format,
+    /// A start value, `instance.variable=value` (repeatable; FMPy's start
+    /// values), e.g. `--set plant.fidelity=2`; wins over the scenario's
+    /// `[parameters]`.
+    #[arg(long = "set", value_name = "INSTANCE.VARIABLE=VALUE", value_parser = mgfmu_master::scenario::parse_set)]
+    set: Vec<(String, mgfmu_master::scenario::EventValue)>,
     /// Record these variables (globs over `instance.variable`) instead of every output.
     #[arg(long, num_args = 1..)]
     outputs: Vec<String>,
@@ -246,6 +295,7 @@ impl RunArgs {
             outputs: std::mem::take(&mut self.outputs),
             results: None,
             format: self.format,
+            set: std::mem::take(&mut self.set),
             fmu_logging: true,
         }
     }
@@ -344,7 +394,7 @@ struct BenchArgs {
     /// Scratch folder for FMUs, SSPs and CSVs.
     #[arg(long, default_value = "target/bench")]
     dir: PathBuf,
-    /// Only these tables (1 overhead, 2 real-time factor, 3 scale, 4 sweep).
+    /// Only these tables (1 overhead, 2 real-time factor, 3 scale, 4 sweep, 5 output and whole run).
     #[arg(long = "table")]
     tables: Vec<u8>,
     /// Python with fmpy and libcosimpy (default: MGFMU_PYTHON, .venv/bin/python, python3).

@@ -192,3 +192,52 @@ fn ssp_errors_name_file_line_and_field() {
         &["parameter binding `solver.h_max_phasor`", "a Boolean value for a Real variable"],
     );
 }
+
+#[test]
+fn generate_writes_a_system_file_that_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let generate = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_mgfmu")).arg("generate").args(args).output().unwrap()
+    };
+    let a = dir.path().join("sys/a.toml");
+    let out = generate(&["--dgs", "12", "--seed", "3", "--out", a.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("12 DGs"));
+    let system = System::from_file(&a).unwrap();
+    assert_eq!(system.n_dg(), 12);
+    // The same seed, the same file (here on stdout); another seed, another network.
+    let again = generate(&["--dgs", "12", "--seed", "3"]);
+    assert_eq!(again.stdout, std::fs::read(&a).unwrap());
+    let other = generate(&["--dgs", "12", "--seed", "4"]);
+    assert!(other.status.success());
+    assert_ne!(other.stdout, again.stdout);
+    let zero = generate(&["--dgs", "0"]);
+    assert_eq!(zero.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&zero.stderr).contains("--dgs must be at least 1"));
+}
+
+#[test]
+fn run_set_values_are_checked_and_named() {
+    let (fmus, _) = testkit::export(&Kind::ALL);
+    let ssp_path = reference::write_ssp(&System::reference(), fmus.path()).unwrap();
+    let out_dir = tempfile::tempdir().unwrap();
+    let run = |set: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_mgfmu"))
+            .arg("run")
+            .arg(&ssp_path)
+            .args(["--stop", "0.01", "--quiet", "--no-plots", "--set", set, "--out"])
+            .arg(out_dir.path())
+            .output()
+            .unwrap()
+    };
+    let out = run("plant.fidelty=2");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("--set plant.fidelty=2") && err.contains("has no variable `fidelty`"), "{err}");
+    let out = run("plant.fidelity");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("component.variable=value"), "{err}");
+    let out = run("plant.fidelity=1");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}

@@ -154,6 +154,38 @@ fn an_abort_inside_do_step_is_reported_with_instance_call_and_time() {
     }
 }
 
+/// The Parquet file is written by the guarding parent from the rows the
+/// child handed over: after an abort it has its footer and every completed
+/// row, the same values a CSV run keeps.
+#[test]
+fn after_an_abort_results_parquet_is_readable_with_every_completed_row() {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::RowAccessor;
+    let w = Work::crasher(1, 0.2, 0.0, 1.0);
+    let (code, err) = finish(w.spawn(&w.system(), &["--format", "parquet"]));
+    assert_eq!(code, Some(128 + 6), "{err}");
+    let path = w.dir.path().join("out/results.parquet");
+    assert!(err.contains(&format!("are in {} (21 rows, up to t = 0.2 s)", path.display())), "{err}");
+    let reader = SerializedFileReader::new(std::fs::File::open(&path).unwrap()).expect("a footer");
+    let names: Vec<String> =
+        reader.metadata().file_metadata().schema_descr().columns().iter().map(|c| c.name().to_string()).collect();
+    assert_eq!(names, ["time", "crasher.y"]);
+    let rows: Vec<(f64, f64)> = reader
+        .get_row_iter(None)
+        .unwrap()
+        .map(|r| r.map(|r| (r.get_double(0).unwrap(), r.get_double(1).unwrap())).unwrap())
+        .collect();
+    assert_eq!(rows.len(), 21);
+    // The CSV of the same run, for the values.
+    let c = Work::crasher(1, 0.2, 0.0, 1.0);
+    let (code, err) = finish(c.spawn(&c.system(), &[]));
+    assert_eq!(code, Some(128 + 6), "{err}");
+    let csv = read_csv(&c.csv()).unwrap();
+    let from_csv: Vec<(f64, f64)> = csv.time.iter().copied().zip(csv.data[0].iter().copied()).collect();
+    assert_eq!(rows, from_csv);
+    assert!(w.tmp_is_empty());
+}
+
 #[test]
 fn an_fmi2_error_stops_the_run_naming_instance_call_and_time() {
     // The next test checks the rows kept and the FMU's own message; this

@@ -384,12 +384,13 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
     Ok(t)
 }
 
-/// The generated system of table 3: `generated_system(n)` with a
-/// communication chord every 8 DGs, a leader every 64 DGs, and the LTI
-/// attack cut to its first 8 components (see docs/performance.md: the
-/// attack FMU declares F and G densely, m^2 + m n parameters each).
-pub fn scale_system(n: usize) -> System {
-    let mut s = mgfmu_system::generated_system(n, 7);
+/// The generated system of table 3 (seed 7) and of `mgfmu generate`:
+/// `generated_system(n, seed)` with a communication chord every 8 DGs, a
+/// leader every 64 DGs, and the LTI attack cut to its first 8 components
+/// (see docs/performance.md: the attack FMU declares F and G densely,
+/// m^2 + m n parameters each).
+pub fn scale_system(n: usize, seed: u64) -> System {
+    let mut s = mgfmu_system::generated_system(n, seed);
     s.name = format!("generated_{n}");
     if n >= 16 {
         for i in (1..=n).step_by(8) {
@@ -423,7 +424,7 @@ pub fn scale_system(n: usize) -> System {
 /// JSON line.
 pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&Path>) -> Result<String> {
     let t0 = Instant::now();
-    let system = scale_system(n);
+    let system = scale_system(n, 7);
     std::fs::create_dir_all(dir)?;
     let ssp = export_system(&system, library, dir)?;
     let export_s = t0.elapsed().as_secs_f64();

@@ -1,7 +1,9 @@
 //! `mgfmu sweep`: many scenarios of one SSP system, in parallel, one
 //! summary row per run.
 //!
-//! A sweep file (TOML) names the parameters and how to vary them:
+//! The user's description of the file is docs/master.md ("Sweeps"), with
+//! an example in scenarios/sweeps/. A sweep file (TOML) names the
+//! parameters and how to vary them:
 //!
 //! ```toml
 //! mode = "grid"            # every combination; or "monte-carlo"
@@ -595,6 +597,15 @@ mod tests {
         assert!(err("stop = 1.0\nstep = 2.0\n").contains("0 < step <= stop"));
         assert!(err("signal = \"v\"\n").contains("signal `v`"));
         assert!(err("bogus = 1\n").contains("bogus"));
+    }
+
+    #[test]
+    fn the_shipped_example_sweep_parses() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sweeps/beta-kind-grid.toml");
+        let f = SweepFile::from_file(&path).unwrap();
+        let runs = f.runs();
+        assert_eq!(runs.len(), 6, "3 betas x 2 kinds");
+        assert_eq!((runs[5].beta, runs[5].kind.as_str(), runs[5].link), (Some(5.0), "ramp", (1, 4)));
     }
 
     #[test]

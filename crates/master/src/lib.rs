@@ -44,7 +44,7 @@ pub use slave::Message;
 
 use observer::{Observer, Observers, Recorder};
 use output::{ColumnKind, Format};
-use scenario::Scenario;
+use scenario::{EventValue, Scenario};
 use std::path::{Path, PathBuf};
 use system::CheckedSystem;
 
@@ -65,6 +65,9 @@ pub struct RunOptions {
     pub results: Option<PathBuf>,
     /// The result file's format.
     pub format: Format,
+    /// `--set component.variable=value`: start values, over the scenario's
+    /// `[parameters]`.
+    pub set: Vec<(String, EventValue)>,
     pub fmu_logging: bool,
 }
 
@@ -76,6 +79,9 @@ pub enum MasterError {
     Scenario(#[from] scenario::ScenarioError),
     #[error("scenario `{scenario}`, event at t = {time} s setting `{target}`: {message}")]
     Event { scenario: String, time: f64, target: String, message: String },
+    /// A start value from `--set` or a scenario's `[parameters]`.
+    #[error("{place}: cannot set `{target}`: {message}")]
+    Parameter { place: String, target: String, message: String },
     #[error("{0}")]
     Settings(String),
     #[error(transparent)]
@@ -93,75 +99,130 @@ pub struct Outcome {
     pub settings: Settings,
 }
 
-/// Resolve the scenario's events against the system: the variable exists,
-/// may be set at that time, and is not a connected input (the next data
-/// exchange would overwrite it).
-fn resolve_events(system: &CheckedSystem, scenario: &Scenario, start: f64) -> Result<Vec<TimedSet>, MasterError> {
+/// Where a set comes from, for messages.
+enum Origin<'a> {
+    Event {
+        scenario: String,
+        time: f64,
+    },
+    /// A `[parameters]` key: "scenario `name` (file, line N)".
+    Parameter(String),
+    /// `--set target=value`.
+    Flag(&'a EventValue),
+}
+
+/// Resolve the `--set` values, the scenario's `[parameters]` (both start
+/// values; `--set` wins) and its events against the system: the variable
+/// exists, may be set at that time, takes the value, and is not a
+/// connected input (the next data exchange would overwrite it). Start
+/// values come first: an event at the start time still sets after them.
+fn resolve_events(
+    system: &CheckedSystem,
+    scenario: &Scenario,
+    set: &[(String, EventValue)],
+    start: f64,
+) -> Result<Vec<TimedSet>, MasterError> {
     let mut out = Vec::new();
+    let in_file = |line: Option<usize>| match (scenario.origin.is_empty(), line) {
+        (true, _) => format!("scenario `{}`, [parameters]", scenario.name),
+        (false, None | Some(0)) => format!("scenario `{}` ({}, [parameters])", scenario.name, scenario.origin),
+        (false, Some(l)) => format!("scenario `{}` ({}, line {l}, [parameters])", scenario.name, scenario.origin),
+    };
+    for (target, value) in &scenario.parameters {
+        if set.iter().any(|(t, _)| t == target) {
+            continue;
+        }
+        let origin = Origin::Parameter(in_file(scenario.parameter_lines.get(target).copied()));
+        out.push(resolve_one(system, target, value, start, start, origin)?);
+    }
+    for (target, value) in set {
+        out.push(resolve_one(system, target, value, start, start, Origin::Flag(value))?);
+    }
     for (k, e) in scenario.events.iter().enumerate() {
-        // "name (file, line N of its [[event]])" when the scenario came from a file.
+        // "name (file, line N, field `set`)" when the scenario came from a file.
         let line = scenario.event_lines.get(k).copied().unwrap_or(0);
         let shown = match (scenario.origin.is_empty(), line) {
             (true, _) => scenario.name.clone(),
             (false, 0) => format!("{} ({})", scenario.name, scenario.origin),
             (false, l) => format!("{} ({}, line {l}, field `set`)", scenario.name, scenario.origin),
         };
-        let err = |message: String| MasterError::Event {
-            scenario: shown.clone(),
-            time: e.time,
-            target: e.set.clone(),
-            message,
-        };
-        let (ci, var_name) = system.split_target(&e.set).ok_or_else(|| {
-            let names: Vec<&str> = system.components.iter().map(|c| c.name.as_str()).collect();
-            err(format!("no component of that name (components: {})", names.join(", ")))
-        })?;
-        let comp = &system.components[ci];
-        let var = comp.variable(var_name).ok_or_else(|| {
-            err(format!("component `{}` has no variable `{var_name}`{}", comp.name, system::suggest(comp, var_name)))
-        })?;
-        let at_start = e.time <= start;
-        if at_start && !var.settable_before_init() {
-            return Err(err(format!(
-                "`{}` ({}, {}) cannot be set before initialization",
-                var.name,
-                var.causality(),
-                var.variability()
-            )));
-        }
-        if !at_start && !var.settable_during_run() {
-            return Err(err(format!(
-                "`{}` is a {} {} variable; only inputs and tunable parameters can change during a run (set it at t <= {start} instead)",
-                var.name,
-                var.variability(),
-                var.causality()
-            )));
-        }
-        if let Some(c) =
-            system.connections.iter().find(|c| c.to_component == ci && c.to.value_reference == var.value_reference)
-        {
-            return Err(err(format!(
-                "`{}` is fed by the connection {}; an event would be overwritten",
-                var.name, c.def
-            )));
-        }
-        let value = e.value.as_f64();
-        let ty = var.base_type();
-        if ty == Some(mgfmu_fmi2::BaseType::Boolean)
-            && !matches!(e.value, scenario::EventValue::Bool(_))
-            && value != 0.0
-            && value != 1.0
-        {
-            return Err(err(format!("`{}` is Boolean; the value must be true or false", var.name)));
-        }
-        if matches!(ty, Some(mgfmu_fmi2::BaseType::Integer | mgfmu_fmi2::BaseType::Enumeration))
-            && value != value.trunc()
-        {
-            return Err(err(format!("`{}` is an Integer; {value} is not", var.name)));
-        }
-        out.push(TimedSet { time: e.time, component: ci, var: var.clone(), value });
+        out.push(resolve_one(
+            system,
+            &e.set,
+            &e.value,
+            e.time,
+            start,
+            Origin::Event { scenario: shown, time: e.time },
+        )?);
     }
     Ok(out)
+}
+
+fn resolve_one(
+    system: &CheckedSystem,
+    target: &str,
+    given: &EventValue,
+    time: f64,
+    start: f64,
+    origin: Origin,
+) -> Result<TimedSet, MasterError> {
+    let err = |message: String| match &origin {
+        Origin::Event { scenario, time } => {
+            MasterError::Event { scenario: scenario.clone(), time: *time, target: target.to_string(), message }
+        }
+        Origin::Parameter(place) => {
+            MasterError::Parameter { place: place.clone(), target: target.to_string(), message }
+        }
+        Origin::Flag(v) => {
+            MasterError::Parameter { place: format!("--set {target}={v}"), target: target.to_string(), message }
+        }
+    };
+    let (ci, var_name) = system.split_target(target).ok_or_else(|| {
+        let names: Vec<&str> = system.components.iter().map(|c| c.name.as_str()).collect();
+        err(format!("no component of that name (components: {})", names.join(", ")))
+    })?;
+    let comp = &system.components[ci];
+    let var = comp.variable(var_name).ok_or_else(|| {
+        err(format!("component `{}` has no variable `{var_name}`{}", comp.name, system::suggest(comp, var_name)))
+    })?;
+    let at_start = time <= start;
+    if at_start && !var.settable_before_init() {
+        return Err(err(format!(
+            "`{}` ({}, {}) cannot be set before initialization",
+            var.name,
+            var.causality(),
+            var.variability()
+        )));
+    }
+    if !at_start && !var.settable_during_run() {
+        return Err(err(format!(
+            "`{}` is a {} {} variable; only inputs and tunable parameters can change during a run (set it at t <= {start} instead)",
+            var.name,
+            var.variability(),
+            var.causality()
+        )));
+    }
+    if let Some(c) =
+        system.connections.iter().find(|c| c.to_component == ci && c.to.value_reference == var.value_reference)
+    {
+        return Err(err(format!(
+            "`{}` is fed by the connection {}; a set value would be overwritten",
+            var.name, c.def
+        )));
+    }
+    let value = given.as_f64();
+    let ty = var.base_type();
+    if ty == Some(mgfmu_fmi2::BaseType::Boolean)
+        && !matches!(given, EventValue::Bool(_))
+        && value != 0.0
+        && value != 1.0
+    {
+        return Err(err(format!("`{}` is Boolean; the value must be true or false", var.name)));
+    }
+    if matches!(ty, Some(mgfmu_fmi2::BaseType::Integer | mgfmu_fmi2::BaseType::Enumeration)) && value != value.trunc() {
+        return Err(err(format!("`{}` is an Integer; {value} is not", var.name)));
+    }
+    Ok(TimedSet { time, component: ci, var: var.clone(), value })
 }
 
 /// Start, stop, step and output spacing: flags, then scenario, then SSP.
@@ -239,7 +300,7 @@ pub fn run_checked(
     recorder: Option<std::sync::Arc<mgfmu_import::CallRecorder>>,
 ) -> Result<Outcome, MasterError> {
     let settings = settings(system, scenario, opts)?;
-    let events = resolve_events(system, scenario, settings.start)?;
+    let events = resolve_events(system, scenario, &opts.set, settings.start)?;
     let columns = observer::select_columns(system, &opts.outputs)?;
     let mut memory = Recorder::default();
     let kinds = columns.iter().map(|c| ColumnKind::of(c.var.base_type())).collect();

@@ -9,9 +9,12 @@
 //! [experiment]            # every field optional; flags override
 //! stop = 90.0
 //! step = 1e-3
-//! output_interval = 0.01  # seconds between CSV rows (default: every step)
-//! [[event]]
-//! time = 30.0             # s; events at or before the start time are start values
+//! output_interval = 0.01  # seconds between result rows (default: every step)
+//! [parameters]            # start values, set before initialization
+//! "controller.aux_layer" = true
+//! "plant.fidelity" = 2    # `mgfmu run --set` overrides these
+//! [[event]]               # timed changes
+//! time = 30.0             # s; events at or before the start time are start values too
 //! set = "plant.load[2].scale"
 //! value = 1.5             # number or true/false
 //! note = "L2 +50 %"
@@ -24,6 +27,7 @@
 
 use crate::summary::PaperCheck;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -41,6 +45,37 @@ pub enum EventValue {
     Bool(bool),
     Int(i64),
     Real(f64),
+}
+
+impl std::fmt::Display for EventValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            EventValue::Bool(b) => write!(f, "{b}"),
+            EventValue::Int(i) => write!(f, "{i}"),
+            EventValue::Real(x) => write!(f, "{x:?}"),
+        }
+    }
+}
+
+/// `component.variable=value` (`--set`): the value is true/false, an
+/// integer or a real number, as in a scenario file.
+pub fn parse_set(s: &str) -> Result<(String, EventValue), String> {
+    let (target, value) =
+        s.split_once('=').ok_or_else(|| format!("`{s}`: expected component.variable=value, e.g. plant.fidelity=2"))?;
+    let (target, value) = (target.trim(), value.trim());
+    if !target.contains('.') {
+        return Err(format!("`{s}`: `{target}` is not component.variable"));
+    }
+    let value = match value {
+        "true" => EventValue::Bool(true),
+        "false" => EventValue::Bool(false),
+        v => match (v.parse::<i64>(), v.parse::<f64>()) {
+            (Ok(i), _) => EventValue::Int(i),
+            (_, Ok(x)) if x.is_finite() => EventValue::Real(x),
+            _ => return Err(format!("`{s}`: the value `{v}` is not a number, true or false")),
+        },
+    };
+    Ok((target.to_string(), value))
 }
 
 impl EventValue {
@@ -73,6 +108,10 @@ pub struct Scenario {
     pub description: String,
     #[serde(default)]
     pub experiment: ExperimentOverride,
+    /// Start values (`"component.variable" = value`), applied before
+    /// initialization, as FMPy's `start_values`.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub parameters: BTreeMap<String, EventValue>,
     #[serde(default, rename = "event")]
     pub events: Vec<Event>,
     #[serde(default, rename = "paper")]
@@ -84,6 +123,9 @@ pub struct Scenario {
     /// unknown), for messages.
     #[serde(skip)]
     pub event_lines: Vec<usize>,
+    /// The line of each `[parameters]` key (absent where unknown).
+    #[serde(skip)]
+    pub parameter_lines: BTreeMap<String, usize>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -142,6 +184,7 @@ impl Scenario {
         let mut paired: Vec<(Event, usize)> = std::mem::take(&mut s.events).into_iter().zip(lines).collect();
         paired.sort_by(|a, b| a.0.time.total_cmp(&b.0.time));
         (s.events, s.event_lines) = paired.into_iter().unzip();
+        s.parameter_lines = parameter_lines(text, &s.parameters);
         s.origin = origin.to_string();
         Ok(s)
     }
@@ -182,6 +225,25 @@ impl Scenario {
     }
 }
 
+/// The line of each key of the `[parameters]` table in `text`.
+fn parameter_lines(text: &str, parameters: &BTreeMap<String, EventValue>) -> BTreeMap<String, usize> {
+    let mut out = BTreeMap::new();
+    let mut inside = false;
+    for (i, line) in text.lines().enumerate() {
+        let l = line.trim_start();
+        if l.starts_with('[') {
+            inside = l.trim_end().starts_with("[parameters]");
+            continue;
+        }
+        let Some((key, _)) = l.split_once('=').filter(|_| inside) else { continue };
+        let key = key.trim().trim_matches(|c| c == '"' || c == '\'');
+        if parameters.contains_key(key) {
+            out.insert(key.to_string(), i + 1);
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -190,7 +252,7 @@ mod tests {
     fn built_in_scenarios_parse() {
         for (name, text) in BUILT_IN {
             let s = Scenario::from_toml(text, name).unwrap_or_else(|e| panic!("{name}: {e}"));
-            assert!(!s.events.is_empty(), "{name} has no events");
+            assert!(!s.events.is_empty() || !s.parameters.is_empty(), "{name} sets nothing");
             assert!(s.experiment.stop.is_some(), "{name} has no stop time");
             assert!(!s.paper.is_empty(), "{name} states none of the paper's figures");
         }
@@ -212,5 +274,31 @@ mod tests {
             .to_string();
         assert!(e.contains("bad.toml") && e.contains("valu"), "{e}");
         assert!(Scenario::find("no-such-case").unwrap_err().to_string().contains("case2-aux"));
+    }
+
+    #[test]
+    fn set_flags_parse() {
+        assert_eq!(parse_set("plant.fidelity=2").unwrap(), ("plant.fidelity".into(), EventValue::Int(2)));
+        assert_eq!(parse_set("controller.aux_layer=true").unwrap().1, EventValue::Bool(true));
+        assert_eq!(parse_set("plant.load[2].scale=1.5e0").unwrap().1, EventValue::Real(1.5));
+        assert!(parse_set("plant.fidelity").unwrap_err().contains("component.variable=value"));
+        assert!(parse_set("fidelity=2").unwrap_err().contains("not component.variable"));
+        assert!(parse_set("plant.fidelity=two").unwrap_err().contains("`two` is not a number"));
+    }
+
+    #[test]
+    fn parameters_parse_with_their_lines() {
+        let s = Scenario::from_toml(
+            "name = \"p\"\n[parameters]\n\"controller.aux_layer\" = true\n'plant.load[2].scale' = 1.5\n\n[[event]]\ntime = 1.0\nset = \"a.x\"\nvalue = 2\n",
+            "p.toml",
+        )
+        .unwrap();
+        assert_eq!(s.parameters["controller.aux_layer"], EventValue::Bool(true));
+        assert_eq!(s.parameters["plant.load[2].scale"], EventValue::Real(1.5));
+        assert_eq!(s.parameter_lines["controller.aux_layer"], 3);
+        assert_eq!(s.parameter_lines["plant.load[2].scale"], 4);
+        assert_eq!(s.events.len(), 1);
+        let e = Scenario::from_toml("[parameters]\n\"a.x\" = \"on\"\n", "bad.toml").unwrap_err().to_string();
+        assert!(e.contains("bad.toml") && e.contains("line 2"), "{e}");
     }
 }

@@ -267,6 +267,44 @@ fn scenario_events_are_checked_before_the_run() {
     }
 }
 
+/// `[parameters]` and `--set` are start values: the same rows as an event
+/// at the start time; `--set` wins over the scenario; bad ones are refused
+/// before the run with where they came from.
+#[test]
+fn parameters_and_set_are_start_values_and_checked() {
+    use mgfmu_master::scenario::EventValue;
+    let ex = export_reference();
+    let opts = RunOptions { stop: Some(0.05), outputs: vec!["plant.dg[*].P".into()], ..Default::default() };
+    let with_event =
+        Scenario::from_toml("[[event]]\ntime = 0.0\nset = \"plant.load[2].scale\"\nvalue = 1.5\n", "e.toml").unwrap();
+    let with_parameter = Scenario::from_toml("[parameters]\n\"plant.load[2].scale\" = 1.5\n", "p.toml").unwrap();
+    let a = run(&ex.ssp, &with_event, &opts).unwrap().recorder;
+    let b = run(&ex.ssp, &with_parameter, &opts).unwrap().recorder;
+    assert_eq!(a.data, b.data, "a parameter is an event at the start time");
+    let plain = run(&ex.ssp, &Scenario::default(), &opts).unwrap().recorder;
+    assert_ne!(plain.data, a.data, "the load step changes the powers");
+    let set = vec![("plant.load[2].scale".to_string(), EventValue::Real(1.0))];
+    let overridden = run(&ex.ssp, &with_parameter, &RunOptions { set, ..opts.clone() }).unwrap().recorder;
+    assert_eq!(overridden.data, plain.data, "--set wins over [parameters]");
+
+    let bad = Scenario::from_toml("name = \"s\"\n[parameters]\n\"plant.load[9].scale\" = 1.0\n", "s.toml").unwrap();
+    let e = run(&ex.ssp, &bad, &opts).err().expect("accepted").to_string();
+    assert!(
+        e.contains("scenario `s` (s.toml, line 3, [parameters]): cannot set `plant.load[9].scale`")
+            && e.contains("has no variable `load[9].scale`"),
+        "{e}"
+    );
+    for (target, value, expected) in [
+        ("controller.aux_layer", EventValue::Int(2), "Boolean; the value must be true or false"),
+        ("plant.dg[1].P", EventValue::Real(1.0), "cannot be set before initialization"),
+        ("plnt.fidelity", EventValue::Int(2), "no component of that name"),
+    ] {
+        let opts = RunOptions { set: vec![(target.to_string(), value.clone())], ..opts.clone() };
+        let e = run(&ex.ssp, &Scenario::default(), &opts).err().expect("accepted").to_string();
+        assert!(e.contains(&format!("--set {target}={value}")) && e.contains(expected), "{e}");
+    }
+}
+
 fn case(ex: &Exported, name: &str, edit: impl Fn(&mut Scenario)) -> Outcome {
     let mut s = Scenario::built_in(name).unwrap();
     edit(&mut s);
@@ -297,6 +335,6 @@ fn case4_only_rx14_alarms_and_load_steps_alone_raise_none() {
     let first = out.recorder.time[alarm.iter().position(|&v| v > 0.5).unwrap()];
     assert!((10.0..10.5).contains(&first), "alarm at {first} s");
 
-    let out = case(&ex, "case4-detection", |s| s.events.retain(|e| !e.set.starts_with("attack.")));
+    let out = case(&ex, "case4-detection", |s| s.parameters.retain(|target, _| !target.starts_with("attack.")));
     assert_eq!(alarmed(&out.recorder), Vec::<String>::new(), "load steps alone must not alarm");
 }
