@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Time another master on an .ssp for `mgfmu bench` (table 1).
 
-    bench_peers.py fmpy|libcosim SSP STOP STEP
+    bench_peers.py fmpy|libcosim|fmpy-whole SSP STOP STEP
 
 Prints one JSON line: {"tool", "version", "wall_s", "steps"} or {"tool", "error"}.
 wall_s is the stepping time alone: libcosim loads first (load_s) and then
 simulates; FMPy's simulate_ssp unpacks and instantiates inside its one call,
 so it is run to STOP and to STOP/5 and wall_s is the difference, scaled back
 to STOP's step count. libcosim's times are integer nanoseconds.
+fmpy-whole runs simulate_ssp once to STOP (table 5 times the whole process).
 """
 import json
 import math
@@ -28,6 +29,15 @@ def fmpy_run(ssp, stop, step):
     full = timed(stop)
     wall = (full - short) * 5 / 4
     return {"version": fmpy.__version__, "wall_s": wall, "load_s": max(full - wall, 0.0)}
+
+
+def fmpy_whole(ssp, stop, step):
+    import fmpy
+    from fmpy.ssp.simulation import simulate_ssp
+
+    t = time.perf_counter()
+    simulate_ssp(ssp, start_time=0.0, stop_time=stop, step_size=step)
+    return {"version": fmpy.__version__, "wall_s": time.perf_counter() - t}
 
 
 def libcosim_run(ssp, stop, step):
@@ -58,7 +68,7 @@ def main():
     tool, ssp, stop, step = sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4])
     steps = int(math.ceil(stop / step - 1e-9))
     try:
-        out = {"fmpy": fmpy_run, "libcosim": libcosim_run}[tool](ssp, stop, step)
+        out = {"fmpy": fmpy_run, "libcosim": libcosim_run, "fmpy-whole": fmpy_whole}[tool](ssp, stop, step)
         out.update({"tool": tool, "steps": steps})
     except Exception as e:  # reported in the table, not fatal to the bench
         out = {"tool": tool, "error": f"{type(e).__name__}: {e}"}

@@ -14,6 +14,10 @@
 //! 3. Scale: generated systems of 4..1024 DGs, each in a child process
 //!    (`mgfmu __bench-scale`) so its peak memory (VmHWM) is its own.
 //! 4. Sweep throughput on 1 and 2 worker threads.
+//! 5. Output and the whole run: `mgfmu run` of the reference SSP as a
+//!    process (CSV, Parquet, one column) against FMPy's `simulate_ssp` as a
+//!    process on the same file, and the CSV and Parquet writers' own cost
+//!    per 151-column row.
 
 pub mod sweep;
 
@@ -587,5 +591,178 @@ pub fn run(opts: &BenchOptions) -> Result<String> {
     if want(4) {
         emit(table_sweep(&fmus, &system)?);
     }
+    if want(5) {
+        emit(table_output(opts, &fmus, &system)?);
+    }
     Ok(all)
+}
+
+#[repr(C)]
+struct Timeval {
+    sec: i64,
+    usec: i64,
+}
+
+/// `struct rusage` of Linux (two timevals, then 14 longs).
+#[repr(C)]
+struct Rusage {
+    utime: Timeval,
+    stime: Timeval,
+    rest: [i64; 14],
+}
+
+extern "C" {
+    fn getrusage(who: std::ffi::c_int, usage: *mut Rusage) -> std::ffi::c_int;
+}
+
+/// User + system CPU seconds of this process's waited-for children and
+/// their descendants (RUSAGE_CHILDREN).
+fn children_cpu() -> f64 {
+    let mut u = Rusage { utime: Timeval { sec: 0, usec: 0 }, stime: Timeval { sec: 0, usec: 0 }, rest: [0; 14] };
+    // SAFETY: getrusage writes one struct rusage, which `u` is.
+    if unsafe { getrusage(-1, &mut u) } != 0 {
+        return f64::NAN;
+    }
+    let t = |v: &Timeval| v.sec as f64 + v.usec as f64 * 1e-6;
+    t(&u.utime) + t(&u.stime)
+}
+
+/// A whole process, best of `tries` (the machine is shared): (wall, CPU
+/// of the process and everything it started), each the smallest seen.
+fn best_process(tries: usize, mut command: impl FnMut() -> std::process::Command) -> Result<(f64, f64), String> {
+    let (mut wall, mut cpu) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..tries {
+        let mut cmd = command();
+        let (t, c) = (Instant::now(), children_cpu());
+        let out = cmd.output().map_err(|e| format!("cannot start: {e}"))?;
+        wall = wall.min(t.elapsed().as_secs_f64());
+        cpu = cpu.min(children_cpu() - c);
+        if !out.status.success() {
+            let err = String::from_utf8_lossy(&out.stderr);
+            return Err(format!("exit {}: {}", out.status, err.lines().last().unwrap_or("")));
+        }
+    }
+    Ok((wall, cpu))
+}
+
+/// Table 5: the output path and the whole run against FMPy.
+pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result<String> {
+    let ssp = fmus.join(format!("{}.ssp", system.name));
+    let exe = std::env::current_exe()?;
+    let scratch = opts.dir.join("output");
+    let checked = mgfmu_master::system::load(&ssp)?;
+    let (stop, step) = (checked.experiment.stop.unwrap_or(10.0), checked.experiment.step.unwrap_or(1e-3));
+    let rows = (stop / step).round() as usize + 1;
+    let mut t = String::new();
+    writeln!(
+        t,
+        "### 5. Output and the whole run: `mgfmu run {}` ({stop} s at h = {} ms, {rows} rows, `--no-plots`)\n",
+        ssp.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned()),
+        step * 1e3
+    )?;
+    writeln!(t, "Machine: {}\n", machine())?;
+    writeln!(
+        t,
+        "| run (whole process) | wall (s) | CPU (s) | output (us/row of CPU) | FMPy / this (wall; CPU) | goal |"
+    )?;
+    writeln!(t, "|---|---|---|---|---|---|")?;
+    let run = |out: &str, extra: &[&str]| {
+        let extra: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+        let (exe, ssp, out) = (exe.clone(), ssp.clone(), scratch.join(out));
+        best_process(3, move || {
+            let mut c = std::process::Command::new(&exe);
+            c.arg("run").arg(&ssp).args(["--quiet", "--no-plots", "--out"]).arg(&out).args(&extra);
+            c
+        })
+    };
+    let one = run("one", &["--outputs", "plant.dg[1].omega"]);
+    let csv = run("csv", &[]);
+    let parquet = run("parquet", &["--format", "parquet"]);
+    let py = python(opts);
+    let script = peers_script();
+    let fmpy = best_process(2, || {
+        let mut c = std::process::Command::new(&py);
+        c.arg(&script).args(["fmpy-whole", &ssp.display().to_string(), &stop.to_string(), &step.to_string()]);
+        c
+    });
+    let columns = |dir: &str| -> String {
+        mgfmu_master::observer::read_csv(&scratch.join(dir).join("results.csv"))
+            .map_or(String::new(), |r| format!(", {} columns", r.names.len() + 1))
+    };
+    let per_row = |full: &Result<(f64, f64), String>| match (full, &one) {
+        (Ok(f), Ok(o)) => format!("{:.2}", (f.1 - o.1) / rows as f64 * 1e6),
+        _ => String::new(),
+    };
+    for (label, r, goal, cost) in [
+        (format!("mgfmu, CSV, every output{}", columns("csv")), &csv, "**>= 30x** FMPy", per_row(&csv)),
+        ("mgfmu, Parquet, every output".to_string(), &parquet, ">= 30x FMPy", per_row(&parquet)),
+        ("mgfmu, CSV, one column (`--outputs plant.dg[1].omega`)".to_string(), &one, "", "(the baseline)".to_string()),
+    ] {
+        match (r, &fmpy) {
+            (Ok(w), Ok(f)) => writeln!(
+                t,
+                "| {label} | {:.3} | {:.3} | {cost} | **{:.1}x**; {:.1}x | {goal} |",
+                w.0,
+                w.1,
+                f.0 / w.0,
+                f.1 / w.1
+            )?,
+            (Ok(w), Err(e)) => {
+                writeln!(t, "| {label} | {:.3} | {:.3} | {cost} | FMPy not measured: {e} | {goal} |", w.0, w.1)?
+            }
+            (Err(e), _) => writeln!(t, "| {label} | not measured: {e} | | | | {goal} |")?,
+        }
+    }
+    match &fmpy {
+        Ok(f) => writeln!(t, "| FMPy simulate_ssp (python process: start, import, unpack, run, results in memory) | {:.3} | {:.3} | | 1x | |", f.0, f.1)?,
+        Err(e) => writeln!(t, "| FMPy simulate_ssp | not measured: {e} | | | | |")?,
+    }
+
+    // The writers alone, in this process, on the rows of a real run.
+    let recorded = mgfmu_master::run_checked(
+        &checked,
+        &Scenario::default(),
+        &RunOptions { stop: Some(2.0), fmu_logging: false, ..Default::default() },
+        &mut Recorder::default(),
+        &mut NoHooks,
+        None,
+    )
+    .map_err(|e| anyhow!("{e}"))?
+    .recorder;
+    let types: Vec<Option<mgfmu_fmi2::BaseType>> = recorded
+        .names
+        .iter()
+        .map(|n| {
+            let (c, v) = n.split_once('.')?;
+            checked.components.iter().find(|k| k.name == c)?.variable(v)?.base_type()
+        })
+        .collect();
+    let table: Vec<Vec<f64>> = (0..recorded.rows())
+        .map(|k| std::iter::once(recorded.time[k]).chain(recorded.data.iter().map(|c| c[k])).collect())
+        .collect();
+    writeln!(t, "\n| writer alone ({} rows of {} columns from a 2 s run, this process) | us/row (best of 3) | bytes/row | goal |", table.len(), recorded.names.len() + 1)?;
+    writeln!(t, "|---|---|---|---|")?;
+    for (format, goal) in [
+        (mgfmu_master::output::Format::Csv, "**<= 4 us** per 151-column row"),
+        (mgfmu_master::output::Format::Parquet, ""),
+    ] {
+        let path = scratch.join(format.file_name());
+        std::fs::create_dir_all(&scratch)?;
+        let mut best = f64::INFINITY;
+        for _ in 0..3 {
+            let d = mgfmu_master::output::time_writer(&path, format, &recorded.names, &types, &table)
+                .map_err(|e| anyhow!("{e}"))?;
+            best = best.min(d.as_secs_f64());
+        }
+        let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+        writeln!(
+            t,
+            "| {} | {:.2} | {:.0} | {goal} |",
+            format.name(),
+            best / table.len() as f64 * 1e6,
+            size as f64 / table.len() as f64
+        )?;
+    }
+    writeln!(t, "\nWhole processes, best of three (FMPy: of two) for wall clock and CPU (user + system of the process and its children, getrusage) each: the mgfmu rows include unpacking the SSP, loading the FMUs, the guarded child process and writing the file; FMPy's includes Python's start and imports, and keeps its results in memory (it writes no file). 'output' is the run's CPU time minus the one-column run's, per row: what the output costs the whole run (CPU, as the machine is shared: wall times move with the other jobs). Under the guard the child hands each row to the parent over a pipe and the parent formats and writes it, on the other core; 'writer alone' is that formatting and writing in one thread.")?;
+    Ok(t)
 }

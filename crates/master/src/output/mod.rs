@@ -123,3 +123,27 @@ pub(crate) fn create(path: &Path) -> Result<std::fs::File, ObserverError> {
     }
     std::fs::File::create(path).map_err(io_error(path))
 }
+
+/// Write recorded rows (`rows[k]` = time and then one value per name) to
+/// `path` in `format` through the writer a run uses, in this process, and
+/// return the time it took from the header to the finished file: the
+/// output's own cost per row, for `mgfmu bench`.
+pub fn time_writer(
+    path: &Path,
+    format: Format,
+    names: &[String],
+    types: &[Option<mgfmu_fmi2::BaseType>],
+    rows: &[Vec<f64>],
+) -> Result<std::time::Duration, ObserverError> {
+    let kinds = types.iter().map(|&t| ColumnKind::of(t)).collect();
+    let start = std::time::Instant::now();
+    let mut w = writer(path, format, kinds);
+    w.start(names)?;
+    for row in rows {
+        if let Some((&t, values)) = row.split_first() {
+            w.row(t, values)?;
+        }
+    }
+    w.finish()?;
+    Ok(start.elapsed())
+}
