@@ -178,7 +178,8 @@ mod tests {
     #[test]
     fn ties_and_edges_are_cores() {
         for x in [
-            868659195914301.25,
+            // 868659195914301.25 (exact; clippy reads the literal as too precise).
+            868659195914301.0 + 0.25,
             0.5,
             0.125,
             1e-4,
