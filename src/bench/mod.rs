@@ -615,16 +615,20 @@ extern "C" {
     fn getrusage(who: std::ffi::c_int, usage: *mut Rusage) -> std::ffi::c_int;
 }
 
-/// User + system CPU seconds of this process's waited-for children and
-/// their descendants (RUSAGE_CHILDREN).
-fn children_cpu() -> f64 {
+/// User + system CPU seconds of `who`: RUSAGE_CHILDREN (-1, the waited-for
+/// children and their descendants) or RUSAGE_THREAD (1, this thread).
+fn rusage_cpu(who: std::ffi::c_int) -> f64 {
     let mut u = Rusage { utime: Timeval { sec: 0, usec: 0 }, stime: Timeval { sec: 0, usec: 0 }, rest: [0; 14] };
     // SAFETY: getrusage writes one struct rusage, which `u` is.
-    if unsafe { getrusage(-1, &mut u) } != 0 {
+    if unsafe { getrusage(who, &mut u) } != 0 {
         return f64::NAN;
     }
     let t = |v: &Timeval| v.sec as f64 + v.usec as f64 * 1e-6;
     t(&u.utime) + t(&u.stime)
+}
+
+fn children_cpu() -> f64 {
+    rusage_cpu(-1)
 }
 
 /// A whole process, best of `tries` (the machine is shared): (wall, CPU
@@ -740,29 +744,33 @@ pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result
     let table: Vec<Vec<f64>> = (0..recorded.rows())
         .map(|k| std::iter::once(recorded.time[k]).chain(recorded.data.iter().map(|c| c[k])).collect())
         .collect();
-    writeln!(t, "\n| writer alone ({} rows of {} columns from a 2 s run, this process) | us/row (best of 3) | bytes/row | goal |", table.len(), recorded.names.len() + 1)?;
-    writeln!(t, "|---|---|---|---|")?;
+    writeln!(t, "\n| writer alone ({} rows of {} columns from a 2 s run, this thread) | CPU us/row | wall us/row | bytes/row | goal |", table.len(), recorded.names.len() + 1)?;
+    writeln!(t, "|---|---|---|---|---|")?;
     for (format, goal) in [
         (mgfmu_master::output::Format::Csv, "**<= 4 us** per 151-column row"),
         (mgfmu_master::output::Format::Parquet, ""),
     ] {
         let path = scratch.join(format.file_name());
         std::fs::create_dir_all(&scratch)?;
-        let mut best = f64::INFINITY;
-        for _ in 0..3 {
+        let (mut cpu, mut wall) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..5 {
+            let c = rusage_cpu(1);
             let d = mgfmu_master::output::time_writer(&path, format, &recorded.names, &types, &table)
                 .map_err(|e| anyhow!("{e}"))?;
-            best = best.min(d.as_secs_f64());
+            cpu = cpu.min(rusage_cpu(1) - c);
+            wall = wall.min(d.as_secs_f64());
         }
         let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+        let per_row = |x: f64| x / table.len() as f64 * 1e6;
         writeln!(
             t,
-            "| {} | {:.2} | {:.0} | {goal} |",
+            "| {} | {:.2} | {:.2} | {:.0} | {goal} |",
             format.name(),
-            best / table.len() as f64 * 1e6,
+            per_row(cpu),
+            per_row(wall),
             size as f64 / table.len() as f64
         )?;
     }
-    writeln!(t, "\nWhole processes, best of three (FMPy: of two) for wall clock and CPU (user + system of the process and its children, getrusage) each: the mgfmu rows include unpacking the SSP, loading the FMUs, the guarded child process and writing the file; FMPy's includes Python's start and imports, and keeps its results in memory (it writes no file). 'output' is the run's CPU time minus the one-column run's, per row: what the output costs the whole run (CPU, as the machine is shared: wall times move with the other jobs). Under the guard the child hands each row to the parent over a pipe and the parent formats and writes it, on the other core; 'writer alone' is that formatting and writing in one thread.")?;
+    writeln!(t, "\nWhole processes, best of three (FMPy: of two) for wall clock and CPU (user + system of the process and its children, getrusage) each: the mgfmu rows include unpacking the SSP, loading the FMUs, the guarded child process and writing the file; FMPy's includes Python's start and imports, and keeps its results in memory (it writes no file). 'output' is the run's CPU time minus the one-column run's, per row: what the output costs the whole run (CPU, as the machine is shared: wall times move with the other jobs). Under the guard the child hands each row to the parent over a pipe and the parent formats and writes it, on the other core; 'writer alone' is that formatting and writing in one thread, best of five (its CPU time from getrusage(RUSAGE_THREAD), including the write(2) calls' system time).")?;
     Ok(t)
 }

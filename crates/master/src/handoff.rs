@@ -53,6 +53,9 @@ const FD_CLOEXEC: c_int = 1;
 const F_SETPIPE_SZ: c_int = 1031;
 /// The largest pipe an unprivileged process may ask for by default.
 const PIPE_BYTES: c_int = 1 << 20;
+/// How long the parent lets rows gather after it emptied the pipe: the
+/// result file follows the run this closely.
+const GATHER: std::time::Duration = std::time::Duration::from_millis(2);
 
 extern "C" {
     fn fcntl(fd: c_int, cmd: c_int, ...) -> c_int;
@@ -361,6 +364,12 @@ fn receive(mut reader: std::io::PipeReader, child_gone: &AtomicBool) -> Received
                 parent.fail(e);
                 break;
             }
+            // Let rows gather in the pipe: a reader waiting in poll is woken
+            // by every row the child writes (a context switch per row, which
+            // cost the whole run more than the formatting); one asleep is
+            // not, and then takes them in one read. The rows are in the
+            // kernel meanwhile; a full pipe only makes the child wait.
+            std::thread::sleep(GATHER);
         }
     }
     // Closing the read end now: a child still writing gets EPIPE and stops
