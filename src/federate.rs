@@ -87,7 +87,7 @@ fn value_type(t: Option<BaseType>) -> ValueType {
 pub fn federate(mut job: FederateJob) -> Result<()> {
     std::fs::create_dir_all(&job.out).with_context(|| format!("cannot create {}", job.out.display()))?;
     let csv = job.out.join("results.csv");
-    job.options.csv = Some(csv.clone());
+    job.options.results = Some(csv.clone());
     let checked = mgfmu_master::system::load(&job.system)?;
     let plan = Plan::new(&checked, &job.components, &job.scenario, &job.options)?;
     let settings = plan.settings().clone();

@@ -36,6 +36,9 @@ enum Command {
     Bounds(BoundsArgs),
     /// Write the generated modelDescription.xml of each model into a folder.
     Xml(XmlArgs),
+    /// Write a synthetic meshed system of N DGs (the one `mgfmu bench`'s
+    /// scale table uses) as a system file for `mgfmu export --system`.
+    Generate(GenerateArgs),
     /// Run an SSP system (a .ssp, or a folder with SystemStructure.ssd) with
     /// the Rust master; results.csv, the paper's figures and a summary go to --out.
     Run(RunArgs),
@@ -53,7 +56,8 @@ enum Command {
     /// inputs (docs/federation.md).
     Federate(FederateArgs),
     /// Run a grid or Monte Carlo set of scenarios on an SSP system in
-    /// parallel; one CSV row per run (see src/bench/sweep.rs for the file).
+    /// parallel; one CSV row per run. The sweep file's format: docs/master.md
+    /// ("Sweeps"); an example: scenarios/sweeps/beta-kind-grid.toml.
     Sweep(SweepArgs),
     /// Merge the CSVs of a sweep's shards (`mgfmu sweep --shard K/N`) into
     /// the CSV of the whole sweep, rows in run order.
@@ -77,6 +81,7 @@ impl Command {
             Command::Export(args) => export(args),
             Command::Bounds(args) => bounds(args),
             Command::Xml(args) => xml(args),
+            Command::Generate(args) => generate(args),
             Command::Run(args) => run_system(args),
             Command::Demo(args) => demo(args),
             Command::Check(args) => check(args),
@@ -212,12 +217,17 @@ struct ExperimentArgs {
     /// federation it is the federate's period: every federate must use the same.
     #[arg(long)]
     step: Option<f64>,
-    /// Seconds between CSV rows (a multiple of the step); default: every step.
+    /// Seconds between result rows (a multiple of the step); default: every step.
     #[arg(long)]
     output_interval: Option<f64>,
     /// Record these variables (globs over `instance.variable`) instead of every output.
     #[arg(long, num_args = 1..)]
     outputs: Vec<String>,
+    /// A start value, `instance.variable=value` (repeatable; FMPy's start
+    /// values), e.g. `--set plant.fidelity=2`; wins over the scenario's
+    /// `[parameters]`.
+    #[arg(long = "set", value_name = "INSTANCE.VARIABLE=VALUE", value_parser = mgfmu_master::scenario::parse_set)]
+    set: Vec<(String, mgfmu_master::scenario::EventValue)>,
 }
 
 impl ExperimentArgs {
@@ -234,10 +244,51 @@ impl ExperimentArgs {
             algorithm,
             initial_inputs,
             outputs: std::mem::take(&mut self.outputs),
-            csv: None,
+            results: None,
+            format: mgfmu_master::output::Format::default(),
+            set: std::mem::take(&mut self.set),
             fmu_logging: true,
         }
     }
+}
+
+#[derive(Args)]
+struct GenerateArgs {
+    /// Number of DGs (at least 1).
+    #[arg(long)]
+    dgs: usize,
+    /// Seed of the random meshed network and line data; the benchmark uses 7.
+    #[arg(long, default_value_t = 7)]
+    seed: u64,
+    /// The system file (TOML); default: print it.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn generate(args: GenerateArgs) -> Result<()> {
+    anyhow::ensure!(args.dgs >= 1, "--dgs must be at least 1");
+    let system = bench::scale_system(args.dgs, args.seed);
+    let text = system.to_toml();
+    let Some(path) = &args.out else {
+        print!("{text}");
+        return Ok(());
+    };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    std::fs::write(path, &text).with_context(|| format!("cannot write {}", path.display()))?;
+    // Read back as `mgfmu export --system` will.
+    System::from_file(path).context("the generated system does not read back (a bug)")?;
+    println!(
+        "wrote {} ({} DGs, {} buses, {} lines, {} communication edges); export it with `mgfmu export --system {}`",
+        path.display(),
+        system.electrical.dg.len(),
+        system.electrical.buses,
+        system.electrical.line.len(),
+        system.communication.edges.len(),
+        path.display()
+    );
+    Ok(())
 }
 
 #[derive(Args)]
@@ -259,6 +310,10 @@ struct RunArgs {
     /// `zero`: connected inputs are 0.0 for the first step (FMPy's simulate_ssp).
     #[arg(long, default_value = "outputs", value_parser = run::parse_initial_inputs)]
     initial_inputs: mgfmu_master::InitialInputs,
+    /// The result file: results.csv, or results.parquet (columnar, for
+    /// pandas, polars and Arrow).
+    #[arg(long, default_value = "csv", value_parser = run::parse_format)]
+    format: mgfmu_master::output::Format,
     /// No progress bar and no FMU info messages (warnings and errors still show).
     #[arg(long)]
     quiet: bool,
@@ -273,7 +328,7 @@ impl RunArgs {
     /// The master's options; the rest of the arguments say what to run and
     /// where its results go.
     fn options(&mut self) -> mgfmu_master::RunOptions {
-        self.experiment.options(self.algorithm, self.initial_inputs)
+        mgfmu_master::RunOptions { format: self.format, ..self.experiment.options(self.algorithm, self.initial_inputs) }
     }
 }
 
@@ -309,7 +364,7 @@ fn run_system(mut args: RunArgs) -> Result<()> {
     if !args.quiet {
         println!(
             "wrote {} ({} rows) and {} figure file(s) in {}",
-            report.csv.display(),
+            report.results.display(),
             report.outcome.stats.rows,
             report.figures.len(),
             args.out.display()
@@ -429,7 +484,7 @@ struct BenchArgs {
     /// Scratch folder for FMUs, SSPs and CSVs.
     #[arg(long, default_value = "target/bench")]
     dir: PathBuf,
-    /// Only these tables (1 overhead, 2 real-time factor, 3 scale, 4 sweep).
+    /// Only these tables (1 overhead, 2 real-time factor, 3 scale, 4 sweep, 5 output and whole run).
     #[arg(long = "table")]
     tables: Vec<u8>,
     /// Python with fmpy and libcosimpy (default: MGFMU_PYTHON, .venv/bin/python, python3).

@@ -125,3 +125,44 @@ fn ctrl_c_stops_the_demo_after_the_step_in_progress_and_keeps_every_row() {
     assert!(rows > 0 && err.contains(&format!("{rows} completed rows")), "{rows} rows; {err}");
     assert!(std::fs::read_dir(&tmp).expect("tmp").next().is_none(), "the guard left files in TMPDIR");
 }
+
+/// A demo runs its cases one after another in one guarded child, and every
+/// case's rows go through the parent: a child killed outright (SIGKILL, no
+/// handler runs) in the second case leaves that case's file complete to its
+/// last handed-over row, as many rows as the report says.
+#[test]
+fn a_demo_child_killed_in_its_second_case_loses_no_completed_row() {
+    use std::time::{Duration, Instant};
+    let work = tempfile::tempdir().expect("temp dir");
+    let out = work.path().join("out");
+    let parent = Command::new(env!("CARGO_BIN_EXE_mgfmu"))
+        .args(["demo", "--quiet", "--out"])
+        .arg(&out)
+        .arg("--lib-dir")
+        .arg(mgfmu_testkit::lib_dir())
+        .env_remove("MGFMU_NO_GUARD")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start mgfmu demo");
+    let second = out.join(CASES[1]).join("results.csv");
+    let start = Instant::now();
+    while std::fs::read_to_string(&second).map(|t| t.lines().count()).unwrap_or(0) < 100 {
+        assert!(start.elapsed() < Duration::from_secs(120), "the demo's second case wrote no rows");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let children = format!("/proc/{0}/task/{0}/children", parent.id());
+    let child = std::fs::read_to_string(&children).unwrap_or_else(|e| panic!("{children}: {e}"));
+    let child = child.split_whitespace().next().expect("the guarded child is running").to_string();
+    let ok = Command::new("kill").args(["-KILL", &child]).status().expect("kill").success();
+    assert!(ok, "kill -KILL {child} failed");
+    let done = parent.wait_with_output().expect("wait for mgfmu demo");
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert!(!done.status.success() && err.contains("SIGKILL"), "{err}");
+    let rows = mgfmu_master::observer::read_csv(&second)
+        .unwrap_or_else(|e| panic!("{} is not readable to its end: {e}", second.display()))
+        .rows();
+    assert!(rows >= 100 && err.contains(&format!("{rows} rows")), "{rows} rows in {}; {err}", second.display());
+    let first = mgfmu_master::observer::read_csv(&out.join(CASES[0]).join("results.csv")).expect("case 1").rows();
+    assert_eq!(first, 5001, "the first case is complete");
+}

@@ -97,7 +97,8 @@ pub struct Plan {
     settings: Settings,
     events: Vec<TimedSet>,
     columns: Vec<Column>,
-    csv: Option<std::path::PathBuf>,
+    results: Option<std::path::PathBuf>,
+    format: crate::output::Format,
 }
 
 impl Plan {
@@ -156,13 +157,23 @@ impl Plan {
         let rounds = system.connection_order().into_iter().map(local).collect();
         let mut settings = crate::settings(system, scenario, opts)?;
         settings.algorithm = AlgorithmKind::Jacobi;
-        let events = crate::resolve_events(system, scenario, settings.start)?
+        let events = crate::resolve_events(system, scenario, &opts.set, settings.start)?
             .into_iter()
             .filter_map(|e| Some(TimedSet { component: local(e.component)?, ..e }))
             .collect();
         let sub = system.subset(&owned);
         let columns = observer::select_columns(&sub, &opts.outputs)?;
-        Ok(Plan { system: sub, publications, subscriptions, rounds, settings, events, columns, csv: opts.csv.clone() })
+        Ok(Plan {
+            system: sub,
+            publications,
+            subscriptions,
+            rounds,
+            settings,
+            events,
+            columns,
+            results: opts.results.clone(),
+            format: opts.format,
+        })
     }
 
     /// The federate's components.
@@ -175,9 +186,9 @@ impl Plan {
         &self.settings
     }
 
-    /// Where the CSV goes, if anywhere.
-    pub fn csv(&self) -> Option<&Path> {
-        self.csv.as_deref()
+    /// Where the result file goes, if anywhere.
+    pub fn results(&self) -> Option<&Path> {
+        self.results.as_deref()
     }
 
     /// Join the run to `bus`: initialize, step to the stop time, leave.
@@ -207,7 +218,8 @@ impl Plan {
             settings: self.settings.clone(),
             events: self.events.clone(),
             columns: self.columns.clone(),
-            csv: self.csv.clone(),
+            results: self.results.clone(),
+            format: self.format,
             algorithm: Some(Box::new(algorithm)),
         };
         crate::execute(&self.system, job, progress, hooks, recorder)

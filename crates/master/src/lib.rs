@@ -11,13 +11,15 @@
 //!   Gauss-Seidel and Jacobi over one exchange plan.
 //! * [`execution`]: the `Execution` that owns the
 //!   slaves, the algorithm, the scenario's timed changes and the observers.
-//! * [`observer`]: the [`Observer`](observer::Observer) trait; the CSV, the
-//!   rows in memory.
+//! * [`observer`]: the [`Observer`](observer::Observer) trait; the rows in
+//!   memory.
+//! * [`output`]: the result files, CSV and Parquet.
 //! * [`scenario`]: timed events from TOML; the paper's four cases built in.
 //! * [`summary`]: the paper's figures measured on the rows.
 //! * [`guard`] (unix): runs in a guarded child process; crashes, Ctrl-C and
 //!   SIGTERM are reported with the instance, call and time, the rows up to
-//!   the last completed step kept and the temporary files removed.
+//!   the last completed step kept and the temporary files removed; the
+//!   child hands its rows to the parent (`handoff`), which writes the file.
 //! * [`federation`]: some of a system's components as one federate of a
 //!   co-simulation federation (HELICS), the connections to the others over
 //!   a [`Bus`](federation::Bus).
@@ -30,7 +32,10 @@ pub mod execution;
 pub mod federation;
 #[cfg(unix)]
 pub mod guard;
+#[cfg(unix)]
+mod handoff;
 pub mod observer;
+pub mod output;
 pub mod scenario;
 mod slave;
 pub mod summary;
@@ -42,8 +47,9 @@ use execution::{Failure, RunStats, Settings};
 pub use execution::{Hooks, InitialInputs, NoHooks};
 pub use slave::Message;
 
-use observer::{CsvWriter, Observer, Observers, Recorder};
-use scenario::Scenario;
+use observer::{Observer, Observers, Recorder};
+use output::{ColumnKind, Format};
+use scenario::{EventValue, Scenario};
 use std::path::{Path, PathBuf};
 use system::CheckedSystem;
 
@@ -54,14 +60,19 @@ pub struct RunOptions {
     pub start: Option<f64>,
     pub stop: Option<f64>,
     pub step: Option<f64>,
-    /// Seconds between CSV rows; default every macro step.
+    /// Seconds between recorded rows; default every macro step.
     pub output_interval: Option<f64>,
     pub algorithm: AlgorithmKind,
     pub initial_inputs: InitialInputs,
     /// `--outputs` patterns; empty = every output.
     pub outputs: Vec<String>,
-    /// Where results.csv goes; None = no CSV (in memory only).
-    pub csv: Option<PathBuf>,
+    /// The result file; None = the rows in memory only.
+    pub results: Option<PathBuf>,
+    /// The result file's format.
+    pub format: Format,
+    /// `--set component.variable=value`: start values, over the scenario's
+    /// `[parameters]`.
+    pub set: Vec<(String, EventValue)>,
     pub fmu_logging: bool,
 }
 
@@ -73,6 +84,9 @@ pub enum MasterError {
     Scenario(#[from] scenario::ScenarioError),
     #[error("scenario `{scenario}`, event at t = {time} s setting `{target}`: {message}")]
     Event { scenario: String, time: f64, target: String, message: String },
+    /// A start value from `--set` or a scenario's `[parameters]`.
+    #[error("{place}: cannot set `{target}`: {message}")]
+    Parameter { place: String, target: String, message: String },
     #[error("{0}")]
     Settings(String),
     #[error(transparent)]
@@ -82,7 +96,7 @@ pub enum MasterError {
     /// Boxed: the failure carries the call that failed and its log; the
     /// other variants are a few strings.
     #[error("{failure}")]
-    Failed { failure: Box<Failure>, csv: Option<PathBuf> },
+    Failed { failure: Box<Failure>, results: Option<PathBuf> },
 }
 
 /// A finished run.
@@ -92,75 +106,130 @@ pub struct Outcome {
     pub settings: Settings,
 }
 
-/// Resolve the scenario's events against the system: the variable exists,
-/// may be set at that time, and is not a connected input (the next data
-/// exchange would overwrite it).
-fn resolve_events(system: &CheckedSystem, scenario: &Scenario, start: f64) -> Result<Vec<TimedSet>, MasterError> {
+/// Where a set comes from, for messages.
+enum Origin<'a> {
+    Event {
+        scenario: String,
+        time: f64,
+    },
+    /// A `[parameters]` key: "scenario `name` (file, line N)".
+    Parameter(String),
+    /// `--set target=value`.
+    Flag(&'a EventValue),
+}
+
+/// Resolve the `--set` values, the scenario's `[parameters]` (both start
+/// values; `--set` wins) and its events against the system: the variable
+/// exists, may be set at that time, takes the value, and is not a
+/// connected input (the next data exchange would overwrite it). Start
+/// values come first: an event at the start time still sets after them.
+fn resolve_events(
+    system: &CheckedSystem,
+    scenario: &Scenario,
+    set: &[(String, EventValue)],
+    start: f64,
+) -> Result<Vec<TimedSet>, MasterError> {
     let mut out = Vec::new();
+    let in_file = |line: Option<usize>| match (scenario.origin.is_empty(), line) {
+        (true, _) => format!("scenario `{}`, [parameters]", scenario.name),
+        (false, None | Some(0)) => format!("scenario `{}` ({}, [parameters])", scenario.name, scenario.origin),
+        (false, Some(l)) => format!("scenario `{}` ({}, line {l}, [parameters])", scenario.name, scenario.origin),
+    };
+    for (target, value) in &scenario.parameters {
+        if set.iter().any(|(t, _)| t == target) {
+            continue;
+        }
+        let origin = Origin::Parameter(in_file(scenario.parameter_lines.get(target).copied()));
+        out.push(resolve_one(system, target, value, start, start, origin)?);
+    }
+    for (target, value) in set {
+        out.push(resolve_one(system, target, value, start, start, Origin::Flag(value))?);
+    }
     for (k, e) in scenario.events.iter().enumerate() {
-        // "name (file, line N of its [[event]])" when the scenario came from a file.
+        // "name (file, line N, field `set`)" when the scenario came from a file.
         let line = scenario.event_lines.get(k).copied().unwrap_or(0);
         let shown = match (scenario.origin.is_empty(), line) {
             (true, _) => scenario.name.clone(),
             (false, 0) => format!("{} ({})", scenario.name, scenario.origin),
             (false, l) => format!("{} ({}, line {l}, field `set`)", scenario.name, scenario.origin),
         };
-        let err = |message: String| MasterError::Event {
-            scenario: shown.clone(),
-            time: e.time,
-            target: e.set.clone(),
-            message,
-        };
-        let (ci, var_name) = system.split_target(&e.set).ok_or_else(|| {
-            let names: Vec<&str> = system.components.iter().map(|c| c.name.as_str()).collect();
-            err(format!("no component of that name (components: {})", names.join(", ")))
-        })?;
-        let comp = &system.components[ci];
-        let var = comp.variable(var_name).ok_or_else(|| {
-            err(format!("component `{}` has no variable `{var_name}`{}", comp.name, system::suggest(comp, var_name)))
-        })?;
-        let at_start = e.time <= start;
-        if at_start && !var.settable_before_init() {
-            return Err(err(format!(
-                "`{}` ({}, {}) cannot be set before initialization",
-                var.name,
-                var.causality(),
-                var.variability()
-            )));
-        }
-        if !at_start && !var.settable_during_run() {
-            return Err(err(format!(
-                "`{}` is a {} {} variable; only inputs and tunable parameters can change during a run (set it at t <= {start} instead)",
-                var.name,
-                var.variability(),
-                var.causality()
-            )));
-        }
-        if let Some(c) =
-            system.connections.iter().find(|c| c.to_component == ci && c.to.value_reference == var.value_reference)
-        {
-            return Err(err(format!(
-                "`{}` is fed by the connection {}; an event would be overwritten",
-                var.name, c.def
-            )));
-        }
-        let value = e.value.as_f64();
-        let ty = var.base_type();
-        if ty == Some(mgfmu_fmi2::BaseType::Boolean)
-            && !matches!(e.value, scenario::EventValue::Bool(_))
-            && value != 0.0
-            && value != 1.0
-        {
-            return Err(err(format!("`{}` is Boolean; the value must be true or false", var.name)));
-        }
-        if matches!(ty, Some(mgfmu_fmi2::BaseType::Integer | mgfmu_fmi2::BaseType::Enumeration))
-            && value != value.trunc()
-        {
-            return Err(err(format!("`{}` is an Integer; {value} is not", var.name)));
-        }
-        out.push(TimedSet { time: e.time, component: ci, var: var.clone(), value });
+        out.push(resolve_one(
+            system,
+            &e.set,
+            &e.value,
+            e.time,
+            start,
+            Origin::Event { scenario: shown, time: e.time },
+        )?);
     }
     Ok(out)
+}
+
+fn resolve_one(
+    system: &CheckedSystem,
+    target: &str,
+    given: &EventValue,
+    time: f64,
+    start: f64,
+    origin: Origin,
+) -> Result<TimedSet, MasterError> {
+    let err = |message: String| match &origin {
+        Origin::Event { scenario, time } => {
+            MasterError::Event { scenario: scenario.clone(), time: *time, target: target.to_string(), message }
+        }
+        Origin::Parameter(place) => {
+            MasterError::Parameter { place: place.clone(), target: target.to_string(), message }
+        }
+        Origin::Flag(v) => {
+            MasterError::Parameter { place: format!("--set {target}={v}"), target: target.to_string(), message }
+        }
+    };
+    let (ci, var_name) = system.split_target(target).ok_or_else(|| {
+        let names: Vec<&str> = system.components.iter().map(|c| c.name.as_str()).collect();
+        err(format!("no component of that name (components: {})", names.join(", ")))
+    })?;
+    let comp = &system.components[ci];
+    let var = comp.variable(var_name).ok_or_else(|| {
+        err(format!("component `{}` has no variable `{var_name}`{}", comp.name, system::suggest(comp, var_name)))
+    })?;
+    let at_start = time <= start;
+    if at_start && !var.settable_before_init() {
+        return Err(err(format!(
+            "`{}` ({}, {}) cannot be set before initialization",
+            var.name,
+            var.causality(),
+            var.variability()
+        )));
+    }
+    if !at_start && !var.settable_during_run() {
+        return Err(err(format!(
+            "`{}` is a {} {} variable; only inputs and tunable parameters can change during a run (set it at t <= {start} instead)",
+            var.name,
+            var.variability(),
+            var.causality()
+        )));
+    }
+    if let Some(c) =
+        system.connections.iter().find(|c| c.to_component == ci && c.to.value_reference == var.value_reference)
+    {
+        return Err(err(format!(
+            "`{}` is fed by the connection {}; a set value would be overwritten",
+            var.name, c.def
+        )));
+    }
+    let value = given.as_f64();
+    let ty = var.base_type();
+    if ty == Some(mgfmu_fmi2::BaseType::Boolean)
+        && !matches!(given, EventValue::Bool(_))
+        && value != 0.0
+        && value != 1.0
+    {
+        return Err(err(format!("`{}` is Boolean; the value must be true or false", var.name)));
+    }
+    if matches!(ty, Some(mgfmu_fmi2::BaseType::Integer | mgfmu_fmi2::BaseType::Enumeration)) && value != value.trunc() {
+        return Err(err(format!("`{}` is an Integer; {value} is not", var.name)));
+    }
+    Ok(TimedSet { time, component: ci, var: var.clone(), value })
 }
 
 /// Start, stop, step and output spacing: flags, then scenario, then SSP.
@@ -217,7 +286,17 @@ pub fn run(
     run_checked(&system, scenario, opts, progress, hooks, None)
 }
 
-/// Run a checked system: the rows go to memory, to `opts.csv` if given,
+/// The result file's observer: handed to the guarding parent when this is
+/// its child, else written here.
+fn result_file(path: &Path, format: Format, kinds: Vec<ColumnKind>) -> Box<dyn Observer> {
+    #[cfg(unix)]
+    if let Some(pipe) = handoff::take_pipe() {
+        return Box::new(handoff::HandoffWriter::new(pipe, path, format, kinds));
+    }
+    output::writer(path, format, kinds)
+}
+
+/// Run a checked system: the rows go to memory, to `opts.results` if given,
 /// and to `progress`; `recorder` notes every fmi2 call (the crash guard).
 pub fn run_checked(
     system: &CheckedSystem,
@@ -228,9 +307,9 @@ pub fn run_checked(
     recorder: Option<std::sync::Arc<mgfmu_import::CallRecorder>>,
 ) -> Result<Outcome, MasterError> {
     let settings = settings(system, scenario, opts)?;
-    let events = resolve_events(system, scenario, settings.start)?;
+    let events = resolve_events(system, scenario, &opts.set, settings.start)?;
     let columns = observer::select_columns(system, &opts.outputs)?;
-    let job = Job { settings, events, columns, csv: opts.csv.clone(), algorithm: None };
+    let job = Job { settings, events, columns, results: opts.results.clone(), format: opts.format, algorithm: None };
     execute(system, job, progress, hooks, recorder)
 }
 
@@ -240,12 +319,14 @@ struct Job {
     settings: Settings,
     events: Vec<TimedSet>,
     columns: Vec<observer::Column>,
-    csv: Option<PathBuf>,
+    /// The result file, if any, and its format.
+    results: Option<PathBuf>,
+    format: Format,
     algorithm: Option<Box<dyn algorithm::Algorithm>>,
 }
 
-/// Instantiate, initialize and run; the rows go to memory, the CSV if
-/// any, and `progress`.
+/// Instantiate, initialize and run; the rows go to memory, the result
+/// file if any, and `progress`.
 fn execute(
     system: &CheckedSystem,
     job: Job,
@@ -253,24 +334,26 @@ fn execute(
     hooks: &mut dyn Hooks,
     recorder: Option<std::sync::Arc<mgfmu_import::CallRecorder>>,
 ) -> Result<Outcome, MasterError> {
-    let Job { settings, events, columns, csv: csv_path, algorithm } = job;
+    let Job { settings, events, columns, results, format, algorithm } = job;
     let mut memory = Recorder::default();
-    let mut csv = csv_path.as_deref().map(CsvWriter::new);
+    let kinds = columns.iter().map(|c| ColumnKind::of(c.var.base_type())).collect();
+    let mut file = results.as_deref().map(|p| result_file(p, format, kinds));
     let mut observers = Observers::new().with(&mut memory).with(progress);
-    if let Some(c) = csv.as_mut() {
-        observers.push(c);
+    if let Some(f) = file.as_mut() {
+        observers.push(f.as_mut());
     }
-    let failed = |error: RunError, at: f64, rows: usize| MasterError::Failed {
-        failure: Box::new(Failure { error, stopped_at: at, rows }),
-        csv: csv_path.clone(),
-    };
-    let mut ex = Execution::new(system, settings.clone(), events, &columns, recorder, algorithm)
-        .map_err(|e| failed(e, settings.start, 0))?;
-    ex.initialize(&mut observers, hooks).map_err(|e| failed(e, settings.start, 0))?;
-    let stats = ex
-        .run(&mut observers, hooks)
-        .map_err(|failure| MasterError::Failed { failure: Box::new(failure), csv: csv_path.clone() })?;
-    drop(ex);
+    let failed = |failure: Failure| MasterError::Failed { failure: Box::new(failure), results: results.clone() };
+    let at_start = |error: RunError| Failure { error, stopped_at: settings.start, rows: 0 };
+    let result = Execution::new(system, settings.clone(), events, &columns, recorder, algorithm)
+        .map_err(at_start)
+        .and_then(|mut ex| {
+            ex.initialize(&mut observers, hooks).map_err(at_start)?;
+            ex.run(&mut observers, hooks)
+        });
+    // The file gets its last rows (and a Parquet footer) also after a failure.
+    let finished = observers.finish();
     drop(observers);
+    let stats = result.map_err(failed)?;
+    finished?;
     Ok(Outcome { recorder: memory, stats, settings })
 }
