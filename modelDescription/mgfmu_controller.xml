@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="mgfmu controller (reference)" guid="{2ee50717-3412-c856-3f0b-24db99b9d1bb}" description="Cyber-resilient distributed secondary control of 4 DGs: leader-follower frequency control and leaderless power sharing over the control layer Sigma with the hidden auxiliary layer Pi, per-link attack detection and optional link isolation" version="0.1.0" generationTool="mgfmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="mgfmu controller (reference)" guid="{43424012-8438-50be-f0f8-9d2bcfd1cba3}" description="Cyber-resilient distributed secondary control of 4 DGs: leader-follower frequency control and leaderless power sharing over the control layer Sigma with the hidden auxiliary layer Pi, per-link attack detection and optional link isolation" version="0.1.0" generationTool="mgfmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="mgfmu_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1"/>
@@ -26,11 +26,11 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="0.001"/>
   <ModelVariables>
-    <ScalarVariable name="beta" valueReference="0" description="gain beta &gt; 0 of the coupling between Sigma and the auxiliary layer Pi (paper eqs. (u_w), (u_P)); also divides in the Pi estimates (1)" causality="parameter" variability="fixed">
-      <Real unit="1" start="2.0" min="0.0"/>
+    <ScalarVariable name="beta" valueReference="0" description="gain beta &gt; 0 of the coupling between Sigma and the auxiliary layer Pi (paper eqs. (u_w), (u_P)); also divides in the Pi estimates (1); min is the smallest positive double" causality="parameter" variability="fixed">
+      <Real unit="1" start="2.0" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="omega_star" valueReference="1" description="frequency reference omega* fed to the leaders (rad/s)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="314.0"/>
+    <ScalarVariable name="omega_star" valueReference="1" description="frequency reference omega* &gt; 0 fed to the leaders (rad/s)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="314.0" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="c_omega" valueReference="2" description="rate gain of the frequency controller u_omega, 1 reproduces the paper; 0 switches frequency control off (1/s)" causality="parameter" variability="fixed">
       <Real unit="1/s" start="1.0" min="0.0"/>

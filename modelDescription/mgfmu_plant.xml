@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="mgfmu plant: droop-controlled islanded microgrid `reference`" guid="{43c43c89-ce8a-9e85-8d44-8866cae8a59a}" description="Islanded AC microgrid of 4 droop-controlled inverter DGs, 5 buses, 4 lines and 5 constant-impedance loads; fidelity 1 = phasor (quasi-static network), 2 = averaged dq (Pogaku et al. 2007). Starts at the droop steady state of its inputs." version="0.1.0" generationTool="mgfmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="mgfmu plant: droop-controlled islanded microgrid `reference`" guid="{39d5c5fb-b43f-90c9-5cdf-71faabab0b7a}" description="Islanded AC microgrid of 4 droop-controlled inverter DGs, 5 buses, 4 lines and 5 constant-impedance loads; fidelity 1 = phasor (quasi-static network), 2 = averaged dq (Pogaku et al. 2007). Starts at the droop steady state of its inputs." version="0.1.0" generationTool="mgfmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="mgfmu_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -35,7 +35,7 @@
     <Category name="logCalls" description="Every fmi2 function call with its arguments"/>
     <Category name="logAll" description="Everything above"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.001"/>
+  <DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="fidelity" valueReference="0" description="model fidelity: 1 = phasor (quasi-static network, droop and power-filter dynamics), 2 = averaged dq (Pogaku et al. 2007: power, voltage and current loops, LC filter, R-L network)" causality="parameter" variability="fixed">
       <Integer start="1" min="1" max="2"/>
@@ -76,26 +76,26 @@
     <ScalarVariable name="dg[1].omega_n" valueReference="12" description="secondary set-point of DG1's P-f droop, omega_1 = omega_n - m_P*P (rad/s); the start holds the secondary-controlled equilibrium (all at omega*, m_P*P equal)" causality="input" variability="continuous">
       <Real unit="rad/s" start="327.44181906312684"/>
     </ScalarVariable>
-    <ScalarVariable name="dg[1].v_n" valueReference="13" description="voltage set-point of DG1's Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase)" causality="input" variability="continuous">
-      <Real unit="V" start="338.8"/>
+    <ScalarVariable name="dg[1].v_n" valueReference="13" description="voltage set-point of DG1's Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase); must be &gt; 0, so min is the smallest positive double" causality="input" variability="continuous">
+      <Real unit="V" start="338.8" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="dg[2].omega_n" valueReference="14" description="secondary set-point of DG2's P-f droop, omega_2 = omega_n - m_P*P (rad/s); the start holds the secondary-controlled equilibrium (all at omega*, m_P*P equal)" causality="input" variability="continuous">
       <Real unit="rad/s" start="327.44181906312684"/>
     </ScalarVariable>
-    <ScalarVariable name="dg[2].v_n" valueReference="15" description="voltage set-point of DG2's Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase)" causality="input" variability="continuous">
-      <Real unit="V" start="338.8"/>
+    <ScalarVariable name="dg[2].v_n" valueReference="15" description="voltage set-point of DG2's Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase); must be &gt; 0, so min is the smallest positive double" causality="input" variability="continuous">
+      <Real unit="V" start="338.8" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="dg[3].omega_n" valueReference="16" description="secondary set-point of DG3's P-f droop, omega_3 = omega_n - m_P*P (rad/s); the start holds the secondary-controlled equilibrium (all at omega*, m_P*P equal)" causality="input" variability="continuous">
       <Real unit="rad/s" start="327.4418190624448"/>
     </ScalarVariable>
-    <ScalarVariable name="dg[3].v_n" valueReference="17" description="voltage set-point of DG3's Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase)" causality="input" variability="continuous">
-      <Real unit="V" start="338.8"/>
+    <ScalarVariable name="dg[3].v_n" valueReference="17" description="voltage set-point of DG3's Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase); must be &gt; 0, so min is the smallest positive double" causality="input" variability="continuous">
+      <Real unit="V" start="338.8" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="dg[4].omega_n" valueReference="18" description="secondary set-point of DG4's P-f droop, omega_4 = omega_n - m_P*P (rad/s); the start holds the secondary-controlled equilibrium (all at omega*, m_P*P equal)" causality="input" variability="continuous">
       <Real unit="rad/s" start="327.4418190624448"/>
     </ScalarVariable>
-    <ScalarVariable name="dg[4].v_n" valueReference="19" description="voltage set-point of DG4's Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase)" causality="input" variability="continuous">
-      <Real unit="V" start="338.8"/>
+    <ScalarVariable name="dg[4].v_n" valueReference="19" description="voltage set-point of DG4's Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase); must be &gt; 0, so min is the smallest positive double" causality="input" variability="continuous">
+      <Real unit="V" start="338.8" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="load[1].scale" valueReference="20" description="multiplier of load L1 (L1): its admittance is scale times the rated one (P = 7000 W, Q = 4000 var three-phase at 415 V line-to-line); 1 = rated, &gt;= 0" causality="input" variability="continuous">
       <Real start="1.0" min="0.0"/>

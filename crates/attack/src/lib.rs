@@ -118,7 +118,7 @@ fn info(config: &AttackConfig) -> ModelInfo {
             config.system,
             config.links.len()
         ),
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3, tolerance: None },
+        default_experiment: DefaultExperiment::SYSTEM,
     }
 }
 

@@ -89,8 +89,9 @@ group! {
     /// The controller-wide parameters.
     struct Parameters(c: &ControllerSpec, omega_star: f64) {
         beta: f64 = real("beta", "gain beta > 0 of the coupling between Sigma and the auxiliary layer Pi (paper eqs. (u_w), (u_P)); \
-             also divides in the Pi estimates (1)").unit("1").parameter(c.beta).min(0.0);
-        omega_star: f64 = real("omega_star", "frequency reference omega* fed to the leaders (rad/s)").unit("rad/s").parameter(omega_star);
+             also divides in the Pi estimates (1); min is the smallest positive double").unit("1").parameter(c.beta).min(f64::MIN_POSITIVE);
+        omega_star: f64 = real("omega_star", "frequency reference omega* > 0 fed to the leaders (rad/s)").unit("rad/s").parameter(omega_star)
+            .min(f64::MIN_POSITIVE);
         c_omega: f64 = real("c_omega", "rate gain of the frequency controller u_omega, 1 reproduces the paper; 0 switches frequency control off (1/s)")
             .unit("1/s").parameter(c.c_omega).min(0.0);
         c_P: f64 = real("c_P", "rate gain of the power-sharing controller u_P, 1 reproduces the paper; 0 switches power sharing off (1/s)")
@@ -317,7 +318,7 @@ fn build(config: &ControllerConfig) -> Result<Built<Controller>, ModelError> {
              leaderless power sharing over the control layer Sigma with the hidden auxiliary layer Pi, \
              per-link attack detection and optional link isolation"
         ),
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3, tolerance: None },
+        default_experiment: DefaultExperiment::SYSTEM,
     };
     Ok(Built { model, table, info })
 }

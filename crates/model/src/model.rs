@@ -62,6 +62,14 @@ pub struct DefaultExperiment {
     pub tolerance: Option<f64>,
 }
 
+impl DefaultExperiment {
+    /// The experiment of each of the three models and of the system they
+    /// make up (the `.ssp`'s DefaultExperiment): 10 s at the 1 ms
+    /// communication step, so that an FMU run alone and the system agree.
+    pub const SYSTEM: DefaultExperiment =
+        DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-3, tolerance: None };
+}
+
 /// What the modelDescription says about the model besides its variables.
 #[derive(Debug, Clone)]
 pub struct ModelInfo {

@@ -44,15 +44,22 @@ fn connections(
         .collect())
 }
 
-/// The reference system's SSD, with FMU sources `resources/<file>`.
+/// The reference system's SSD, with FMU sources `resources/<file>`, its
+/// DefaultExperiment stopping at `stop`.
 pub fn reference_ssd(system: &System, stop: f64) -> Result<Ssd, PackageError> {
     let configs = crate::configs(system, &[Kind::Plant, Kind::Attack, Kind::Controller])?;
-    reference_ssd_of(system, &configs, stop)
+    reference_ssd_of(system, &configs, Some(stop))
 }
 
 /// [`reference_ssd`] from configurations already resolved (the plant's
-/// operating point is a Newton solve; an export solves it once).
-pub(crate) fn reference_ssd_of(system: &System, configs: &[ModelConfig], stop: f64) -> Result<Ssd, PackageError> {
+/// operating point is a Newton solve; an export solves it once); without
+/// `stop`, the DefaultExperiment is the models' (the latest stop time of
+/// the three, and the largest step).
+pub(crate) fn reference_ssd_of(
+    system: &System,
+    configs: &[ModelConfig],
+    stop: Option<f64>,
+) -> Result<Ssd, PackageError> {
     let describe = |kind: Kind| -> Result<Described, PackageError> {
         let model_error =
             |message: String| PackageError::Model { kind: kind.name(), system: system.name.clone(), message };
@@ -65,7 +72,9 @@ pub(crate) fn reference_ssd_of(system: &System, configs: &[ModelConfig], stop: f
         system: system.name.clone(),
         message,
     })?;
-    let step = [&plant, &attack, &controller].iter().map(|m| m.0.default_experiment.step_size).fold(0.0_f64, f64::max);
+    let models = [&plant, &attack, &controller];
+    let step = models.iter().map(|m| m.0.default_experiment.step_size).fold(0.0_f64, f64::max);
+    let stop = stop.unwrap_or_else(|| models.iter().map(|m| m.0.default_experiment.stop_time).fold(0.0_f64, f64::max));
     let mut components = Vec::new();
     // Element order = Gauss-Seidel order = the paper's signal path.
     for (kind, model) in [(Kind::Plant, &plant), (Kind::Attack, &attack), (Kind::Controller, &controller)] {
@@ -105,7 +114,7 @@ pub fn write_ssp(system: &System, dir: &Path) -> Result<PathBuf, PackageError> {
 }
 
 pub(crate) fn write_ssp_of(system: &System, configs: &[ModelConfig], dir: &Path) -> Result<PathBuf, PackageError> {
-    let ssd = reference_ssd_of(system, configs, 10.0)?;
+    let ssd = reference_ssd_of(system, configs, None)?;
     let mut entries = vec![(SSD_FILE.to_string(), mgfmu_import::ssp::write_ssd(&ssd).into_bytes())];
     for kind in [Kind::Plant, Kind::Attack, Kind::Controller] {
         let path = dir.join(fmu_file(kind));

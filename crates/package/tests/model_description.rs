@@ -73,3 +73,43 @@ fn xml_parses_back_with_fmi_schema() {
         }
     }
 }
+
+/// An FMU run alone on its DefaultExperiment covers what the system (the
+/// `.ssp`) runs: the three models and the SSD declare the same experiment.
+#[test]
+fn the_three_fmus_and_the_ssp_share_one_default_experiment() {
+    let system = System::reference();
+    let experiments: Vec<_> =
+        Kind::ALL.iter().map(|&kind| (kind, package::describe(kind, &system).unwrap().0.default_experiment)).collect();
+    let (_, first) = experiments[0];
+    for (kind, experiment) in &experiments {
+        assert_eq!(*experiment, first, "{kind:?} disagrees with {:?}", experiments[0].0);
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let binaries = package::Binaries::host(&Kind::ALL, Some(mgfmu_testkit::lib_dir())).unwrap();
+    let (_, ssp) = package::export_with_ssp(&system, &Kind::ALL, &binaries, dir.path()).unwrap();
+    let ssp = mgfmu_import::ssp::SspPackage::open_with(&ssp.unwrap(), &Default::default()).unwrap();
+    let e = ssp.ssd.experiment;
+    assert_eq!((e.start, e.stop, e.step), (Some(first.start_time), Some(first.stop_time), Some(first.step_size)));
+}
+
+/// Every value an input refuses at initialization lies outside its declared
+/// min/max, so an importer can see the rule before it calls the FMU: the
+/// plant's voltage set-points (v_n > 0) and load multipliers (scale >= 0).
+#[test]
+fn inputs_the_plant_refuses_are_declared() {
+    let system = System::reference();
+    let (_, table) = package::describe(Kind::Plant, &system).unwrap();
+    let (mut set_points, mut multipliers) = (0, 0);
+    for v in table.iter().filter(|v| v.causality == Causality::Input) {
+        let min = v.min.unwrap_or(f64::NEG_INFINITY);
+        if v.name.ends_with(".v_n") {
+            assert!(min > 0.0, "{} refuses 0 V but declares min {min}", v.name);
+            set_points += 1;
+        } else if v.name.ends_with(".scale") {
+            assert!(min == 0.0, "{} refuses negative multipliers but declares min {min}", v.name);
+            multipliers += 1;
+        }
+    }
+    assert_eq!((set_points, multipliers), (system.electrical.dg.len(), system.electrical.load.len()));
+}

@@ -126,8 +126,10 @@ group! {
             "secondary set-point of DG{k}'s P-f droop, omega_{k} = omega_n - m_P*P (rad/s); \
              the start holds the secondary-controlled equilibrium (all at omega*, m_P*P equal)"
         )).input(omega_n0).unit("rad/s");
-        v_n: f64 = real("v_n", format!("voltage set-point of DG{k}'s Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase)"))
-            .input(v_ref).unit("V");
+        v_n: f64 = real("v_n", format!(
+            "voltage set-point of DG{k}'s Q-V droop, v_od* = v_n - n_Q*Q (V, peak phase); \
+             must be > 0, so min is the smallest positive double"
+        )).input(v_ref).unit("V").min(f64::MIN_POSITIVE);
     }
 }
 
@@ -394,7 +396,7 @@ impl SimModel for Plant {
                 base.line.len(),
                 base.load.len()
             ),
-            default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 1e-3, tolerance: None },
+            default_experiment: DefaultExperiment::SYSTEM,
         };
         let plant = Plant {
             net: base.clone(),
