@@ -12,7 +12,7 @@ mod run;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
-use mgfmu_package::Binaries;
+use mgfmu_package::{Binaries, Platforms};
 use mgfmu_system::{Kind, System};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -122,16 +122,59 @@ struct ExportArgs {
     /// Only these models (attack, controller, plant); default: all.
     #[arg(long = "kind", value_parser = parse_kind)]
     kinds: Vec<Kind>,
-    /// Folder of the FMU binaries (default: beside this program).
+    #[command(flatten)]
+    binaries: BinariesArgs,
+}
+
+/// Where the FMU binaries come from.
+#[derive(Args)]
+struct BinariesArgs {
+    /// `linux64,win64,darwin64` (any of them): the release builds of
+    /// `scripts/build-fmus`; `host`: this machine's binaries beside this
+    /// program, for development. Default: all three, or host with --lib-dir
+    /// or $MGFMU_LIB_DIR.
+    #[arg(long, value_parser = parse_platforms)]
+    platforms: Option<Platforms>,
+    /// Folder of this machine's FMU binaries (implies --platforms host;
+    /// default: beside this program).
     #[arg(long = "lib-dir")]
     lib_dir: Option<PathBuf>,
+    /// The cargo target folder holding the builds of --platforms
+    /// (default: the one this program was built into, or ./target).
+    #[arg(long = "target-dir")]
+    target_dir: Option<PathBuf>,
+}
+
+fn parse_platforms(s: &str) -> Result<Platforms, String> {
+    Platforms::parse(s).map_err(|e| e.to_string())
+}
+
+impl BinariesArgs {
+    fn platforms(&self) -> Result<Platforms> {
+        match (&self.platforms, &self.lib_dir) {
+            (Some(Platforms::Built(_)), Some(dir)) => anyhow::bail!(
+                "--lib-dir {} holds this machine's binaries, so it goes with --platforms host; the builds of other \
+                 platforms are found with --target-dir",
+                dir.display()
+            ),
+            (Some(p), _) => Ok(p.clone()),
+            (None, Some(_)) => Ok(Platforms::Host),
+            (None, None) if std::env::var_os("MGFMU_LIB_DIR").is_some() => Ok(Platforms::Host),
+            (None, None) => Ok(Platforms::all()),
+        }
+    }
+
+    fn binaries(&self, kinds: &[Kind]) -> Result<Binaries> {
+        let platforms = self.platforms()?;
+        Ok(Binaries::of_platforms(kinds, &platforms, self.lib_dir.as_deref(), self.target_dir.as_deref())?)
+    }
 }
 
 fn export(args: ExportArgs) -> Result<()> {
     let system = load_system(args.system.as_deref())?;
     let start = Instant::now();
     let kinds = kinds_or_all(args.kinds);
-    let binaries = Binaries::host(&kinds, args.lib_dir.as_deref())?;
+    let binaries = args.binaries.binaries(&kinds)?;
     let (written, ssp) = mgfmu_package::export_with_ssp(&system, &kinds, &binaries, &args.out)?;
     for path in &written {
         let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
@@ -287,9 +330,8 @@ fn run_system(mut args: RunArgs) -> Result<()> {
 struct DemoArgs {
     #[arg(long, default_value = "out")]
     out: PathBuf,
-    /// Folder of the FMU binaries (default: beside this program).
-    #[arg(long = "lib-dir")]
-    lib_dir: Option<PathBuf>,
+    #[command(flatten)]
+    binaries: BinariesArgs,
     /// Stop every case early (s), for a quick look.
     #[arg(long)]
     stop: Option<f64>,
@@ -298,7 +340,8 @@ struct DemoArgs {
 }
 
 fn demo(args: DemoArgs) -> Result<()> {
-    run::demo(&args.out, args.lib_dir.as_deref(), args.quiet, args.stop)
+    let binaries = args.binaries.binaries(&Kind::ALL)?;
+    run::demo(&args.out, &binaries, args.quiet, args.stop)
 }
 
 #[derive(Args)]

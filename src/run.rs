@@ -207,11 +207,10 @@ pub fn explain(e: &MasterError) -> String {
 
 /// `mgfmu demo`: export the reference FMUs and SSP into `out/fmus`, run
 /// the four cases into `out/<case>/`, print and write the summary table.
-pub fn demo(out: &Path, lib_dir: Option<&Path>, quiet: bool, stop: Option<f64>) -> anyhow::Result<()> {
+pub fn demo(out: &Path, binaries: &Binaries, quiet: bool, stop: Option<f64>) -> anyhow::Result<()> {
     let system = System::reference();
-    let binaries = Binaries::host(&Kind::ALL, lib_dir)?;
     let fmus = out.join("fmus");
-    let (written, ssp) = mgfmu_package::export_with_ssp(&system, &Kind::ALL, &binaries, &fmus)?;
+    let (written, ssp) = mgfmu_package::export_with_ssp(&system, &Kind::ALL, binaries, &fmus)?;
     let ssp = ssp.ok_or_else(|| anyhow::anyhow!("the reference SSP was not written"))?;
     if !quiet {
         for p in &written {

@@ -10,6 +10,11 @@
 //!
 //! Archives are reproducible: entries in a fixed order with a fixed date.
 //! [`reference`] writes the reference system as an `.ssp`.
+//!
+//! The binaries are either this machine's ([`Platforms::Host`], the
+//! cdylibs beside the `mgfmu` executable: a development build) or the
+//! release builds of linux64 (glibc 2.17), win64 and darwin64 that
+//! `scripts/build-fmus` cross-compiles into `target/<triple>/release/`.
 
 pub mod reference;
 
@@ -25,6 +30,14 @@ use std::path::{Path, PathBuf};
 pub enum PackageError {
     #[error("the {kind} FMU binary was not found (looked for {looked}); build it with `cargo build --release --workspace` or pass --lib-dir")]
     LibraryNotFound { kind: &'static str, looked: String },
+    #[error(
+        "the {platform} binary of the {kind} FMU is not built (looked for {looked}); build the three platforms with \
+         `bash scripts/build-fmus` (it installs the cross toolchain: zig and cargo-zigbuild from PyPI, the rustup \
+         targets), or export this machine's development binaries only with --platforms host"
+    )]
+    PlatformNotBuilt { platform: Platform, kind: &'static str, looked: String },
+    #[error("unknown platform `{0}` (expected host, or a comma-separated list of linux64, win64, darwin64)")]
+    UnknownPlatform(String),
     #[error("cannot read the shared library {path}: {source}")]
     ReadLibrary { path: String, source: std::io::Error },
     #[error("cannot write {path}: {source}")]
@@ -47,6 +60,55 @@ fn library_file_name(kind: Kind, platform: Platform) -> String {
         Platform::Linux64 => format!("lib{lib}.so"),
         Platform::Win64 => format!("{lib}.dll"),
         Platform::Darwin64 => format!("lib{lib}.dylib"),
+    }
+}
+
+/// Which binaries an export packs.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Platforms {
+    /// This machine's cdylibs beside the running executable (or in a given
+    /// folder): the quick path for development and tests.
+    Host,
+    /// Release builds of these platforms from `scripts/build-fmus`.
+    Built(Vec<Platform>),
+}
+
+impl Platforms {
+    /// Every platform `scripts/build-fmus` builds, in archive order.
+    pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Darwin64];
+
+    pub fn all() -> Platforms {
+        Platforms::Built(Self::ALL.to_vec())
+    }
+
+    /// `host`, or a comma-separated list of platform folders.
+    pub fn parse(s: &str) -> Result<Platforms, PackageError> {
+        if s.trim() == "host" {
+            return Ok(Platforms::Host);
+        }
+        let mut platforms = Vec::new();
+        for name in s.split(',').map(str::trim) {
+            let platform = Self::ALL
+                .into_iter()
+                .find(|p| p.folder() == name)
+                .ok_or_else(|| PackageError::UnknownPlatform(name.to_string()))?;
+            if !platforms.contains(&platform) {
+                platforms.push(platform);
+            }
+        }
+        Ok(Platforms::Built(platforms))
+    }
+}
+
+/// The cargo target folder (under `target/`) where `scripts/build-fmus`
+/// puts a platform's release binaries. linux64 is built for glibc 2.17
+/// (`x86_64-unknown-linux-gnu.2.17` in cargo-zigbuild's spelling; the folder
+/// drops the suffix); darwin64 is one universal x86_64 + arm64 file.
+pub fn build_folder(platform: Platform) -> &'static str {
+    match platform {
+        Platform::Linux64 => "x86_64-unknown-linux-gnu",
+        Platform::Win64 => "x86_64-pc-windows-gnu",
+        Platform::Darwin64 => "universal2-apple-darwin",
     }
 }
 
@@ -91,6 +153,55 @@ impl Binaries {
             files.push((kind, platform, found));
         }
         Ok(Binaries { files })
+    }
+
+    /// The release builds of `platforms` in `<target>/<build_folder>/release/`,
+    /// `<target>` being `target_dir`, or else `$CARGO_TARGET_DIR`, the cargo
+    /// target folder the running executable sits in, or `./target`.
+    pub fn built(kinds: &[Kind], platforms: &[Platform], target_dir: Option<&Path>) -> Result<Binaries, PackageError> {
+        let mut targets = Vec::new();
+        match target_dir {
+            Some(d) => targets.push(d.to_path_buf()),
+            None => {
+                if let Some(d) = std::env::var_os("CARGO_TARGET_DIR") {
+                    targets.push(PathBuf::from(d));
+                }
+                // target/<profile>/mgfmu, or target/<profile>/deps/<test>.
+                if let Ok(exe) = std::env::current_exe() {
+                    targets.extend(exe.ancestors().skip(2).take(2).map(Path::to_path_buf));
+                }
+                targets.push(PathBuf::from("target"));
+            }
+        }
+        let mut files = Vec::new();
+        for &platform in platforms {
+            for &kind in kinds {
+                let name = library_file_name(kind, platform);
+                let candidates: Vec<PathBuf> =
+                    targets.iter().map(|t| t.join(build_folder(platform)).join("release").join(&name)).collect();
+                let found =
+                    candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| PackageError::PlatformNotBuilt {
+                        platform,
+                        kind: kind.name(),
+                        looked: candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+                    })?;
+                files.push((kind, platform, found));
+            }
+        }
+        Ok(Binaries { files })
+    }
+
+    /// [`Binaries::host`] (from `lib_dir`) or [`Binaries::built`] (from `target_dir`).
+    pub fn of_platforms(
+        kinds: &[Kind],
+        platforms: &Platforms,
+        lib_dir: Option<&Path>,
+        target_dir: Option<&Path>,
+    ) -> Result<Binaries, PackageError> {
+        match platforms {
+            Platforms::Host => Binaries::host(kinds, lib_dir),
+            Platforms::Built(list) => Binaries::built(kinds, list, target_dir),
+        }
     }
 
     fn of(&self, kind: Kind) -> impl Iterator<Item = &(Kind, Platform, PathBuf)> {

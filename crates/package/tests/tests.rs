@@ -3,3 +3,4 @@
 
 mod fmpy;
 mod model_description;
+mod platforms;
