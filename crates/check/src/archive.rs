@@ -6,7 +6,7 @@
 use super::report::Report;
 use mgfmu_fmi2::ModelDescription;
 use mgfmu_import::archive::{self as unpacker, Limits, Policy};
-use mgfmu_import::binary::{elf_problems, Platform};
+use mgfmu_import::binary::Platform;
 use std::path::{Path, PathBuf};
 
 const RULE: &str = "FMI2 2.3";
@@ -66,11 +66,21 @@ pub(crate) fn unpack(path: &Path, report: &mut Report) -> Option<Unpacked> {
     Some(unpacked)
 }
 
-/// The binary of each declared modelIdentifier for this machine's
-/// platform; returns the CoSimulation one (the one the probes load), if
-/// present.
-pub(crate) fn check_binaries(unpacked: &Unpacked, md: &ModelDescription, report: &mut Report) -> Option<PathBuf> {
-    let Some(platform) = Platform::host() else {
+/// The binaries of every platform folder, read as files; then the binary
+/// of each declared modelIdentifier for this machine's platform; returns
+/// the CoSimulation one (the one the probes load), if present.
+/// `host_exports_probed`: the probes will look the host binary's exports up
+/// (so reading them here would repeat their findings).
+pub(crate) fn check_binaries(
+    unpacked: &Unpacked,
+    md: &ModelDescription,
+    host_exports_probed: bool,
+    report: &mut Report,
+) -> Option<PathBuf> {
+    let host = Platform::host();
+    let probed = host.filter(|_| host_exports_probed).map(Platform::folder);
+    super::platforms::check(unpacked.root(), &unpacked.entries, md, probed, report);
+    let Some(platform) = host else {
         report.skip("binary checks: this machine's platform has no FMI 2.0 binaries folder");
         return None;
     };
@@ -91,7 +101,7 @@ pub(crate) fn check_binaries(unpacked: &Unpacked, md: &ModelDescription, report:
         let entry = platform.binary_path(id);
         if unpacked.entries.contains(&entry) {
             if element == "CoSimulation" {
-                co_sim = Some((unpacked.root().join(&entry), entry));
+                co_sim = Some(unpacked.root().join(&entry));
             }
             continue;
         }
@@ -111,18 +121,5 @@ pub(crate) fn check_binaries(unpacked: &Unpacked, md: &ModelDescription, report:
             report.error(RULE, at, format!("{entry} is missing, and there are no sources"));
         }
     }
-    let (path, entry) = co_sim?;
-    check_shared_library(platform, &path, &entry, report);
-    Some(path)
-}
-
-/// The binary is a shared library for this machine (64-bit ELF shared
-/// object of this architecture on linux64; the loader says the rest).
-fn check_shared_library(platform: Platform, path: &Path, entry: &str, report: &mut Report) {
-    if platform != Platform::Linux64 {
-        return;
-    }
-    for problem in elf_problems(path) {
-        report.error(RULE, entry, problem);
-    }
+    co_sim
 }

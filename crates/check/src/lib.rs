@@ -7,6 +7,8 @@
 //! * `md`: the rules of sections 2.2.1 to 2.2.9 and 4.3.1 over the model
 //!   description that [`mgfmu_fmi2::strict::read`] read (the reader
 //!   reports the schema-level problems itself).
+//! * `platforms`: every platform folder's binary read as a file: format,
+//!   bits, processor, shared library, the required functions exported.
 //! * `binary`: exported functions, platform and version, GUID, logger,
 //!   memory callbacks (section 2.1).
 //! * `run`: initialization, reading every variable, stepping, reset, FMU
@@ -21,6 +23,7 @@
 mod archive;
 mod binary;
 mod md;
+mod platforms;
 pub mod probe;
 mod report;
 mod run;
@@ -71,7 +74,7 @@ fn check_fmu(path: &Path, options: &Options) -> Report {
         report.skip("binary and run checks: the model description could not be read to its end");
         return report;
     }
-    let binary = archive::check_binaries(&unpacked, &md, &mut report);
+    let binary = archive::check_binaries(&unpacked, &md, options.probe_exe.is_some(), &mut report);
     let (Some(_), Some(exe)) = (binary, options.probe_exe.as_deref()) else {
         report.skip("binary and run checks: no loadable binary for this platform or no probe executable");
         return report;
