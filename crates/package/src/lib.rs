@@ -13,9 +13,11 @@
 //!
 //! The binaries are either this machine's ([`Platforms::Host`], the
 //! cdylibs beside the `mgfmu` executable: a development build) or the
-//! release builds of linux64 (glibc 2.17), win64 and darwin64 that
-//! `scripts/build-fmus` cross-compiles into `target/<triple>/release/`.
+//! release builds of linux64 (glibc 2.17), win64 and darwin64 (x86_64 and
+//! arm64, joined into one universal Mach-O here) that `scripts/build-fmus`
+//! cross-compiles into `target/<triple>/release/`.
 
+mod macho;
 pub mod reference;
 
 use mgfmu_export::resources::{ResourceFile, MODEL_FILE};
@@ -38,6 +40,8 @@ pub enum PackageError {
     PlatformNotBuilt { platform: Platform, kind: &'static str, looked: String },
     #[error("unknown platform `{0}` (expected host, or a comma-separated list of linux64, win64, darwin64)")]
     UnknownPlatform(String),
+    #[error("cannot join {paths} into one universal Mach-O: {message}")]
+    Universal { paths: String, message: String },
     #[error("cannot read the shared library {path}: {source}")]
     ReadLibrary { path: String, source: std::io::Error },
     #[error("cannot write {path}: {source}")]
@@ -100,22 +104,24 @@ impl Platforms {
     }
 }
 
-/// The cargo target folder (under `target/`) where `scripts/build-fmus`
+/// The cargo target folders (under `target/`) where `scripts/build-fmus`
 /// puts a platform's release binaries. linux64 is built for glibc 2.17
 /// (`x86_64-unknown-linux-gnu.2.17` in cargo-zigbuild's spelling; the folder
-/// drops the suffix); darwin64 is one universal x86_64 + arm64 file.
-pub fn build_folder(platform: Platform) -> &'static str {
+/// drops the suffix); darwin64 is built per processor, and the export joins
+/// the x86_64 and arm64 images into one universal Mach-O.
+pub fn build_folders(platform: Platform) -> &'static [&'static str] {
     match platform {
-        Platform::Linux64 => "x86_64-unknown-linux-gnu",
-        Platform::Win64 => "x86_64-pc-windows-gnu",
-        Platform::Darwin64 => "universal2-apple-darwin",
+        Platform::Linux64 => &["x86_64-unknown-linux-gnu"],
+        Platform::Win64 => &["x86_64-pc-windows-gnu"],
+        Platform::Darwin64 => &["x86_64-apple-darwin", "aarch64-apple-darwin"],
     }
 }
 
-/// The binaries an export packs: per kind, per platform, a file.
+/// The binaries an export packs: per kind, per platform, the file (or, for
+/// a universal darwin64 binary, the one-processor files joined into it).
 #[derive(Debug, Clone, Default)]
 pub struct Binaries {
-    files: Vec<(Kind, Platform, PathBuf)>,
+    files: Vec<(Kind, Platform, Vec<PathBuf>)>,
 }
 
 impl Binaries {
@@ -150,12 +156,12 @@ impl Binaries {
                     kind: kind.name(),
                     looked: candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
                 })?;
-            files.push((kind, platform, found));
+            files.push((kind, platform, vec![found]));
         }
         Ok(Binaries { files })
     }
 
-    /// The release builds of `platforms` in `<target>/<build_folder>/release/`,
+    /// The release builds of `platforms` in `<target>/<build folder>/release/`,
     /// `<target>` being `target_dir`, or else `$CARGO_TARGET_DIR`, the cargo
     /// target folder the running executable sits in, or `./target`.
     pub fn built(kinds: &[Kind], platforms: &[Platform], target_dir: Option<&Path>) -> Result<Binaries, PackageError> {
@@ -177,15 +183,20 @@ impl Binaries {
         for &platform in platforms {
             for &kind in kinds {
                 let name = library_file_name(kind, platform);
-                let candidates: Vec<PathBuf> =
-                    targets.iter().map(|t| t.join(build_folder(platform)).join("release").join(&name)).collect();
-                let found =
-                    candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| PackageError::PlatformNotBuilt {
-                        platform,
-                        kind: kind.name(),
-                        looked: candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+                let mut images = Vec::new();
+                for folder in build_folders(platform) {
+                    let candidates: Vec<PathBuf> =
+                        targets.iter().map(|t| t.join(folder).join("release").join(&name)).collect();
+                    let found = candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
+                        PackageError::PlatformNotBuilt {
+                            platform,
+                            kind: kind.name(),
+                            looked: candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+                        }
                     })?;
-                files.push((kind, platform, found));
+                    images.push(found);
+                }
+                files.push((kind, platform, images));
             }
         }
         Ok(Binaries { files })
@@ -204,7 +215,7 @@ impl Binaries {
         }
     }
 
-    fn of(&self, kind: Kind) -> impl Iterator<Item = &(Kind, Platform, PathBuf)> {
+    fn of(&self, kind: Kind) -> impl Iterator<Item = &(Kind, Platform, Vec<PathBuf>)> {
         self.files.iter().filter(move |(k, _, _)| *k == kind)
     }
 }
@@ -359,9 +370,21 @@ fn write_fmus(
     for config in configs {
         let kind = config.kind();
         let mut bins = Vec::new();
-        for (_, platform, path) in binaries.of(kind) {
-            let bytes = std::fs::read(path)
-                .map_err(|source| PackageError::ReadLibrary { path: path.display().to_string(), source })?;
+        for (_, platform, paths) in binaries.of(kind) {
+            let mut images = Vec::new();
+            for path in paths {
+                let bytes = std::fs::read(path)
+                    .map_err(|source| PackageError::ReadLibrary { path: path.display().to_string(), source })?;
+                images.push(bytes);
+            }
+            let bytes = if images.len() == 1 {
+                images.remove(0)
+            } else {
+                macho::universal(&images).map_err(|message| PackageError::Universal {
+                    paths: paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(" + "),
+                    message,
+                })?
+            };
             bins.push((*platform, bytes));
         }
         let out = dir.join(format!("{}.fmu", kind.model_identifier()));

@@ -33,7 +33,8 @@ fn built_binaries_are_taken_from_each_target_folder() {
     let target = tempfile::tempdir().unwrap();
     for (folder, file) in [
         ("x86_64-unknown-linux-gnu", "libmgfmu_attack_fmu.so"),
-        ("universal2-apple-darwin", "libmgfmu_attack_fmu.dylib"),
+        ("x86_64-apple-darwin", "libmgfmu_attack_fmu.dylib"),
+        ("aarch64-apple-darwin", "libmgfmu_attack_fmu.dylib"),
     ] {
         let dir = target.path().join(folder).join("release");
         std::fs::create_dir_all(&dir).unwrap();
