@@ -114,9 +114,10 @@ impl Fmu {
                 (self.vr("sender[1].omega.t_start"), 5.0, BaseType::Real),
                 (self.vr("sender[1].omega.t_stop"), 1.0, BaseType::Real),
             ]),
-            // A negative droop voltage set-point (an input without a declared
-            // min; the model refuses it when it reads its inputs).
-            Kind::Plant => Some(vec![(self.vr("dg[1].v_n"), -1.0, BaseType::Real)]),
+            // A finite but absurd frequency set-point (omega_n declares no
+            // bound: any finite value is a legal input): the states leave the
+            // finite numbers within the step, and the plant refuses them.
+            Kind::Plant => Some(vec![(self.vr("dg[1].omega_n"), 1e308, BaseType::Real)]),
             // A finite but absurd measurement: the controller's arithmetic
             // overflows, and the export layer refuses the non-finite outputs.
             Kind::Controller => Some(vec![(self.vr("dg[1].omega"), 1e308, BaseType::Real)]),
