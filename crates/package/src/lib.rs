@@ -10,7 +10,14 @@
 //!
 //! Archives are reproducible: entries in a fixed order with a fixed date.
 //! [`reference`] writes the reference system as an `.ssp`.
+//!
+//! The binaries are either this machine's ([`Platforms::Host`], the
+//! cdylibs beside the `mgfmu` executable: a development build) or the
+//! release builds of linux64 (glibc 2.17), win64 and darwin64 (x86_64 and
+//! arm64, joined into one universal Mach-O here) that `scripts/build-fmus`
+//! cross-compiles into `target/<triple>/release/`.
 
+mod macho;
 pub mod reference;
 
 use mgfmu_export::resources::{ResourceFile, MODEL_FILE};
@@ -25,6 +32,16 @@ use std::path::{Path, PathBuf};
 pub enum PackageError {
     #[error("the {kind} FMU binary was not found (looked for {looked}); build it with `cargo build --release --workspace` or pass --lib-dir")]
     LibraryNotFound { kind: &'static str, looked: String },
+    #[error(
+        "the {platform} binary of the {kind} FMU is not built (looked for {looked}); build the three platforms with \
+         `bash scripts/build-fmus` (it installs the cross toolchain: zig and cargo-zigbuild from PyPI, the rustup \
+         targets), or export this machine's development binaries only with --platforms host"
+    )]
+    PlatformNotBuilt { platform: Platform, kind: &'static str, looked: String },
+    #[error("unknown platform `{0}` (expected host, or a comma-separated list of linux64, win64, darwin64)")]
+    UnknownPlatform(String),
+    #[error("cannot join {paths} into one universal Mach-O: {message}")]
+    Universal { paths: String, message: String },
     #[error("cannot read the shared library {path}: {source}")]
     ReadLibrary { path: String, source: std::io::Error },
     #[error("cannot write {path}: {source}")]
@@ -50,10 +67,61 @@ fn library_file_name(kind: Kind, platform: Platform) -> String {
     }
 }
 
-/// The binaries an export packs: per kind, per platform, a file.
+/// Which binaries an export packs.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Platforms {
+    /// This machine's cdylibs beside the running executable (or in a given
+    /// folder): the quick path for development and tests.
+    Host,
+    /// Release builds of these platforms from `scripts/build-fmus`.
+    Built(Vec<Platform>),
+}
+
+impl Platforms {
+    /// Every platform `scripts/build-fmus` builds, in archive order.
+    pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Darwin64];
+
+    pub fn all() -> Platforms {
+        Platforms::Built(Self::ALL.to_vec())
+    }
+
+    /// `host`, or a comma-separated list of platform folders.
+    pub fn parse(s: &str) -> Result<Platforms, PackageError> {
+        if s.trim() == "host" {
+            return Ok(Platforms::Host);
+        }
+        let mut platforms = Vec::new();
+        for name in s.split(',').map(str::trim) {
+            let platform = Self::ALL
+                .into_iter()
+                .find(|p| p.folder() == name)
+                .ok_or_else(|| PackageError::UnknownPlatform(name.to_string()))?;
+            if !platforms.contains(&platform) {
+                platforms.push(platform);
+            }
+        }
+        Ok(Platforms::Built(platforms))
+    }
+}
+
+/// The cargo target folders (under `target/`) where `scripts/build-fmus`
+/// puts a platform's release binaries. linux64 is built for glibc 2.17
+/// (`x86_64-unknown-linux-gnu.2.17` in cargo-zigbuild's spelling; the folder
+/// drops the suffix); darwin64 is built per processor, and the export joins
+/// the x86_64 and arm64 images into one universal Mach-O.
+pub fn build_folders(platform: Platform) -> &'static [&'static str] {
+    match platform {
+        Platform::Linux64 => &["x86_64-unknown-linux-gnu"],
+        Platform::Win64 => &["x86_64-pc-windows-gnu"],
+        Platform::Darwin64 => &["x86_64-apple-darwin", "aarch64-apple-darwin"],
+    }
+}
+
+/// The binaries an export packs: per kind, per platform, the file (or, for
+/// a universal darwin64 binary, the one-processor files joined into it).
 #[derive(Debug, Clone, Default)]
 pub struct Binaries {
-    files: Vec<(Kind, Platform, PathBuf)>,
+    files: Vec<(Kind, Platform, Vec<PathBuf>)>,
 }
 
 impl Binaries {
@@ -88,12 +156,66 @@ impl Binaries {
                     kind: kind.name(),
                     looked: candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
                 })?;
-            files.push((kind, platform, found));
+            files.push((kind, platform, vec![found]));
         }
         Ok(Binaries { files })
     }
 
-    fn of(&self, kind: Kind) -> impl Iterator<Item = &(Kind, Platform, PathBuf)> {
+    /// The release builds of `platforms` in `<target>/<build folder>/release/`,
+    /// `<target>` being `target_dir`, or else `$CARGO_TARGET_DIR`, the cargo
+    /// target folder the running executable sits in, or `./target`.
+    pub fn built(kinds: &[Kind], platforms: &[Platform], target_dir: Option<&Path>) -> Result<Binaries, PackageError> {
+        let mut targets = Vec::new();
+        match target_dir {
+            Some(d) => targets.push(d.to_path_buf()),
+            None => {
+                if let Some(d) = std::env::var_os("CARGO_TARGET_DIR") {
+                    targets.push(PathBuf::from(d));
+                }
+                // target/<profile>/mgfmu, or target/<profile>/deps/<test>.
+                if let Ok(exe) = std::env::current_exe() {
+                    targets.extend(exe.ancestors().skip(2).take(2).map(Path::to_path_buf));
+                }
+                targets.push(PathBuf::from("target"));
+            }
+        }
+        let mut files = Vec::new();
+        for &platform in platforms {
+            for &kind in kinds {
+                let name = library_file_name(kind, platform);
+                let mut images = Vec::new();
+                for folder in build_folders(platform) {
+                    let candidates: Vec<PathBuf> =
+                        targets.iter().map(|t| t.join(folder).join("release").join(&name)).collect();
+                    let found = candidates.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
+                        PackageError::PlatformNotBuilt {
+                            platform,
+                            kind: kind.name(),
+                            looked: candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+                        }
+                    })?;
+                    images.push(found);
+                }
+                files.push((kind, platform, images));
+            }
+        }
+        Ok(Binaries { files })
+    }
+
+    /// [`Binaries::host`] (from `lib_dir`) or [`Binaries::built`] (from `target_dir`).
+    pub fn of_platforms(
+        kinds: &[Kind],
+        platforms: &Platforms,
+        lib_dir: Option<&Path>,
+        target_dir: Option<&Path>,
+    ) -> Result<Binaries, PackageError> {
+        match platforms {
+            Platforms::Host => Binaries::host(kinds, lib_dir),
+            Platforms::Built(list) => Binaries::built(kinds, list, target_dir),
+        }
+    }
+
+    fn of(&self, kind: Kind) -> impl Iterator<Item = &(Kind, Platform, Vec<PathBuf>)> {
         self.files.iter().filter(move |(k, _, _)| *k == kind)
     }
 }
@@ -248,9 +370,21 @@ fn write_fmus(
     for config in configs {
         let kind = config.kind();
         let mut bins = Vec::new();
-        for (_, platform, path) in binaries.of(kind) {
-            let bytes = std::fs::read(path)
-                .map_err(|source| PackageError::ReadLibrary { path: path.display().to_string(), source })?;
+        for (_, platform, paths) in binaries.of(kind) {
+            let mut images = Vec::new();
+            for path in paths {
+                let bytes = std::fs::read(path)
+                    .map_err(|source| PackageError::ReadLibrary { path: path.display().to_string(), source })?;
+                images.push(bytes);
+            }
+            let bytes = if images.len() == 1 {
+                images.remove(0)
+            } else {
+                macho::universal(&images).map_err(|message| PackageError::Universal {
+                    paths: paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(" + "),
+                    message,
+                })?
+            };
             bins.push((*platform, bytes));
         }
         let out = dir.join(format!("{}.fmu", kind.model_identifier()));
