@@ -49,8 +49,12 @@ fn fmpy_simulates_every_fmu_in_co_simulation() {
 /// default stop time with finite outputs, and the last outputs are those of
 /// FMPy's co-simulation run to 1e-6 of each output's largest magnitude over
 /// the run (co-simulation integrates with fixed RK4 substeps and its inputs
-/// are constant here, so the two differ by integration error only; some
-/// outputs decay to 1e-9, so a plain relative error would measure noise).
+/// are constant here, so the two differ by integration error only). The
+/// scale is at least the variable's nominal (1 where none is declared), as
+/// the integrator's own tolerances are: the plant's angle dg[2].delta is 0 in
+/// co-simulation and drifts to 1.4e-10 rad in 10 s under CVode at rtol 1e-10
+/// (a frequency error of 1.4e-11 rad/s on 314 rad/s), which a plain relative
+/// error would report as 0.14.
 #[test]
 fn fmpy_simulates_plant_and_controller_in_model_exchange() {
     let python = common::python();
@@ -65,7 +69,8 @@ fn fmpy_simulates_plant_and_controller_in_model_exchange() {
                     finite = all(np.all(np.isfinite(me[n])) for n in names)\n\
                     reals = [n for n in names if me[n].dtype.kind == 'f']\n\
                     same = all(me[n][-1] == cs[n][-1] for n in names if n not in reals)\n\
-                    worst = max(abs(me[n][-1] - cs[n][-1]) / max(np.max(np.abs(cs[n])), 1e-9) for n in reals)\n\
+                    nominal = {v.name: float(v.nominal or 1.0) for v in md.modelVariables}\n\
+                    worst = max(abs(me[n][-1] - cs[n][-1]) / max(np.max(np.abs(cs[n])), nominal[n]) for n in reals)\n\
                     worst = worst if same else float('inf')\n\
                     print(len(me), len(names), me['time'][-1], md.defaultExperiment.stopTime, finite, worst)";
         let (ok, out) = common::run_python(&python, code, &[fmu.to_str().unwrap()]);
