@@ -217,23 +217,9 @@ impl Ldl {
     ) -> Result<(), usize> {
         let n = self.n;
         for k in 0..n {
-            let mut top = n;
-            flag[k] = k;
+            let top = etree_reach(&self.a_ptr, &self.a_row, &self.parent, k, flag, pattern);
             for p in self.a_ptr[k]..self.a_ptr[k + 1] {
-                let mut i = self.a_row[p];
-                y[i] += self.a_val[p];
-                let mut len = 0;
-                while flag[i] != k {
-                    pattern[len] = i;
-                    len += 1;
-                    flag[i] = k;
-                    i = self.parent[i];
-                }
-                while len > 0 {
-                    top -= 1;
-                    len -= 1;
-                    pattern[top] = pattern[len];
-                }
+                y[self.a_row[p]] += self.a_val[p];
             }
             let mut dk = y[k];
             y[k] = C64::ZERO;
@@ -372,26 +358,39 @@ impl Symbolic {
     /// The rows i < k of row k of the factor, in topological order, at
     /// `pattern[top..n]`: the etree reach of column k's upper entries.
     fn reach(&self, k: usize, flag: &mut [usize], pattern: &mut [usize]) -> usize {
-        let n = self.perm.len();
-        let mut top = n;
-        flag[k] = k;
-        for p in self.a_ptr[k]..self.a_ptr[k + 1] {
-            let mut i = self.a_row[p];
-            let mut len = 0;
-            while flag[i] != k {
-                pattern[len] = i;
-                len += 1;
-                flag[i] = k;
-                i = self.parent[i];
-            }
-            while len > 0 {
-                top -= 1;
-                len -= 1;
-                pattern[top] = pattern[len];
-            }
-        }
-        top
+        etree_reach(&self.a_ptr, &self.a_row, &self.parent, k, flag, pattern)
     }
+}
+
+/// [`Symbolic::reach`] over the parts of a pattern ([`Ldl`] keeps them as
+/// its own fields, so that it serializes): the rows i < k of row k of the
+/// factor, in topological order, at `pattern[top..]`; returns `top`.
+fn etree_reach(
+    a_ptr: &[usize],
+    a_row: &[usize],
+    parent: &[usize],
+    k: usize,
+    flag: &mut [usize],
+    pattern: &mut [usize],
+) -> usize {
+    let mut top = parent.len();
+    flag[k] = k;
+    for p in a_ptr[k]..a_ptr[k + 1] {
+        let mut i = a_row[p];
+        let mut len = 0;
+        while flag[i] != k {
+            pattern[len] = i;
+            len += 1;
+            flag[i] = k;
+            i = parent[i];
+        }
+        while len > 0 {
+            top -= 1;
+            len -= 1;
+            pattern[top] = pattern[len];
+        }
+    }
+    top
 }
 
 /// A sparse LU without pivoting, A = L D U (L, U unit triangular), of a
