@@ -36,7 +36,7 @@
 
 use mgfmu_testkit::fmi::*;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestError, TestRunner};
+use proptest::test_runner::{Config, TestCaseError, TestError};
 use std::ffi::c_char;
 use std::ptr::{null, null_mut};
 
@@ -1071,14 +1071,14 @@ fn fuzz(fmu: &Fmu, cases: u32, huge_weight: u32, max_len: usize) -> (Stats, Opti
         r
     };
     let config = Config { cases, failure_persistence: None, max_shrink_iters: 2000, ..Config::default() };
-    let mut runner = TestRunner::new(config);
+    let (mut runner, seed) = crate::seeded_runner(config);
     let stats = std::cell::RefCell::new(Stats::default());
     let result = runner
         .run(&sequences(huge_weight, max_len), |ops| run_sequence(fmu, &reference, &ops, &mut stats.borrow_mut()));
     let failure = match result {
         Ok(()) => None,
-        Err(TestError::Fail(why, ops)) => Some(format!("{why}\nminimal sequence: {ops:#?}")),
-        Err(e) => Some(e.to_string()),
+        Err(TestError::Fail(why, ops)) => Some(format!("FUZZ_SEED={seed}: {why}\nminimal sequence: {ops:#?}")),
+        Err(e) => Some(format!("FUZZ_SEED={seed}: {e}")),
     };
     (stats.into_inner(), failure)
 }

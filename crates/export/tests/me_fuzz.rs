@@ -26,7 +26,7 @@
 
 use mgfmu_testkit::fmi::*;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestError, TestRunner};
+use proptest::test_runner::{Config, TestCaseError, TestError};
 use std::ptr::{null, null_mut};
 
 #[derive(Debug, Clone, Copy)]
@@ -412,12 +412,22 @@ fn run_sequence(fmu: &Fmu, reference: &[f64], ops: &[Op], visited: &mut String) 
 }
 
 fn sequences() -> impl Strategy<Value = Vec<Op>> {
-    // Half the sequences start with a legal way into Continuous-Time Mode.
-    (any::<bool>(), prop::collection::vec(op(), 1..40)).prop_map(|(prefix, ops)| {
-        let start = if prefix {
-            vec![Op::Setup, Op::EnterInit, Op::ExitInit, Op::NewDiscrete { null: false }, Op::EnterContinuous]
-        } else {
-            vec![]
+    // A quarter of the sequences start from a new instance, a quarter with
+    // the legal way into Continuous-Time Mode, and a quarter each go on from
+    // there into Terminated, or into Error with inputs the model refuses
+    // when it evaluates them: random ops alone reach those two states in
+    // only some CI runs (Terminate and SetFailing are 1 op in 55 each).
+    (0u8..4, prop::collection::vec(op(), 1..40)).prop_map(|(prefix, ops)| {
+        let into_continuous =
+            [Op::Setup, Op::EnterInit, Op::ExitInit, Op::NewDiscrete { null: false }, Op::EnterContinuous];
+        let then: &[Op] = match prefix {
+            2 => &[Op::Terminate],
+            3 => &[Op::SetFailing, Op::GetDerivatives { len: 0, null: false }],
+            _ => &[],
+        };
+        let start: Vec<Op> = match prefix {
+            0 => vec![],
+            _ => into_continuous.iter().chain(then).cloned().collect(),
         };
         start.into_iter().chain(ops).collect()
     })
@@ -425,7 +435,9 @@ fn sequences() -> impl Strategy<Value = Vec<Op>> {
 
 #[test]
 fn random_model_exchange_sequences_keep_every_invariant() {
-    let cases = std::env::var("FUZZ_ME_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(32);
+    // 48 cases: each prefix is missing from all of them with probability
+    // (3/4)^48 = 1e-6.
+    let cases = std::env::var("FUZZ_ME_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(48);
     for kind in [Kind::Plant, Kind::Controller] {
         let fmu = Fmu::export(kind);
         let reference = {
@@ -436,16 +448,22 @@ fn random_model_exchange_sequences_keep_every_invariant() {
             r
         };
         let config = Config { cases, failure_persistence: None, max_shrink_iters: 500, ..Config::default() };
-        let mut runner = TestRunner::new(config);
+        let (mut runner, seed) = crate::seeded_runner(config);
         let visited = std::cell::RefCell::new(String::new());
         let result = runner.run(&sequences(), |ops| run_sequence(&fmu, &reference, &ops, &mut visited.borrow_mut()));
         match result {
             Ok(()) => {}
-            Err(TestError::Fail(why, ops)) => panic!("{}: {why}\nminimal sequence: {ops:#?}", kind.name()),
-            Err(e) => panic!("{}: {e}", kind.name()),
+            Err(TestError::Fail(why, ops)) => {
+                panic!("{} (FUZZ_SEED={seed}): {why}\nminimal sequence: {ops:#?}", kind.name())
+            }
+            Err(e) => panic!("{} (FUZZ_SEED={seed}): {e}", kind.name()),
         }
         // The sequences reach every state of the machine.
         let visited = visited.into_inner();
-        assert!("INVCTE".chars().all(|s| visited.contains(s)), "{}: reached only {visited}", kind.name());
+        assert!(
+            "INVCTE".chars().all(|s| visited.contains(s)),
+            "{} (FUZZ_SEED={seed}): reached only {visited}",
+            kind.name()
+        );
     }
 }
