@@ -18,7 +18,7 @@ use mgfmu_fmi2::variables::{
     allowed_initials, is_structured_name, settable_before_init, settable_during_run, start_required,
 };
 use mgfmu_fmi2::{BaseType, Causality, Initial, Variability};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::marker::PhantomData;
 
 /// One model variable, as declared.
@@ -99,6 +99,10 @@ pub struct VariableTable {
     by_name: HashMap<String, u32>,
     /// Variables of each base type so far (Real, Integer, Boolean, String).
     counts: [u32; 4],
+    /// The states that have a derivative declared: a state has one, and a
+    /// scan of every variable for it made declaring the plant's 10^4 states
+    /// quadratic.
+    with_derivative: HashSet<u32>,
 }
 
 fn type_index(ty: BaseType) -> usize {
@@ -184,7 +188,7 @@ impl VariableTable {
         if s.ty != BaseType::Real || s.variability != Variability::Continuous {
             return bad(format!("its state `{}` is not a continuous Real", s.name));
         }
-        if self.vars.iter().any(|v| v.derivative_of == Some(state)) {
+        if self.with_derivative.contains(&state) {
             return bad(format!("`{}` already has a derivative", s.name));
         }
         if let Some(k) = d.dependencies.iter().flatten().find(|&&k| self.vars.get(k as usize).is_none()) {
@@ -246,6 +250,9 @@ impl VariableTable {
         let slot = self.counts[t];
         self.counts[t] += 1;
         self.by_name.insert(d.name.clone(), vr);
+        if let Some(state) = d.derivative_of {
+            self.with_derivative.insert(state);
+        }
         self.vars.push(Variable {
             name: d.name,
             vr,
