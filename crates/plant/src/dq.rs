@@ -382,7 +382,7 @@ pub(crate) fn state_layout(net: &Network) -> Vec<StateInfo> {
     for (name, what) in names {
         for part in ["re", "im"] {
             let what = format!("{what}, {part} part in the common frame (DG1's) (A, peak phase)");
-            states.push(StateInfo::new(format!("{name}.i_{part}"), "A", "A/s", what, network.clone()));
+            states.push(StateInfo::new(format!("{name}.i_{part}"), "A", "A/s", what, &network[..]));
         }
     }
     states

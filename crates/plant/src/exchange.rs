@@ -36,7 +36,38 @@ pub(crate) struct StateInfo {
     unit: &'static str,
     derivative_unit: &'static str,
     description: String,
-    reads: Vec<Known>,
+    reads: Reads,
+}
+
+/// What a derivative reads, as its `dependencies` will say.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Reads {
+    Listed(Vec<Known>),
+    /// More than [`MAX_DEPENDENCIES`] knowns: written without a list (all
+    /// inputs and states). Not kept as a list: the network rows are dense,
+    /// and a copy per row is quadratic (49 million knowns for the averaged
+    /// dq's branch currents at 1024 DGs).
+    Dense,
+}
+
+impl From<Vec<Known>> for Reads {
+    fn from(reads: Vec<Known>) -> Reads {
+        if reads.len() <= MAX_DEPENDENCIES {
+            Reads::Listed(reads)
+        } else {
+            Reads::Dense
+        }
+    }
+}
+
+impl From<&[Known]> for Reads {
+    fn from(reads: &[Known]) -> Reads {
+        if reads.len() <= MAX_DEPENDENCIES {
+            Reads::Listed(reads.to_vec())
+        } else {
+            Reads::Dense
+        }
+    }
 }
 
 impl StateInfo {
@@ -45,9 +76,9 @@ impl StateInfo {
         unit: &'static str,
         derivative_unit: &'static str,
         description: String,
-        reads: Vec<Known>,
+        reads: impl Into<Reads>,
     ) -> StateInfo {
-        StateInfo { name, unit, derivative_unit, description, reads }
+        StateInfo { name, unit, derivative_unit, description, reads: reads.into() }
     }
 }
 
@@ -55,7 +86,7 @@ impl StateInfo {
 /// `dependencies` list (which says "all inputs and states"): the network
 /// rows are dense, and listed for a 1000-DG system they would be most of
 /// the model description.
-const MAX_DEPENDENCIES: usize = 256;
+pub(crate) const MAX_DEPENDENCIES: usize = 256;
 
 /// The value references of x and of dx/dt, phasor first.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -116,19 +147,22 @@ pub(crate) fn declare(
     let mut dx = Vec::with_capacity(x.len());
     for ((_, _, layout, _), &base) in fidelities.iter().zip(&first) {
         for (k, s) in layout.iter().enumerate() {
-            let reads: Vec<u32> = s
-                .reads
-                .iter()
-                .map(|r| match *r {
-                    Known::OmegaN(i) => inputs.omega_n[i].vr(),
-                    Known::VN(i) => inputs.v_n[i].vr(),
-                    Known::Scale(l) => inputs.scale[l].vr(),
-                    Known::State(j) => x[base + j].vr(),
-                })
-                .collect();
             let spec = d.derivative(x[base + k], format!("time derivative of the state ({})", s.derivative_unit));
             let spec = spec.unit(s.derivative_unit);
-            let spec = if reads.len() <= MAX_DEPENDENCIES { spec.depends_on(reads) } else { spec };
+            let spec = match &s.reads {
+                Reads::Listed(reads) => spec.depends_on(
+                    reads
+                        .iter()
+                        .map(|r| match *r {
+                            Known::OmegaN(i) => inputs.omega_n[i].vr(),
+                            Known::VN(i) => inputs.v_n[i].vr(),
+                            Known::Scale(l) => inputs.scale[l].vr(),
+                            Known::State(j) => x[base + j].vr(),
+                        })
+                        .collect(),
+                ),
+                Reads::Dense => spec,
+            };
             dx.push(spec.add()?);
         }
     }
