@@ -765,10 +765,15 @@ struct BenchScaleArgs {
     dir: PathBuf,
     #[arg(long = "lib-dir")]
     lib_dir: Option<PathBuf>,
+    /// The phasor plant's largest RK4 substep `solver.h_max_phasor` (s);
+    /// the plant's default (1 ms) when absent.
+    #[arg(long = "phasor-substep")]
+    phasor_substep: Option<f64>,
 }
 
 fn bench_scale(args: BenchScaleArgs) -> Result<()> {
-    println!("{}", bench::scale_child(args.n, args.stop, args.step, &args.dir, args.lib_dir.as_deref())?);
+    let run = bench::ScaleRun { n: args.n, stop: args.stop, step: args.step, phasor_substep: args.phasor_substep };
+    println!("{}", bench::scale_child(&run, &args.dir, args.lib_dir.as_deref())?);
     Ok(())
 }
 

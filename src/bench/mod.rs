@@ -424,9 +424,19 @@ pub fn scale_system(n: usize, seed: u64) -> System {
     s
 }
 
+/// One run of `mgfmu __bench-scale`.
+pub struct ScaleRun {
+    pub n: usize,
+    pub stop: f64,
+    pub step: f64,
+    /// `plant.solver.h_max_phasor`, set at the start; `None`: the plant's default.
+    pub phasor_substep: Option<f64>,
+}
+
 /// `mgfmu __bench-scale`: one size, in this (child) process. Returns a
 /// JSON line.
-pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&Path>) -> Result<String> {
+pub fn scale_child(run: &ScaleRun, dir: &Path, library: Option<&Path>) -> Result<String> {
+    let ScaleRun { n, stop, step, phasor_substep } = *run;
     let t0 = Instant::now();
     let system = scale_system(n, 7);
     std::fs::create_dir_all(dir)?;
@@ -438,9 +448,15 @@ pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&
     let load_s = t1.elapsed().as_secs_f64();
     let links = system.communication.directed_links().len();
     let opts = quiet_opts(stop, step, "plant.dg[1].omega");
-    let o =
-        mgfmu_master::run_checked(&checked, &Scenario::default(), &opts, &mut Recorder::default(), &mut NoHooks, None)
-            .map_err(|e| anyhow!("{e}"))?;
+    let mut scenario = Scenario::default();
+    if let Some(h) = phasor_substep {
+        scenario.events.push(event("plant.solver.h_max_phasor", EventValue::Real(h)));
+    }
+    let mut recorder = Recorder::default();
+    let o = mgfmu_master::run_checked(&checked, &scenario, &opts, &mut recorder, &mut NoHooks, None)
+        .map_err(|e| anyhow!("{e}"))?;
+    // The result, to compare substeps and builds by.
+    let omega_1_end = recorder.column("plant.dg[1].omega").and_then(|c| c.last().copied());
     let total = t1.elapsed().as_secs_f64();
     let cpu_total = cpu_seconds().zip(cpu1).map(|(b, a)| b - a);
     let run_s = o.stats.wall.as_secs_f64();
@@ -458,6 +474,8 @@ pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&
         "run_s": run_s,
         "in_do_step_s": o.stats.in_do_step.as_secs_f64(),
         "sim_s": stop,
+        "phasor_substep_s": phasor_substep,
+        "omega_1_end": omega_1_end,
         "peak_mb": peak_memory_mb(),
     })
     .to_string())

@@ -261,6 +261,17 @@ pub(crate) fn y_rl(r: f64, l: f64, omega: f64) -> C64 {
 
 /// The quasi-static network at one frequency: bus admittance matrix with
 /// the DGs' series branches to their (known) source voltages, factored.
+///
+/// With a `near_budget` (the phasor plant above [`NEAR_FREQUENCY_ABOVE_DGS`]
+/// DGs, where a factorization costs many solves), a solve at a frequency omega other than the factor's omega_f (same
+/// load scales) does not refactor: it iterates v <- Y(omega_f)^-1 (b - dY v),
+/// dY = Y(omega) - Y(omega_f) assembled branch by branch, to round-off. The
+/// common frequency moves a little between RK4 stages, so |dY| / |Y| is
+/// about |omega - omega_f| / omega and one or two solves replace a
+/// factorization (at 10,000 DGs the factorization costs 19 solves, at 1024
+/// DGs 1.3: there it is not worth it). Off, every new frequency is
+/// refactored: the small systems' results (the recorded case studies) stay
+/// the same to the last bit.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub(crate) struct PhasorNet {
     ldl: Ldl,
@@ -269,6 +280,47 @@ pub(crate) struct PhasorNet {
     key: Option<(f64, Vec<f64>)>,
     work: Vec<C64>,
     rhs: Vec<C64>,
+    /// Iterations a near-frequency solve may take before the factor is
+    /// renewed at the next new frequency; 0: never solve near a frequency.
+    #[serde(default)]
+    near_budget: usize,
+    /// The last near-frequency solve exceeded the budget: refactor at the
+    /// next new frequency.
+    #[serde(default)]
+    stale: bool,
+    #[serde(skip)]
+    near: NearScratch,
+}
+
+/// Above this many DGs the phasor plant solves near the factor's frequency
+/// by iteration (the power flow's sparse Newton starts at the same size).
+pub(crate) const NEAR_FREQUENCY_ABOVE_DGS: usize = 16;
+
+/// An iteration (a solve and a sweep over the branches) costs about 1.5
+/// solves, and a near-frequency solve may spend half a factorization: the
+/// budget is a third of the factorization's cost in solves. Typical solves
+/// take three iterations (|omega - omega_f| / omega about 1e-5 between
+/// stages), so a smaller budget turns the iteration off.
+const NEAR_MIN_BUDGET: usize = 3;
+/// Beyond this, or when the iteration contracts by less than
+/// [`NEAR_SLOW_CONTRACTION`] per step, the solve is abandoned for a
+/// refactorization.
+const NEAR_MAX_ITERATIONS: usize = 12;
+const NEAR_SLOW_CONTRACTION: f64 = 0.3;
+
+/// Work vectors of the near-frequency solve (per-branch admittance changes,
+/// the right-hand side, the iterate).
+#[derive(Debug, Clone, Default)]
+struct NearScratch {
+    dy_dg: Vec<C64>,
+    dy_line: Vec<C64>,
+    dy_load: Vec<C64>,
+    b: Vec<C64>,
+    v: Vec<C64>,
+}
+
+fn max_abs(v: &[C64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.re.abs()).max(x.im.abs()))
 }
 
 /// Network quantities at one instant (peak phasors in the common frame).
@@ -283,7 +335,94 @@ impl PhasorNet {
     pub(crate) fn new(net: &Network) -> Result<PhasorNet, ModelError> {
         let ldl = net.analyse();
         let stamps = Stamps::new(net, &ldl)?;
-        Ok(PhasorNet { ldl, stamps, key: None, work: Vec::new(), rhs: vec![C64::ZERO; net.n_bus] })
+        Ok(PhasorNet {
+            ldl,
+            stamps,
+            key: None,
+            work: Vec::new(),
+            rhs: vec![C64::ZERO; net.n_bus],
+            near_budget: 0,
+            stale: false,
+            near: NearScratch::default(),
+        })
+    }
+
+    /// As [`PhasorNet::new`], solving near the factor's frequency by
+    /// iteration when the network has more than
+    /// [`NEAR_FREQUENCY_ABOVE_DGS`] DGs and its factorization is costly.
+    pub(crate) fn for_simulation(net: &Network) -> Result<PhasorNet, ModelError> {
+        let mut pn = PhasorNet::new(net)?;
+        let budget = (pn.ldl.factor_cost_in_solves() / 3.0).floor() as usize;
+        if net.n_dg() > NEAR_FREQUENCY_ABOVE_DGS && budget >= NEAR_MIN_BUDGET {
+            pn.near_budget = budget.min(NEAR_MAX_ITERATIONS);
+        }
+        Ok(pn)
+    }
+
+    /// The factor's frequency, when it can serve `omega` by iteration.
+    fn near_factor(&self, omega: f64, scale: &[f64]) -> Option<f64> {
+        let (w, s) = self.key.as_ref()?;
+        let usable = self.near_budget > 0
+            && !self.stale
+            && *w != omega
+            && s.as_slice() == scale
+            && self.ldl.is_factored()
+            && (omega - w).abs() <= 1e-2 * w.abs();
+        usable.then_some(*w)
+    }
+
+    /// Solve Y(omega) v = b with the factor of Y(omega_f) into `self.rhs`:
+    /// v_0 = Y_f^-1 b, v_k+1 = Y_f^-1 (b - dY v_k). Stops when the error
+    /// left, estimated from the contraction of the updates, is below
+    /// round-off of v; `false` when it converges too slowly (the caller
+    /// refactors).
+    fn solve_near(&mut self, net: &Network, omega: f64, omega_f: f64, scale: &[f64]) -> bool {
+        let near = &mut self.near;
+        near.dy_dg.clear();
+        near.dy_dg.extend(net.dg.iter().map(|d| y_rl(d.r, d.l, omega) - y_rl(d.r, d.l, omega_f)));
+        near.dy_line.clear();
+        near.dy_line.extend(net.line.iter().map(|l| y_rl(l.r, l.l, omega) - y_rl(l.r, l.l, omega_f)));
+        near.dy_load.clear();
+        near.dy_load.extend(
+            net.load.iter().zip(scale).map(|(l, &s)| (y_rl(l.r, l.l, omega) - y_rl(l.r, l.l, omega_f)).scale(s)),
+        );
+        near.b.clear();
+        near.b.extend_from_slice(&self.rhs);
+        self.ldl.solve(&mut self.rhs, &mut self.work);
+        let mut previous = max_abs(&self.rhs);
+        for k in 1..=NEAR_MAX_ITERATIONS {
+            near.v.clear();
+            near.v.extend_from_slice(&self.rhs);
+            let (v, r) = (&near.v, &mut self.rhs);
+            r.copy_from_slice(&near.b);
+            for (d, &dy) in net.dg.iter().zip(&near.dy_dg) {
+                r[d.bus] -= dy * v[d.bus];
+            }
+            for (l, &dy) in net.line.iter().zip(&near.dy_line) {
+                let i = dy * (v[l.from] - v[l.to]);
+                r[l.from] -= i;
+                r[l.to] += i;
+            }
+            for (l, &dy) in net.load.iter().zip(&near.dy_load) {
+                r[l.bus] -= dy * v[l.bus];
+            }
+            self.ldl.solve(r, &mut self.work);
+            let size = max_abs(r);
+            let update = r.iter().zip(v).fold(0.0_f64, |m, (a, b)| m.max((a.re - b.re).abs()).max((a.im - b.im).abs()));
+            // The first update's ratio to v estimates the contraction
+            // |Y_f^-1 dY|; later ones, the ratio of successive updates.
+            let rho = update / previous;
+            previous = update;
+            let at_round_off = update <= 4.0 * f64::EPSILON * size;
+            if update == 0.0 || at_round_off || (rho < 1.0 && rho * update / (1.0 - rho) <= f64::EPSILON * size) {
+                self.stale = k > self.near_budget;
+                return true;
+            }
+            if rho > NEAR_SLOW_CONTRACTION {
+                return false;
+            }
+        }
+        false
     }
 
     fn refactor(&mut self, net: &Network, omega: f64, scale: &[f64]) -> Result<(), ModelError> {
@@ -324,7 +463,10 @@ impl PhasorNet {
         e: &[C64],
         out: &mut PhasorFlow,
     ) -> Result<(), ModelError> {
-        self.refactor(net, omega, scale)?;
+        let near = self.near_factor(omega, scale);
+        if near.is_none() {
+            self.refactor(net, omega, scale)?;
+        }
         self.rhs.iter_mut().for_each(|v| *v = C64::ZERO);
         let mut y_dg = Vec::with_capacity(net.n_dg());
         for (d, &ei) in net.dg.iter().zip(e) {
@@ -332,7 +474,20 @@ impl PhasorNet {
             self.rhs[d.bus] += y * ei;
             y_dg.push(y);
         }
-        self.ldl.solve(&mut self.rhs, &mut self.work);
+        match near {
+            Some(omega_f) => {
+                if !self.solve_near(net, omega, omega_f, scale) {
+                    // Too far from the factor: refactor here, solve directly.
+                    self.rhs.copy_from_slice(&self.near.b);
+                    self.refactor(net, omega, scale)?;
+                    self.ldl.solve(&mut self.rhs, &mut self.work);
+                }
+            }
+            None => {
+                self.stale = false;
+                self.ldl.solve(&mut self.rhs, &mut self.work);
+            }
+        }
         out.v_bus.clear();
         out.v_bus.extend_from_slice(&self.rhs);
         out.i_dg.clear();
@@ -364,4 +519,64 @@ pub(crate) fn phasor_losses_and_loads(net: &Network, omega: f64, scale: &[f64], 
         })
         .collect();
     (loss, loads)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn largest_difference(a: &PhasorFlow, b: &PhasorFlow) -> f64 {
+        let scale = max_abs(&b.v_bus).max(max_abs(&b.i_dg));
+        let d = |x: &[C64], y: &[C64]| x.iter().zip(y).map(|(p, q)| (*p - *q).abs()).fold(0.0, f64::max);
+        d(&a.v_bus, &b.v_bus).max(d(&a.i_dg, &b.i_dg)) / scale
+    }
+
+    /// The near-frequency solve agrees with a refactorization at every
+    /// frequency to round-off: small moves keep the factor, large ones and
+    /// new load scales refactor; off (4 DGs) nothing changes.
+    #[test]
+    fn near_frequency_solves_agree_with_refactoring() {
+        let net = crate::testing::replicated_network(10);
+        let n = net.n_dg();
+        let e: Vec<C64> =
+            (0..n).map(|i| C64::from_polar(net.v_ref * (1.0 + 0.01 * i as f64 / n as f64), 0.002 * i as f64)).collect();
+        // Its factorization is cheap (no budget of its own): the iteration
+        // is forced on to test it.
+        let mut near = PhasorNet::new(&net).unwrap();
+        near.near_budget = NEAR_MAX_ITERATIONS;
+        let mut direct = PhasorNet::new(&net).unwrap();
+        let w0 = net.omega_star;
+        let rated = vec![1.0; net.load.len()];
+        let heavy = vec![1.5; net.load.len()];
+        let mut kept = 0;
+        for (dw, scale) in [
+            (0.0, &rated),
+            (1e-9, &rated),
+            (1e-6, &rated),
+            (-1e-4, &rated),
+            (0.01, &rated),
+            (0.5, &rated),
+            (-2.7, &rated),
+            (-2.7, &heavy),
+            (-2.6, &heavy),
+            (20.0, &heavy),
+        ] {
+            let factor_before = near.key.as_ref().map(|k| k.0);
+            let (mut a, mut b) = (PhasorFlow::default(), PhasorFlow::default());
+            near.solve(&net, w0 + dw, scale, &e, &mut a).unwrap();
+            direct.solve(&net, w0 + dw, scale, &e, &mut b).unwrap();
+            let diff = largest_difference(&a, &b);
+            assert!(diff < 1e-12, "omega* + {dw}, scale {}: relative difference {diff:e}", scale[0]);
+            if factor_before.is_some() && near.key.as_ref().map(|k| k.0) == factor_before {
+                kept += 1;
+            }
+        }
+        // The factor of omega* served the small moves (and the repeat after
+        // the first); the 20 rad/s jump and the new scales refactored.
+        assert!(kept >= 5, "the factor was kept for {kept} solves");
+        assert_eq!(near.key.as_ref().map(|k| k.0), Some(w0 + 20.0));
+
+        let small = crate::testing::reference_network();
+        assert_eq!(PhasorNet::for_simulation(&small).unwrap().near_budget, 0);
+    }
 }

@@ -40,7 +40,14 @@ impl Phasor {
         x.extend_from_slice(&op.p);
         x.extend_from_slice(&op.q);
         let dx = vec![0.0; x.len()];
-        Ok(Phasor { x, pn: PhasorNet::new(net)?, flow: PhasorFlow::default(), e_c: Vec::new(), rk: Rk4::default(), dx })
+        Ok(Phasor {
+            x,
+            pn: PhasorNet::for_simulation(net)?,
+            flow: PhasorFlow::default(),
+            e_c: Vec::new(),
+            rk: Rk4::default(),
+            dx,
+        })
     }
 
     /// Solve the network for state x; leaves the flow in `self.flow`.

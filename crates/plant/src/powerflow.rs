@@ -587,31 +587,6 @@ mod warm_start_tests {
         assert!(close(&flat, &ignored) < 1e-12);
     }
 
-    /// `copies` of the reference network, each copy's bus 1 tied to the
-    /// next copy's in a ring: a meshed system of 4 * copies DGs.
-    fn replicated(copies: usize) -> Network {
-        let base = crate::testing::reference_network();
-        let mut net = base.clone();
-        let nb = base.n_bus;
-        net.dg.clear();
-        net.line.clear();
-        net.load.clear();
-        net.n_bus = nb * copies;
-        for c in 0..copies {
-            let o = c * nb;
-            net.dg.extend(base.dg.iter().map(|d| crate::network::DgSite { bus: d.bus + o, ..d.clone() }));
-            net.line.extend(base.line.iter().map(|l| crate::network::LineSite {
-                from: l.from + o,
-                to: l.to + o,
-                ..l.clone()
-            }));
-            net.load.extend(base.load.iter().map(|l| crate::network::LoadSite { bus: l.bus + o, ..l.clone() }));
-            let tie = &base.line[c % base.line.len()];
-            net.line.push(crate::network::LineSite { from: o, to: ((c + 1) % copies) * nb, r: tie.r, l: tie.l });
-        }
-        net
-    }
-
     fn both(net: &Network, mode: Mode<'_>, v_n: &[f64], scale: &[f64]) -> (OperatingPoint, OperatingPoint) {
         let dense = newton(net, mode, v_n, scale, None, usize::MAX).unwrap();
         let sparse = newton(net, mode, v_n, scale, None, 0).unwrap();
@@ -623,7 +598,7 @@ mod warm_start_tests {
     /// the reference network and a meshed 40-DG one.
     #[test]
     fn the_sparse_newton_matrix_is_the_jacobian() {
-        for net in [crate::testing::reference_network(), replicated(10)] {
+        for net in [crate::testing::reference_network(), crate::testing::replicated_network(10)] {
             let n = net.n_dg();
             let (v_n, scale) = (vec![net.v_ref; n], vec![1.2; net.load.len()]);
             let (d_sec, s_sec) = both(&net, Mode::Secondary { omega: net.omega_star }, &v_n, &scale);

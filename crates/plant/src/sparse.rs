@@ -160,6 +160,20 @@ impl Ldl {
         self.l_ptr[self.n]
     }
 
+    /// Multiply-adds of one numeric factorization over those of one solve:
+    /// what a solve that avoids a refactorization may spend. Column j of L
+    /// with c_j entries costs about c_j (c_j + 3) / 2 to factor, 2 c_j to
+    /// solve through.
+    pub(crate) fn factor_cost_in_solves(&self) -> f64 {
+        let (mut factor, mut solve) = (0.0, self.n as f64);
+        for j in 0..self.n {
+            let c = (self.l_ptr[j + 1] - self.l_ptr[j]) as f64;
+            factor += c * (c + 3.0) / 2.0;
+            solve += 2.0 * c;
+        }
+        factor / solve
+    }
+
     pub(crate) fn clear(&mut self) {
         self.a_val.iter_mut().for_each(|v| *v = C64::ZERO);
         self.factored = false;

@@ -17,6 +17,31 @@ pub(crate) fn reference_network() -> Network {
     Network::new(omega_star, &e).expect("the reference network is valid")
 }
 
+/// `copies` of the reference network, each copy's bus 1 tied to the
+/// next copy's in a ring: a meshed system of 4 * copies DGs.
+pub(crate) fn replicated_network(copies: usize) -> Network {
+    let base = reference_network();
+    let mut net = base.clone();
+    let nb = base.n_bus;
+    net.dg.clear();
+    net.line.clear();
+    net.load.clear();
+    net.n_bus = nb * copies;
+    for c in 0..copies {
+        let o = c * nb;
+        net.dg.extend(base.dg.iter().map(|d| crate::network::DgSite { bus: d.bus + o, ..d.clone() }));
+        net.line.extend(base.line.iter().map(|l| crate::network::LineSite {
+            from: l.from + o,
+            to: l.to + o,
+            ..l.clone()
+        }));
+        net.load.extend(base.load.iter().map(|l| crate::network::LoadSite { bus: l.bus + o, ..l.clone() }));
+        let tie = &base.line[c % base.line.len()];
+        net.line.push(crate::network::LineSite { from: o, to: ((c + 1) % copies) * nb, r: tie.r, l: tie.l });
+    }
+    net
+}
+
 /// The reference plant's configuration, as the exporter resolves it.
 pub(crate) fn reference_config() -> crate::PlantConfig {
     let (omega_star, electrical) = reference_electrical();
