@@ -8,7 +8,8 @@
 //! * [`variables`]: base types, causality, variability, initial, and the
 //!   rules of section 2.2.7 that tie them together.
 //! * [`md`]: one [`ModelDescription`] type, written by the exporter and
-//!   read leniently by the master (serde over quick-xml).
+//!   read leniently by the master (serde over quick-xml for the header, a
+//!   hand-written event reader for the variables and the model structure).
 //! * [`strict`]: the same type read strictly, with line numbers and
 //!   findings for every departure from the schema (the checker's reader).
 //!
@@ -17,6 +18,7 @@
 
 mod call;
 pub mod finding;
+mod lenient;
 pub mod md;
 pub mod strict;
 pub mod variables;

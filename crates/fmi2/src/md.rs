@@ -566,8 +566,18 @@ impl std::error::Error for ReadError {}
 impl ModelDescription {
     /// Read leniently: unknown elements and attributes are ignored.
     /// A DTD must be refused before this (see `mgfmu-import`'s unpacker).
+    /// ModelVariables and ModelStructure are read by a hand-written event
+    /// reader that keeps the serde derive's rules (see `lenient.rs`); errors
+    /// there name the line and the variable.
     pub fn from_xml(text: &str) -> Result<ModelDescription, ReadError> {
-        quick_xml::de::from_str(text).map_err(|e| ReadError(e.to_string()))
+        crate::lenient::read(text)
+    }
+
+    /// The serde derive's reading of the whole document: what
+    /// [`ModelDescription::from_xml`] is tested to agree with (it is several
+    /// times slower on large files).
+    pub fn from_xml_serde(text: &str) -> Result<ModelDescription, ReadError> {
+        crate::lenient::serde_read(text)
     }
 
     /// The document, UTF-8, two-space indented.

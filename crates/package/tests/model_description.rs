@@ -132,3 +132,34 @@ fn inputs_the_plant_refuses_are_declared() {
     }
     assert_eq!((set_points, multipliers), (system.electrical.dg.len(), system.electrical.load.len()));
 }
+
+/// The master's reader (`ModelDescription::from_xml`: serde for the header,
+/// a hand-written event reader for the variables and the model structure)
+/// reads what the serde derive reads, and what was written, from the model
+/// descriptions of a generated 1024-DG system (the attack FMU's 104,116
+/// variables; its LTI attack cut to 8 components as in `mgfmu bench`'s
+/// table 3).
+#[test]
+fn the_lenient_reader_agrees_with_serde_on_a_generated_system() {
+    let mut system = mgfmu_system::generated_system(1024, 7);
+    let a = &mut system.attack;
+    let m = a.links.len().min(8);
+    a.links.truncate(m);
+    for f in [&mut a.f_omega, &mut a.f_p] {
+        f.truncate(m);
+        f.iter_mut().for_each(|r| r.truncate(m));
+    }
+    for g in [&mut a.g_omega, &mut a.g_p] {
+        g.truncate(m);
+    }
+    for kind in Kind::ALL {
+        let (info, table) = package::describe(kind, &system).unwrap();
+        let written = mgfmu_model::model_description(&info, &table);
+        let text = written.to_xml();
+        let read = mgfmu_fmi2::ModelDescription::from_xml(&text).unwrap_or_else(|e| panic!("{kind:?}: {e}"));
+        assert_eq!(read.variables().len(), table.len(), "{kind:?}");
+        assert!(read == written, "{kind:?}: the lenient reader does not read back what was written");
+        let serde = mgfmu_fmi2::ModelDescription::from_xml_serde(&text).unwrap();
+        assert!(read == serde, "{kind:?}: the lenient reader and the serde derive disagree");
+    }
+}
