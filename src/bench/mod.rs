@@ -487,7 +487,9 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
     let mut t = String::new();
     writeln!(
         t,
-        "### 3. Scale: generated systems, phasor, the full three-FMU co-simulation, 10 simulated s at h = 10 ms\n"
+        "### 3. Scale: generated systems, phasor, the full three-FMU co-simulation, 10 simulated s at h = 10 ms, \
+         the phasor plant's RK4 substep `solver.h_max_phasor` = 10 ms (default 1 ms; see docs/performance.md, \
+         \"Large systems\")\n"
     )?;
     writeln!(t, "Machine: {}\n", machine())?;
     writeln!(t, "| DGs | buses | Sigma links | connections | export (s) | load + init (s) | run 10 s (s) | wall per simulated s (s) | per DG and simulated s (ms) | relative to n log n | total (s) | load + init + run CPU (s) | peak memory (MB) |")?;
@@ -503,6 +505,8 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
             "--stop",
             "10",
             "--step",
+            "0.01",
+            "--phasor-substep",
             "0.01",
             "--dir",
             &dir.display().to_string(),

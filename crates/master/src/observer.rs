@@ -71,12 +71,18 @@ pub enum ObserverError {
 pub(crate) fn select_columns(system: &CheckedSystem, patterns: &[String]) -> Result<Vec<Column>, ObserverError> {
     let mut cols = Vec::new();
     let mut used = vec![false; patterns.len()];
+    // One buffer for the full names: most variables are not recorded, and a
+    // 1024-DG system has 150,000 of them.
+    let mut full = String::new();
     for (ci, c) in system.components.iter().enumerate() {
         for v in c.variables() {
             if matches!(v.base_type(), Some(BaseType::String) | None) {
                 continue;
             }
-            let full = format!("{}.{}", c.name, v.name);
+            full.clear();
+            full.push_str(&c.name);
+            full.push('.');
+            full.push_str(&v.name);
             let take = if patterns.is_empty() {
                 v.causality() == Causality::Output
             } else {
@@ -95,7 +101,7 @@ pub(crate) fn select_columns(system: &CheckedSystem, patterns: &[String]) -> Res
                 any
             };
             if take {
-                cols.push(Column { component: ci, var: v.clone(), name: full });
+                cols.push(Column { component: ci, var: v.clone(), name: full.clone() });
             }
         }
     }
