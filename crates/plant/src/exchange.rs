@@ -45,8 +45,8 @@ pub(crate) enum Reads {
     Listed(Vec<Known>),
     /// More than [`MAX_DEPENDENCIES`] knowns: written without a list (all
     /// inputs and states). Not kept as a list: the network rows are dense,
-    /// and a copy per row is quadratic (49 million knowns for the averaged
-    /// dq's branch currents at 1024 DGs).
+    /// and a copy per row is quadratic (about 70 million knowns for the
+    /// averaged dq's 6,816 branch currents at 1024 DGs).
     Dense,
 }
 
