@@ -263,15 +263,16 @@ pub(crate) fn y_rl(r: f64, l: f64, omega: f64) -> C64 {
 /// the DGs' series branches to their (known) source voltages, factored.
 ///
 /// With a `near_budget` (the phasor plant above [`NEAR_FREQUENCY_ABOVE_DGS`]
-/// DGs, where a factorization costs many solves), a solve at a frequency omega other than the factor's omega_f (same
-/// load scales) does not refactor: it iterates v <- Y(omega_f)^-1 (b - dY v),
-/// dY = Y(omega) - Y(omega_f) assembled branch by branch, to round-off. The
-/// common frequency moves a little between RK4 stages, so |dY| / |Y| is
-/// about |omega - omega_f| / omega and one or two solves replace a
-/// factorization (at 10,000 DGs the factorization costs 19 solves, at 1024
-/// DGs 1.3: there it is not worth it). Off, every new frequency is
-/// refactored: the small systems' results (the recorded case studies) stay
-/// the same to the last bit.
+/// DGs, where a factorization costs many solves), a solve at a frequency
+/// omega other than the factor's omega_f (same load scales) does not
+/// refactor: it iterates v <- Y(omega_f)^-1 (b - dY v), dY = Y(omega) -
+/// Y(omega_f) applied branch by branch, to round-off. The common frequency
+/// moves a little between RK4 stages, so |dY| / |Y| is about
+/// |omega - omega_f| / omega and about three solves replace a factorization
+/// (at 10,000 DGs the factorization costs 19 solves; at 1024 DGs 1.3, where
+/// it is not worth it). Off, every new frequency is refactored: the small
+/// systems' results (the recorded case studies) stay the same to the last
+/// bit.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub(crate) struct PhasorNet {
     ldl: Ldl,
