@@ -249,7 +249,8 @@ fn load_with(path: &Path, limits: &Limits) -> Result<CheckedSystem, SystemError>
 
 fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
     let ssd = &package.ssd;
-    let components = open_components(&package)?;
+    let components: Vec<Component> =
+        ssd.components.iter().enumerate().map(|(ci, c)| open_component(&package, ci, c)).collect::<Result<_, _>>()?;
     let declared = Declared::of(ssd);
     let mut connections: Vec<Connection> = Vec::new();
     let mut fed = HashMap::new();
@@ -261,41 +262,6 @@ fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
     let name = if ssd.name.is_empty() { ssd.system_name.clone() } else { ssd.name.clone() };
     let experiment = ssd.experiment.clone();
     Ok(CheckedSystem { name, components, connections, experiment, package: Some(package) })
-}
-
-/// Every component of the SSD, opened on as many threads as there are
-/// cores: each FMU is unpacked and its model description read on its own
-/// (a 1024-DG system's three FMUs hold 60 MB of XML). The first error in
-/// component order is the one reported, whatever the threads' timing.
-fn open_components(package: &SspPackage) -> Result<Vec<Component>, SystemError> {
-    let defs = &package.ssd.components;
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(defs.len());
-    if threads <= 1 {
-        return defs.iter().enumerate().map(|(ci, c)| open_component(package, ci, c)).collect();
-    }
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut opened: Vec<Option<Result<Component, SystemError>>> = defs.iter().map(|_| None).collect();
-    std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads)
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut done = Vec::new();
-                    loop {
-                        let ci = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        let Some(c) = defs.get(ci) else { return done };
-                        done.push((ci, open_component(package, ci, c)));
-                    }
-                })
-            })
-            .collect();
-        for w in workers {
-            match w.join() {
-                Ok(done) => done.into_iter().for_each(|(ci, r)| opened[ci] = Some(r)),
-                Err(panic) => std::panic::resume_unwind(panic),
-            }
-        }
-    });
-    opened.into_iter().map(|r| r.unwrap_or_else(|| unreachable!("every component index is taken once"))).collect()
 }
 
 /// The `ci`-th component of the SSD: its FMU opened, its connectors and
