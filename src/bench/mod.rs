@@ -424,9 +424,19 @@ pub fn scale_system(n: usize, seed: u64) -> System {
     s
 }
 
+/// One run of `mgfmu __bench-scale`.
+pub struct ScaleRun {
+    pub n: usize,
+    pub stop: f64,
+    pub step: f64,
+    /// `plant.solver.h_max_phasor`, set at the start; `None`: the plant's default.
+    pub phasor_substep: Option<f64>,
+}
+
 /// `mgfmu __bench-scale`: one size, in this (child) process. Returns a
 /// JSON line.
-pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&Path>) -> Result<String> {
+pub fn scale_child(run: &ScaleRun, dir: &Path, library: Option<&Path>) -> Result<String> {
+    let ScaleRun { n, stop, step, phasor_substep } = *run;
     let t0 = Instant::now();
     let system = scale_system(n, 7);
     std::fs::create_dir_all(dir)?;
@@ -438,9 +448,15 @@ pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&
     let load_s = t1.elapsed().as_secs_f64();
     let links = system.communication.directed_links().len();
     let opts = quiet_opts(stop, step, "plant.dg[1].omega");
-    let o =
-        mgfmu_master::run_checked(&checked, &Scenario::default(), &opts, &mut Recorder::default(), &mut NoHooks, None)
-            .map_err(|e| anyhow!("{e}"))?;
+    let mut scenario = Scenario::default();
+    if let Some(h) = phasor_substep {
+        scenario.events.push(event("plant.solver.h_max_phasor", EventValue::Real(h)));
+    }
+    let mut recorder = Recorder::default();
+    let o = mgfmu_master::run_checked(&checked, &scenario, &opts, &mut recorder, &mut NoHooks, None)
+        .map_err(|e| anyhow!("{e}"))?;
+    // The result, to compare substeps and builds by.
+    let omega_1_end = recorder.column("plant.dg[1].omega").and_then(|c| c.last().copied());
     let total = t1.elapsed().as_secs_f64();
     let cpu_total = cpu_seconds().zip(cpu1).map(|(b, a)| b - a);
     let run_s = o.stats.wall.as_secs_f64();
@@ -458,6 +474,8 @@ pub fn scale_child(n: usize, stop: f64, step: f64, dir: &Path, library: Option<&
         "run_s": run_s,
         "in_do_step_s": o.stats.in_do_step.as_secs_f64(),
         "sim_s": stop,
+        "phasor_substep_s": phasor_substep,
+        "omega_1_end": omega_1_end,
         "peak_mb": peak_memory_mb(),
     })
     .to_string())
@@ -469,7 +487,9 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
     let mut t = String::new();
     writeln!(
         t,
-        "### 3. Scale: generated systems, phasor, the full three-FMU co-simulation, 10 simulated s at h = 10 ms\n"
+        "### 3. Scale: generated systems, phasor, the full three-FMU co-simulation, 10 simulated s at h = 10 ms, \
+         the phasor plant's RK4 substep `solver.h_max_phasor` = 10 ms (default 1 ms; see docs/performance.md, \
+         \"Large systems\")\n"
     )?;
     writeln!(t, "Machine: {}\n", machine())?;
     writeln!(t, "| DGs | buses | Sigma links | connections | export (s) | load + init (s) | run 10 s (s) | wall per simulated s (s) | per DG and simulated s (ms) | relative to n log n | total (s) | load + init + run CPU (s) | peak memory (MB) |")?;
@@ -485,6 +505,8 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
             "--stop",
             "10",
             "--step",
+            "0.01",
+            "--phasor-substep",
             "0.01",
             "--dir",
             &dir.display().to_string(),
