@@ -17,7 +17,7 @@ case "$fidelity" in
 esac
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-target/release/mgfmu export --out "$work/fmus" > /dev/null
+target/release/mgfmu export --out "$work/fmus" ${MGFMU_EXPORT_ARGS:-} > /dev/null
 {
     cat scenarios/case3-load-steps.toml
     printf '\n[[event]]\ntime = 0.0\nset = "plant.fidelity"\nvalue = %s\n%s\n' "$code" "$extra"

@@ -298,6 +298,50 @@ fn window_mean(rec: &Recorder, pattern: &str, a: f64, b: f64) -> f64 {
     sum / n.max(1) as f64
 }
 
+/// The dq state error of `got` against `reference` at the recorded times
+/// from `from` on: (the largest |x - x_ref| over the largest |x_ref| of the
+/// state's kind, the same over the largest |x_ref| of all states). A kind
+/// is a physical quantity (`plant.dq.dg[*].v_od` and `v_oq` together, every
+/// branch current together), as in the plant's tests (docs/plant.md).
+fn dq_state_error(got: &Recorder, reference: &Recorder, from: f64) -> (f64, f64) {
+    let kind = |name: &str| -> String {
+        let leaf = name.rsplit('.').next().unwrap_or(name);
+        match leaf {
+            "i_re" | "i_im" => "branch current",
+            "phi_d" | "phi_q" => "phi",
+            "gamma_d" | "gamma_q" => "gamma",
+            "i_ld" | "i_lq" => "i_l",
+            "v_od" | "v_oq" => "v_o",
+            other => other,
+        }
+        .to_string()
+    };
+    let rows: Vec<usize> = (0..reference.time.len()).filter(|&k| reference.time[k] >= from - 1e-9).collect();
+    let states = reference.matching("plant.dq.*");
+    let mut kind_max: std::collections::BTreeMap<String, f64> = Default::default();
+    let mut overall: f64 = 0.0;
+    for (name, col) in &states {
+        let m = rows.iter().fold(0.0f64, |m, &k| m.max(col[k].abs()));
+        let e = kind_max.entry(kind(name)).or_insert(0.0);
+        *e = e.max(m);
+        overall = overall.max(m);
+    }
+    let (mut per_kind, mut abs): (f64, f64) = (0.0, 0.0);
+    for (name, col) in &states {
+        let Some((_, mine)) = got.matching(name).into_iter().next() else { return (f64::NAN, f64::NAN) };
+        let scale = kind_max[&kind(name)];
+        for &k in &rows {
+            let (Some(a), Some(b)) = (mine.get(k), col.get(k)) else { return (f64::NAN, f64::NAN) };
+            let e = (a - b).abs();
+            if scale > 0.0 {
+                per_kind = per_kind.max(e / scale);
+            }
+            abs = abs.max(e);
+        }
+    }
+    (per_kind, abs / overall)
+}
+
 /// Table 2: real-time factor of case 3.
 pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
     let ssp = fmus.join(format!("{}.ssp", system.name));
@@ -306,26 +350,35 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
     let mut t = String::new();
     writeln!(t, "### 2. Real-time factor, the paper's case 3 (80 simulated seconds; best of two runs)\n")?;
     writeln!(t, "Machine: {}\n", machine())?;
-    writeln!(t, "| fidelity | macro step | plant RK4 substep | output | wall (s) | real-time factor | in fmi2DoStep (s) | master (us/step) | DG1,2 P 45-50 s (kW) | DG3,4 P 45-50 s (kW) | max abs(omega - 314) 10-80 s (rad/s) | first alarm (s) |")?;
-    writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|---|")?;
+    writeln!(t, "| fidelity | macro step | plant integrator | output | wall (s) | real-time factor | in fmi2DoStep (s) | plant alone (80 s / in fmi2DoStep) | master (us/step) | DG1,2 P 45-50 s (kW) | DG3,4 P 45-50 s (kW) | max abs(omega - 314) 10-80 s (rad/s) | first alarm (s) | dq state error vs RK4 0.05 ms, 30-80 s: per kind; of the largest state |")?;
+    writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")?;
     let csv = fmus.join("case3.csv");
-    // (fidelity, code, macro step, plant substep parameter and value); None:
-    // the plant's default substep (1 ms phasor, 0.05 ms dq).
-    type Config<'a> = (&'a str, i64, f64, Option<(&'a str, f64)>);
-    let configs: [Config; 5] = [
-        ("phasor", 1, 1e-3, None),
-        ("phasor", 1, 1e-2, Some(("plant.solver.h_max_phasor", 1e-2))),
-        ("averaged dq", 2, 1e-3, None),
-        ("averaged dq", 2, 1e-2, None),
-        ("averaged dq", 2, 1e-2, Some(("plant.solver.h_max_dq", 1e-4))),
+    // (fidelity, code, macro step, plant solver settings); no settings: the
+    // plant's defaults (phasor RK4 at 1 ms, dq ROS34PW2 at rtol 1e-6). Each
+    // dq ROS34PW2 row follows the RK4 0.05 ms row of its macro step, the
+    // reference its state error is measured against.
+    type Config<'a> = (&'a str, i64, f64, &'a [(&'a str, f64)]);
+    const RK4_005: &[(&str, f64)] = &[("plant.solver.method_dq", 1.0)];
+    const RK4_01: &[(&str, f64)] = &[("plant.solver.method_dq", 1.0), ("plant.solver.h_max_dq", 1e-4)];
+    let configs: [Config; 7] = [
+        ("phasor", 1, 1e-3, &[]),
+        ("phasor", 1, 1e-2, &[("plant.solver.h_max_phasor", 1e-2)]),
+        ("averaged dq", 2, 1e-3, RK4_005),
+        ("averaged dq", 2, 1e-3, &[]),
+        ("averaged dq", 2, 1e-2, RK4_005),
+        ("averaged dq", 2, 1e-2, &[]),
+        ("averaged dq", 2, 1e-2, RK4_01),
     ];
-    for (fid, code, h, h_sub) in configs {
+    let mut reference: Option<Recorder> = None;
+    for (fid, code, h, settings) in configs {
         {
             for with_csv in [true, false] {
                 let mut sc = base.clone();
                 sc.events.push(event("plant.fidelity", EventValue::Int(code)));
-                if let Some((var, s)) = h_sub {
-                    sc.events.push(event(var, EventValue::Real(s)));
+                for &(var, v) in settings {
+                    let value =
+                        if var.ends_with("method_dq") { EventValue::Int(v as i64) } else { EventValue::Real(v) };
+                    sc.events.push(event(var, value));
                 }
                 let opts = RunOptions {
                     stop: Some(stop),
@@ -334,7 +387,12 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
                     outputs: if with_csv {
                         Vec::new()
                     } else {
-                        vec!["plant.dg[*].P".into(), "plant.dg[*].omega".into(), "controller.rx[*].t_alarm".into()]
+                        let mut o: Vec<String> =
+                            vec!["plant.dg[*].P".into(), "plant.dg[*].omega".into(), "controller.rx[*].t_alarm".into()];
+                        if code == 2 {
+                            o.push("plant.dq.*".into());
+                        }
+                        o
                     },
                     results: with_csv.then(|| csv.clone()),
                     fmu_logging: false,
@@ -367,24 +425,56 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
                     .filter_map(|(_, c)| c.last().copied())
                     .filter(|&x| x >= 0.0)
                     .fold(f64::INFINITY, f64::min);
-                let sub = match (code, h_sub) {
-                    (_, Some((_, s))) => format!("{} ms", s * 1e3),
-                    (1, None) => "1 ms".into(),
-                    _ => "0.05 ms".into(),
+                let sub = match (code, settings) {
+                    (1, []) => "RK4, 1 ms substeps".to_string(),
+                    (1, [(_, s)]) => format!("RK4, {} ms substeps", s * 1e3),
+                    (_, []) => "ROS34PW2, rtol 1e-6 (default)".to_string(),
+                    (_, [_]) => "RK4, 0.05 ms substeps".to_string(),
+                    (_, [_, (_, s)]) => format!("RK4, {} ms substeps", s * 1e3),
+                    _ => "?".to_string(),
                 };
-                let output = if with_csv { "CSV, 151 columns every 10 ms" } else { "3 signal groups in memory" };
+                let accuracy = if code != 2 || with_csv {
+                    "-".to_string()
+                } else if settings == RK4_005 {
+                    reference = Some(r.recorder.clone());
+                    "(the reference)".to_string()
+                } else {
+                    match (&reference, settings.is_empty()) {
+                        (Some(rf), true) => {
+                            let (kind, overall) = dq_state_error(&r.recorder, rf, 30.0);
+                            format!("{kind:.1e}; {overall:.1e}")
+                        }
+                        _ => "-".to_string(),
+                    }
+                };
+                let output = match (with_csv, code) {
+                    (true, _) => "CSV, 151 columns every 10 ms",
+                    (false, 1) => "3 signal groups in memory",
+                    (false, _) => "3 signal groups and the dq states in memory",
+                };
                 writeln!(
                     t,
-                    "| {fid} | {} ms | {sub} | {output} | {:.3} | **{:.0}x** | {:.3} | {:.2} | {p12:.3} | {p34:.3} | {dev:.3} | {first_alarm:.3} |",
+                    "| {fid} | {} ms | {sub} | {output} | {:.3} | **{:.0}x** | {:.3} | {:.0}x | {:.2} | {p12:.3} | {p34:.3} | {dev:.3} | {first_alarm:.3} | {accuracy} |",
                     h * 1e3,
                     r.wall,
                     stop / r.wall,
                     r.in_do_step,
+                    stop / r.in_do_step,
                     (r.wall - r.in_do_step) / r.steps as f64 * 1e6
                 )?;
             }
         }
     }
+    writeln!(
+        t,
+        "\nGoal (issue 13): averaged dq case 3 at >= 500x real time at the plant's default settings, with the \
+         state error against RK4 at 0.05 ms <= 1e-6 after the load step (30 s). \"plant alone\" is the plant's own \
+         time (80 s over the time inside the three FMUs' fmi2DoStep, the plant's being nearly all of it for dq); \
+         the whole run also pays the master and the other FMUs, which cap even the phasor plant at 1 ms macro \
+         steps. State error: the recorded dq states every 10 ms from 30 s to 80 s; per kind = over the largest \
+         |x_ref| of the same quantity (d and q axes together, all branch currents together), and over the \
+         largest |x_ref| of all states."
+    )?;
     Ok(t)
 }
 

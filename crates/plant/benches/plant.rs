@@ -23,7 +23,7 @@ struct Row {
     steps: usize,
 }
 
-fn run(label: &str, system: &System, fidelity: i32, sim_s: f64, h: f64) -> Row {
+fn run(label: &str, system: &System, fidelity: i32, method_dq: i32, sim_s: f64, h: f64) -> Row {
     let t0 = Instant::now();
     // The secondary operating point is solved when the system is resolved;
     // it is part of what building the plant costs.
@@ -35,6 +35,7 @@ fn run(label: &str, system: &System, fidelity: i32, sim_s: f64, h: f64) -> Row {
     let mut values: Values = table.start_values();
     let real = |name: &str| table.vr::<f64>(name).expect(name);
     values.set(table.vr::<i32>("fidelity").expect("fidelity"), fidelity);
+    values.set(table.vr::<i32>("solver.method_dq").expect("solver.method_dq"), method_dq);
     let mut log = VecLog::default();
     let t1 = Instant::now();
     plant.initialize(&mut values, 0.0, &mut log).expect("initialize");
@@ -49,8 +50,12 @@ fn run(label: &str, system: &System, fidelity: i32, sim_s: f64, h: f64) -> Row {
     }
     let wall_s = t2.elapsed().as_secs_f64();
     let net = plant.network();
+    let label = match plant.dq_solver_counts() {
+        Some(c) if method_dq == 2 => format!("{label} [{} steps, {} rejected, {} J]", c.steps, c.rejected, c.jacobians),
+        _ => label.to_string(),
+    };
     Row {
-        label: label.to_string(),
+        label,
         n_dg: net.n_dg(),
         buses: net.n_bus,
         fill: net.analyse().factor_nnz(),
@@ -65,24 +70,37 @@ fn run(label: &str, system: &System, fidelity: i32, sim_s: f64, h: f64) -> Row {
 fn main() {
     let reference = System::reference();
     let h = 1e-3;
+    let (rk4, rosw) = (1, 2);
     let mut rows = vec![
-        run("reference, phasor", &reference, 1, 20.0, h),
-        run("reference, averaged dq (substep 5e-5 s)", &reference, 2, 5.0, h),
+        run("reference, phasor", &reference, 1, rk4, 20.0, h),
+        run("reference, dq, RK4 0.05 ms", &reference, 2, rk4, 5.0, h),
+        run("reference, dq, ROS34PW2", &reference, 2, rosw, 20.0, h),
     ];
     for (n, sim) in [(16, 10.0), (64, 5.0), (256, 2.0), (1024, 1.0)] {
-        rows.push(run("generated, phasor", &generated_system(n, 1), 1, sim, h));
+        rows.push(run("generated, phasor", &generated_system(n, 1), 1, rk4, sim, h));
     }
     for (n, sim) in [(16, 1.0), (64, 0.5)] {
-        rows.push(run("generated, averaged dq", &generated_system(n, 1), 2, sim, h));
+        rows.push(run("generated, dq, RK4 0.05 ms", &generated_system(n, 1), 2, rk4, sim, h));
     }
+    for (n, sim) in [(16, 5.0), (64, 1.0)] {
+        rows.push(run("generated, dq, ROS34PW2", &generated_system(n, 1), 2, rosw, sim, h));
+    }
+    // Macro step 10 ms, as table 2's second dq rows: the adaptive steps grow to it.
+    let wide = vec![
+        run("reference, dq, RK4 0.05 ms, h 10 ms", &reference, 2, rk4, 5.0, 1e-2),
+        run("reference, dq, ROS34PW2, h 10 ms", &reference, 2, rosw, 80.0, 1e-2),
+    ];
     println!("plant benchmark, macro step {h} s (release build, one core)");
     println!(
-        "{:<42} {:>5} {:>6} {:>7} {:>9} {:>9} {:>8} {:>11} {:>12}",
+        "{:<72} {:>5} {:>6} {:>7} {:>9} {:>9} {:>8} {:>11} {:>12}",
         "case", "DGs", "buses", "L nnz", "build s", "init s", "sim s", "us/step", "sim s/wall s"
     );
-    for r in &rows {
+    for (k, r) in rows.iter().chain(&wide).enumerate() {
+        if k == rows.len() {
+            println!("macro step 1e-2 s:");
+        }
         println!(
-            "{:<42} {:>5} {:>6} {:>7} {:>9.4} {:>9.4} {:>8.1} {:>11.2} {:>12.1}",
+            "{:<72} {:>5} {:>6} {:>7} {:>9.4} {:>9.4} {:>8.1} {:>11.2} {:>12.1}",
             r.label,
             r.n_dg,
             r.buses,
@@ -95,4 +113,9 @@ fn main() {
         );
     }
     println!("build = steady state (power flow) + variable table; init = power flow of the inputs + state.");
+    println!(
+        "Goal (issue 13): the averaged dq plant at >= 500x real time at its default settings (ROS34PW2, rtol 1e-6); \
+         its accuracy on case 3 is in `mgfmu bench --tables 2`, on a load step in `cargo test -p mgfmu-plant \
+         dq_rosenbrock -- --nocapture`."
+    );
 }

@@ -21,7 +21,7 @@
 //! an open load, not a division by zero.
 
 use crate::exchange::{Known, StateInfo};
-use crate::integrate::{substeps, Rk4};
+use crate::integrate::{substeps, Rk4, RosW, SolverCounts};
 use crate::network::{y_rl, Network, Stamps};
 use crate::powerflow::OperatingPoint;
 use crate::sparse::{Ldl, C64};
@@ -56,6 +56,11 @@ pub(crate) struct Dq {
     v_src: Vec<C64>,
     p_inst: Vec<f64>,
     rk: Rk4,
+    ros: RosW,
+    /// Each state's magnitude scale for the error control and the Jacobian's
+    /// perturbations: the largest |x| of its kind at the start (d and q
+    /// axes together, all branch currents together).
+    nominal: Vec<f64>,
     /// Reciprocals of the inductances and capacitances, so an evaluation of
     /// f multiplies instead of dividing (some 50 divisions per evaluation on
     /// the reference system). Derived from the network: rebuilt when empty.
@@ -135,6 +140,7 @@ impl Dq {
         }
         let m = net.analyse();
         let stamps = Stamps::new(net, &m)?;
+        let nominal = kind_scales(&x, n);
         Ok(Dq {
             x,
             m,
@@ -145,6 +151,8 @@ impl Dq {
             v_src: vec![C64::ZERO; n],
             p_inst: vec![0.0; n],
             rk: Rk4::default(),
+            ros: RosW::default(),
+            nominal,
             coef: Coef::of(net),
             dx: Vec::new(),
         })
@@ -260,17 +268,32 @@ impl Dq {
         }
     }
 
-    pub(crate) fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: f64) -> Result<(), ModelError> {
+    pub(crate) fn step(
+        &mut self,
+        net: &Network,
+        inp: &Inputs<'_>,
+        h: f64,
+        solver: &DqSolver,
+    ) -> Result<(), ModelError> {
         Self::factor_m(&mut self.m, &self.stamps, &mut self.m_scale, net, inp.scale)?;
         if !self.coef.fits(net) {
             self.coef = Coef::of(net);
         }
         let (c, m, rhs, work, v_src, p_inst) =
             (&self.coef, &self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst);
-        self.rk.advance(&mut self.x, h, substeps(h, h_max), |x, dx| {
-            Self::rhs(c, m, rhs, work, v_src, p_inst, net, inp, x, dx);
-            Ok(())
-        })
+        let mut f = |x: &[f64], dx: &mut [f64]| Self::rhs(c, m, rhs, work, v_src, p_inst, net, inp, x, dx);
+        match *solver {
+            DqSolver::Rk4 { h_max } => self.rk.advance(&mut self.x, h, substeps(h, h_max), |x, dx| {
+                f(x, dx);
+                Ok(())
+            }),
+            DqSolver::RosW { rtol } => self.ros.advance(&mut self.x, h, rtol, &self.nominal, inp.scale, f),
+        }
+    }
+
+    /// What the adaptive integrator did so far.
+    pub(crate) fn solver_counts(&self) -> SolverCounts {
+        self.ros.counts
     }
 
     /// The derivative at the current state (for tests of the rest point).
@@ -326,6 +349,38 @@ impl Dq {
         out.p_load = net.load.iter().enumerate().map(|(k, l)| (v[l.bus] * cur(n + nl + k).conj()).re).collect();
         Ok(())
     }
+}
+
+/// How the averaged dq fidelity integrates in co-simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(crate) enum DqSolver {
+    /// Classical RK4, equal substeps of at most h_max (s).
+    Rk4 { h_max: f64 },
+    /// ROS34PW2 with error control at relative tolerance rtol.
+    RosW { rtol: f64 },
+}
+
+/// Largest |x| of each state kind (a DG block's d and q axes together, all
+/// branch currents together), floored at a millionth of the largest state so
+/// that a kind at zero (v_oq, delta_1) does not ask for absolute zero error.
+fn kind_scales(x: &[f64], n_dg: usize) -> Vec<f64> {
+    let off = NX_DG * n_dg;
+    let overall = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let pair = |k: usize| match k {
+        PHI_D | PHI_Q => [PHI_D, PHI_Q],
+        GAM_D | GAM_Q => [GAM_D, GAM_Q],
+        IL_D | IL_Q => [IL_D, IL_Q],
+        VO_D | VO_Q => [VO_D, VO_Q],
+        k => [k, k],
+    };
+    let block_max: Vec<f64> = (0..NX_DG)
+        .map(|k| {
+            let kinds = pair(k);
+            (0..n_dg).flat_map(|i| kinds.map(|q| x[NX_DG * i + q].abs())).fold(0.0f64, f64::max).max(1e-6 * overall)
+        })
+        .collect();
+    let current = x[off..].iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-6 * overall);
+    (0..x.len()).map(|j| if j < off { block_max[j % NX_DG] } else { current }).collect()
 }
 
 /// The states of x in order, for Model Exchange: what each is, and what

@@ -75,3 +75,430 @@ impl Rk4 {
         Ok(())
     }
 }
+
+/// The Rosenbrock-W method ROS34PW2 (Rang and Angermann, BIT 45, 2005): four
+/// stages, order 3 with an embedded order-2 solution for the error estimate,
+/// L-stable, stiffly accurate, and of order 3 for ANY matrix in place of the
+/// Jacobian (a W-method). That last property is what makes it cheap here: the
+/// Jacobian is evaluated rarely (when a load scale changes, or when a step is
+/// rejected with a Jacobian from an earlier state) and the stage matrix
+/// W = I/(gamma h) - J is inverted once per step size and reused.
+///
+/// Step sizes are the macro step divided by powers of two, so the few sizes a
+/// run uses keep their inverses cached from one macro step to the next.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub(crate) struct RosW {
+    /// The step size the error controller proposes next (s); 0 before the first step.
+    h_next: f64,
+    /// The step a macro step starts with (s): the new inputs of each macro
+    /// step start a small fast transient, much like the last one, so the
+    /// first accepted step of the previous macro step (doubled when its
+    /// error was small) is a better first guess than h_next, which the
+    /// decayed transient at the end of the last macro step inflates.
+    h_first: f64,
+    /// J (column-major), finite differences of f at the state of `age` = 0.
+    jac: Vec<f64>,
+    /// The load scales J was evaluated at (J changes a lot with them).
+    jac_key: Vec<f64>,
+    /// Accepted steps since J was evaluated.
+    age: u64,
+    pub(crate) counts: SolverCounts,
+    /// Inverses of W (column-major) for the step sizes in use, derived from
+    /// J: rebuilt on demand. A product with the inverse is 2.6 times faster
+    /// than the LU solves at the reference's 70 states (vectorized, no
+    /// dependency chain), and the inverse is kept for many steps.
+    #[serde(skip)]
+    w_inv: Vec<(f64, Vec<f64>)>,
+    #[serde(skip)]
+    work: RosWork,
+}
+
+/// What the adaptive integrator did so far (the benches print it).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SolverCounts {
+    pub steps: u64,
+    pub rejected: u64,
+    pub jacobians: u64,
+    /// Inversions of W (one per step size per Jacobian).
+    pub inversions: u64,
+}
+
+#[derive(Debug, Clone, Default)]
+struct RosWork {
+    u: [Vec<f64>; 4],
+    arg: Vec<f64>,
+    fx: Vec<f64>,
+    rhs: Vec<f64>,
+    x1: Vec<f64>,
+}
+
+/// ROS34PW2 in the transformed variables u_i = sum_j gamma_ij k_j (Hairer and
+/// Wanner, Solving ODEs II, IV.7 (7.25)), which need no product with J:
+///   (I/(gamma h) - J) u_i = f(x + sum_j a_ij u_j) + sum_j (c_ij/h) u_j,
+///   x1 = x + sum_j m_j u_j, error estimate sum_j (m_j - m_hat_j) u_j.
+struct Tableau {
+    gamma: f64,
+    a: [[f64; 4]; 4],
+    c: [[f64; 4]; 4],
+    m: [f64; 4],
+    e: [f64; 4],
+}
+
+fn tableau() -> &'static Tableau {
+    static T: std::sync::OnceLock<Tableau> = std::sync::OnceLock::new();
+    T.get_or_init(|| {
+        let g = 4.358_665_215_084_590e-1;
+        // alpha_ij, gamma_ij (diagonal gamma), b_i and the embedded b_hat_i.
+        let alpha = [
+            [0.0, 0.0, 0.0, 0.0],
+            [8.717_330_430_169_180e-1, 0.0, 0.0, 0.0],
+            [8.445_706_001_536_942e-1, -1.129_906_423_648_418e-1, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+        ];
+        let gam = [
+            [g, 0.0, 0.0, 0.0],
+            [-8.717_330_430_169_180e-1, g, 0.0, 0.0],
+            [-9.033_805_701_304_408e-1, 5.418_067_238_809_533e-2, g, 0.0],
+            [2.421_238_070_609_535e-1, -1.223_250_583_904_515, 5.452_602_553_351_021e-1, g],
+        ];
+        let b = [2.421_238_070_609_535e-1, -1.223_250_583_904_515, 1.545_260_255_335_102, g];
+        let b_hat = [3.781_090_314_581_937e-1, -9.604_229_221_242_318e-2, 0.5, 2.179_332_607_542_295e-1];
+        // Inverse of the lower-triangular Gamma, by forward substitution.
+        let mut gi = [[0.0; 4]; 4];
+        for col in 0..4 {
+            for i in col..4 {
+                let mut s = if i == col { 1.0 } else { 0.0 };
+                for k in col..i {
+                    s -= gam[i][k] * gi[k][col];
+                }
+                gi[i][col] = s / gam[i][i];
+            }
+        }
+        let mut t = Tableau { gamma: g, a: [[0.0; 4]; 4], c: [[0.0; 4]; 4], m: [0.0; 4], e: [0.0; 4] };
+        for i in 0..4 {
+            for j in 0..4 {
+                t.a[i][j] = (0..4).map(|k| alpha[i][k] * gi[k][j]).sum();
+                t.c[i][j] = if i == j { 1.0 / g } else { 0.0 } - gi[i][j];
+            }
+            t.m[i] = (0..4).map(|k| b[k] * gi[k][i]).sum();
+            t.e[i] = t.m[i] - (0..4).map(|k| b_hat[k] * gi[k][i]).sum::<f64>();
+        }
+        t
+    })
+}
+
+/// The finest step: the macro step over 2^MAX_LEVEL.
+const MAX_LEVEL: u32 = 40;
+/// A rejected step renews J only if J has served this many steps: a W-method
+/// keeps its order with any J, and most rejections are the controller trying
+/// a larger step, which a fresher J would not change.
+const JACOBIAN_MIN_AGE: u64 = 1000;
+/// Step sizes whose inverse of W is kept.
+const CACHED_SIZES: usize = 8;
+/// Attempts (accepted or rejected steps) one macro step may take.
+const MAX_ATTEMPTS: u64 = 10_000_000;
+
+/// LU factors with partial pivoting of a column-major n x n matrix, in
+/// place: L (unit diagonal) below, U on and above the diagonal.
+#[derive(Debug, Clone)]
+struct Lu {
+    n: usize,
+    a: Vec<f64>,
+    perm: Vec<usize>,
+}
+
+impl Lu {
+    /// Err(column) when a pivot is zero or not finite.
+    fn factor(mut a: Vec<f64>, n: usize) -> Result<Lu, usize> {
+        let mut perm: Vec<usize> = (0..n).collect();
+        for k in 0..n {
+            let col = &a[k * n..(k + 1) * n];
+            let p = (k..n).max_by(|&p, &q| col[p].abs().total_cmp(&col[q].abs())).unwrap_or(k);
+            let pv = col[p];
+            if pv == 0.0 || !pv.is_finite() {
+                return Err(k);
+            }
+            if p != k {
+                perm.swap(p, k);
+                for j in 0..n {
+                    a.swap(j * n + p, j * n + k);
+                }
+            }
+            let inv_p = 1.0 / pv;
+            for v in &mut a[k * n + k + 1..(k + 1) * n] {
+                *v *= inv_p;
+            }
+            let (left, right) = a.split_at_mut((k + 1) * n);
+            let lk = &left[k * n + k + 1..(k + 1) * n];
+            for cj in right.chunks_exact_mut(n) {
+                let u = cj[k];
+                if u != 0.0 {
+                    for (v, &l) in cj[k + 1..].iter_mut().zip(lk) {
+                        *v -= l * u;
+                    }
+                }
+            }
+        }
+        Ok(Lu { n, a, perm })
+    }
+
+    /// y = A^-1 b (column sweeps: contiguous, vectorized).
+    fn solve(&self, b: &[f64], y: &mut [f64]) {
+        let n = self.n;
+        for (yi, &p) in y.iter_mut().zip(&self.perm) {
+            *yi = b[p];
+        }
+        for k in 0..n {
+            let v = y[k];
+            if v != 0.0 {
+                let col = &self.a[k * n + k + 1..(k + 1) * n];
+                for (yi, &l) in y[k + 1..].iter_mut().zip(col) {
+                    *yi -= l * v;
+                }
+            }
+        }
+        for k in (0..n).rev() {
+            let col = &self.a[k * n..k * n + k + 1];
+            y[k] /= col[k];
+            let v = y[k];
+            if v != 0.0 {
+                for (yi, &u) in y[..k].iter_mut().zip(col) {
+                    *yi -= u * v;
+                }
+            }
+        }
+    }
+}
+
+/// y = A v for a column-major n x n A: column sweeps (contiguous, each y[i]
+/// a sum in column order, so every path below gives the same bits). The
+/// products with W^-1 are most of the adaptive integrator's time; with AVX
+/// (checked at run time: the FMU binaries target baseline x86-64) they take
+/// four lanes instead of two. No FMA, which would round differently.
+fn mat_vec(a: &[f64], v: &[f64], y: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX, checked on the line above.
+        unsafe { mat_vec_avx(a, v, y) };
+        return;
+    }
+    mat_vec_columns(a, v, y);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn mat_vec_avx(a: &[f64], v: &[f64], y: &mut [f64]) {
+    mat_vec_columns(a, v, y);
+}
+
+#[inline(always)]
+fn mat_vec_columns(a: &[f64], v: &[f64], y: &mut [f64]) {
+    let n = v.len();
+    y.iter_mut().for_each(|y| *y = 0.0);
+    // Four columns per sweep of y (a quarter of the loads and stores of y),
+    // added in column order as one column per sweep would.
+    let mut cols = a.chunks_exact(4 * n);
+    let mut vs = v.chunks_exact(4);
+    for (block, vj) in (&mut cols).zip(&mut vs) {
+        let (c0, rest) = block.split_at(n);
+        let (c1, rest) = rest.split_at(n);
+        let (c2, c3) = rest.split_at(n);
+        let (v0, v1, v2, v3) = (vj[0], vj[1], vj[2], vj[3]);
+        for i in 0..n {
+            y[i] = y[i] + c0[i] * v0 + c1[i] * v1 + c2[i] * v2 + c3[i] * v3;
+        }
+    }
+    for (col, &vj) in cols.remainder().chunks_exact(n).zip(vs.remainder()) {
+        for (y, &aij) in y.iter_mut().zip(col) {
+            *y += aij * vj;
+        }
+    }
+}
+
+impl RosW {
+    /// J by forward differences of f at x; perturbations sqrt(eps) times
+    /// max(|x_j|, scale_j).
+    fn evaluate_jacobian<F>(&mut self, x: &[f64], scale: &[f64], key: &[f64], f: &mut F)
+    where
+        F: FnMut(&[f64], &mut [f64]),
+    {
+        let n = x.len();
+        let w = &mut self.work;
+        w.fx.resize(n, 0.0);
+        w.rhs.resize(n, 0.0);
+        w.arg.clear();
+        w.arg.extend_from_slice(x);
+        f(x, &mut w.fx);
+        self.jac.resize(n * n, 0.0);
+        for j in 0..n {
+            let d = f64::EPSILON.sqrt() * x[j].abs().max(scale[j]);
+            w.arg[j] = x[j] + d;
+            let d = w.arg[j] - x[j];
+            f(&w.arg, &mut w.rhs);
+            w.arg[j] = x[j];
+            for (jij, (fp, f0)) in self.jac[j * n..(j + 1) * n].iter_mut().zip(w.rhs.iter().zip(&w.fx)) {
+                *jij = (fp - f0) / d;
+            }
+        }
+        self.jac_key.clear();
+        self.jac_key.extend_from_slice(key);
+        self.age = 0;
+        self.w_inv.clear();
+        self.counts.jacobians += 1;
+    }
+
+    /// The cached inverse of W for step hs, made if missing.
+    fn w_inverse(&mut self, hs: f64, n: usize) -> Result<usize, ModelError> {
+        if let Some(k) = self.w_inv.iter().position(|(h, _)| *h == hs) {
+            return Ok(k);
+        }
+        let diag = 1.0 / (tableau().gamma * hs);
+        let mut w: Vec<f64> = self.jac.iter().map(|j| -j).collect();
+        for i in 0..n {
+            w[i * n + i] += diag;
+        }
+        let lu = Lu::factor(w, n).map_err(|c| {
+            ModelError::new(format!(
+                "plant: the Rosenbrock matrix I/(gamma h) - J is singular (column {}, h = {hs} s)",
+                c + 1
+            ))
+        })?;
+        let mut inv = vec![0.0; n * n];
+        let mut e = vec![0.0; n];
+        for (j, col) in inv.chunks_exact_mut(n).enumerate() {
+            e[j] = 1.0;
+            lu.solve(&e, col);
+            e[j] = 0.0;
+        }
+        self.counts.inversions += 1;
+        if self.w_inv.len() == CACHED_SIZES {
+            self.w_inv.remove(0);
+        }
+        self.w_inv.push((hs, inv));
+        Ok(self.w_inv.len() - 1)
+    }
+
+    /// Advance x by h with error control: the error estimate of every
+    /// accepted step is at most rtol times max(|x_i|, scale_i) in each
+    /// component. `key` are the inputs whose change makes J worth
+    /// re-evaluating at once (the load scales).
+    pub(crate) fn advance<F>(
+        &mut self,
+        x: &mut [f64],
+        h: f64,
+        rtol: f64,
+        scale: &[f64],
+        key: &[f64],
+        mut f: F,
+    ) -> Result<(), ModelError>
+    where
+        F: FnMut(&[f64], &mut [f64]),
+    {
+        let n = x.len();
+        if self.jac.len() != n * n || self.jac_key != key {
+            self.evaluate_jacobian(x, scale, key, &mut f);
+        }
+        {
+            let w = &mut self.work;
+            for u in w.u.iter_mut() {
+                u.resize(n, 0.0);
+            }
+            for v in [&mut w.arg, &mut w.fx, &mut w.rhs, &mut w.x1] {
+                v.resize(n, 0.0);
+            }
+        }
+        let t = tableau();
+        // Position in the macro step in units of h / 2^MAX_LEVEL.
+        let end: u64 = 1 << MAX_LEVEL;
+        let mut pos: u64 = 0;
+        let guess = if self.h_first > 0.0 { self.h_first } else { self.h_next };
+        let mut level: u32 =
+            if guess > 0.0 && guess < h { ((h / guess).log2().ceil() as u32).min(MAX_LEVEL) } else { 0 };
+        let mut first = true;
+        let mut attempts = 0u64;
+        while pos < end {
+            attempts += 1;
+            if attempts > MAX_ATTEMPTS {
+                return Err(ModelError::new(format!(
+                    "plant: a step of h = {h:?} s took more than {MAX_ATTEMPTS} Rosenbrock steps: take shorter \
+                     communication steps"
+                )));
+            }
+            let hs = h * 0.5f64.powi(level as i32);
+            let k = self.w_inverse(hs, n)?;
+            let w_inv = &self.w_inv[k].1;
+            let w = &mut self.work;
+            for i in 0..4 {
+                w.arg.copy_from_slice(x);
+                for j in 0..i {
+                    let a = t.a[i][j];
+                    if a != 0.0 {
+                        for (g, u) in w.arg.iter_mut().zip(&w.u[j]) {
+                            *g += a * u;
+                        }
+                    }
+                }
+                f(&w.arg, &mut w.fx);
+                for j in 0..i {
+                    let c = t.c[i][j] / hs;
+                    for (r, u) in w.fx.iter_mut().zip(&w.u[j]) {
+                        *r += c * u;
+                    }
+                }
+                let (done, rest) = w.u.split_at_mut(i);
+                let _ = done;
+                mat_vec(w_inv, &w.fx, &mut rest[0]);
+            }
+            let mut err: f64 = 0.0;
+            for i in 0..n {
+                let (mut dx, mut e) = (0.0, 0.0);
+                for j in 0..4 {
+                    dx += t.m[j] * w.u[j][i];
+                    e += t.e[j] * w.u[j][i];
+                }
+                w.x1[i] = x[i] + dx;
+                let tol = rtol * scale[i].max(x[i].abs()).max(w.x1[i].abs());
+                err = err.max(e.abs() / tol);
+            }
+            if !err.is_finite() || w.x1.iter().any(|v| !v.is_finite()) {
+                err = f64::INFINITY;
+            }
+            // Third-order method, second-order estimate: err ~ h^3.
+            let factor = (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 4.0);
+            let units = 1u64 << (MAX_LEVEL - level);
+            if err <= 1.0 {
+                x.copy_from_slice(&w.x1);
+                pos += units;
+                self.age += 1;
+                self.counts.steps += 1;
+                self.h_next = hs * factor;
+                if first {
+                    self.h_first = if factor >= 1.26 { 2.0 * hs } else { hs };
+                    first = false;
+                }
+                // Sizes come in powers of two: grow when the estimate
+                // allows twice the step; an accepted error <= 1 keeps the
+                // size (a halving would waste steps in a decaying transient).
+                if factor >= 2.0 && level > 0 && pos % (2 * units) == 0 {
+                    level -= 1;
+                }
+            } else {
+                self.counts.rejected += 1;
+                if self.age >= JACOBIAN_MIN_AGE {
+                    // A J from an earlier state may be what fails: renew it first.
+                    self.evaluate_jacobian(x, scale, key, &mut f);
+                } else {
+                    level += ((1.0 / factor).log2().ceil() as u32).max(1);
+                }
+                self.h_next = hs * factor;
+            }
+            if level > MAX_LEVEL {
+                return Err(ModelError::new(format!(
+                    "plant: the Rosenbrock step fell below h / 2^{MAX_LEVEL} (h = {h:?} s): the integration fails \
+                     to meet solver.rtol_dq"
+                )));
+            }
+        }
+        Ok(())
+    }
+}

@@ -32,6 +32,7 @@ mod tests;
 
 pub use config::{Dg, Electrical, Impedance, Line, Load, PlantConfig, PowerConvention};
 // Reached through Plant::network and steady_state (the benches read them).
+pub use integrate::SolverCounts;
 pub use network::Network;
 pub use powerflow::OperatingPoint;
 pub use sparse::Ldl;
@@ -88,10 +89,10 @@ enum Fidelity {
 }
 
 impl Fidelity {
-    fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, h_max: (f64, f64)) -> Result<(), ModelError> {
+    fn step(&mut self, net: &Network, inp: &Inputs<'_>, h: f64, solver: &Solver) -> Result<(), ModelError> {
         match self {
-            Fidelity::Phasor(m) => m.step(net, inp, h, h_max.0),
-            Fidelity::Dq(m) => m.step(net, inp, h, h_max.1),
+            Fidelity::Phasor(m) => m.step(net, inp, h, solver.h_max_phasor),
+            Fidelity::Dq(m) => m.step(net, inp, h, &solver.dq),
         }
     }
     fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
@@ -101,6 +102,22 @@ impl Fidelity {
         }
     }
 }
+
+/// The co-simulation integrators' settings (the `solver.*` parameters).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Solver {
+    h_max_phasor: f64,
+    dq: dq::DqSolver,
+}
+
+/// Defaults of the `solver.*` parameters. The dq tolerance is chosen so that
+/// case 3's state error against RK4 at 0.05 ms stays below 1e-6 of each
+/// state kind's largest value (docs/plant.md, "Integrators").
+const H_MAX_PHASOR: f64 = 1e-3;
+const H_MAX_DQ: f64 = 5e-5;
+const RTOL_DQ: f64 = 1e-6;
+const METHOD_RK4: i32 = 1;
+const METHOD_ROSW: i32 = 2;
 
 /// The secondary-controlled operating point of a network at its rated
 /// loads and v_n = v_ref: every omega_i = omega* and m_P_i P_i equal for all
@@ -194,6 +211,8 @@ struct Vars {
     convention: Vr<i32>,
     h_max_phasor: Vr<f64>,
     h_max_dq: Vr<f64>,
+    method_dq: Vr<i32>,
+    rtol_dq: Vr<f64>,
     droop: Vec<DgDroop>,
     setpoints: Vec<DgSetpoints>,
     load_in: Vec<LoadInput>,
@@ -230,14 +249,38 @@ impl Vars {
             .add()?;
         let h_max_phasor = d
             .real("solver.h_max_phasor", "largest internal RK4 substep of the phasor fidelity in co-simulation (s)")
-            .parameter(1e-3)
+            .parameter(H_MAX_PHASOR)
             .unit("s")
             .min(0.0)
             .add()?;
         let h_max_dq = d
-            .real("solver.h_max_dq", "largest internal RK4 substep of the averaged dq fidelity in co-simulation (s)")
-            .parameter(5e-5)
+            .real(
+                "solver.h_max_dq",
+                "largest internal RK4 substep of the averaged dq fidelity in co-simulation, when solver.method_dq = 1 (s)",
+            )
+            .parameter(H_MAX_DQ)
             .unit("s")
+            .min(0.0)
+            .add()?;
+        let method_dq = d
+            .integer(
+                "solver.method_dq",
+                "integrator of the averaged dq fidelity in co-simulation: 1 = classical RK4 in equal substeps of \
+                 solver.h_max_dq (the accuracy reference), 2 = Rosenbrock-W ROS34PW2 (L-stable, third order) with \
+                 error control at solver.rtol_dq, large steps where the fast loops are at rest",
+            )
+            .parameter(METHOD_ROSW)
+            .min(1.0)
+            .max(2.0)
+            .add()?;
+        let rtol_dq = d
+            .real(
+                "solver.rtol_dq",
+                "relative tolerance of solver.method_dq = 2: each step's error estimate stays below rtol_dq times \
+                 the larger of the state's magnitude and the largest start value of its kind (1)",
+            )
+            .parameter(RTOL_DQ)
+            .unit("1")
             .min(0.0)
             .add()?;
         let mut droop = Vec::new();
@@ -286,6 +329,8 @@ impl Vars {
             convention,
             h_max_phasor,
             h_max_dq,
+            method_dq,
+            rtol_dq,
             droop,
             setpoints,
             load_in,
@@ -306,7 +351,7 @@ pub struct Plant {
     net: Network,
     vr: Vars,
     state: Option<Fidelity>,
-    h_max: (f64, f64),
+    solver: Solver,
     factor: f64,
     out: Outputs,
     /// Parameters and inputs the current state was initialized from, so a
@@ -335,6 +380,15 @@ fn convention_code(c: PowerConvention) -> i32 {
 impl Plant {
     pub fn network(&self) -> &Network {
         &self.net
+    }
+
+    /// What the averaged dq fidelity's adaptive integrator did since
+    /// initialization (None for the phasor fidelity).
+    pub fn dq_solver_counts(&self) -> Option<SolverCounts> {
+        match &self.state {
+            Some(Fidelity::Dq(d)) => Some(d.solver_counts()),
+            _ => None,
+        }
     }
 
     #[cfg(test)]
@@ -434,7 +488,7 @@ impl SimModel for Plant {
             base,
             vr,
             state: None,
-            h_max: (1e-3, 5e-5),
+            solver: Solver { h_max_phasor: H_MAX_PHASOR, dq: dq::DqSolver::RosW { rtol: RTOL_DQ } },
             out: Outputs::default(),
             init_key: None,
             omega_n: vec![],
@@ -462,17 +516,29 @@ impl SimModel for Plant {
                 )))
             }
         };
-        let mut h_max = [0.0; 2];
-        for (slot, (vr, name)) in
-            h_max.iter_mut().zip([(vr.h_max_phasor, "solver.h_max_phasor"), (vr.h_max_dq, "solver.h_max_dq")])
-        {
-            let h = values[vr];
-            if !(h.is_finite() && h > 0.0) {
-                return Err(ModelError::new(format!("plant: {name} = {h} must be a positive time")));
+        let mut positive = [0.0; 3];
+        for (slot, (vr, name)) in positive.iter_mut().zip([
+            (vr.h_max_phasor, "solver.h_max_phasor"),
+            (vr.h_max_dq, "solver.h_max_dq"),
+            (vr.rtol_dq, "solver.rtol_dq"),
+        ]) {
+            let v = values[vr];
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ModelError::new(format!("plant: {name} = {v} must be positive")));
             }
-            *slot = h;
+            *slot = v;
         }
-        self.h_max = (h_max[0], h_max[1]);
+        let [h_max_phasor, h_max_dq, rtol_dq] = positive;
+        let dq = match values[vr.method_dq] {
+            METHOD_RK4 => dq::DqSolver::Rk4 { h_max: h_max_dq },
+            METHOD_ROSW => dq::DqSolver::RosW { rtol: rtol_dq },
+            m => {
+                return Err(ModelError::new(format!(
+                    "plant: solver.method_dq = {m}; use 1 (RK4, fixed substeps) or 2 (Rosenbrock-W, error control)"
+                )))
+            }
+        };
+        self.solver = Solver { h_max_phasor, dq };
         let mut net = self.base.clone();
         for (i, (d, droop)) in net.dg.iter_mut().zip(&vr.droop).enumerate() {
             d.m_p = values[droop.m_P];
@@ -526,7 +592,7 @@ impl SimModel for Plant {
         let inp = Inputs { omega_n: &self.omega_n, v_n: &self.v_n, scale: &self.scale };
         let state = self.state.as_mut().ok_or_else(|| ModelError::new("plant: do_step before initialize"))?;
         state
-            .step(&self.net, &inp, h, self.h_max)
+            .step(&self.net, &inp, h, &self.solver)
             .map_err(|e| ModelError::new(format!("{e} (step from t = {t} s, h = {h} s)")))?;
         state.outputs(&self.net, &inp, &mut self.out)?;
         self.write_outputs(values);

@@ -162,7 +162,8 @@ fn initialization_is_at_rest() {
 #[test]
 fn dq_error_falls_at_fourth_order() {
     let run = |h_max: f64| -> Vec<f64> {
-        let mut rig = Rig::new(reference_config(), &[("fidelity", 2.0), ("solver.h_max_dq", h_max)]);
+        let mut rig =
+            Rig::new(reference_config(), &[("fidelity", 2.0), ("solver.method_dq", 1.0), ("solver.h_max_dq", h_max)]);
         rig.init();
         rig.set("load[2].scale", 1.5);
         rig.set("load[4].scale", 0.5);
@@ -310,4 +311,113 @@ fn built_model_metadata() {
     }
     let wn = &config.steady.omega_n;
     assert_eq!(b.table.by_name("dg[3].omega_n").unwrap().start, Some(mgfmu_model::Start::Real(wn[2])));
+}
+
+/// The dq states after every macro step of a load-step run under the
+/// harness secondary loop: 0.5 s at rest, then L2 and L4 +50 %, `after`
+/// seconds more. Returns (the states after the step, wall seconds of the
+/// stepping).
+fn dq_load_step_trajectory(params: &[(&str, f64)], h: f64, after: f64) -> (Vec<Vec<f64>>, f64) {
+    let mut p = vec![("fidelity", 2.0)];
+    p.extend_from_slice(params);
+    let mut rig = Rig::new(reference_config(), &p);
+    rig.init();
+    let t0 = std::time::Instant::now();
+    rig.run_secondary(0.5, h);
+    rig.set("load[2].scale", 1.5);
+    rig.set("load[4].scale", 1.5);
+    let mut states = Vec::new();
+    let steps = (after / h).round() as usize;
+    for _ in 0..steps {
+        rig.run_secondary(h, h);
+        match rig.plant().state() {
+            Some(Fidelity::Dq(dq)) => states.push(dq.x.clone()),
+            _ => panic!("not dq"),
+        }
+    }
+    (states, t0.elapsed().as_secs_f64())
+}
+
+/// Error of `got` against `reference` over a trajectory: the largest over
+/// time and states of |x - x_ref| divided by the largest |x_ref| over the
+/// trajectory of the state's kind, and divided by the largest |x_ref| of all
+/// states. A kind is a physical quantity: delta, P_f, Q_f, phi, gamma, i_l,
+/// v_o (d and q axes together: the components of one vector in a rotating
+/// frame) and the branch currents (re and im); with `by_axis` the d and q
+/// axes are kinds of their own (v_oq and gamma_q are near 0 at rest, so that
+/// reading is far stricter).
+pub(crate) fn trajectory_error(got: &[Vec<f64>], reference: &[Vec<f64>], n_dg: usize, by_axis: bool) -> (f64, f64) {
+    let off = 11 * n_dg;
+    let kind = |j: usize| {
+        if j >= off {
+            return 11;
+        }
+        let k = j % 11;
+        match k {
+            _ if by_axis => k,
+            4 | 6 | 8 | 10 => k - 1,
+            _ => k,
+        }
+    };
+    let mut kind_max = [0.0f64; 12];
+    let mut overall: f64 = 0.0;
+    for x in reference {
+        for (j, v) in x.iter().enumerate() {
+            kind_max[kind(j)] = kind_max[kind(j)].max(v.abs());
+            overall = overall.max(v.abs());
+        }
+    }
+    let (mut per_kind, mut abs): (f64, f64) = (0.0, 0.0);
+    for (x, r) in got.iter().zip(reference) {
+        for (j, (a, b)) in x.iter().zip(r).enumerate() {
+            let e = (a - b).abs();
+            // delta of DG1 is identically 0 (its own frame): no kind of zeros.
+            if kind_max[kind(j)] > 0.0 {
+                per_kind = per_kind.max(e / kind_max[kind(j)]);
+            }
+            abs = abs.max(e);
+        }
+    }
+    (per_kind, abs / overall)
+}
+
+/// The adaptive dq integrator (ROS34PW2, the default) against RK4 at the
+/// 0.05 ms substep (the accuracy reference of issue 13) and at 0.0125 ms
+/// (converged: RK4's own error at 0.05 ms is printed), 3 s after a load
+/// step under the harness secondary loop, at macro steps 1 ms and 10 ms;
+/// then the tolerance-halving table (by decades) against the converged run.
+/// Measured (x86-64): per kind 8.3e-7 (1 ms) and 9.8e-7 (10 ms), of the
+/// largest state 3e-8 and 5e-8; the bounds allow 20 % on per kind, 2x on
+/// the other (another libm's sin/cos moves the last digits).
+#[test]
+fn dq_rosenbrock_meets_its_accuracy_against_rk4() {
+    let rk4 = |h_max: f64| [("solver.method_dq", 1.0), ("solver.h_max_dq", h_max)];
+    for h in [1e-3, 1e-2] {
+        let (fine, _) = dq_load_step_trajectory(&rk4(1.25e-5), h, 3.0);
+        let (reference, _) = dq_load_step_trajectory(&rk4(5e-5), h, 3.0);
+        let (k_ref, o_ref) = trajectory_error(&reference, &fine, 4, false);
+        let (k_axis, _) = trajectory_error(&reference, &fine, 4, true);
+        eprintln!(
+            "h = {h} s: RK4 0.05 ms against 0.0125 ms: per kind {k_ref:.2e} (d, q apart {k_axis:.2e}), of the largest \
+             {o_ref:.2e}"
+        );
+        let (default, _) = dq_load_step_trajectory(&[], h, 3.0);
+        let (k, o) = trajectory_error(&default, &reference, 4, false);
+        let (k_axis, _) = trajectory_error(&default, &reference, 4, true);
+        eprintln!(
+            "h = {h} s: ROS34PW2 (defaults) against RK4 0.05 ms: per kind {k:.2e} (d, q apart {k_axis:.2e}), of the \
+             largest {o:.2e}"
+        );
+        assert!(k <= 1.2e-6 && o <= 1e-7, "h = {h}: per kind {k:e}, of the largest {o:e}");
+        let mut last = f64::INFINITY;
+        for rtol in [1e-5, 1e-6, 1e-7, 1e-8] {
+            let (got, _) = dq_load_step_trajectory(&[("solver.rtol_dq", rtol)], h, 3.0);
+            let (k, o) = trajectory_error(&got, &fine, 4, false);
+            eprintln!("h = {h} s: rtol_dq {rtol:e}: against RK4 0.0125 ms per kind {k:.2e}, of the largest {o:.2e}");
+            // A third-order method: the error follows the tolerance, a decade
+            // of rtol giving several times less error.
+            assert!(k < last / 3.0, "rtol {rtol}: {k:e} after {last:e}");
+            last = k;
+        }
+    }
 }
