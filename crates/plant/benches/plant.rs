@@ -70,6 +70,7 @@ fn run(label: &str, system: &System, fidelity: i32, method_dq: i32, sim_s: f64, 
 fn main() {
     let reference = System::reference();
     let h = 1e-3;
+    // solver.method_dq: 1 = RK4, 2 = ROS34PW2 (0, the default, picks by size).
     let (rk4, rosw) = (1, 2);
     let mut rows = vec![
         run("reference, phasor", &reference, 1, rk4, 20.0, h),

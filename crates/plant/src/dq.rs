@@ -108,7 +108,7 @@ impl Dq {
         let n = net.n_dg();
         let inv = &net.inv;
         let w = op.omega;
-        let mut x = vec![0.0; NX_DG * n + 2 * (n + net.line.len() + net.load.len())];
+        let mut x = vec![0.0; state_count(net)];
         for i in 0..n {
             let b = &mut x[NX_DG * i..NX_DG * (i + 1)];
             let io = rot(op.flow.i_dg[i], -op.delta[i]);
@@ -358,6 +358,11 @@ pub(crate) enum DqSolver {
     Rk4 { h_max: f64 },
     /// ROS34PW2 with error control at relative tolerance rtol.
     RosW { rtol: f64 },
+}
+
+/// The number of states of the averaged dq fidelity.
+pub(crate) fn state_count(net: &Network) -> usize {
+    NX_DG * net.n_dg() + 2 * (net.n_dg() + net.line.len() + net.load.len())
 }
 
 /// Largest |x| of each state kind (a DG block's d and q axes together, all

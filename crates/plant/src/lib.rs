@@ -116,8 +116,14 @@ struct Solver {
 const H_MAX_PHASOR: f64 = 1e-3;
 const H_MAX_DQ: f64 = 5e-5;
 const RTOL_DQ: f64 = 1e-6;
+const METHOD_AUTO: i32 = 0;
 const METHOD_RK4: i32 = 1;
 const METHOD_ROSW: i32 = 2;
+/// solver.method_dq = 0 takes ROS34PW2 up to this many dq states, RK4 above:
+/// its dense W^-1 costs n^2 per stage, and the plant bench shows it slower
+/// than RK4 at 16 DGs (about 280 states) with 1 ms macro steps, 3 to 10
+/// times faster at the reference's 70 states.
+const AUTO_ROSW_MAX_STATES: usize = 150;
 
 /// The secondary-controlled operating point of a network at its rated
 /// loads and v_n = v_ref: every omega_i = omega* and m_P_i P_i equal for all
@@ -265,12 +271,16 @@ impl Vars {
         let method_dq = d
             .integer(
                 "solver.method_dq",
-                "integrator of the averaged dq fidelity in co-simulation: 1 = classical RK4 in equal substeps of \
-                 solver.h_max_dq (the accuracy reference), 2 = Rosenbrock-W ROS34PW2 (L-stable, third order) with \
-                 error control at solver.rtol_dq, large steps where the fast loops are at rest",
+                format!(
+                    "integrator of the averaged dq fidelity in co-simulation: 1 = classical RK4 in equal substeps of \
+                     solver.h_max_dq (the accuracy reference), 2 = Rosenbrock-W ROS34PW2 (L-stable, third order, \
+                     dense Jacobian) with error control at solver.rtol_dq, large steps where the fast loops are at \
+                     rest; 0 = 2 for systems of up to {AUTO_ROSW_MAX_STATES} dq states (11 per DG and 2 per branch), \
+                     1 above"
+                ),
             )
-            .parameter(METHOD_ROSW)
-            .min(1.0)
+            .parameter(METHOD_AUTO)
+            .min(0.0)
             .max(2.0)
             .add()?;
         let rtol_dq = d
@@ -529,12 +539,18 @@ impl SimModel for Plant {
             *slot = v;
         }
         let [h_max_phasor, h_max_dq, rtol_dq] = positive;
-        let dq = match values[vr.method_dq] {
+        let method = match values[vr.method_dq] {
+            METHOD_AUTO if dq::state_count(&self.base) <= AUTO_ROSW_MAX_STATES => METHOD_ROSW,
+            METHOD_AUTO => METHOD_RK4,
+            m => m,
+        };
+        let dq = match method {
             METHOD_RK4 => dq::DqSolver::Rk4 { h_max: h_max_dq },
             METHOD_ROSW => dq::DqSolver::RosW { rtol: rtol_dq },
             m => {
                 return Err(ModelError::new(format!(
-                    "plant: solver.method_dq = {m}; use 1 (RK4, fixed substeps) or 2 (Rosenbrock-W, error control)"
+                    "plant: solver.method_dq = {m}; use 0 (automatic), 1 (RK4, fixed substeps) or 2 (Rosenbrock-W, \
+                     error control)"
                 )))
             }
         };

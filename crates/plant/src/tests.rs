@@ -263,6 +263,18 @@ fn bad_parameters_and_inputs_are_errors() {
     assert!(e.contains("load[5].scale"), "{e}");
     let mut rig = Rig::reference(1.0);
     assert!(rig.try_set("dg[1].omega_n", f64::INFINITY).is_err());
+    // The dq solver settings: checked at initialization, named.
+    let mut plant = Rig::reference(2.0).plant().clone();
+    let rig = Rig::reference(2.0);
+    for (name, bad) in [("solver.method_dq", 3.0), ("solver.rtol_dq", 0.0), ("solver.rtol_dq", f64::NAN)] {
+        let mut values = rig.inst.values().clone();
+        match rig.inst.table().by_name(name).unwrap().ty {
+            mgfmu_model::fmi2::BaseType::Integer => values[rig.inst.table().vr::<i32>(name).unwrap()] = bad as i32,
+            _ => values[rig.inst.table().vr::<f64>(name).unwrap()] = bad,
+        }
+        let e = plant.initialize(&mut values, 0.0, &mut mgfmu_model::VecLog::default()).unwrap_err().to_string();
+        assert!(e.contains(name), "{name} = {bad}: {e}");
+    }
 }
 
 #[test]
