@@ -56,7 +56,8 @@ pub(crate) struct Dq {
     v_src: Vec<C64>,
     p_inst: Vec<f64>,
     rk: Rk4,
-    ros: RosW,
+    /// Boxed: its scratch vectors would make Fidelity::Dq much larger than Phasor.
+    ros: Box<RosW>,
     /// Each state's magnitude scale for the error control and the Jacobian's
     /// perturbations: the largest |x| of its kind at the start (d and q
     /// axes together, all branch currents together).
@@ -151,7 +152,7 @@ impl Dq {
             v_src: vec![C64::ZERO; n],
             p_inst: vec![0.0; n],
             rk: Rk4::default(),
-            ros: RosW::default(),
+            ros: Box::default(),
             nominal,
             coef: Coef::of(net),
             dx: Vec::new(),

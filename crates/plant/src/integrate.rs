@@ -147,17 +147,17 @@ struct Tableau {
 fn tableau() -> &'static Tableau {
     static T: std::sync::OnceLock<Tableau> = std::sync::OnceLock::new();
     T.get_or_init(|| {
-        let g = 4.358_665_215_084_590e-1;
+        let g = 4.358_665_215_084_59e-1;
         // alpha_ij, gamma_ij (diagonal gamma), b_i and the embedded b_hat_i.
         let alpha = [
             [0.0, 0.0, 0.0, 0.0],
-            [8.717_330_430_169_180e-1, 0.0, 0.0, 0.0],
+            [8.717_330_430_169_18e-1, 0.0, 0.0, 0.0],
             [8.445_706_001_536_942e-1, -1.129_906_423_648_418e-1, 0.0, 0.0],
             [0.0, 0.0, 1.0, 0.0],
         ];
         let gam = [
             [g, 0.0, 0.0, 0.0],
-            [-8.717_330_430_169_180e-1, g, 0.0, 0.0],
+            [-8.717_330_430_169_18e-1, g, 0.0, 0.0],
             [-9.033_805_701_304_408e-1, 5.418_067_238_809_533e-2, g, 0.0],
             [2.421_238_070_609_535e-1, -1.223_250_583_904_515, 5.452_602_553_351_021e-1, g],
         ];
@@ -479,7 +479,7 @@ impl RosW {
                 // Sizes come in powers of two: grow when the estimate
                 // allows twice the step; an accepted error <= 1 keeps the
                 // size (a halving would waste steps in a decaying transient).
-                if factor >= 2.0 && level > 0 && pos % (2 * units) == 0 {
+                if factor >= 2.0 && level > 0 && pos.is_multiple_of(2 * units) {
                     level -= 1;
                 }
             } else {
