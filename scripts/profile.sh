@@ -4,7 +4,9 @@
 # instructions, self cost. Usage:
 #   scripts/profile.sh [phasor|dq] [STOP_S] [STEP_S]    (default: phasor 12 0.01)
 # Needs valgrind and a release build (cargo build --release); symbols stay
-# in release binaries (Cargo.toml keeps them for this).
+# in release binaries (Cargo.toml keeps them for this). MGFMU_EXPORT_ARGS
+# adds options to the export, e.g. "--platforms host" when the cross-built
+# binaries (scripts/build-fmus) are not there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fidelity=${1:-phasor}

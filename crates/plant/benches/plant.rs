@@ -116,7 +116,7 @@ fn main() {
     println!("build = steady state (power flow) + variable table; init = power flow of the inputs + state.");
     println!(
         "Goal (issue 13): the averaged dq plant at >= 500x real time at its default settings (ROS34PW2, rtol 1e-6); \
-         its accuracy on case 3 is in `mgfmu bench --tables 2`, on a load step in `cargo test -p mgfmu-plant \
+         its accuracy on case 3 is in `mgfmu bench --table 2`, on a load step in `cargo test -p mgfmu-plant \
          dq_rosenbrock -- --nocapture`."
     );
 }
