@@ -426,8 +426,9 @@ impl Rhs for PlantOnly<'_> {
 /// The averaged-dq fidelity (parameter `fidelity` = 2) through the same
 /// Model Exchange interface: the plant alone, set-points held, case 3's
 /// load step at 20 ms; Dormand-Prince at rtol 1e-10 against co-simulation
-/// at h = 1e-4 (which integrates with RK4 substeps of solver.h_max_dq and
-/// has no coupling here, so the two differ by integration error only).
+/// at h = 1e-4 (which integrates with the plant's default, ROS34PW2 at
+/// solver.rtol_dq = 1e-6, and has no coupling here, so the two differ by
+/// integration error only).
 #[test]
 fn averaged_dq_model_exchange_agrees_with_co_simulation() {
     const STEP_AT: f64 = 0.02;

@@ -1,11 +1,12 @@
-//! The classical fourth-order Runge-Kutta method with fixed substeps.
+//! The integrators of the co-simulation step.
 //!
-//! Explicit RK4 suffices for both fidelities: the averaged dq model without
-//! a virtual node resistor has its fastest modes at a few 1e3 rad/s (LC
-//! filter resonance near 3.8e3 rad/s, current loop near 7.8e3 rad/s), inside
-//! RK4's stability region for substeps up to ~3e-4 s; the default 5e-5 s
-//! keeps h*|lambda| <= 0.4, where the method is also accurate. The phasor
-//! model's fastest modes are near 1e2 rad/s.
+//! Classical RK4 with fixed substeps: the phasor fidelity (fastest modes near
+//! 1e2 rad/s) and the averaged dq fidelity's accuracy reference. The dq model
+//! without a virtual node resistor has its fastest modes at a few 1e3 rad/s
+//! (LC filter resonance near 3.8e3 rad/s, current loop near 7.8e3 rad/s),
+//! inside RK4's stability region for substeps up to ~3e-4 s; the 5e-5 s
+//! reference substep keeps h*|lambda| <= 0.4, where the method is also
+//! accurate. Those modes are what ROS34PW2 below takes off the step size.
 
 use mgfmu_model::ModelError;
 use serde::{Deserialize, Serialize};
@@ -81,7 +82,7 @@ impl Rk4 {
 /// L-stable, stiffly accurate, and of order 3 for ANY matrix in place of the
 /// Jacobian (a W-method). That last property is what makes it cheap here: the
 /// Jacobian is evaluated rarely (when a load scale changes, or when a step is
-/// rejected with a Jacobian from an earlier state) and the stage matrix
+/// rejected with a Jacobian that has served JACOBIAN_MIN_AGE steps) and the stage matrix
 /// W = I/(gamma h) - J is inverted once per step size and reused.
 ///
 /// Step sizes are the macro step divided by powers of two, so the few sizes a
@@ -104,9 +105,9 @@ pub(crate) struct RosW {
     age: u64,
     pub(crate) counts: SolverCounts,
     /// Inverses of W (column-major) for the step sizes in use, derived from
-    /// J: rebuilt on demand. A product with the inverse is 2.6 times faster
-    /// than the LU solves at the reference's 70 states (vectorized, no
-    /// dependency chain), and the inverse is kept for many steps.
+    /// J: rebuilt on demand. A product with the inverse is about 4 times
+    /// faster than the LU solves at the reference's 70 states (0.47 against
+    /// 2.0 us: vectorized, no dependency chain), and an inverse serves many steps.
     #[serde(skip)]
     w_inv: Vec<(f64, Vec<f64>)>,
     #[serde(skip)]
@@ -445,8 +446,7 @@ impl RosW {
                         *r += c * u;
                     }
                 }
-                let (done, rest) = w.u.split_at_mut(i);
-                let _ = done;
+                let (_, rest) = w.u.split_at_mut(i);
                 mat_vec(w_inv, &w.fx, &mut rest[0]);
             }
             let mut err: f64 = 0.0;
