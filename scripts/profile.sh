@@ -4,7 +4,9 @@
 # instructions, self cost. Usage:
 #   scripts/profile.sh [phasor|dq] [STOP_S] [STEP_S]    (default: phasor 12 0.01)
 # Needs valgrind and a release build (cargo build --release); symbols stay
-# in release binaries (Cargo.toml keeps them for this).
+# in release binaries (Cargo.toml keeps them for this). MGFMU_EXPORT_ARGS
+# adds options to the export, e.g. "--platforms host" when the cross-built
+# binaries (scripts/build-fmus) are not there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fidelity=${1:-phasor}
@@ -17,7 +19,7 @@ case "$fidelity" in
 esac
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-target/release/mgfmu export --out "$work/fmus" > /dev/null
+target/release/mgfmu export --out "$work/fmus" ${MGFMU_EXPORT_ARGS:-} > /dev/null
 {
     cat scenarios/case3-load-steps.toml
     printf '\n[[event]]\ntime = 0.0\nset = "plant.fidelity"\nvalue = %s\n%s\n' "$code" "$extra"
