@@ -7,9 +7,10 @@
 //!   with `TMPDIR` pointing into a folder the parent owns. Whatever kills
 //!   the child, the parent removes that folder (the unpacked FMUs) and
 //!   reports. `MGFMU_NO_GUARD=1` runs in one process.
-//! * **Rows.** The child hands each completed row to the parent over a
-//!   pipe (`crate::handoff`); the parent writes the result file, finishes
-//!   it whatever way the child ended, and reports how many rows it holds.
+//! * **Rows.** The child formats each completed row into a ring in memory
+//!   it shares with the parent (`crate::handoff`; no system call per row);
+//!   the parent writes the result file from it, finishes it whatever way
+//!   the child ended, and reports how many rows it holds.
 //! * **Flight recorder.** Each execution has its own
 //!   [`CallRecorder`](mgfmu_import::CallRecorder), noted before every fmi2
 //!   call; [`watch`] makes it the current thread's. In the child, a handler
@@ -22,7 +23,7 @@
 //! * **Ctrl-C / SIGTERM.** The first one marks where the current thread's
 //!   execution was and sets a flag; every execution stops after the step in
 //!   progress ([`interrupted`]), the rows up to it are on disk (each row is
-//!   handed to the parent as it completes), the temporary folders are removed by the
+//!   in the shared ring as it completes), the temporary folders are removed by the
 //!   normal drops, and the exit code is 130. A second one (an FMU that never
 //!   returns) writes the record and exits at once; the parent then reports
 //!   and cleans. The parent forwards SIGINT/SIGTERM to the child, so
@@ -436,15 +437,18 @@ pub fn supervise() -> i32 {
     };
     let mut cmd = std::process::Command::new(exe);
     cmd.args(std::env::args_os().skip(1)).env(CHILD_ENV, "1").env(RECORD_ENV, &record).env("TMPDIR", &tmp);
-    // The rows come back over a pipe; without one the child writes the file.
-    let rows = match handoff::pipe() {
-        Ok((reader, writer)) => {
-            use std::os::fd::AsRawFd;
-            cmd.env(handoff::ROWS_FD_ENV, writer.as_raw_fd().to_string());
-            Some((reader, writer))
+    // The rows come back through a shared ring; without one the child
+    // writes the file.
+    let ring = match handoff::Ring::create(guard.path(), handoff::RING_BYTES).and_then(|r| {
+        let fd = r.inheritable_fd()?;
+        Ok((r, fd))
+    }) {
+        Ok((ring, fd)) => {
+            cmd.env(handoff::ROWS_FD_ENV, fd.to_string());
+            Some(ring)
         }
         Err(e) => {
-            eprintln!("warning: no pipe for the rows ({e}); the guarded child writes the result file itself");
+            eprintln!("warning: no shared memory for the rows ({e}); the guarded child writes the result file itself");
             None
         }
     };
@@ -455,11 +459,7 @@ pub fn supervise() -> i32 {
             return 1;
         }
     };
-    // Only the child holds the write end now.
-    let receiver = rows.and_then(|(reader, writer)| {
-        drop(writer);
-        handoff::Receiver::spawn(reader).ok()
-    });
+    let receiver = ring.and_then(|ring| handoff::Receiver::spawn(ring).ok());
     CHILD_PID.store(child.id() as i32, Ordering::SeqCst);
     // SAFETY: the handler only reads an atomic and calls kill(2).
     unsafe {

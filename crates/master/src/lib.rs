@@ -19,7 +19,8 @@
 //! * [`guard`] (unix): runs in a guarded child process; crashes, Ctrl-C and
 //!   SIGTERM are reported with the instance, call and time, the rows up to
 //!   the last completed step kept and the temporary files removed; the
-//!   child hands its rows to the parent (`handoff`), which writes the file.
+//!   child formats its rows into memory shared with the parent (`handoff`),
+//!   which writes the file.
 //! * [`federation`]: some of a system's components as one federate of a
 //!   co-simulation federation (HELICS), the connections to the others over
 //!   a [`Bus`](federation::Bus).
@@ -290,8 +291,8 @@ pub fn run(
 /// its child, else written here.
 fn result_file(path: &Path, format: Format, kinds: Vec<ColumnKind>) -> Box<dyn Observer> {
     #[cfg(unix)]
-    if let Some(pipe) = handoff::take_pipe() {
-        return Box::new(handoff::HandoffWriter::new(pipe, path, format, kinds));
+    if let Some(ring) = handoff::take_ring() {
+        return Box::new(handoff::HandoffWriter::new(ring, path, format, kinds));
     }
     output::writer(path, format, kinds)
 }

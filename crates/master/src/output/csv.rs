@@ -47,6 +47,27 @@ impl CsvWriter {
     }
 }
 
+/// The header line: `time` and the names, each field quoted if it needs it.
+pub(crate) fn push_header(out: &mut Vec<u8>, names: &[String]) {
+    out.extend_from_slice(b"time");
+    for n in names {
+        out.push(b',');
+        push_field(out, n);
+    }
+    out.push(b'\n');
+}
+
+/// One row's line: the time and the values, as the CSV has always written
+/// them ([`number`]).
+pub(crate) fn push_row(out: &mut Vec<u8>, t: f64, values: &[f64]) {
+    number::push_debug(out, t);
+    for &v in values {
+        out.push(b',');
+        number::push_value(out, v);
+    }
+    out.push(b'\n');
+}
+
 /// A header field: FMI names may contain commas (`rx[1,4].omega`), so they
 /// are quoted (RFC 4180).
 fn push_field(out: &mut Vec<u8>, s: &str) {
@@ -64,22 +85,12 @@ impl Observer for CsvWriter {
     /// before its first row still leaves the columns.
     fn start(&mut self, names: &[String]) -> Result<(), ObserverError> {
         self.file = Some(super::create(&self.path)?);
-        self.pending.extend_from_slice(b"time");
-        for n in names {
-            self.pending.push(b',');
-            push_field(&mut self.pending, n);
-        }
-        self.pending.push(b'\n');
+        push_header(&mut self.pending, names);
         self.write_pending()
     }
 
     fn row(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError> {
-        number::push_debug(&mut self.pending, t);
-        for &v in values {
-            self.pending.push(b',');
-            number::push_value(&mut self.pending, v);
-        }
-        self.pending.push(b'\n');
+        push_row(&mut self.pending, t, values);
         if self.pending.len() >= WRITE_AT {
             self.write_pending()?;
         }
@@ -89,6 +100,18 @@ impl Observer for CsvWriter {
     fn finish(&mut self) -> Result<(), ObserverError> {
         self.finished = true;
         self.write_pending()
+    }
+}
+
+impl CsvWriter {
+    /// A row already formatted by [`push_row`] (by the guarded child):
+    /// the guarding parent only writes it.
+    pub(crate) fn row_text(&mut self, line: &[u8]) -> Result<(), ObserverError> {
+        self.pending.extend_from_slice(line);
+        if self.pending.len() >= WRITE_AT {
+            self.write_pending()?;
+        }
+        Ok(())
     }
 }
 
