@@ -6,7 +6,7 @@
 //!   writes of 256 KiB (and when the run ends), not one write per row.
 //! * [`Format::Parquet`]: `results.parquet`, the same columns typed as the
 //!   FMU declares them (Real as DOUBLE, Integer as INT32, Boolean as
-//!   BOOLEAN), Snappy-compressed, in row groups of at most 64 MiB of values;
+//!   BOOLEAN), Snappy-compressed, in row groups of at most 8 MiB of values;
 //!   pandas, polars and Arrow read it directly.
 //!
 //! Under `mgfmu run`'s guard the child formats each CSV row itself (the

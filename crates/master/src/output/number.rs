@@ -25,9 +25,11 @@
 /// Append `x` as the CSV writes a value: integral values below 1e15 as an
 /// integer, the rest as [`push_debug`].
 pub(crate) fn push_value(out: &mut Vec<u8>, x: f64) {
-    if x == x.trunc() && x.abs() < 1e15 {
+    // Below 1e15 the cast truncates exactly, so this is `x == x.trunc()`
+    // without the libm call (trunc is an instruction only from SSE4.1 on).
+    if x.abs() < 1e15 && (x as i64) as f64 == x {
         let mut b = itoa::Buffer::new();
-        out.extend_from_slice(b.format(x as i64).as_bytes());
+        push_short(out, b.format(x as i64).as_bytes());
     } else {
         push_debug(out, x);
     }
@@ -56,7 +58,7 @@ pub(crate) fn push_debug(out: &mut Vec<u8>, x: f64) {
                 return;
             }
         }
-        out.extend_from_slice(text);
+        push_short(out, text);
         return;
     }
     // Exponential: zmij writes "d.ddde-7" / "de+16" and, from 1e-5 to
@@ -112,6 +114,43 @@ fn push_small_exponential(out: &mut Vec<u8>, x: f64, text: &[u8]) {
     out.push(b'e');
     let mut b = itoa::Buffer::new();
     out.extend_from_slice(b.format(exponent).as_bytes());
+}
+
+/// `out.extend_from_slice(s)` for the few bytes of one number, inlined:
+/// the call to memcpy that extend_from_slice makes cost as much as the
+/// digits themselves (about 10 ns a value). Two overlapping moves of 16, 8,
+/// 4 or 1 bytes cover any length up to 32.
+#[inline(always)]
+fn push_short(out: &mut Vec<u8>, s: &[u8]) {
+    let n = s.len();
+    if n > 32 {
+        out.extend_from_slice(s);
+        return;
+    }
+    out.reserve(32);
+    // SAFETY: `out` has room for 32 more bytes; every read is inside `s`
+    // (the two moves of each size start at 0 and at n - size, both >= 0
+    // because n >= size in that branch), every write inside the room; the
+    // new length covers exactly the n bytes written.
+    unsafe {
+        let src = s.as_ptr();
+        let dst = out.as_mut_ptr().add(out.len());
+        if n >= 16 {
+            dst.cast::<[u8; 16]>().write_unaligned(src.cast::<[u8; 16]>().read_unaligned());
+            dst.add(n - 16).cast::<[u8; 16]>().write_unaligned(src.add(n - 16).cast::<[u8; 16]>().read_unaligned());
+        } else if n >= 8 {
+            dst.cast::<[u8; 8]>().write_unaligned(src.cast::<[u8; 8]>().read_unaligned());
+            dst.add(n - 8).cast::<[u8; 8]>().write_unaligned(src.add(n - 8).cast::<[u8; 8]>().read_unaligned());
+        } else if n >= 4 {
+            dst.cast::<[u8; 4]>().write_unaligned(src.cast::<[u8; 4]>().read_unaligned());
+            dst.add(n - 4).cast::<[u8; 4]>().write_unaligned(src.add(n - 4).cast::<[u8; 4]>().read_unaligned());
+        } else {
+            for k in 0..n {
+                *dst.add(k) = *src.add(k);
+            }
+        }
+        out.set_len(out.len() + n);
+    }
 }
 
 fn push_core(out: &mut Vec<u8>, x: f64) {
@@ -208,6 +247,24 @@ mod tests {
                 assert_eq!(debug(x), format!("{x:?}"), "{x:e}");
                 assert_eq!(debug(-x), format!("{:?}", -x), "{x:e}");
             }
+        }
+    }
+
+    /// push_value against its definition (integral below 1e15: the
+    /// integer; else `{:?}`), on the samples, integers of every size, and
+    /// appended after text of every length (the inlined copy's cases).
+    #[test]
+    fn values_are_their_definition_on_millions_of_values() {
+        let integers = (0..200_000).map(|k: i64| ((k * 7919) % 4_000_000_000_000_000 - 2_000_000_000_000_000) as f64);
+        let fractions = (0..2000).map(|k| k as f64 * 0.5 - 500.0);
+        let mut line = Vec::new();
+        for (k, x) in samples(1_000_000, 0x2545_F491_4F6C_DD1D).chain(integers).chain(fractions).enumerate() {
+            let want = if x == x.trunc() && x.abs() < 1e15 { format!("{}", x as i64) } else { format!("{x:?}") };
+            assert_eq!(value(x), want, "bits {:#x}", x.to_bits());
+            line.clear();
+            line.extend(std::iter::repeat_n(b'a', k % 37));
+            push_value(&mut line, x);
+            assert_eq!(&line[k % 37..], want.as_bytes(), "after {} bytes", k % 37);
         }
     }
 

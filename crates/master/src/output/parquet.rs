@@ -3,9 +3,10 @@
 //! The `parquet` crate without its Arrow layer (no arrow-array, -buffer,
 //! -schema, -select, -ipc) and with Snappy only: the column writer API is
 //! all a table of numbers needs, and Snappy is what pandas, polars and
-//! pyarrow write by default. Values are buffered per column and written as
-//! a row group once 64 MiB of values are held, and at the end; the footer
-//! (which makes the file readable) is written by `finish`.
+//! pyarrow write by default. Rows are gathered as they come and written,
+//! transposed into columns, as a row group once 8 MiB of values are held,
+//! and at the end; the footer (which makes the file readable) is written
+//! by `finish`.
 
 use super::{io_error, ColumnKind, ResultWriter};
 use crate::observer::{Observer, ObserverError};
@@ -17,8 +18,13 @@ use parquet::schema::types::Type;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// Values held before a row group is written.
-const GROUP_VALUES: usize = 8 * 1024 * 1024;
+/// Values held before a row group is written (8 MiB of them): under the
+/// guard the parent writes the groups while the child still runs, so only
+/// the last one is left for after the last step.
+const GROUP_VALUES: usize = 1024 * 1024;
+/// Rows transposed at a time when a group is written (a block of them
+/// stays in the cache while every column takes its values).
+const TRANSPOSE_ROWS: usize = 256;
 
 enum Values {
     Real(Vec<f64>),
@@ -35,14 +41,6 @@ impl Values {
         }
     }
 
-    fn push(&mut self, v: f64) {
-        match self {
-            Values::Real(c) => c.push(v),
-            Values::Integer(c) => c.push(v as i32),
-            Values::Boolean(c) => c.push(v != 0.0),
-        }
-    }
-
     fn physical(&self) -> PhysicalType {
         match self {
             Values::Real(_) => PhysicalType::DOUBLE,
@@ -56,8 +54,12 @@ pub(crate) struct ParquetWriter {
     path: PathBuf,
     kinds: Vec<ColumnKind>,
     writer: Option<SerializedFileWriter<std::fs::File>>,
-    /// `time`, then one per column.
+    /// `time`, then one per column: a group's values, filled when it is written.
     columns: Vec<Values>,
+    /// The rows of the group being gathered, one after another (time, then
+    /// the values): a row is one copy, where pushing to every column's
+    /// vector was a store into a different stream per value.
+    rows: Vec<f64>,
     group_rows: usize,
     in_group: usize,
     finished: bool,
@@ -75,6 +77,7 @@ impl ParquetWriter {
             kinds,
             writer: None,
             columns: Vec::new(),
+            rows: Vec::new(),
             group_rows: 1,
             in_group: 0,
             finished: false,
@@ -87,6 +90,18 @@ impl ParquetWriter {
         let Some(writer) = self.writer.as_mut() else {
             return Err(io_error(&path)(std::io::Error::other("the Parquet file was not started")));
         };
+        let width = self.columns.len();
+        for block in self.rows.chunks(TRANSPOSE_ROWS * width) {
+            for (j, column) in self.columns.iter_mut().enumerate() {
+                let values = block.iter().skip(j).step_by(width).copied();
+                match column {
+                    Values::Real(c) => c.extend(values),
+                    Values::Integer(c) => c.extend(values.map(|v| v as i32)),
+                    Values::Boolean(c) => c.extend(values.map(|v| v != 0.0)),
+                }
+            }
+        }
+        self.rows.clear();
         let mut group = writer.next_row_group().map_err(&err)?;
         for values in &mut self.columns {
             let Some(mut column) = group.next_column().map_err(&err)? else {
@@ -145,9 +160,12 @@ impl Observer for ParquetWriter {
     }
 
     fn row(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError> {
-        self.columns[0].push(t);
-        for (column, &v) in self.columns[1..].iter_mut().zip(values) {
-            column.push(v);
+        let width = self.columns.len();
+        self.rows.push(t);
+        if values.len() + 1 == width {
+            self.rows.extend_from_slice(values);
+        } else {
+            self.rows.extend(values.iter().copied().chain(std::iter::repeat(0.0)).take(width - 1));
         }
         self.in_group += 1;
         if self.in_group >= self.group_rows {
