@@ -291,6 +291,7 @@ impl ExperimentArgs {
             format: mgfmu_master::output::Format::default(),
             set: std::mem::take(&mut self.set),
             fmu_logging: true,
+            memory: None,
         }
     }
 }

@@ -147,6 +147,10 @@ pub fn run_into(
 ) -> Result<RunReport, MasterError> {
     let results = out.join(opts.format.file_name());
     opts.results = Some(results.clone());
+    if !plots {
+        // The file holds every row; memory only what the summary reads.
+        opts.memory.get_or_insert_with(|| scenario.paper.iter().flat_map(|c| c.signals()).map(String::from).collect());
+    }
     let label = if scenario.name.is_empty() { "run".to_string() } else { scenario.name.clone() };
     let checked = mgfmu_master::system::load(system)?;
     let settings = mgfmu_master::settings(&checked, scenario, &opts)?;

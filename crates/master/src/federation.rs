@@ -221,6 +221,7 @@ impl Plan {
             results: self.results.clone(),
             format: self.format,
             algorithm: Some(Box::new(algorithm)),
+            memory: None,
         };
         crate::execute(&self.system, job, progress, hooks, recorder)
     }

@@ -184,6 +184,16 @@ impl Ring {
         }
     }
 
+    /// The `n` bytes from position `at` on, if they do not wrap. Only for
+    /// a published span the parent has not released: the child writes
+    /// nothing there meanwhile.
+    fn span(&self, at: u64, n: usize) -> Option<&[u8]> {
+        let start = (at % self.capacity) as usize;
+        // SAFETY: inside the ring; see above for why nobody writes it.
+        (start + n <= self.capacity as usize)
+            .then(|| unsafe { std::slice::from_raw_parts(self.data().add(start).cast_const(), n) })
+    }
+
     /// Copy `out.len()` bytes out of the ring from position `at` on.
     fn get(&self, at: u64, out: &mut [u8]) {
         let cap = self.capacity as usize;
@@ -582,15 +592,23 @@ fn receive(ring: &Ring, child_gone: &AtomicBool) -> Received {
             parent.fail("the child's ring is corrupt (its head is past a full ring)");
             break;
         }
-        taken.resize(n, 0);
-        ring.get(tail, &mut taken);
-        tail = head;
-        // The span is copied out: the child may reuse it.
-        c.tail.store(tail, Ordering::Release);
-        let written = parent.frames(&taken).and_then(|()| match parent.sink.as_mut() {
+        // The frames are read where they lie, unless they wrap around the
+        // end of the ring (once per 4 MiB).
+        let frames = match ring.span(tail, n) {
+            Some(span) => parent.frames(span),
+            None => {
+                taken.resize(n, 0);
+                ring.get(tail, &mut taken);
+                parent.frames(&taken)
+            }
+        };
+        let written = frames.and_then(|()| match parent.sink.as_mut() {
             Some(sink) => sink.writer().flush().map_err(|e| e.to_string()),
             None => Ok(()),
         });
+        tail = head;
+        // Taken: the child may reuse the span.
+        c.tail.store(tail, Ordering::Release);
         if let Err(e) = written {
             parent.fail(e);
             break;

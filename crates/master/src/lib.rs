@@ -75,6 +75,13 @@ pub struct RunOptions {
     /// `[parameters]`.
     pub set: Vec<(String, EventValue)>,
     pub fmu_logging: bool,
+    /// The columns kept in memory ([`Outcome::recorder`]): None, every
+    /// recorded column; Some(patterns), only those whose name matches one
+    /// (globs as `--outputs`; none: the times only). `mgfmu run --no-plots`
+    /// keeps what its summary reads: a full-output run held every value of
+    /// every row twice (file and memory), 1 us of its 6 per row and all
+    /// of its memory on a long run.
+    pub memory: Option<Vec<String>>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -310,7 +317,15 @@ pub fn run_checked(
     let settings = settings(system, scenario, opts)?;
     let events = resolve_events(system, scenario, &opts.set, settings.start)?;
     let columns = observer::select_columns(system, &opts.outputs)?;
-    let job = Job { settings, events, columns, results: opts.results.clone(), format: opts.format, algorithm: None };
+    let job = Job {
+        settings,
+        events,
+        columns,
+        results: opts.results.clone(),
+        format: opts.format,
+        algorithm: None,
+        memory: opts.memory.clone(),
+    };
     execute(system, job, progress, hooks, recorder)
 }
 
@@ -324,6 +339,8 @@ struct Job {
     results: Option<PathBuf>,
     format: Format,
     algorithm: Option<Box<dyn algorithm::Algorithm>>,
+    /// [`RunOptions::memory`].
+    memory: Option<Vec<String>>,
 }
 
 /// Instantiate, initialize and run; the rows go to memory, the result
@@ -335,8 +352,13 @@ fn execute(
     hooks: &mut dyn Hooks,
     recorder: Option<std::sync::Arc<mgfmu_import::CallRecorder>>,
 ) -> Result<Outcome, MasterError> {
-    let Job { settings, events, columns, results, format, algorithm } = job;
-    let mut memory = Recorder::default();
+    let Job { settings, events, columns, results, format, algorithm, memory } = job;
+    let steps = ((settings.stop - settings.start) / settings.step).ceil().max(1.0) as usize;
+    let kept = memory.map(|patterns| {
+        let keep = |name: &str| patterns.iter().any(|p| observer::glob_match(p, name));
+        columns.iter().enumerate().filter(|(_, c)| keep(&c.name)).map(|(k, _)| k).collect()
+    });
+    let mut memory = observer::Kept::new(Recorder::expecting(steps / settings.output_every.max(1) + 2), kept);
     let kinds = columns.iter().map(|c| ColumnKind::of(c.var.base_type())).collect();
     let mut file = results.as_deref().map(|p| result_file(p, format, kinds));
     let mut observers = Observers::new().with(&mut memory).with(progress);
@@ -356,5 +378,5 @@ fn execute(
     drop(observers);
     let stats = result.map_err(failed)?;
     finished?;
-    Ok(Outcome { recorder: memory, stats, settings })
+    Ok(Outcome { recorder: memory.into_recorder(), stats, settings })
 }

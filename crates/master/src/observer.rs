@@ -31,7 +31,7 @@ pub(crate) struct Column {
 }
 
 /// `*` and `?` wildcards; brackets are literal (FMI names are full of them).
-fn glob_match(pattern: &str, text: &str) -> bool {
+pub(crate) fn glob_match(pattern: &str, text: &str) -> bool {
     let p: Vec<char> = pattern.chars().collect();
     let t: Vec<char> = text.chars().collect();
     let (mut pi, mut ti) = (0, 0);
@@ -174,13 +174,17 @@ pub struct Recorder {
     pub time: Vec<f64>,
     /// One vector per column, aligned with `time`.
     pub data: Vec<Vec<f64>>,
+    /// Rows to make room for at the start (the run's row count): columns
+    /// that grow by doubling copy themselves over and over (glibc's realloc
+    /// copies blocks this large), 10 % of a full-output run's CPU.
+    expected_rows: usize,
 }
 
 impl Observer for Recorder {
     fn start(&mut self, names: &[String]) -> Result<(), ObserverError> {
         self.names = names.to_vec();
-        self.time.clear();
-        self.data = vec![Vec::new(); names.len()];
+        self.time = Vec::with_capacity(self.expected_rows);
+        self.data = (0..names.len()).map(|_| Vec::with_capacity(self.expected_rows)).collect();
         Ok(())
     }
 
@@ -194,6 +198,12 @@ impl Observer for Recorder {
 }
 
 impl Recorder {
+    /// A recorder that makes room for `rows` rows (at most 2^20; more grow
+    /// as they come) when the run starts.
+    pub fn expecting(rows: usize) -> Recorder {
+        Recorder { expected_rows: rows.min(1 << 20), ..Default::default() }
+    }
+
     pub fn rows(&self) -> usize {
         self.time.len()
     }
@@ -210,6 +220,47 @@ impl Recorder {
             .filter(|(n, _)| glob_match(pattern, n))
             .map(|(n, d)| (n.as_str(), d.as_slice()))
             .collect()
+    }
+}
+
+/// A [`Recorder`] of some of the columns: `kept` (indices into the rows'
+/// columns), or every column.
+pub(crate) struct Kept {
+    recorder: Recorder,
+    kept: Option<Vec<usize>>,
+    row: Vec<f64>,
+}
+
+impl Kept {
+    pub(crate) fn new(recorder: Recorder, kept: Option<Vec<usize>>) -> Kept {
+        Kept { recorder, kept, row: Vec::new() }
+    }
+
+    pub(crate) fn into_recorder(self) -> Recorder {
+        self.recorder
+    }
+}
+
+impl Observer for Kept {
+    fn start(&mut self, names: &[String]) -> Result<(), ObserverError> {
+        match &self.kept {
+            None => self.recorder.start(names),
+            Some(kept) => {
+                let names: Vec<String> = kept.iter().filter_map(|&k| names.get(k).cloned()).collect();
+                self.recorder.start(&names)
+            }
+        }
+    }
+
+    fn row(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError> {
+        match &self.kept {
+            None => self.recorder.row(t, values),
+            Some(kept) => {
+                self.row.clear();
+                self.row.extend(kept.iter().filter_map(|&k| values.get(k).copied()));
+                self.recorder.row(t, &self.row)
+            }
+        }
     }
 }
 

@@ -101,6 +101,13 @@ pub struct PaperCheck {
     note: String,
 }
 
+impl PaperCheck {
+    /// The column patterns the check reads (its signals, and `minus`).
+    pub fn signals(&self) -> impl Iterator<Item = &str> {
+        self.signals.split_whitespace().chain(self.minus.as_deref())
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckResult {
     label: String,

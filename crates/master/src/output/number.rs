@@ -46,7 +46,15 @@ pub(crate) fn push_debug(out: &mut Vec<u8>, x: f64) {
     let abs = x.abs();
     if (1e-4..1e16).contains(&abs) {
         // Plain notation: zmij's layout is core's (digits, '.', digits;
-        // integral values end in ".0"), except for ties.
+        // integral values end in ".0"), except for ties. A tie needs the
+        // lowest set bit at 2^(-frac - 1) with 1 <= frac <= 21 digits after
+        // the point (17 significant digits and at most 4 zeros before
+        // them): values with more bits than that, most of a run's, skip
+        // the search for the point.
+        if !(-22..=-2).contains(&lowest_bit_exponent(x)) {
+            push_short(out, text);
+            return;
+        }
         if let Some(dot) = text.iter().position(|&c| c == b'.') {
             let frac = text.len() - dot - 1;
             let integral = frac == 1 && text[dot + 1] == b'0';
@@ -165,12 +173,16 @@ fn push_core(out: &mut Vec<u8>, x: f64) {
 /// e = k - 1 (the odd parts, m and (2D + 1) 5^k, must then be equal as
 /// well; not checked: the few values that pass go the slow, exact way).
 fn may_be_tie(x: f64, k: i32) -> bool {
+    lowest_bit_exponent(x) == k - 1
+}
+
+/// e where x = m 2^e with m odd (x finite and not zero).
+fn lowest_bit_exponent(x: f64) -> i32 {
     let bits = x.to_bits();
     let biased = ((bits >> 52) & 0x7ff) as i32;
     let fraction = bits & ((1u64 << 52) - 1);
     let (m, e) = if biased == 0 { (fraction, -1074) } else { (fraction | (1u64 << 52), biased - 1075) };
-    let e = e + m.trailing_zeros() as i32;
-    e == k - 1
+    e + m.trailing_zeros() as i32
 }
 
 #[cfg(test)]
