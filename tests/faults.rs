@@ -186,6 +186,70 @@ fn after_an_abort_results_parquet_is_readable_with_every_completed_row() {
     assert!(w.tmp_is_empty());
 }
 
+/// The guarded child of `parent` (`mgfmu run` re-executes itself).
+fn guarded_child(parent: &Child) -> String {
+    let children = format!("/proc/{0}/task/{0}/children", parent.id());
+    let start = Instant::now();
+    loop {
+        let text = std::fs::read_to_string(&children).unwrap_or_else(|e| panic!("{children}: {e}"));
+        if let Some(pid) = text.split_whitespace().next() {
+            return pid.to_string();
+        }
+        assert!(start.elapsed() < Duration::from_secs(30), "no guarded child");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+/// A child killed outright mid-run (SIGKILL: no handler runs, nothing is
+/// flushed) leaves exactly the rows it had published to the parent, each
+/// complete and in order, and the report names as many: in the CSV (which
+/// the parent wrote from the child's formatted lines) and in the Parquet
+/// file (which the parent writes, footer and all, from the values the
+/// child published, after it died).
+#[test]
+fn a_child_killed_mid_run_leaves_exactly_the_published_rows_in_csv_and_parquet() {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use parquet::record::RowAccessor;
+    for format in ["csv", "parquet"] {
+        // 2 ms per step: 100 s would take 20 s.
+        let w = Work::crasher(3, 0.0, 0.002, 100.0);
+        let parent = w.spawn(&w.system(), &["--format", format]);
+        let child = guarded_child(&parent);
+        match format {
+            "csv" => wait_for_rows(&w.csv(), 30),
+            _ => std::thread::sleep(Duration::from_millis(600)),
+        }
+        let ok = Command::new("kill").args(["-KILL", &child]).status().unwrap().success();
+        assert!(ok, "kill -KILL {child} failed");
+        let (code, err) = finish(parent);
+        assert_eq!(code, Some(128 + 9), "{err}");
+        let path = w.dir.path().join(format!("out/results.{format}"));
+        let rows: Vec<(f64, f64)> = if format == "csv" {
+            let rec = read_csv(&path).unwrap_or_else(|e| panic!("the CSV is not readable to its end: {e}"));
+            rec.time.iter().copied().zip(rec.data[0].iter().copied()).collect()
+        } else {
+            let reader = SerializedFileReader::new(std::fs::File::open(&path).unwrap()).expect("a footer");
+            reader
+                .get_row_iter(None)
+                .unwrap()
+                .map(|r| r.map(|r| (r.get_double(0).unwrap(), r.get_double(1).unwrap())).unwrap())
+                .collect()
+        };
+        let n = rows.len();
+        assert!(n > 10, "{format}: {n} rows");
+        // y = t; the rows are the steps 0, 0.01, ... with none missing.
+        for (k, &(t, y)) in rows.iter().enumerate() {
+            assert!((t - k as f64 * 0.01).abs() < 1e-9 && (y - t).abs() < 1e-9, "{format} row {k}: ({t}, {y})");
+        }
+        let last = rows[n - 1].0;
+        assert!(
+            err.contains(&format!("are in {} ({n} rows, up to t = {last} s)", path.display())),
+            "{format}: {n} rows; {err}"
+        );
+        assert!(w.tmp_is_empty());
+    }
+}
+
 #[test]
 fn an_fmi2_error_stops_the_run_naming_instance_call_and_time() {
     // The next test checks the rows kept and the FMU's own message; this

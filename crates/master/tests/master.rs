@@ -177,6 +177,26 @@ fn reference_system_runs_and_writes_every_output() {
     let w4 = back.column("plant.dg[4].omega").unwrap();
     assert_eq!(rx, w4);
 
+    // RunOptions::memory: the file keeps every column, memory the ones asked for.
+    let kept = vec!["plant.dg[*].omega".to_string(), "controller.dg[4].omega_n".to_string()];
+    let opts = RunOptions { memory: Some(kept), ..opts.clone() };
+    let some = run(&ex.ssp, &Scenario::default(), &opts).expect("run");
+    let expected: Vec<String> = back
+        .names
+        .iter()
+        .filter(|n| (n.starts_with("plant.dg[") && n.ends_with("].omega")) || *n == "controller.dg[4].omega_n")
+        .cloned()
+        .collect();
+    assert_eq!(expected.len(), 5);
+    assert_eq!(some.recorder.names, expected, "memory keeps the matching columns, in column order");
+    for name in &expected {
+        assert_eq!(some.recorder.column(name), back.column(name), "{name}");
+    }
+    assert_eq!(some.recorder.time, back.time);
+    assert_eq!(read_csv(&csv).unwrap().data, back.data, "the file still holds every column");
+    let none = run(&ex.ssp, &Scenario::default(), &RunOptions { memory: Some(Vec::new()), ..opts.clone() }).unwrap();
+    assert!(none.recorder.names.is_empty() && none.recorder.rows() == 501);
+
     // --outputs selects; a pattern that matches nothing is an error.
     let opts = RunOptions {
         stop: Some(0.1),
