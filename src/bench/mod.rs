@@ -677,13 +677,13 @@ pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result
     writeln!(t, "Machine: {}\n", machine())?;
     writeln!(
         t,
-        "| run (whole process) | wall (s) | CPU (s) | output (us/row of CPU) | FMPy / this (wall; CPU) | goal |"
+        "| run (whole process) | wall (s) | CPU (s) | output, us/row: CPU; wall | FMPy / this (wall; CPU) | goal |"
     )?;
     writeln!(t, "|---|---|---|---|---|---|")?;
     let run = |out: &str, extra: &[&str]| {
         let extra: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
         let (exe, ssp, out) = (exe.clone(), ssp.clone(), scratch.join(out));
-        best_process(3, move || {
+        best_process(5, move || {
             let mut c = std::process::Command::new(&exe);
             c.arg("run").arg(&ssp).args(["--quiet", "--no-plots", "--out"]).arg(&out).args(&extra);
             c
@@ -704,12 +704,19 @@ pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result
             .map_or(String::new(), |r| format!(", {} columns", r.names.len() + 1))
     };
     let per_row = |full: &Result<(f64, f64), String>| match (full, &one) {
-        (Ok(f), Ok(o)) => format!("{:.2}", (f.1 - o.1) / rows as f64 * 1e6),
+        (Ok(f), Ok(o)) => {
+            format!("**{:.2}**; {:.2}", (f.1 - o.1) / rows as f64 * 1e6, (f.0 - o.0) / rows as f64 * 1e6)
+        }
         _ => String::new(),
     };
     for (label, r, goal, cost) in [
-        (format!("mgfmu, CSV, every output{}", columns("csv")), &csv, "**>= 30x** FMPy", per_row(&csv)),
-        ("mgfmu, Parquet, every output".to_string(), &parquet, ">= 30x FMPy", per_row(&parquet)),
+        (
+            format!("mgfmu, CSV, every output{}", columns("csv")),
+            &csv,
+            "**<= 4 us**/row, CPU and wall; **>= 30x** FMPy",
+            per_row(&csv),
+        ),
+        ("mgfmu, Parquet, every output".to_string(), &parquet, "**>= 30x** FMPy", per_row(&parquet)),
         ("mgfmu, CSV, one column (`--outputs plant.dg[1].omega`)".to_string(), &one, "", "(the baseline)".to_string()),
     ] {
         match (r, &fmpy) {
@@ -756,10 +763,7 @@ pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result
         .collect();
     writeln!(t, "\n| writer alone ({} rows of {} columns from a 2 s run, this thread) | CPU us/row | wall us/row | bytes/row | goal |", table.len(), recorded.names.len() + 1)?;
     writeln!(t, "|---|---|---|---|---|")?;
-    for (format, goal) in [
-        (mgfmu_master::output::Format::Csv, "**<= 4 us** per 151-column row"),
-        (mgfmu_master::output::Format::Parquet, ""),
-    ] {
+    for (format, goal) in [(mgfmu_master::output::Format::Csv, ""), (mgfmu_master::output::Format::Parquet, "")] {
         let path = scratch.join(format.file_name());
         std::fs::create_dir_all(&scratch)?;
         let (mut cpu, mut wall) = (f64::INFINITY, f64::INFINITY);
@@ -781,6 +785,6 @@ pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result
             size as f64 / table.len() as f64
         )?;
     }
-    writeln!(t, "\nWhole processes, best of three (FMPy: of two) for wall clock and CPU (user + system of the process and its children, getrusage) each: the mgfmu rows include unpacking the SSP, loading the FMUs, the guarded child process and writing the file; FMPy's includes Python's start and imports, and keeps its results in memory (it writes no file). 'output' is the run's CPU time minus the one-column run's, per row: what the output costs the whole run (CPU, as the machine is shared: wall times move with the other jobs). Under the guard the child hands each row to the parent over a pipe and the parent formats and writes it, on the other core; 'writer alone' is that formatting and writing in one thread, best of five (its CPU time from getrusage(RUSAGE_THREAD), including the write(2) calls' system time).")?;
+    writeln!(t, "\nWhole processes, best of five (FMPy: of two) for wall clock and CPU (user + system of the process and its children, getrusage) each: the mgfmu rows include unpacking the SSP, loading the FMUs, the guarded child process and writing the file; FMPy's includes Python's start and imports, and keeps its results in memory (it writes no file). 'output' is the whole path's cost per row, the run's CPU (and wall) time minus the one-column run's: the FMUs' getters for every column, formatting, the hand-off and the file's write(2)s (about 1.3 us of system time per row to put 1.8 kB in the page cache). Under the guard the child formats each row into a ring in memory it shares with the parent, with no system call (the goal's 'whole path'); the parent writes the ring's bytes to the file on the other core (CSV) or runs the Parquet writer on the values. 'writer alone' is the CSV or Parquet writer in one thread on recorded rows, best of five (its CPU time from getrusage(RUSAGE_THREAD), including the write(2) calls' system time). CPU times are the figures to compare on a shared machine: wall times move with the other jobs.")?;
     Ok(t)
 }

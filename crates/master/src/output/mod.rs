@@ -119,9 +119,18 @@ pub(crate) fn io_error(path: &Path) -> impl Fn(std::io::Error) -> ObserverError 
 
 /// Create `path` (and its folder), empty: the run fails now, with the
 /// path, if it cannot be written.
+///
+/// A result file of an earlier run is replaced by a new file, not
+/// truncated: truncating waits for its pages still being written out (a
+/// disk's time, in the run's wall clock), and on ext4 a file truncated to
+/// nothing is written out when closed (its blocks allocated in the run's
+/// time), where a new one is left to the kernel's own write-back.
 pub(crate) fn create(path: &Path) -> Result<std::fs::File, ObserverError> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io_error(path))?;
+    }
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()) {
+        std::fs::remove_file(path).map_err(io_error(path))?;
     }
     std::fs::File::create(path).map_err(io_error(path))
 }
