@@ -766,14 +766,18 @@ pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result
     for (format, goal) in [(mgfmu_master::output::Format::Csv, ""), (mgfmu_master::output::Format::Parquet, "")] {
         let path = scratch.join(format.file_name());
         std::fs::create_dir_all(&scratch)?;
-        let (mut cpu, mut wall) = (f64::INFINITY, f64::INFINITY);
-        for _ in 0..5 {
-            let c = rusage_cpu(1);
+        // The thread's CPU time moves in scheduler ticks: the writes are
+        // repeated for at least 0.3 s and the CPU time is their mean; the
+        // wall time is the best single write.
+        let (start, mut repeats, mut wall) = (rusage_cpu(1), 0usize, f64::INFINITY);
+        let begun = Instant::now();
+        while repeats < 5 || begun.elapsed().as_secs_f64() < 0.3 {
             let d = mgfmu_master::output::time_writer(&path, format, &recorded.names, &types, &table)
                 .map_err(|e| anyhow!("{e}"))?;
-            cpu = cpu.min(rusage_cpu(1) - c);
             wall = wall.min(d.as_secs_f64());
+            repeats += 1;
         }
+        let cpu = (rusage_cpu(1) - start) / repeats as f64;
         let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
         let per_row = |x: f64| x / table.len() as f64 * 1e6;
         writeln!(
@@ -785,6 +789,6 @@ pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result
             size as f64 / table.len() as f64
         )?;
     }
-    writeln!(t, "\nWhole processes, best of five (FMPy: of two) for wall clock and CPU (user + system of the process and its children, getrusage) each: the mgfmu rows include unpacking the SSP, loading the FMUs, the guarded child process and writing the file; FMPy's includes Python's start and imports, and keeps its results in memory (it writes no file). 'output' is the whole path's cost per row, the run's CPU (and wall) time minus the one-column run's: the FMUs' getters for every column, formatting, the hand-off and the file's write(2)s (about 1.3 us of system time per row to put 1.8 kB in the page cache). Under the guard the child formats each row into a ring in memory it shares with the parent, with no system call (the goal's 'whole path'); the parent writes the ring's bytes to the file on the other core (CSV) or runs the Parquet writer on the values. 'writer alone' is the CSV or Parquet writer in one thread on recorded rows, best of five (its CPU time from getrusage(RUSAGE_THREAD), including the write(2) calls' system time). CPU times are the figures to compare on a shared machine: wall times move with the other jobs.")?;
+    writeln!(t, "\nWhole processes, best of five (FMPy: of two) for wall clock and CPU (user + system of the process and its children, getrusage) each: the mgfmu rows include unpacking the SSP, loading the FMUs, the guarded child process and writing the file; FMPy's includes Python's start and imports, and keeps its results in memory (it writes no file). 'output' is the whole path's cost per row, the run's CPU (and wall) time minus the one-column run's: the FMUs' getters for every column, formatting, the hand-off and the file's write(2)s (about 1.3 us of system time per row to put 1.8 kB in the page cache). Under the guard the child formats each row into a ring in memory it shares with the parent, with no system call (the goal's 'whole path'); the parent writes the ring's bytes to the file on the other core (CSV) or runs the Parquet writer on the values. 'writer alone' is the CSV or Parquet writer in one thread on recorded rows: its CPU time (getrusage(RUSAGE_THREAD), the write(2) calls' system time included) the mean of as many writes as fill 0.3 s, its wall time the best of them. CPU times are the figures to compare on a shared machine: wall times move with the other jobs.")?;
     Ok(t)
 }
