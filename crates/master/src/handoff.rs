@@ -1,43 +1,58 @@
 //! Rows from the guarded child to its parent, through shared memory.
 //!
 //! `mgfmu run` steps the FMUs in a child process (see [`crate::guard`]).
-//! Before it starts the child, the parent creates a ring of 4 MiB in a
-//! file both map (`MAP_SHARED`; an unlinked file in /dev/shm, else in the
-//! guard's folder) and passes its descriptor. The child formats each
-//! completed row itself (the CSV's text, or the raw f64 values for
-//! Parquet), copies it into the ring and then publishes it: one Release
-//! store of the ring's head, no system call. The pages belong to the file,
-//! not to the child, so whatever ends the child (an abort, a segfault,
-//! SIGKILL, a heap an FMU corrupted) every published row is still there;
-//! a row half copied is not published. The parent takes what was
-//! published every 2 ms (and once more after the child ended), writes the
-//! CSV's bytes to the file as they are, or hands the values to the Parquet
-//! writer, and finishes the file whatever way the child ended.
+//! Before it starts the child, the parent creates a file both map
+//! (`MAP_SHARED`; an unlinked file in /dev/shm, else in the guard's folder)
+//! and passes its descriptor: a page of control words, a ring of 4 MiB for
+//! frames, and 4 MiB for a CSV's unwritten rows. The pages belong to the
+//! file, not to the child, so whatever ends the child (an abort, a
+//! segfault, SIGKILL, a heap an FMU corrupted) what it committed there is
+//! still there; what it had half written is not committed.
 //!
-//! Why not the pipe of before (the child wrote each row, raw, with one
-//! write(2); the parent formatted it): each row was handled twice, and the
-//! whole output path cost 5-9 us per 151-column row against the writer's
-//! 2.3-3.5 us. Why not map the result file itself (the child formatting
-//! straight into the page cache, the parent truncating it to the committed
-//! length): the ring's pages are touched once and then reused, where a
-//! mapping of a growing file on ext4 takes a page fault (and a block
-//! allocation) for every 4 KiB of the result, and a Parquet file, columnar
-//! and written at the end, needs a separate log of the rows anyway. See
-//! docs/performance.md (table 5) for the figures.
+//! * **CSV.** The child formats each row (the same [`csv::push_row`] as an
+//!   unguarded run) into the shared region and commits it: the committed
+//!   end of the file and the row's time in one of two slots, then the row
+//!   count (a Release store), no system call. It writes the region to the
+//!   file itself, one write(2) per 256 KiB, and then says how far it wrote
+//!   (`flushed`). The parent writes what is committed and not written: once
+//!   the child is gone (and cuts the file to the committed end), and while
+//!   the child has not written for 50 ms (a slow run, an FMU that does not
+//!   return), so the file follows the run. Its copy from the region counts
+//!   only if `flushed` did not move meanwhile; both write the same bytes at
+//!   the same offsets, so either may come first.
+//! * **Parquet** (columnar, written at the end): the child publishes each
+//!   row's raw values as a frame in the ring (its head, a Release store);
+//!   the parent takes the frames every 2 ms and runs the Parquet writer, so
+//!   it has every published row, and the footer, however the child ended.
+//!
+//! Why not the pipe of before (one write(2) per row of raw f64, formatted
+//! by the parent): each row was handled twice, and the whole output path
+//! cost 5-9 us per 151-column row against the writer's 2.3-3.5 us. Why not
+//! the CSV through the ring, written by the parent: measured (a C program,
+//! 10,001 rows of 1766 bytes on this machine's ext4), it cost 1.4-1.7 us
+//! of CPU per row, against 0.5-0.7 us for the writes in the producing
+//! thread: every byte crosses to the other core and is copied once more.
+//! Why not the result file itself mapped (the child formatting into the
+//! page cache, the parent cutting it to the committed length): 1.7-1.8 us
+//! per row in the same program, a page fault and a block allocation for
+//! every 4 KiB, and the file shows zeros past the rows while it grows.
+//! See docs/performance.md (table 5).
 //!
 //! Frames in the ring: a tag byte, a little-endian u32 payload length, the
-//! payload; a frame is published only whole. `S` start (format, path, the
-//! columns' kinds and names), `R` a row (its time as f64 LE, then the CSV
-//! line or the values as f64 LE), `P` a piece of a start or a row too
-//! large for one frame (the `S` or `R` that completes it follows), `E` the end of a run that
-//! finished its file. One child may write several files in turn (`mgfmu
+//! payload; a frame is published only whole. `S` start (the CSV's
+//! generation, format, path, the columns' kinds and names), `R` a Parquet
+//! row (its time as f64 LE, then the values as f64 LE), `P` a piece of a
+//! start or a row too large for one frame (the `S` or `R` that completes it
+//! follows), `E` the end of a file the child finished (for a CSV, its row
+//! count and last time). One child may write several files in turn (`mgfmu
 //! demo` runs its cases in one guarded child): each starts with its own
-//! `S`, and the ring goes back to the child's slot when a file's writer is
-//! dropped.
+//! `S` (a CSV with the next generation, so that the parent never takes the
+//! control words of one file for another's), and the shared file goes back
+//! to the child's slot when a file's writer is dropped.
 //!
 //! Back pressure: a child that finds the ring full waits (0.1 ms sleeps)
 //! for the parent; a parent that cannot write the file marks the ring
-//! closed, and the child's next row fails with the reason.
+//! closed, and the child's next frame fails with the reason.
 
 use crate::observer::{Observer, ObserverError};
 use crate::output::{self, csv, ColumnKind, Format, ResultWriter};
@@ -97,6 +112,14 @@ struct Control {
     tail: AtomicU64,
     /// Set by the parent when it stopped taking rows (it could not write).
     closed: AtomicU64,
+    // A CSV the child writes itself ([`TextOut`]): the file it writes now
+    // (counted up by the child at each start), how far it has written the
+    // file out, and its rows: `rows`, then the committed end of the file
+    // and the last row's time in slot `rows % 2`.
+    generation: AtomicU64,
+    flushed: AtomicU64,
+    rows: AtomicU64,
+    slots: [[AtomicU64; 2]; 2],
 }
 
 /// The shared file, mapped: the control page, then the ring.
@@ -116,7 +139,8 @@ impl Ring {
     /// (memory), or in `dir` where there is none.
     pub(crate) fn create(dir: &Path, capacity: usize) -> std::io::Result<Ring> {
         let file = tempfile::tempfile_in("/dev/shm").or_else(|_| tempfile::tempfile_in(dir))?;
-        file.set_len((CONTROL_BYTES + capacity) as u64)?;
+        // The ring, then as much for a CSV's unwritten rows.
+        file.set_len((CONTROL_BYTES + 2 * capacity) as u64)?;
         let ring = Ring::map(file)?;
         ring.control().capacity.store(capacity as u64, Ordering::SeqCst);
         ring.control().magic.store(MAGIC, Ordering::SeqCst);
@@ -134,7 +158,7 @@ impl Ring {
         if p as isize == -1 {
             return Err(std::io::Error::last_os_error());
         }
-        Ok(Ring { base: p.cast(), len, capacity: (len - CONTROL_BYTES) as u64, file })
+        Ok(Ring { base: p.cast(), len, capacity: ((len - CONTROL_BYTES) / 2) as u64, file })
     }
 
     /// The child's view of the parent's ring.
@@ -166,8 +190,15 @@ impl Ring {
     }
 
     fn data(&self) -> *mut u8 {
-        // SAFETY: the mapping is CONTROL_BYTES + capacity long.
+        // SAFETY: the mapping is CONTROL_BYTES + 2 capacity long.
         unsafe { self.base.add(CONTROL_BYTES) }
+    }
+
+    /// The region after the ring: the unwritten rows of a CSV the child
+    /// writes itself.
+    fn text(&self) -> *mut u8 {
+        // SAFETY: as in data.
+        unsafe { self.data().add(self.capacity as usize) }
     }
 
     /// Copy `bytes` into the ring from position `at` on (wrapping). The
@@ -267,13 +298,103 @@ pub(crate) struct HandoffWriter {
     kinds: Vec<ColumnKind>,
     /// The row being formatted (a CSV line, or the values' bytes).
     line: Vec<u8>,
+    /// A CSV: written here, its unwritten rows in the shared region.
+    text: Option<TextOut>,
 }
+
+/// A CSV the child writes itself: rows are formatted into the shared
+/// region after the ring (and committed there, as the ring's frames are
+/// published), written out from it with one write(2) per 256 KiB. What was
+/// committed but not yet written, the parent writes: after the child died,
+/// and while the child has not written for `FOLLOW` (a slow run, an FMU
+/// that does not return), so that the file follows the run.
+struct TextOut {
+    file: std::fs::File,
+    /// Bytes of the file written out.
+    flushed: u64,
+    /// Bytes committed in the region after those.
+    held: usize,
+    rows: u64,
+    last: f64,
+    finished: bool,
+}
+
+/// Bytes held before the child writes them out.
+const TEXT_WRITE_AT: usize = 256 * 1024;
 
 impl HandoffWriter {
     pub(crate) fn new(ring: Ring, path: &Path, format: Format, kinds: Vec<ColumnKind>) -> HandoffWriter {
         // SAFETY: getppid(2) cannot fail.
         let parent = unsafe { getppid() };
-        HandoffWriter { ring: Some(ring), parent, path: path.to_path_buf(), format, kinds, line: Vec::new() }
+        HandoffWriter {
+            ring: Some(ring),
+            parent,
+            path: path.to_path_buf(),
+            format,
+            kinds,
+            line: Vec::new(),
+            text: None,
+        }
+    }
+
+    /// Write out the held bytes of the CSV.
+    fn write_out(&mut self) -> Result<(), ObserverError> {
+        use std::os::unix::fs::FileExt;
+        let (Some(ring), Some(out)) = (self.ring.as_ref(), self.text.as_mut()) else { return Ok(()) };
+        if out.held == 0 {
+            return Ok(());
+        }
+        // SAFETY: the region is `capacity` long and `held` <= capacity; only
+        // this process writes it.
+        let held = unsafe { std::slice::from_raw_parts(ring.text().cast_const(), out.held) };
+        let written = out.file.write_all_at(held, out.flushed);
+        if written.is_ok() {
+            out.flushed += out.held as u64;
+            out.held = 0;
+            // Before the region is reused: the parent checks this word
+            // after it copied from the region.
+            ring.control().flushed.store(out.flushed, Ordering::SeqCst);
+        }
+        written.map_err(output::io_error(&self.path))
+    }
+
+    /// Append `self.line` to the CSV and commit it (with the row's time, or
+    /// None for the header).
+    fn append_text(&mut self, t: Option<f64>) -> Result<(), ObserverError> {
+        use std::os::unix::fs::FileExt;
+        let capacity = self.ring.as_ref().map_or(0, |r| r.capacity as usize);
+        let n = self.line.len();
+        if self.text.as_ref().is_some_and(|o| o.held + n > capacity) {
+            self.write_out()?;
+        }
+        let (Some(ring), Some(out)) = (self.ring.as_ref(), self.text.as_mut()) else { return Ok(()) };
+        let c = ring.control();
+        if n > capacity {
+            // A row larger than the region: written at once (a crash in the
+            // write leaves less than the row past the committed end, which
+            // the parent cuts off).
+            out.file.write_all_at(&self.line, out.flushed).map_err(output::io_error(&self.path))?;
+            out.flushed += n as u64;
+            c.flushed.store(out.flushed, Ordering::SeqCst);
+        } else {
+            // SAFETY: held + n <= capacity; only this process writes the region.
+            unsafe { std::ptr::copy_nonoverlapping(self.line.as_ptr(), ring.text().add(out.held), n) };
+            out.held += n;
+        }
+        let rows = out.rows + u64::from(t.is_some());
+        let slot = &c.slots[(rows % 2) as usize];
+        slot[0].store(out.flushed + out.held as u64, Ordering::Relaxed);
+        slot[1].store(t.unwrap_or(f64::NAN).to_bits(), Ordering::Relaxed);
+        // The row's bytes and its slot before the count that commits them.
+        c.rows.store(rows, Ordering::Release);
+        out.rows = rows;
+        if let Some(t) = t {
+            out.last = t;
+        }
+        if out.held >= TEXT_WRITE_AT {
+            self.write_out()?;
+        }
+        Ok(())
     }
 
     fn stopped(&self, why: &str) -> ObserverError {
@@ -349,15 +470,37 @@ impl HandoffWriter {
 impl Observer for HandoffWriter {
     fn start(&mut self, names: &[String]) -> Result<(), ObserverError> {
         // Created here, so a path that cannot be written fails the run now
-        // and in the child, with the usual message; the parent opens it again.
-        drop(output::create(&self.path)?);
-        self.send(START, &[], &self.start_frame(names))
+        // and in the child, with the usual message.
+        let file = output::create(&self.path)?;
+        let generation = match (self.format, self.ring.as_ref()) {
+            (Format::Csv, Some(ring)) => {
+                let c = ring.control();
+                let generation = c.generation.load(Ordering::SeqCst) + 1;
+                // A new file: the parent follows only the generation its
+                // start frame names, so the old words are not mistaken.
+                c.generation.store(generation, Ordering::SeqCst);
+                c.flushed.store(0, Ordering::SeqCst);
+                c.rows.store(0, Ordering::SeqCst);
+                self.text = Some(TextOut { file, flushed: 0, held: 0, rows: 0, last: f64::NAN, finished: false });
+                self.line.clear();
+                csv::push_header(&mut self.line, names);
+                self.append_text(None)?;
+                generation
+            }
+            _ => 0,
+        };
+        let mut frame = generation.to_le_bytes().to_vec();
+        frame.extend_from_slice(&self.start_frame(names));
+        self.send(START, &[], &frame)
     }
 
     fn row(&mut self, t: f64, values: &[f64]) -> Result<(), ObserverError> {
         self.line.clear();
         match self.format {
-            Format::Csv => csv::push_row(&mut self.line, t, values),
+            Format::Csv => {
+                csv::push_row(&mut self.line, t, values);
+                return self.append_text(Some(t));
+            }
             Format::Parquet => {
                 for v in values {
                     self.line.extend_from_slice(&v.to_le_bytes());
@@ -368,12 +511,25 @@ impl Observer for HandoffWriter {
     }
 
     fn finish(&mut self) -> Result<(), ObserverError> {
-        self.publish(END, &[])
+        self.write_out()?;
+        let (rows, last) = match self.text.as_mut() {
+            Some(out) => {
+                out.finished = true;
+                (out.rows, out.last)
+            }
+            None => (0, f64::NAN),
+        };
+        self.publish(END, &[&rows.to_le_bytes(), &last.to_le_bytes()])
     }
 }
 
 impl Drop for HandoffWriter {
     fn drop(&mut self) {
+        // Without finish (a panic, an early return): the rows held are
+        // still written.
+        if self.text.as_ref().is_some_and(|o| !o.finished) {
+            let _ = self.write_out();
+        }
         if let Some(ring) = self.ring.take() {
             *RING.lock().unwrap_or_else(|p| p.into_inner()) = Some(Some(ring));
         }
@@ -418,19 +574,65 @@ impl Receiver {
     }
 }
 
-/// The file being written: CSV lines as the child formatted them, or
+/// The file being written: a CSV the child writes itself, followed, or
 /// values for a writer that formats (Parquet).
 enum Sink {
-    Text(csv::CsvWriter),
+    Text(Followed),
     Values(Box<dyn ResultWriter>),
 }
 
-impl Sink {
-    fn writer(&mut self) -> &mut dyn ResultWriter {
-        match self {
-            Sink::Text(w) => w,
-            Sink::Values(w) => w.as_mut(),
+/// The parent's side of a [`TextOut`].
+struct Followed {
+    file: std::fs::File,
+    generation: u64,
+    /// The end of what the parent wrote itself.
+    written: u64,
+    /// The child's `flushed` when last seen, and since when.
+    seen: u64,
+    since: std::time::Instant,
+}
+
+/// How long the child may leave committed rows unwritten before the parent
+/// writes them (a slow run, or an FMU that does not return).
+const FOLLOW: Duration = Duration::from_millis(50);
+
+impl Followed {
+    /// Write what the child committed and has not written. `last`: the
+    /// child is gone; the file is also cut to the committed end (a large
+    /// row's write the child did not finish). Returns the rows and the last
+    /// one's time, or None if the child has moved on to another file.
+    fn catch_up(&mut self, ring: &Ring, last: bool) -> std::io::Result<Option<(u64, Option<f64>)>> {
+        use std::os::unix::fs::FileExt;
+        let c = ring.control();
+        let same = || c.generation.load(Ordering::SeqCst) == self.generation;
+        if !same() {
+            return Ok(None);
         }
+        let flushed = c.flushed.load(Ordering::SeqCst);
+        let rows = c.rows.load(Ordering::Acquire);
+        let slot = &c.slots[(rows % 2) as usize];
+        let end = slot[0].load(Ordering::Relaxed);
+        let t = f64::from_bits(slot[1].load(Ordering::Relaxed));
+        let from = flushed.max(self.written);
+        if end > from {
+            let (skip, n) = ((from - flushed) as usize, (end - from) as usize);
+            if skip + n > ring.capacity as usize {
+                return Err(std::io::Error::other("the child's committed rows are past its region"));
+            }
+            // SAFETY: inside the region; the child may be writing past
+            // `end` or, once it wrote the region out, over it: then
+            // `flushed` has moved and the copy is not used.
+            let held = unsafe { std::slice::from_raw_parts(ring.text().add(skip).cast_const(), n) }.to_vec();
+            if !last && (c.flushed.load(Ordering::SeqCst) != flushed || !same()) {
+                return Ok(None);
+            }
+            self.file.write_all_at(&held, from)?;
+            self.written = end;
+        }
+        if last && self.file.metadata()?.len() > end {
+            self.file.set_len(end)?;
+        }
+        Ok(Some((rows, (rows > 0).then_some(t))))
     }
 }
 
@@ -450,38 +652,77 @@ impl Parent {
         }
     }
 
-    fn finish_sink(&mut self) -> Result<(), String> {
-        match self.sink.take() {
-            Some(mut sink) => sink.writer().finish().map_err(|e| e.to_string()),
-            None => Ok(()),
+    /// The file is done: the child ended it (`E`), started another, or is
+    /// gone (`ring` given: write what it committed).
+    fn finish_sink(&mut self, gone: Option<&Ring>) -> Result<(), String> {
+        match (self.sink.take(), gone) {
+            (Some(Sink::Values(mut w)), _) => w.finish().map_err(|e| e.to_string()),
+            (Some(Sink::Text(mut f)), Some(ring)) => {
+                if let Some((rows, last)) = f.catch_up(ring, true).map_err(|e| e.to_string())? {
+                    self.received.rows = rows as usize;
+                    self.received.last_time = last;
+                }
+                Ok(())
+            }
+            _ => Ok(()),
         }
+    }
+
+    /// A CSV whose child has not written for FOLLOW: write what it committed.
+    fn follow(&mut self, ring: &Ring) -> Result<(), String> {
+        let Some(Sink::Text(f)) = self.sink.as_mut() else { return Ok(()) };
+        let flushed = ring.control().flushed.load(Ordering::SeqCst);
+        if flushed != f.seen {
+            (f.seen, f.since) = (flushed, std::time::Instant::now());
+        } else if f.since.elapsed() >= FOLLOW {
+            f.since = std::time::Instant::now();
+            if let Some((rows, last)) = f.catch_up(ring, false).map_err(|e| e.to_string())? {
+                self.received.rows = rows as usize;
+                self.received.last_time = last;
+            }
+        }
+        Ok(())
     }
 
     /// One complete frame.
     fn frame(&mut self, tag: u8, payload: &[u8]) -> Result<(), String> {
         match tag {
             START => {
-                let start = if self.pieces.is_empty() {
-                    parse_start(payload)
+                let whole = if self.pieces.is_empty() {
+                    payload
                 } else {
                     self.pieces.extend_from_slice(payload);
-                    parse_start(&self.pieces)
+                    self.pieces.as_slice()
                 };
-                let (format, path, kinds, names) = start.ok_or("a malformed start frame")?;
+                let (generation, rest) = whole.split_first_chunk::<8>().ok_or("a malformed start frame")?;
+                let generation = u64::from_le_bytes(*generation);
+                let (format, path, kinds, names) = parse_start(rest).ok_or("a malformed start frame")?;
                 // Only a child that skipped `E` gets here; its rows are kept.
-                self.finish_sink()?;
-                let mut sink = match format {
-                    Format::Csv => Sink::Text(csv::CsvWriter::new(&path)),
-                    Format::Parquet => Sink::Values(output::writer(&path, format, kinds)),
-                };
-                self.received = Received { path: Some(path), error: self.received.error.take(), ..Default::default() };
+                self.finish_sink(None)?;
+                self.received =
+                    Received { path: Some(path.clone()), error: self.received.error.take(), ..Default::default() };
                 self.pieces.clear();
-                sink.writer().start(&names).map_err(|e| e.to_string())?;
+                let sink = match format {
+                    Format::Csv => {
+                        // The child created the file and writes it; this
+                        // side only adds what it leaves unwritten.
+                        let file = std::fs::OpenOptions::new().write(true).open(&path).map_err(|e| e.to_string())?;
+                        let now = std::time::Instant::now();
+                        Sink::Text(Followed { file, generation, written: 0, seen: 0, since: now })
+                    }
+                    Format::Parquet => {
+                        let mut w = output::writer(&path, format, kinds);
+                        w.start(&names).map_err(|e| e.to_string())?;
+                        Sink::Values(w)
+                    }
+                };
                 self.sink = Some(sink);
             }
             PIECE => self.pieces.extend_from_slice(payload),
             ROW => {
-                let sink = self.sink.as_mut().ok_or("a row before the start frame")?;
+                let Some(Sink::Values(w)) = self.sink.as_mut() else {
+                    return Err("a row before the start frame".into());
+                };
                 let (t, bytes) = payload.split_first_chunk::<8>().ok_or("a row without its time")?;
                 let t = f64::from_le_bytes(*t);
                 let row = if self.pieces.is_empty() {
@@ -490,23 +731,23 @@ impl Parent {
                     self.pieces.extend_from_slice(bytes);
                     self.pieces.as_slice()
                 };
-                match sink {
-                    Sink::Text(w) => w.row_text(row),
-                    Sink::Values(w) => {
-                        self.values.clear();
-                        self.values
-                            .extend(row.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap_or([0; 8]))));
-                        w.row(t, &self.values)
-                    }
-                }
-                .map_err(|e| e.to_string())?;
+                self.values.clear();
+                self.values.extend(row.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap_or([0; 8]))));
+                w.row(t, &self.values).map_err(|e| e.to_string())?;
                 self.pieces.clear();
                 self.received.rows += 1;
                 self.received.last_time = Some(t);
             }
             END => {
                 self.received.ended = true;
-                self.finish_sink()?;
+                if let Some(Sink::Text(_)) = self.sink {
+                    // The child's own count of the rows it wrote.
+                    let rows = payload.get(..8).and_then(|b| b.try_into().ok()).map(u64::from_le_bytes);
+                    let last = payload.get(8..16).and_then(|b| b.try_into().ok()).map(f64::from_le_bytes);
+                    self.received.rows = rows.unwrap_or(0) as usize;
+                    self.received.last_time = last.filter(|t| !t.is_nan());
+                }
+                self.finish_sink(None)?;
             }
             other => return Err(format!("an unknown frame `{}`", other as char)),
         }
@@ -579,6 +820,10 @@ fn receive(ring: &Ring, child_gone: &AtomicBool) -> Received {
         // Read before the head: once the child is gone its head is final.
         let gone = child_gone.load(Ordering::SeqCst);
         let head = c.head.load(Ordering::Acquire);
+        if let Err(e) = parent.follow(ring) {
+            parent.fail(e);
+            break;
+        }
         if head == tail {
             if gone {
                 break;
@@ -603,8 +848,8 @@ fn receive(ring: &Ring, child_gone: &AtomicBool) -> Received {
             }
         };
         let written = frames.and_then(|()| match parent.sink.as_mut() {
-            Some(sink) => sink.writer().flush().map_err(|e| e.to_string()),
-            None => Ok(()),
+            Some(Sink::Values(w)) => w.flush().map_err(|e| e.to_string()),
+            _ => Ok(()),
         });
         tail = head;
         // Taken: the child may reuse the span.
@@ -621,7 +866,7 @@ fn receive(ring: &Ring, child_gone: &AtomicBool) -> Received {
     // ring nobody empties.
     c.closed.store(1, Ordering::SeqCst);
     // The child died before it ended its file: finish what it published.
-    if let Err(e) = parent.finish_sink() {
+    if let Err(e) = parent.finish_sink(Some(ring)) {
         parent.fail(e);
     }
     parent.received
@@ -641,17 +886,21 @@ mod tests {
         (0..n).map(|k| (k as f64 * 1e-3, (0..width).map(|j| (k * width + j) as f64 * 0.1 + 1e-9).collect())).collect()
     }
 
-    /// A small ring: rows wrap around it many times, the writer waits for
-    /// the parent, and rows larger than half the ring go in pieces; a child
-    /// that stops without finishing (as if killed) leaves exactly the rows
-    /// it published, byte for byte what the CSV writer writes.
+    /// A small ring: Parquet rows wrap around it many times, the writer
+    /// waits for the parent, and starts and rows larger than half the ring
+    /// go in pieces; a CSV's rows go through the region after the ring (or,
+    /// larger than it, straight to the file). A child that stops without
+    /// finishing (as if killed) leaves exactly the rows it committed, for
+    /// the CSV byte for byte what the CSV writer writes.
     #[test]
     fn rows_wrap_the_ring_split_when_large_and_survive_an_unfinished_child() {
         let dir = tempfile::tempdir().unwrap();
         let names: Vec<String> = (0..80).map(|k| format!("c.x[{k},1]")).collect();
         let data = rows(300, names.len());
-        for format in [Format::Csv, Format::Parquet] {
-            let ring = Ring::create(dir.path(), 1024).unwrap();
+        // A CSV whose rows are larger than the shared region (each written
+        // at once) and one whose region holds many; Parquet through the ring.
+        for (format, capacity) in [(Format::Csv, 1024), (Format::Csv, 64 * 1024), (Format::Parquet, 1024)] {
+            let ring = Ring::create(dir.path(), capacity).unwrap();
             let path = dir.path().join(format.file_name());
             let mut w = child(&ring, &path, format, vec![ColumnKind::Real; names.len()]);
             let receiver = Receiver::spawn(ring).unwrap();
@@ -710,9 +959,10 @@ mod tests {
         // (the child's own check in `start` is skipped).
         let path = dir.path().join("taken");
         std::fs::create_dir(&path).unwrap();
-        let mut w = child(&ring, &path, Format::Csv, vec![ColumnKind::Real]);
+        let mut w = child(&ring, &path, Format::Parquet, vec![ColumnKind::Real]);
         let receiver = Receiver::spawn(ring).unwrap();
-        w.publish(START, &[&w.start_frame(&["a.x".to_string()])]).unwrap();
+        let frame = [&0u64.to_le_bytes()[..], &w.start_frame(&["a.x".to_string()])].concat();
+        w.publish(START, &[&frame]).unwrap();
         let start = std::time::Instant::now();
         let failed = loop {
             if let Err(e) = w.row(0.0, &[1.0]) {

@@ -103,18 +103,6 @@ impl Observer for CsvWriter {
     }
 }
 
-impl CsvWriter {
-    /// A row already formatted by [`push_row`] (by the guarded child):
-    /// the guarding parent only writes it.
-    pub(crate) fn row_text(&mut self, line: &[u8]) -> Result<(), ObserverError> {
-        self.pending.extend_from_slice(line);
-        if self.pending.len() >= WRITE_AT {
-            self.write_pending()?;
-        }
-        Ok(())
-    }
-}
-
 impl ResultWriter for CsvWriter {
     fn flush(&mut self) -> Result<(), ObserverError> {
         self.write_pending()
