@@ -7,10 +7,12 @@
 //!   with `TMPDIR` pointing into a folder the parent owns. Whatever kills
 //!   the child, the parent removes that folder (the unpacked FMUs) and
 //!   reports. `MGFMU_NO_GUARD=1` runs in one process.
-//! * **Rows.** The child formats each completed row into a ring in memory
-//!   it shares with the parent (`crate::handoff`; no system call per row);
-//!   the parent writes the result file from it, finishes it whatever way
-//!   the child ended, and reports how many rows it holds.
+//! * **Rows.** The child commits each completed row to memory it shares
+//!   with the parent (`crate::handoff`; no system call per row): a CSV's
+//!   formatted line, which the child also writes out in large writes, or a
+//!   Parquet row's values, which the parent writes. Whatever way the child
+//!   ended, the parent writes what it committed, finishes the file and
+//!   reports how many rows it holds.
 //! * **Flight recorder.** Each execution has its own
 //!   [`CallRecorder`](mgfmu_import::CallRecorder), noted before every fmi2
 //!   call; [`watch`] makes it the current thread's. In the child, a handler
@@ -23,7 +25,7 @@
 //! * **Ctrl-C / SIGTERM.** The first one marks where the current thread's
 //!   execution was and sets a flag; every execution stops after the step in
 //!   progress ([`interrupted`]), the rows up to it are on disk (each row is
-//!   in the shared ring as it completes), the temporary folders are removed by the
+//!   committed to the shared memory as it completes), the temporary folders are removed by the
 //!   normal drops, and the exit code is 130. A second one (an FMU that never
 //!   returns) writes the record and exits at once; the parent then reports
 //!   and cleans. The parent forwards SIGINT/SIGTERM to the child, so

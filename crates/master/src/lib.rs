@@ -19,8 +19,8 @@
 //! * [`guard`] (unix): runs in a guarded child process; crashes, Ctrl-C and
 //!   SIGTERM are reported with the instance, call and time, the rows up to
 //!   the last completed step kept and the temporary files removed; the
-//!   child formats its rows into memory shared with the parent (`handoff`),
-//!   which writes the file.
+//!   child commits its rows to memory shared with the parent (`handoff`),
+//!   which writes what the child could not.
 //! * [`federation`]: some of a system's components as one federate of a
 //!   co-simulation federation (HELICS), the connections to the others over
 //!   a [`Bus`](federation::Bus).

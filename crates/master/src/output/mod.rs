@@ -9,12 +9,11 @@
 //!   BOOLEAN), Snappy-compressed, in row groups of at most 8 MiB of values;
 //!   pandas, polars and Arrow read it directly.
 //!
-//! Under `mgfmu run`'s guard the child formats each CSV row itself (the
-//! same [`csv::push_row`]) into memory it shares with the parent, and the
-//! parent writes the bytes to the file; for Parquet the child shares the
-//! raw values and the parent runs the writer (`crate::handoff`). A crash
-//! of the child, whatever kills it, loses no completed row, and the
-//! Parquet file still gets its footer.
+//! Under `mgfmu run`'s guard the child writes the CSV itself (the same
+//! [`csv::push_row`]), its unwritten rows in memory it shares with the
+//! parent; for Parquet it shares each row's values and the parent runs the
+//! writer (`crate::handoff`). A crash of the child, whatever kills it,
+//! loses no completed row, and the Parquet file still gets its footer.
 
 pub(crate) mod csv;
 pub(crate) mod number;
