@@ -789,13 +789,13 @@ pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result
     writeln!(t, "Machine: {}\n", machine())?;
     writeln!(
         t,
-        "| run (whole process) | wall (s) | CPU (s) | output (us/row of CPU) | FMPy / this (wall; CPU) | goal |"
+        "| run (whole process) | wall (s) | CPU (s) | output, us/row: CPU; wall | FMPy / this (wall; CPU) | goal |"
     )?;
     writeln!(t, "|---|---|---|---|---|---|")?;
     let run = |out: &str, extra: &[&str]| {
         let extra: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
         let (exe, ssp, out) = (exe.clone(), ssp.clone(), scratch.join(out));
-        best_process(3, move || {
+        best_process(5, move || {
             let mut c = std::process::Command::new(&exe);
             c.arg("run").arg(&ssp).args(["--quiet", "--no-plots", "--out"]).arg(&out).args(&extra);
             c
@@ -816,12 +816,19 @@ pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result
             .map_or(String::new(), |r| format!(", {} columns", r.names.len() + 1))
     };
     let per_row = |full: &Result<(f64, f64), String>| match (full, &one) {
-        (Ok(f), Ok(o)) => format!("{:.2}", (f.1 - o.1) / rows as f64 * 1e6),
+        (Ok(f), Ok(o)) => {
+            format!("**{:.2}**; {:.2}", (f.1 - o.1) / rows as f64 * 1e6, (f.0 - o.0) / rows as f64 * 1e6)
+        }
         _ => String::new(),
     };
     for (label, r, goal, cost) in [
-        (format!("mgfmu, CSV, every output{}", columns("csv")), &csv, "**>= 30x** FMPy", per_row(&csv)),
-        ("mgfmu, Parquet, every output".to_string(), &parquet, ">= 30x FMPy", per_row(&parquet)),
+        (
+            format!("mgfmu, CSV, every output{}", columns("csv")),
+            &csv,
+            "**<= 4 us**/row, CPU and wall; **>= 30x** FMPy",
+            per_row(&csv),
+        ),
+        ("mgfmu, Parquet, every output".to_string(), &parquet, "**>= 30x** FMPy", per_row(&parquet)),
         ("mgfmu, CSV, one column (`--outputs plant.dg[1].omega`)".to_string(), &one, "", "(the baseline)".to_string()),
     ] {
         match (r, &fmpy) {
@@ -868,20 +875,21 @@ pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result
         .collect();
     writeln!(t, "\n| writer alone ({} rows of {} columns from a 2 s run, this thread) | CPU us/row | wall us/row | bytes/row | goal |", table.len(), recorded.names.len() + 1)?;
     writeln!(t, "|---|---|---|---|---|")?;
-    for (format, goal) in [
-        (mgfmu_master::output::Format::Csv, "**<= 4 us** per 151-column row"),
-        (mgfmu_master::output::Format::Parquet, ""),
-    ] {
+    for (format, goal) in [(mgfmu_master::output::Format::Csv, ""), (mgfmu_master::output::Format::Parquet, "")] {
         let path = scratch.join(format.file_name());
         std::fs::create_dir_all(&scratch)?;
-        let (mut cpu, mut wall) = (f64::INFINITY, f64::INFINITY);
-        for _ in 0..5 {
-            let c = rusage_cpu(1);
+        // The thread's CPU time moves in scheduler ticks: the writes are
+        // repeated for at least 0.3 s and the CPU time is their mean; the
+        // wall time is the best single write.
+        let (start, mut repeats, mut wall) = (rusage_cpu(1), 0usize, f64::INFINITY);
+        let begun = Instant::now();
+        while repeats < 5 || begun.elapsed().as_secs_f64() < 0.3 {
             let d = mgfmu_master::output::time_writer(&path, format, &recorded.names, &types, &table)
                 .map_err(|e| anyhow!("{e}"))?;
-            cpu = cpu.min(rusage_cpu(1) - c);
             wall = wall.min(d.as_secs_f64());
+            repeats += 1;
         }
+        let cpu = (rusage_cpu(1) - start) / repeats as f64;
         let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
         let per_row = |x: f64| x / table.len() as f64 * 1e6;
         writeln!(
@@ -893,6 +901,6 @@ pub fn table_output(opts: &BenchOptions, fmus: &Path, system: &System) -> Result
             size as f64 / table.len() as f64
         )?;
     }
-    writeln!(t, "\nWhole processes, best of three (FMPy: of two) for wall clock and CPU (user + system of the process and its children, getrusage) each: the mgfmu rows include unpacking the SSP, loading the FMUs, the guarded child process and writing the file; FMPy's includes Python's start and imports, and keeps its results in memory (it writes no file). 'output' is the run's CPU time minus the one-column run's, per row: what the output costs the whole run (CPU, as the machine is shared: wall times move with the other jobs). Under the guard the child hands each row to the parent over a pipe and the parent formats and writes it, on the other core; 'writer alone' is that formatting and writing in one thread, best of five (its CPU time from getrusage(RUSAGE_THREAD), including the write(2) calls' system time).")?;
+    writeln!(t, "\nWhole processes, best of five (FMPy: of two) for wall clock and CPU (user + system of the process and its children, getrusage) each: the mgfmu rows include unpacking the SSP, loading the FMUs, the guarded child process and writing the file; FMPy's includes Python's start and imports, and keeps its results in memory (it writes no file). 'output' is the whole path's cost per row, the run's CPU (and wall) time minus the one-column run's: the FMUs' getters for every column, formatting, the hand-off and the file's write(2)s (about 1.3 us of system time per row to put 1.8 kB in the page cache). Under the guard the child formats each CSV row into memory it shares with the parent and commits it there (no system call), and writes it out itself in 256 KiB writes; the parent writes only what a child that crashed or stalls left unwritten. Parquet rows' values go through a shared ring to the parent, which runs the Parquet writer on the other core. 'writer alone' is the CSV or Parquet writer in one thread on recorded rows: its CPU time (getrusage(RUSAGE_THREAD), the write(2) calls' system time included) the mean of as many writes as fill 0.3 s, its wall time the best of them. CPU times are the figures to compare on a shared machine: wall times move with the other jobs.")?;
     Ok(t)
 }

@@ -19,7 +19,8 @@
 //! * [`guard`] (unix): runs in a guarded child process; crashes, Ctrl-C and
 //!   SIGTERM are reported with the instance, call and time, the rows up to
 //!   the last completed step kept and the temporary files removed; the
-//!   child hands its rows to the parent (`handoff`), which writes the file.
+//!   child commits its rows to memory shared with the parent (`handoff`),
+//!   which writes what the child could not.
 //! * [`federation`]: some of a system's components as one federate of a
 //!   co-simulation federation (HELICS), the connections to the others over
 //!   a [`Bus`](federation::Bus).
@@ -74,6 +75,13 @@ pub struct RunOptions {
     /// `[parameters]`.
     pub set: Vec<(String, EventValue)>,
     pub fmu_logging: bool,
+    /// The columns kept in memory ([`Outcome::recorder`]): None, every
+    /// recorded column; Some(patterns), only those whose name matches one
+    /// (globs as `--outputs`; none: the times only). `mgfmu run --no-plots`
+    /// keeps what its summary reads: a full-output run held every value of
+    /// every row twice (file and memory), 1 us of its 6 per row and all
+    /// of its memory on a long run.
+    pub memory: Option<Vec<String>>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -290,8 +298,8 @@ pub fn run(
 /// its child, else written here.
 fn result_file(path: &Path, format: Format, kinds: Vec<ColumnKind>) -> Box<dyn Observer> {
     #[cfg(unix)]
-    if let Some(pipe) = handoff::take_pipe() {
-        return Box::new(handoff::HandoffWriter::new(pipe, path, format, kinds));
+    if let Some(ring) = handoff::take_ring() {
+        return Box::new(handoff::HandoffWriter::new(ring, path, format, kinds));
     }
     output::writer(path, format, kinds)
 }
@@ -309,7 +317,15 @@ pub fn run_checked(
     let settings = settings(system, scenario, opts)?;
     let events = resolve_events(system, scenario, &opts.set, settings.start)?;
     let columns = observer::select_columns(system, &opts.outputs)?;
-    let job = Job { settings, events, columns, results: opts.results.clone(), format: opts.format, algorithm: None };
+    let job = Job {
+        settings,
+        events,
+        columns,
+        results: opts.results.clone(),
+        format: opts.format,
+        algorithm: None,
+        memory: opts.memory.clone(),
+    };
     execute(system, job, progress, hooks, recorder)
 }
 
@@ -323,6 +339,8 @@ struct Job {
     results: Option<PathBuf>,
     format: Format,
     algorithm: Option<Box<dyn algorithm::Algorithm>>,
+    /// [`RunOptions::memory`].
+    memory: Option<Vec<String>>,
 }
 
 /// Instantiate, initialize and run; the rows go to memory, the result
@@ -334,8 +352,13 @@ fn execute(
     hooks: &mut dyn Hooks,
     recorder: Option<std::sync::Arc<mgfmu_import::CallRecorder>>,
 ) -> Result<Outcome, MasterError> {
-    let Job { settings, events, columns, results, format, algorithm } = job;
-    let mut memory = Recorder::default();
+    let Job { settings, events, columns, results, format, algorithm, memory } = job;
+    let steps = ((settings.stop - settings.start) / settings.step).ceil().max(1.0) as usize;
+    let kept = memory.map(|patterns| {
+        let keep = |name: &str| patterns.iter().any(|p| observer::glob_match(p, name));
+        columns.iter().enumerate().filter(|(_, c)| keep(&c.name)).map(|(k, _)| k).collect()
+    });
+    let mut memory = observer::Kept::new(Recorder::expecting(steps / settings.output_every.max(1) + 2), kept);
     let kinds = columns.iter().map(|c| ColumnKind::of(c.var.base_type())).collect();
     let mut file = results.as_deref().map(|p| result_file(p, format, kinds));
     let mut observers = Observers::new().with(&mut memory).with(progress);
@@ -355,5 +378,5 @@ fn execute(
     drop(observers);
     let stats = result.map_err(failed)?;
     finished?;
-    Ok(Outcome { recorder: memory, stats, settings })
+    Ok(Outcome { recorder: memory.into_recorder(), stats, settings })
 }

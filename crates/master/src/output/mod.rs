@@ -6,13 +6,14 @@
 //!   writes of 256 KiB (and when the run ends), not one write per row.
 //! * [`Format::Parquet`]: `results.parquet`, the same columns typed as the
 //!   FMU declares them (Real as DOUBLE, Integer as INT32, Boolean as
-//!   BOOLEAN), Snappy-compressed, in row groups of at most 64 MiB of values;
+//!   BOOLEAN), Snappy-compressed, in row groups of at most 8 MiB of values;
 //!   pandas, polars and Arrow read it directly.
 //!
-//! Under `mgfmu run`'s guard these writers run in the parent process: the
-//! child hands each completed row over a pipe (`crate::handoff`), so a
-//! crash of the child, whatever kills it, loses no completed row and the
-//! Parquet file still gets its footer.
+//! Under `mgfmu run`'s guard the child writes the CSV itself (the same
+//! [`csv::push_row`]), its unwritten rows in memory it shares with the
+//! parent; for Parquet it shares each row's values and the parent runs the
+//! writer (`crate::handoff`). A crash of the child, whatever kills it,
+//! loses no completed row, and the Parquet file still gets its footer.
 
 pub(crate) mod csv;
 pub(crate) mod number;
@@ -117,9 +118,18 @@ pub(crate) fn io_error(path: &Path) -> impl Fn(std::io::Error) -> ObserverError 
 
 /// Create `path` (and its folder), empty: the run fails now, with the
 /// path, if it cannot be written.
+///
+/// A result file of an earlier run is replaced by a new file, not
+/// truncated: truncating waits for its pages still being written out (a
+/// disk's time, in the run's wall clock), and on ext4 a file truncated to
+/// nothing is written out when closed (its blocks allocated in the run's
+/// time), where a new one is left to the kernel's own write-back.
 pub(crate) fn create(path: &Path) -> Result<std::fs::File, ObserverError> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io_error(path))?;
+    }
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()) {
+        std::fs::remove_file(path).map_err(io_error(path))?;
     }
     std::fs::File::create(path).map_err(io_error(path))
 }
