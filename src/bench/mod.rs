@@ -501,16 +501,7 @@ pub fn scale_system(n: usize, seed: u64) -> System {
             s.communication.pinning[i] = 1.0;
         }
     }
-    let m = s.attack.links.len().min(8);
-    let a = &mut s.attack;
-    a.links.truncate(m);
-    for f in [&mut a.f_omega, &mut a.f_p] {
-        f.truncate(m);
-        f.iter_mut().for_each(|r| r.truncate(m));
-    }
-    for g in [&mut a.g_omega, &mut a.g_p] {
-        g.truncate(m);
-    }
+    s.attack.keep_components(8);
     s
 }
 

@@ -30,3 +30,21 @@ pub struct AttackSpec {
     pub f_p: Vec<Vec<f64>>,
     pub g_p: Vec<Vec<f64>>,
 }
+
+impl AttackSpec {
+    /// Keep the first `m` components of the LTI attack vector (their links
+    /// and the matching rows and columns of F and G): the benches and the
+    /// scale tests cut a generated system's attack to a few components, so
+    /// that its m^2 + m n parameters do not dominate the model description.
+    pub fn keep_components(&mut self, m: usize) {
+        let m = m.min(self.links.len());
+        self.links.truncate(m);
+        for f in [&mut self.f_omega, &mut self.f_p] {
+            f.truncate(m);
+            f.iter_mut().for_each(|row| row.truncate(m));
+        }
+        for g in [&mut self.g_omega, &mut self.g_p] {
+            g.truncate(m);
+        }
+    }
+}

@@ -142,16 +142,7 @@ fn inputs_the_plant_refuses_are_declared() {
 #[test]
 fn the_lenient_reader_agrees_with_serde_on_a_generated_system() {
     let mut system = mgfmu_system::generated_system(1024, 7);
-    let a = &mut system.attack;
-    let m = a.links.len().min(8);
-    a.links.truncate(m);
-    for f in [&mut a.f_omega, &mut a.f_p] {
-        f.truncate(m);
-        f.iter_mut().for_each(|r| r.truncate(m));
-    }
-    for g in [&mut a.g_omega, &mut a.g_p] {
-        g.truncate(m);
-    }
+    system.attack.keep_components(8);
     for kind in Kind::ALL {
         let (info, table) = package::describe(kind, &system).unwrap();
         let written = mgfmu_model::model_description(&info, &table);

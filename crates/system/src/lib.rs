@@ -161,6 +161,20 @@ mod tests {
     }
 
     #[test]
+    fn an_attack_cut_to_fewer_components_is_still_a_valid_system() {
+        let mut s = generated_system(64, 7);
+        assert!(s.attack.links.len() > 3);
+        let first = s.attack.links[..3].to_vec();
+        s.attack.keep_components(3);
+        assert_eq!(s.attack.links, first);
+        assert!(s.attack.f_omega.iter().chain(&s.attack.f_p).all(|row| row.len() == 3));
+        assert_eq!((s.attack.f_omega.len(), s.attack.g_omega.len(), s.attack.g_p.len()), (3, 3, 3));
+        s.validate().unwrap();
+        // Through the file format too: what the bench writes, a user can run.
+        System::from_toml(&s.to_toml(), "cut.toml").unwrap();
+    }
+
+    #[test]
     fn errors_name_the_field_and_line() {
         let bad = REFERENCE_TOML.replace("beta = 2.0", "beta = \"two\"");
         let e = System::from_toml(&bad, "bad.toml").unwrap_err().to_string();
