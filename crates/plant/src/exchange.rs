@@ -60,6 +60,20 @@ impl From<Vec<Known>> for Reads {
     }
 }
 
+impl Reads {
+    /// `base` and then `extra`, without copying `base` where the whole
+    /// would be too long to list.
+    pub(crate) fn extended(base: &[Known], extra: Known) -> Reads {
+        if base.len() < MAX_DEPENDENCIES {
+            let mut reads = base.to_vec();
+            reads.push(extra);
+            Reads::Listed(reads)
+        } else {
+            Reads::Dense
+        }
+    }
+}
+
 impl From<&[Known]> for Reads {
     fn from(reads: &[Known]) -> Reads {
         if reads.len() <= MAX_DEPENDENCIES {

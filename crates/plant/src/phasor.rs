@@ -8,7 +8,7 @@
 //! state at any common frequency is a rest point. The inner voltage loop is
 //! taken as ideal: the capacitor voltage is E_i at angle delta_i.
 
-use crate::exchange::{Known, Reads, StateInfo, MAX_DEPENDENCIES};
+use crate::exchange::{Known, Reads, StateInfo};
 use crate::integrate::{substeps, Rk4};
 use crate::network::{phasor_losses_and_loads, Network, PhasorFlow, PhasorNet};
 use crate::powerflow::OperatingPoint;
@@ -153,14 +153,7 @@ pub(crate) fn state_layout(net: &Network) -> Vec<StateInfo> {
             .enumerate()
     {
         for i in 0..n {
-            // The list is built only where it is short enough to be written.
-            let reads = if everything_the_network_sees.len() < MAX_DEPENDENCIES {
-                let mut reads = everything_the_network_sees.clone();
-                reads.push(Known::State((k + 1) * n + i));
-                Reads::from(reads)
-            } else {
-                Reads::Dense
-            };
+            let reads = Reads::extended(&everything_the_network_sees, Known::State((k + 1) * n + i));
             let what = format!("{what} of DG{} (peak-dq {unit}, whatever power_convention says)", i + 1);
             states.push(StateInfo::new(format!("dg[{}].{name}", i + 1), unit, der, what, reads));
         }
