@@ -32,15 +32,26 @@ pub(crate) struct Column {
 
 /// `*` and `?` wildcards; brackets are literal (FMI names are full of them).
 pub(crate) fn glob_match(pattern: &str, text: &str) -> bool {
-    let p: Vec<char> = pattern.chars().collect();
-    let t: Vec<char> = text.chars().collect();
+    // Bytes when both are ASCII (every name mgfmu writes): no allocation,
+    // and select_columns tries each pattern on every variable (150,000 at
+    // 1024 DGs). Otherwise characters, so that `?` is one character.
+    if pattern.is_ascii() && text.is_ascii() {
+        wildcard_match(pattern.as_bytes(), text.as_bytes(), b'*', b'?')
+    } else {
+        let p: Vec<char> = pattern.chars().collect();
+        let t: Vec<char> = text.chars().collect();
+        wildcard_match(&p, &t, '*', '?')
+    }
+}
+
+fn wildcard_match<T: Copy + PartialEq>(p: &[T], t: &[T], any: T, one: T) -> bool {
     let (mut pi, mut ti) = (0, 0);
     let (mut star, mut mark) = (None, 0);
     while ti < t.len() {
-        if pi < p.len() && (p[pi] == '?' || p[pi] == t[ti]) {
+        if pi < p.len() && (p[pi] == one || p[pi] == t[ti]) {
             pi += 1;
             ti += 1;
-        } else if pi < p.len() && p[pi] == '*' {
+        } else if pi < p.len() && p[pi] == any {
             star = Some(pi);
             mark = ti;
             pi += 1;
@@ -52,7 +63,7 @@ pub(crate) fn glob_match(pattern: &str, text: &str) -> bool {
             return false;
         }
     }
-    while pi < p.len() && p[pi] == '*' {
+    while pi < p.len() && p[pi] == any {
         pi += 1;
     }
     pi == p.len()
@@ -331,6 +342,10 @@ mod tests {
         assert!(glob_match("*", "anything"));
         assert!(glob_match("dg[?].P", "dg[3].P"));
         assert!(!glob_match("dg[?].P", "dg[3].Q"));
+        // `?` is one character, also outside ASCII.
+        assert!(glob_match("dg[?].P", "dg[\u{3c9}].P"));
+        assert!(glob_match("\u{3c9}*", "\u{3c9}_n"));
+        assert!(!glob_match("dg[?].P", "dg[\u{3c9}\u{3c9}].P"));
         assert!(glob_match("a*b*c", "aXXbYYc"));
         assert!(!glob_match("a*b*c", "aXXbYY"));
     }
