@@ -33,17 +33,23 @@ const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// variable table (names, types, causalities, starts, units, bounds), so an
 /// FMU whose resources were edited or whose XML belongs to another build is
 /// refused at `fmi2Instantiate`.
+///
+/// The hash is xxh3-128 of the kind, the identifier and the table's JSON
+/// (serde_json writes f64 in the shortest round-trip form: deterministic),
+/// streamed: the JSON of a 100,000-variable table is 30 MB, and every
+/// `fmi2Instantiate` hashes it again. Until issue 13 it was two byte-serial
+/// FNV-1a lanes over the same stream, 47 ms at `fmi2Instantiate` of a
+/// 1024-DG attack FMU.
 pub fn guid(info: &ModelInfo, table: &VariableTable) -> String {
-    let mut h = Fnv2 { a: 0xcbf2_9ce4_8422_2325, b: 0x6c62_272e_07bb_0142 };
-    h.feed(info.kind.as_bytes());
-    h.feed(&[0]);
-    h.feed(info.model_identifier.as_bytes());
-    h.feed(&[0]);
-    // serde_json writes f64 in the shortest round-trip form: deterministic.
-    // Streamed into the hash: the JSON of a 100,000-variable table is 30 MB.
-    let hashed = Hashed { vars: table.iter().map(HashedVariable::from).collect() };
-    let _ = serde_json::to_writer(&mut h, &hashed);
-    let Fnv2 { a, b } = h;
+    let mut h = Xxh3Writer(twox_hash::XxHash3_128::new());
+    h.0.write(info.kind.as_bytes());
+    h.0.write(&[0]);
+    h.0.write(info.model_identifier.as_bytes());
+    h.0.write(&[0]);
+    let hashed = Hashed { vars: HashedVariables(table) };
+    let _ = serde_json::to_writer(std::io::BufWriter::with_capacity(1 << 16, &mut h), &hashed);
+    let x = h.0.finish_128();
+    let (a, b) = ((x >> 64) as u64, x as u64);
     format!(
         "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
         a >> 32,
@@ -54,11 +60,20 @@ pub fn guid(info: &ModelInfo, table: &VariableTable) -> String {
     )
 }
 
-/// The hashed form of a variable table. Its shape is fixed (it is what every
-/// GUID mgfmu has written is a hash of): starts as numbers, enums by name.
+/// The hashed form of a variable table: starts as numbers, enums by name.
+/// Its shape is part of what the GUID means; changing it changes every GUID.
 #[derive(Serialize)]
 struct Hashed<'a> {
-    vars: Vec<HashedVariable<'a>>,
+    vars: HashedVariables<'a>,
+}
+
+/// The table's variables as a JSON array, written one at a time.
+struct HashedVariables<'a>(&'a VariableTable);
+
+impl Serialize for HashedVariables<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().map(HashedVariable::from))
+    }
 }
 
 #[derive(Serialize)]
@@ -121,25 +136,11 @@ impl<'a> From<&'a Variable> for HashedVariable<'a> {
     }
 }
 
-/// Two FNV-1a 64 hashes (different seeds) of one byte stream.
-struct Fnv2 {
-    a: u64,
-    b: u64,
-}
+struct Xxh3Writer(twox_hash::XxHash3_128);
 
-impl Fnv2 {
-    fn feed(&mut self, bytes: &[u8]) {
-        const PRIME: u64 = 0x0000_0100_0000_01b3;
-        for &x in bytes {
-            self.a = (self.a ^ u64::from(x)).wrapping_mul(PRIME);
-            self.b = (self.b ^ u64::from(x)).wrapping_mul(PRIME);
-        }
-    }
-}
-
-impl std::io::Write for Fnv2 {
+impl std::io::Write for Xxh3Writer {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.feed(buf);
+        self.0.write(buf);
         Ok(buf.len())
     }
     fn flush(&mut self) -> std::io::Result<()> {
