@@ -770,10 +770,20 @@ struct BenchScaleArgs {
     /// the plant's default (1 ms) when absent.
     #[arg(long = "phasor-substep")]
     phasor_substep: Option<f64>,
+    /// Load the system an earlier run exported into --dir instead of
+    /// exporting it again (to profile load + init alone).
+    #[arg(long = "reuse-export")]
+    reuse_export: bool,
 }
 
 fn bench_scale(args: BenchScaleArgs) -> Result<()> {
-    let run = bench::ScaleRun { n: args.n, stop: args.stop, step: args.step, phasor_substep: args.phasor_substep };
+    let run = bench::ScaleRun {
+        n: args.n,
+        stop: args.stop,
+        step: args.step,
+        phasor_substep: args.phasor_substep,
+        reuse_export: args.reuse_export,
+    };
     println!("{}", bench::scale_child(&run, &args.dir, args.lib_dir.as_deref())?);
     Ok(())
 }

@@ -512,16 +512,19 @@ pub struct ScaleRun {
     pub step: f64,
     /// `plant.solver.h_max_phasor`, set at the start; `None`: the plant's default.
     pub phasor_substep: Option<f64>,
+    /// Load `dir/generated_<n>.ssp` as an earlier run exported it.
+    pub reuse_export: bool,
 }
 
 /// `mgfmu __bench-scale`: one size, in this (child) process. Returns a
 /// JSON line.
 pub fn scale_child(run: &ScaleRun, dir: &Path, library: Option<&Path>) -> Result<String> {
-    let ScaleRun { n, stop, step, phasor_substep } = *run;
+    let ScaleRun { n, stop, step, phasor_substep, reuse_export } = *run;
     let t0 = Instant::now();
     let system = scale_system(n, 7);
     std::fs::create_dir_all(dir)?;
-    let ssp = export_system(&system, library, dir)?;
+    let earlier = dir.join(format!("{}.ssp", system.name));
+    let ssp = if reuse_export && earlier.is_file() { earlier } else { export_system(&system, library, dir)? };
     let export_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let cpu1 = cpu_seconds();
