@@ -15,6 +15,10 @@
 //!   files the tools read; FMI and SSP files have none, and internal entities
 //!   are how an entity bomb ("billion laughs") works.
 //!
+//! The checker unpacks everything ([`unpack`]); the master, which runs the
+//! archive, leaves `documentation/` unwritten after checking its names
+//! ([`unpack_to_run`]).
+//!
 //! The folder itself is the caller's (a `tempfile::TempDir`, removed on drop).
 
 use std::io::Read;
@@ -104,6 +108,9 @@ pub struct Listing {
     pub issues: Vec<Issue>,
     /// Bytes written.
     total_bytes: u64,
+    /// The content of the entry [`unpack_to_run`] was asked to keep, if the
+    /// archive has it.
+    pub kept: Option<Vec<u8>>,
 }
 
 impl Listing {
@@ -163,9 +170,34 @@ pub(crate) fn safe_relative_path(name: &str) -> Result<PathBuf, &'static str> {
 /// Unpack `archive` into `dir` (which must exist and should be fresh).
 /// Entries with an issue of severity Error are not written.
 pub fn unpack(archive: &Path, dir: &Path, limits: &Limits, policy: Policy) -> Result<Listing, OpenError> {
+    unpack_as(archive, dir, limits, policy, Purpose::Everything)
+}
+
+/// [`unpack`] for running the archive's model(s), stopping at the first
+/// error: `documentation/` is checked and listed like every entry but not
+/// written (it is for people; a 1024-DG FMU's is 22 MB), and the entry
+/// named `keep` is also returned in memory, so its reader need not read
+/// back what was just written.
+pub fn unpack_to_run(archive: &Path, dir: &Path, limits: &Limits, keep: &str) -> Result<Listing, OpenError> {
+    unpack_as(archive, dir, limits, Policy::StopAtFirstError, Purpose::Run { keep })
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Purpose<'a> {
+    Everything,
+    Run { keep: &'a str },
+}
+
+fn unpack_as(
+    archive: &Path,
+    dir: &Path,
+    limits: &Limits,
+    policy: Policy,
+    purpose: Purpose,
+) -> Result<Listing, OpenError> {
     let file = std::fs::File::open(archive).map_err(|e| OpenError::Open(e.to_string()))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| OpenError::NotZip(e.to_string()))?;
-    let mut u = Unpacker { dir, limits, stop: policy == Policy::StopAtFirstError, out: Listing::default() };
+    let mut u = Unpacker { dir, limits, stop: policy == Policy::StopAtFirstError, purpose, out: Listing::default() };
     if zip.len() > limits.max_entries {
         let _ = u.error(None, format!("{} entries (more than {}); not unpacked", zip.len(), limits.max_entries));
         return Ok(u.out);
@@ -189,6 +221,7 @@ struct Unpacker<'a> {
     limits: &'a Limits,
     /// Policy::StopAtFirstError.
     stop: bool,
+    purpose: Purpose<'a>,
     out: Listing,
 }
 
@@ -229,6 +262,11 @@ impl Unpacker<'_> {
         if entry.is_symlink() {
             return self.error(at, "is a symbolic link".to_string());
         }
+        if let Purpose::Run { .. } = self.purpose {
+            if rel.starts_with("documentation") {
+                return ControlFlow::Continue(());
+            }
+        }
         let target = self.dir.join(&rel);
         if entry.is_dir() {
             if let Err(e) = std::fs::create_dir_all(&target) {
@@ -236,11 +274,13 @@ impl Unpacker<'_> {
             }
             return ControlFlow::Continue(());
         }
-        self.file(entry, &target, at)
+        let keep = matches!(self.purpose, Purpose::Run { keep } if Path::new(keep) == rel);
+        self.file(entry, &target, at, keep)
     }
 
-    /// A file entry within the limits, streamed to `target`.
-    fn file(&mut self, entry: &mut Entry, target: &Path, at: Option<String>) -> ControlFlow<()> {
+    /// A file entry within the limits, streamed to `target` (and kept in
+    /// `out.kept` when `keep`).
+    fn file(&mut self, entry: &mut Entry, target: &Path, at: Option<String>, keep: bool) -> ControlFlow<()> {
         let limits = self.limits;
         let declared = entry.size();
         if declared > limits.max_entry_bytes {
@@ -262,14 +302,27 @@ impl Unpacker<'_> {
         }
         // Streamed with a cap of one byte past the limit: the header's size may lie.
         let limit = limits.max_entry_bytes.min(limits.max_total_bytes.saturating_sub(self.out.total_bytes));
-        let written = std::fs::File::create(target).and_then(|mut f| std::io::copy(&mut entry.take(limit + 1), &mut f));
+        let written = std::fs::File::create(target).and_then(|mut f| {
+            if keep {
+                // The declared size only sizes the buffer; the cap is what counts.
+                let mut content = Vec::with_capacity(declared.min(limit) as usize);
+                let n = entry.take(limit + 1).read_to_end(&mut content)? as u64;
+                std::io::Write::write_all(&mut f, &content)?;
+                self.out.kept = Some(content);
+                Ok(n)
+            } else {
+                std::io::copy(&mut entry.take(limit + 1), &mut f)
+            }
+        });
         match written {
             Err(e) => {
                 let _ = std::fs::remove_file(target);
+                self.out.kept = None;
                 return self.error(at, format!("cannot be unpacked: {e}"));
             }
             Ok(n) if n > limit => {
                 let _ = std::fs::remove_file(target);
+                self.out.kept = None;
                 let which = if limit < limits.max_entry_bytes { "the archive's total" } else { "the per-entry" };
                 self.out.issues.push(Issue {
                     severity: Severity::Error,
@@ -361,6 +414,73 @@ mod tests {
         eprintln!("{:?} written {written}", listing.issues);
         assert!(written <= 8 << 20, "{written} bytes written");
         assert!(listing.first_error().is_some(), "the lie went unnoticed: {:?}", listing.issues);
+    }
+
+    fn zip_of(path: &Path, entries: &[(&str, &[u8])]) {
+        use std::io::Write;
+        let mut z = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
+        for (name, content) in entries {
+            z.start_file(*name, zip::write::SimpleFileOptions::default()).unwrap();
+            z.write_all(content).unwrap();
+        }
+        z.finish().unwrap();
+    }
+
+    #[test]
+    fn unpacking_to_run_leaves_out_the_documentation_and_keeps_one_entry() {
+        let dir = tempfile::tempdir().unwrap();
+        let zip_path = dir.path().join("m.fmu");
+        let md: &[u8] = b"<fmiModelDescription/>";
+        zip_of(
+            &zip_path,
+            &[
+                ("modelDescription.xml", md),
+                ("documentation/index.html", b"<html/>"),
+                ("binaries/linux64/m.so", b"ELF"),
+                ("documentationX/kept.txt", b"x"),
+            ],
+        );
+        let out = dir.path().join("run");
+        std::fs::create_dir(&out).unwrap();
+        let listing = unpack_to_run(&zip_path, &out, &Limits::default(), "modelDescription.xml").unwrap();
+        assert!(listing.issues.is_empty(), "{:?}", listing.issues);
+        assert_eq!(listing.kept.as_deref(), Some(md));
+        assert_eq!(std::fs::read(out.join("modelDescription.xml")).unwrap(), md);
+        assert!(out.join("binaries/linux64/m.so").is_file());
+        assert!(out.join("documentationX/kept.txt").is_file());
+        assert!(!out.join("documentation").exists());
+        assert_eq!(listing.entries.len(), 4, "every entry is listed: {:?}", listing.entries);
+
+        // The checker's unpacking writes everything.
+        let all = dir.path().join("all");
+        std::fs::create_dir(&all).unwrap();
+        let listing = unpack(&zip_path, &all, &Limits::default(), Policy::ReportAll).unwrap();
+        assert!(all.join("documentation/index.html").is_file());
+        assert_eq!(listing.kept, None);
+
+        // A left-out entry is still checked: a bad name stops the unpacking.
+        let bad = dir.path().join("bad.fmu");
+        zip_of(&bad, &[("documentation/../../escape.txt", b"x"), ("modelDescription.xml", md)]);
+        let out = dir.path().join("bad");
+        std::fs::create_dir(&out).unwrap();
+        let listing = unpack_to_run(&bad, &out, &Limits::default(), "modelDescription.xml").unwrap();
+        assert!(listing.first_error().is_some_and(|i| i.message.contains("..")), "{:?}", listing.issues);
+        assert_eq!(listing.kept, None, "nothing after the first error is unpacked");
+    }
+
+    /// The kept copy obeys the same size cap as the file.
+    #[test]
+    fn a_kept_entry_beyond_the_limit_is_refused_and_not_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let zip_path = dir.path().join("big.fmu");
+        zip_of(&zip_path, &[("modelDescription.xml", &vec![b'x'; 4096])]);
+        let out = dir.path().join("out");
+        std::fs::create_dir(&out).unwrap();
+        let limits = Limits { max_entries: 10, max_entry_bytes: 1000, max_total_bytes: 1000 };
+        let listing = unpack_to_run(&zip_path, &out, &limits, "modelDescription.xml").unwrap();
+        assert!(listing.first_error().is_some());
+        assert_eq!(listing.kept, None);
+        assert!(!out.join("modelDescription.xml").exists());
     }
 
     #[test]

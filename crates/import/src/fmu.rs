@@ -7,7 +7,7 @@
 //! holds its library, so the unpacked FMU outlives every instance made from
 //! it and is removed when the last one goes.
 
-use crate::archive::{self, Limits, Policy};
+use crate::archive::{self, Limits};
 use crate::binary::{self, Platform};
 use fmi::fmi2::binding::Fmi2Binding;
 use mgfmu_fmi2::{Call, ModelDescription};
@@ -33,15 +33,21 @@ pub enum LoadError {
     Instantiate { instance: String, path: String, message: String, detail: String },
 }
 
-/// Unpack a zip archive into `dir` with the shared unpacker
-/// ([`crate::archive`]): unsafe names, symbolic links and archives beyond
-/// the size limits are refused at the first offending entry.
-pub(crate) fn unpack_zip(archive_path: &Path, dir: &Path, limits: &Limits) -> Result<(), LoadError> {
+/// Unpack a zip archive into `dir` to run it, with the shared unpacker
+/// ([`crate::archive::unpack_to_run`]): unsafe names, symbolic links and
+/// archives beyond the size limits are refused at the first offending
+/// entry. Returns the content of the entry `keep` when there is one.
+pub(crate) fn unpack_zip(
+    archive_path: &Path,
+    dir: &Path,
+    limits: &Limits,
+    keep: &str,
+) -> Result<Option<Vec<u8>>, LoadError> {
     let path = archive_path.display().to_string();
-    let listing = archive::unpack(archive_path, dir, limits, Policy::StopAtFirstError)
+    let listing = archive::unpack_to_run(archive_path, dir, limits, keep)
         .map_err(|e| LoadError::Read { path: path.clone(), message: e.to_string() })?;
     match listing.first_error() {
-        None => Ok(()),
+        None => Ok(listing.kept),
         Some(issue) => Err(match &issue.entry {
             Some(entry) => LoadError::UnsafeEntry { path, entry: entry.clone(), why: issue.message.clone() },
             None => LoadError::Archive { path, message: issue.message.clone() },
@@ -254,9 +260,11 @@ impl Fmu {
             path: shown.clone(),
             message: format!("cannot create a temporary folder: {e}"),
         })?;
-        unpack_zip(path, dir.path(), limits)?;
+        let kept = unpack_zip(path, dir.path(), limits, "modelDescription.xml")?;
         let description = |message: String| LoadError::Description { path: shown.clone(), message };
-        let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml"))
+        let xml = kept
+            .ok_or_else(|| "the archive has none".to_string())
+            .and_then(|bytes| String::from_utf8(bytes).map_err(|e| format!("it is not UTF-8: {e}")))
             .map_err(|e| description(format!("no readable modelDescription.xml: {e}")))?;
         archive::refuse_dtd(xml.as_bytes()).map_err(|m| description(format!("modelDescription.xml {m}")))?;
         // Say what the version is before a parser error about the content.

@@ -141,26 +141,27 @@ impl SspPackage {
     pub fn open_with(path: &Path, limits: &Limits) -> Result<SspPackage, SspError> {
         let shown = path.display().to_string();
         let err = |message: String| SspError { file: shown.clone(), message };
-        let (root, unpacked) = if path.is_dir() {
-            (path.to_path_buf(), None)
-        } else if path.is_file() && path.extension().is_some_and(|e| e == "ssd") {
-            (path.parent().map(Path::to_path_buf).unwrap_or_default(), None)
+        let is_ssd = path.is_file() && path.extension().is_some_and(|e| e == "ssd");
+        let (root, unpacked, kept) = if path.is_dir() {
+            (path.to_path_buf(), None, None)
+        } else if is_ssd {
+            (path.parent().map(Path::to_path_buf).unwrap_or_default(), None, None)
         } else if path.is_file() {
             let dir = tempfile::Builder::new()
                 .prefix("mgfmu-ssp-")
                 .tempdir()
                 .map_err(|e| err(format!("cannot create a temporary folder: {e}")))?;
-            unpack_zip_with(path, dir.path(), limits).map_err(|e| err(e.to_string()))?;
-            (dir.path().to_path_buf(), Some(dir))
+            let kept = unpack_zip_with(path, dir.path(), limits, SSD_FILE).map_err(|e| err(e.to_string()))?;
+            (dir.path().to_path_buf(), Some(dir), kept)
         } else {
             return Err(err("no such file or folder".into()));
         };
-        let ssd_path = if path.is_file() && path.extension().is_some_and(|e| e == "ssd") {
-            path.to_path_buf()
-        } else {
-            root.join(SSD_FILE)
-        };
-        let text = std::fs::read_to_string(&ssd_path).map_err(|e| err(format!("cannot read {SSD_FILE}: {e}")))?;
+        let ssd_path = if is_ssd { path.to_path_buf() } else { root.join(SSD_FILE) };
+        let text = match kept {
+            Some(bytes) => String::from_utf8(bytes).map_err(|e| format!("it is not UTF-8: {e}")),
+            None => std::fs::read_to_string(&ssd_path).map_err(|e| e.to_string()),
+        }
+        .map_err(|e| err(format!("cannot read {SSD_FILE}: {e}")))?;
         let in_zip = unpacked.is_some();
         let (ssd, lines) = parse_ssd_located(&text, &format!("{shown}:{SSD_FILE}"), &|source: &str| {
             read_package_file(&root, source, in_zip)
