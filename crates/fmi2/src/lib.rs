@@ -10,6 +10,7 @@
 //! * [`md`]: one [`ModelDescription`] type, written by the exporter and
 //!   read leniently by the master (serde over quick-xml for the header, a
 //!   hand-written event reader for the variables and the model structure).
+//! * [`names`]: variables by name without a copy of their names.
 //! * [`strict`]: the same type read strictly, with line numbers and
 //!   findings for every departure from the schema (the checker's reader).
 //!
@@ -20,6 +21,7 @@ mod call;
 pub mod finding;
 mod lenient;
 pub mod md;
+pub mod names;
 pub mod strict;
 pub mod variables;
 

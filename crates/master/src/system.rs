@@ -6,6 +6,7 @@
 
 use crate::slave::{in_process_logger, FmuSlave, InProcessSlave, Slave};
 use mgfmu_fmi2::md::ScalarVariable;
+use mgfmu_fmi2::names::NameIndex;
 use mgfmu_fmi2::{BaseType as VarType, Call, Causality, ModelDescription};
 use mgfmu_import::ssp::{
     ComponentDef, ConnectionDef, Connector, Experiment, ParamValue, Parameter, Ssd, SsdLines, SspError, SspPackage,
@@ -74,7 +75,7 @@ pub enum Source {
 pub struct Component {
     pub name: String,
     md: Arc<ModelDescription>,
-    by_name: HashMap<String, usize>,
+    by_name: NameIndex,
     source: Source,
     /// SSP parameter bindings, applied before initialization.
     pub(crate) parameters: Vec<(ScalarVariable, ParamValue)>,
@@ -82,7 +83,7 @@ pub struct Component {
 
 impl Component {
     pub fn new(name: &str, md: Arc<ModelDescription>, source: Source) -> Component {
-        let by_name = md.variables().iter().enumerate().map(|(i, v)| (v.name.clone(), i)).collect();
+        let by_name = NameIndex::of(md.variables().iter().map(|v| v.name.as_str()));
         Component { name: name.to_string(), md, by_name, source, parameters: Vec::new() }
     }
 
@@ -91,7 +92,8 @@ impl Component {
     }
 
     pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
-        self.by_name.get(name).map(|&i| &self.md.variables()[i])
+        let vars = self.md.variables();
+        self.by_name.get(name, |k| &vars[k as usize].name).map(|k| &vars[k as usize])
     }
 
     fn model_name(&self) -> &str {

@@ -14,11 +14,12 @@
 //! written once each.
 
 use crate::values::{Start, ValueType, Values, Vr};
+use mgfmu_fmi2::names::NameIndex;
 use mgfmu_fmi2::variables::{
     allowed_initials, is_structured_name, settable_before_init, settable_during_run, start_required,
 };
 use mgfmu_fmi2::{BaseType, Causality, Initial, Variability};
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 use std::marker::PhantomData;
 
 /// One model variable, as declared.
@@ -96,7 +97,7 @@ pub enum TableError {
 #[derive(Debug, Clone, Default)]
 pub struct VariableTable {
     vars: Vec<Variable>,
-    by_name: HashMap<String, u32>,
+    by_name: NameIndex,
     /// Variables of each base type so far (Real, Integer, Boolean, String).
     counts: [u32; 4],
     /// The states that have a derivative declared: a state has one, and a
@@ -124,7 +125,8 @@ impl VariableTable {
     }
 
     pub fn by_name(&self, name: &str) -> Option<&Variable> {
-        self.by_name.get(name).map(|&vr| &self.vars[vr as usize])
+        let vars = &self.vars;
+        self.by_name.get(name, |k| &vars[k as usize].name).map(|k| &vars[k as usize])
     }
 
     /// The typed reference of a variable declared under this name, if it
@@ -198,7 +200,7 @@ impl VariableTable {
     }
 
     fn add(&mut self, d: Declaration) -> Result<(u32, u32), TableError> {
-        if self.by_name.contains_key(&d.name) {
+        if self.by_name(&d.name).is_some() {
             return Err(TableError::Duplicate(d.name));
         }
         let plain = match d.derivative_of {
@@ -249,7 +251,8 @@ impl VariableTable {
         let t = type_index(d.ty);
         let slot = self.counts[t];
         self.counts[t] += 1;
-        self.by_name.insert(d.name.clone(), vr);
+        let vars = &self.vars;
+        self.by_name.insert(&d.name, vr, |k| vars.get(k as usize).map_or("", |v| v.name.as_str()));
         if let Some(state) = d.derivative_of {
             self.with_derivative.insert(state);
         }

@@ -1,0 +1,101 @@
+//! [`NameIndex`]: variables by name without a second copy of the names.
+//!
+//! A 1024-DG attack FMU declares 104,116 variables; a map from each name
+//! (cloned) to its index was a String allocation and two SipHash passes per
+//! variable, on the FMU side at every `fmi2Instantiate` and on the master's
+//! at every load. The index keeps a 64-bit hash of each name instead and
+//! compares the name itself, which the caller owns, on lookup; the rare
+//! name whose hash another name already holds goes to a small map of owned
+//! names.
+
+use std::collections::hash_map::{DefaultHasher, Entry};
+use std::collections::HashMap;
+use std::hash::{BuildHasher, BuildHasherDefault};
+
+#[derive(Debug, Clone)]
+pub struct NameIndex {
+    by_hash: HashMap<u64, u32>,
+    overflow: HashMap<String, u32>,
+    hash: fn(&str) -> u64,
+}
+
+impl Default for NameIndex {
+    fn default() -> Self {
+        NameIndex::with_capacity(0)
+    }
+}
+
+fn name_hash(name: &str) -> u64 {
+    // Fixed keys: the index lives in one process and is never compared
+    // across processes, so any fixed hash will do.
+    BuildHasherDefault::<DefaultHasher>::default().hash_one(name)
+}
+
+impl NameIndex {
+    pub fn with_capacity(n: usize) -> NameIndex {
+        NameIndex::with_hash(n, name_hash)
+    }
+
+    fn with_hash(n: usize, hash: fn(&str) -> u64) -> NameIndex {
+        NameIndex { by_hash: HashMap::with_capacity(n), overflow: HashMap::new(), hash }
+    }
+
+    /// The index of `names` in order; of two equal names the later one is
+    /// found, as a map of the names would have it.
+    pub fn of<'a>(names: impl ExactSizeIterator<Item = &'a str>) -> NameIndex {
+        let mut index = NameIndex::with_capacity(names.len());
+        let mut seen: Vec<&str> = Vec::with_capacity(names.len());
+        for (i, name) in names.enumerate() {
+            seen.push(name);
+            index.insert(name, i as u32, |k| seen[k as usize]);
+        }
+        index
+    }
+
+    /// The index stored for `name`; `name_of` gives the name of a stored index.
+    pub fn get<'n>(&self, name: &str, name_of: impl Fn(u32) -> &'n str) -> Option<u32> {
+        let i = *self.by_hash.get(&(self.hash)(name))?;
+        if name_of(i) == name {
+            Some(i)
+        } else {
+            self.overflow.get(name).copied()
+        }
+    }
+
+    /// Store `index` for `name`, replacing what `name` had.
+    pub fn insert<'n>(&mut self, name: &str, index: u32, name_of: impl Fn(u32) -> &'n str) {
+        match self.by_hash.entry((self.hash)(name)) {
+            Entry::Vacant(e) => {
+                e.insert(index);
+            }
+            Entry::Occupied(mut e) if name_of(*e.get()) == name => {
+                e.insert(index);
+            }
+            Entry::Occupied(_) => {
+                self.overflow.insert(name.to_string(), index);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_every_name_and_the_last_of_a_duplicate_also_when_hashes_collide() {
+        let names = ["dg[1].omega", "rx[1,4].omega", "beta", "rx[1,4].omega"];
+        let name_of = |k: u32| names[k as usize];
+        let mut colliding = NameIndex::with_hash(0, |_| 7);
+        for (i, n) in names.iter().enumerate() {
+            colliding.insert(n, i as u32, name_of);
+        }
+        for index in [NameIndex::of(names.iter().copied()), colliding] {
+            assert_eq!(index.get("dg[1].omega", name_of), Some(0));
+            assert_eq!(index.get("beta", name_of), Some(2));
+            assert_eq!(index.get("rx[1,4].omega", name_of), Some(3));
+            assert_eq!(index.get("gamma", name_of), None);
+            assert_eq!(index.get("", name_of), None);
+        }
+    }
+}
