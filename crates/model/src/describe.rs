@@ -14,7 +14,6 @@ use crate::table::{Variable, VariableTable};
 use crate::values::Start;
 use mgfmu_fmi2::md::{self, ModelDescription, NamingConvention, ScalarVariable, Unknown, Unknowns};
 use mgfmu_fmi2::{variables, BaseType, Causality, Initial};
-use serde::Serialize;
 
 /// The log categories the export layer understands (`fmi2SetDebugLogging`).
 const LOG_CATEGORIES: &[(&str, &str)] = &[
@@ -32,23 +31,21 @@ const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The GUID of a model: a hash of its kind, identifier and complete
 /// variable table (names, types, causalities, starts, units, bounds), so an
 /// FMU whose resources were edited or whose XML belongs to another build is
-/// refused at `fmi2Instantiate`.
+/// refused at `fmi2Instantiate`. Nominals and derivative dependencies too:
+/// they are in the XML.
 ///
-/// The hash is xxh3-128 of the kind, the identifier and the table's JSON
-/// (serde_json writes f64 in the shortest round-trip form: deterministic),
-/// streamed: the JSON of a 100,000-variable table is 30 MB, and every
-/// `fmi2Instantiate` hashes it again. Until issue 13 it was two byte-serial
-/// FNV-1a lanes over the same stream, 47 ms at `fmi2Instantiate` of a
-/// 1024-DG attack FMU.
+/// The hash is xxh3-128 of a binary encoding of the table ([`TableHash`]).
+/// Every `fmi2Instantiate` computes it again; at 1024 DGs the attack FMU's
+/// 104,116 variables took 47 ms as two byte-serial FNV-1a lanes over the
+/// table's JSON, 20 ms as xxh3 over the JSON, 4 ms now (issue 13).
 pub fn guid(info: &ModelInfo, table: &VariableTable) -> String {
-    let mut h = Xxh3Writer(twox_hash::XxHash3_128::new());
-    h.0.write(info.kind.as_bytes());
-    h.0.write(&[0]);
-    h.0.write(info.model_identifier.as_bytes());
-    h.0.write(&[0]);
-    let hashed = Hashed { vars: HashedVariables(table) };
-    let _ = serde_json::to_writer(std::io::BufWriter::with_capacity(1 << 16, &mut h), &hashed);
-    let x = h.0.finish_128();
+    let mut h = TableHash::default();
+    h.text(info.kind);
+    h.text(&info.model_identifier);
+    for v in table.iter() {
+        h.variable(v);
+    }
+    let x = h.finish();
     let (a, b) = ((x >> 64) as u64, x as u64);
     format!(
         "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
@@ -60,91 +57,87 @@ pub fn guid(info: &ModelInfo, table: &VariableTable) -> String {
     )
 }
 
-/// The hashed form of a variable table: starts as numbers, enums by name.
-/// Its shape is part of what the GUID means; changing it changes every GUID.
-#[derive(Serialize)]
-struct Hashed<'a> {
-    vars: HashedVariables<'a>,
+/// The encoding the GUID hashes: texts end with 0xFF (a byte UTF-8 never
+/// has), numbers are little-endian (f64 by its bits), an absent optional
+/// field is 0 and a present one 1 and its value; enums by their XML names.
+/// It is part of what a GUID means: changing it changes every GUID.
+struct TableHash {
+    hasher: twox_hash::XxHash3_128,
+    buf: Vec<u8>,
 }
 
-/// The table's variables as a JSON array, written one at a time.
-struct HashedVariables<'a>(&'a VariableTable);
-
-impl Serialize for HashedVariables<'_> {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_seq(self.0.iter().map(HashedVariable::from))
+impl Default for TableHash {
+    fn default() -> Self {
+        TableHash { hasher: twox_hash::XxHash3_128::new(), buf: Vec::with_capacity(1 << 16) }
     }
 }
 
-#[derive(Serialize)]
-struct HashedVariable<'a> {
-    name: &'a str,
-    vr: u32,
-    ty: &'static str,
-    causality: &'static str,
-    variability: &'static str,
-    initial: Option<&'static str>,
-    initial_explicit: bool,
-    start: Option<f64>,
-    unit: Option<&'a str>,
-    description: &'a str,
-    min: Option<f64>,
-    max: Option<f64>,
-    /// Absent for variables that are no state derivative, so the GUIDs of
-    /// models without states are what they were.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    derivative_of: Option<u32>,
-}
-
-fn pascal(s: &str) -> &'static str {
-    match s {
-        "parameter" => "Parameter",
-        "calculatedParameter" => "CalculatedParameter",
-        "input" => "Input",
-        "output" => "Output",
-        "local" => "Local",
-        "independent" => "Independent",
-        "constant" => "Constant",
-        "fixed" => "Fixed",
-        "tunable" => "Tunable",
-        "discrete" => "Discrete",
-        "continuous" => "Continuous",
-        "exact" => "Exact",
-        "approx" => "Approx",
-        "calculated" => "Calculated",
-        _ => "?",
+impl TableHash {
+    fn text(&mut self, s: &str) {
+        self.buf.extend_from_slice(s.as_bytes());
+        self.buf.push(0xff);
     }
-}
 
-impl<'a> From<&'a Variable> for HashedVariable<'a> {
-    fn from(v: &'a Variable) -> Self {
-        HashedVariable {
-            name: &v.name,
-            vr: v.vr,
-            ty: v.ty.name(),
-            causality: pascal(v.causality.xml_name()),
-            variability: pascal(v.variability.xml_name()),
-            initial: v.initial.map(|i| pascal(i.xml_name())),
-            initial_explicit: v.initial_explicit,
-            start: v.start.as_ref().and_then(Start::as_f64),
-            unit: v.unit.as_deref(),
-            description: &v.description,
-            min: v.min,
-            max: v.max,
-            derivative_of: v.derivative_of,
+    fn opt<T>(&mut self, x: Option<T>, put: impl FnOnce(&mut Self, T)) {
+        match x {
+            None => self.buf.push(0),
+            Some(x) => {
+                self.buf.push(1);
+                put(self, x);
+            }
         }
     }
-}
 
-struct Xxh3Writer(twox_hash::XxHash3_128);
-
-impl std::io::Write for Xxh3Writer {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.0.write(buf);
-        Ok(buf.len())
+    fn f64(&mut self, x: f64) {
+        self.buf.extend_from_slice(&x.to_bits().to_le_bytes());
     }
-    fn flush(&mut self) -> std::io::Result<()> {
-        Ok(())
+
+    fn u32(&mut self, x: u32) {
+        self.buf.extend_from_slice(&x.to_le_bytes());
+    }
+
+    fn variable(&mut self, v: &Variable) {
+        self.text(&v.name);
+        self.u32(v.vr);
+        self.text(v.ty.name());
+        self.text(v.causality.xml_name());
+        self.text(v.variability.xml_name());
+        self.opt(v.initial, |h, i| h.text(i.xml_name()));
+        self.buf.push(u8::from(v.initial_explicit));
+        self.opt(v.start.as_ref(), |h, s| match s {
+            Start::Real(x) => {
+                h.buf.push(b'r');
+                h.f64(*x);
+            }
+            Start::Integer(i) => {
+                h.buf.push(b'i');
+                h.buf.extend_from_slice(&i.to_le_bytes());
+            }
+            Start::Boolean(b) => h.buf.extend_from_slice(&[b'b', u8::from(*b)]),
+            Start::String(s) => {
+                h.buf.push(b's');
+                h.text(s);
+            }
+        });
+        self.opt(v.unit.as_deref(), Self::text);
+        self.text(&v.description);
+        self.opt(v.min, Self::f64);
+        self.opt(v.max, Self::f64);
+        self.opt(v.nominal, Self::f64);
+        self.opt(v.derivative_of, Self::u32);
+        self.opt(v.dependencies.as_deref(), |h, deps| {
+            h.u32(deps.len() as u32);
+            deps.iter().for_each(|&d| h.u32(d));
+        });
+        if self.buf.len() >= 1 << 16 {
+            self.hasher.write(&self.buf);
+            self.buf.clear();
+        }
+    }
+
+    fn finish(mut self) -> u128 {
+        self.hasher.write(&self.buf);
+        self.hasher.finish_128()
     }
 }
 
@@ -424,5 +417,56 @@ mod tests {
         assert_ne!(guid(&info, &t), guid(&info, &t2));
         assert_eq!(guid(&info, &t), guid(&info, &sample().1));
         assert_eq!(guid(&info, &t).len(), 38);
+    }
+
+    /// Every field the XML states moves the GUID, also those the JSON form
+    /// of the table had left out (nominal); a text cannot run into the
+    /// next field (the names "ab" + "" and "a" + "b" differ).
+    #[test]
+    fn guid_covers_every_field() {
+        let (info, base) = sample();
+        let variant = |f: &dyn Fn(&mut Declare<'_>)| {
+            let (_, mut t) = sample();
+            f(&mut Declare::new(&mut t));
+            guid(&info, &t)
+        };
+        let plain = variant(&|d| {
+            d.real("x", "").output().add().unwrap();
+        });
+        let others = [
+            variant(&|d| {
+                d.real("x", "").output().nominal(2.0).add().unwrap();
+            }),
+            variant(&|d| {
+                d.real("x", "").output().unit("V").add().unwrap();
+            }),
+            variant(&|d| {
+                d.real("x", "d").output().add().unwrap();
+            }),
+            variant(&|d| {
+                d.real("x", "").output().min(0.0).add().unwrap();
+            }),
+            variant(&|d| {
+                d.real("x", "").output().max(0.0).add().unwrap();
+            }),
+            variant(&|d| {
+                d.real("x", "").input(0.0).add().unwrap();
+            }),
+            variant(&|d| {
+                d.real("x", "").input(-0.0).add().unwrap();
+            }),
+        ];
+        for (k, g) in others.iter().enumerate() {
+            assert_ne!(&plain, g, "variant {k}");
+            assert!(others[k + 1..].iter().all(|h| h != g), "variant {k} collides with a later one");
+        }
+        assert_ne!(guid(&info, &base), plain);
+        let ab = variant(&|d| {
+            d.real("ab", "").output().add().unwrap();
+        });
+        let a_b = variant(&|d| {
+            d.real("a", "b").output().add().unwrap();
+        });
+        assert_ne!(ab, a_b);
     }
 }
