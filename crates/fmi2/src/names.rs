@@ -3,20 +3,39 @@
 //! A 1024-DG attack FMU declares 104,116 variables; a map from each name
 //! (cloned) to its index was a String allocation and two SipHash passes per
 //! variable, on the FMU side at every `fmi2Instantiate` and on the master's
-//! at every load. The index keeps a 64-bit hash of each name instead and
-//! compares the name itself, which the caller owns, on lookup; the rare
-//! name whose hash another name already holds goes to a small map of owned
-//! names.
+//! at every load. The index keeps a 64-bit hash of each name instead (xxh3,
+//! and the map takes that hash as it is) and compares the name itself,
+//! which the caller owns, on lookup; the rare name whose hash another name
+//! already holds goes to a small map of owned names.
 
-use std::collections::hash_map::{DefaultHasher, Entry};
+use std::collections::hash_map::Entry;
 use std::collections::HashMap;
-use std::hash::{BuildHasher, BuildHasherDefault};
+use std::hash::{BuildHasherDefault, Hasher};
 
 #[derive(Debug, Clone)]
 pub struct NameIndex {
-    by_hash: HashMap<u64, u32>,
+    by_hash: HashMap<u64, u32, BuildHasherDefault<AlreadyHashed>>,
     overflow: HashMap<String, u32>,
     hash: fn(&str) -> u64,
+}
+
+/// The keys of `by_hash` are hashes already.
+#[derive(Default)]
+struct AlreadyHashed(u64);
+
+impl Hasher for AlreadyHashed {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        // Only u64 keys are hashed here; fold anything else in all the same.
+        for &b in bytes {
+            self.0 = self.0.rotate_left(8) ^ u64::from(b);
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = x;
+    }
 }
 
 impl Default for NameIndex {
@@ -26,9 +45,7 @@ impl Default for NameIndex {
 }
 
 fn name_hash(name: &str) -> u64 {
-    // Fixed keys: the index lives in one process and is never compared
-    // across processes, so any fixed hash will do.
-    BuildHasherDefault::<DefaultHasher>::default().hash_one(name)
+    twox_hash::XxHash3_64::oneshot(name.as_bytes())
 }
 
 impl NameIndex {
@@ -37,7 +54,7 @@ impl NameIndex {
     }
 
     fn with_hash(n: usize, hash: fn(&str) -> u64) -> NameIndex {
-        NameIndex { by_hash: HashMap::with_capacity(n), overflow: HashMap::new(), hash }
+        NameIndex { by_hash: HashMap::with_capacity_and_hasher(n, Default::default()), overflow: HashMap::new(), hash }
     }
 
     /// The index of `names` in order; of two equal names the later one is
