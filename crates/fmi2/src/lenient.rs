@@ -103,19 +103,46 @@ struct Reader<'a> {
     version: XmlVersion,
 }
 
-/// The attributes of one element, borrowed where no unescaping was needed.
+/// The attributes of one element, borrowed where no unescaping was needed:
+/// the first INLINE on the stack (a ScalarVariable or its type element has
+/// at most a dozen), any further ones in `more`.
 struct Attrs<'a> {
-    list: Vec<(&'a str, Cow<'a, str>)>,
+    inline: [(&'a str, Cow<'a, str>); INLINE],
+    len: usize,
+    more: Vec<(&'a str, Cow<'a, str>)>,
 }
 
+const INLINE: usize = 12;
+
 impl<'a> Attrs<'a> {
-    fn get(&self, key: &str) -> Option<&str> {
-        self.list.iter().find(|(k, _)| *k == key).map(|(_, v)| v.as_ref())
+    fn new() -> Self {
+        Attrs { inline: std::array::from_fn(|_| ("", Cow::Borrowed(""))), len: 0, more: Vec::new() }
     }
 
+    fn push(&mut self, key: &'a str, value: Cow<'a, str>) {
+        if self.len < INLINE {
+            self.inline[self.len] = (key, value);
+            self.len += 1;
+        } else {
+            self.more.push((key, value));
+        }
+    }
+
+    fn entries(&self) -> impl Iterator<Item = &(&'a str, Cow<'a, str>)> {
+        self.inline[..self.len].iter().chain(&self.more)
+    }
+
+    fn get(&self, key: &str) -> Option<&str> {
+        self.entries().find(|(k, _)| *k == key).map(|(_, v)| v.as_ref())
+    }
+
+    /// The value of `key`, moved out; the entry's key becomes "" (no
+    /// attribute has an empty name), so `key` is not found again.
     fn take(&mut self, key: &str) -> Option<String> {
-        let k = self.list.iter().position(|(k, _)| *k == key)?;
-        Some(self.list.swap_remove(k).1.into_owned())
+        let (len, inline, more) = (self.len, &mut self.inline, &mut self.more);
+        let entry = inline[..len].iter_mut().chain(more.iter_mut()).find(|(k, _)| *k == key)?;
+        entry.0 = "";
+        Some(std::mem::take(&mut entry.1).into_owned())
     }
 }
 
@@ -146,14 +173,20 @@ impl<'a> Reader<'a> {
     }
 
     fn attributes<'e>(&self, e: &'e BytesStart<'_>, at: usize, element: &str) -> Result<Attrs<'e>, ReadError> {
-        let mut list = Vec::with_capacity(8);
-        for a in e.attributes() {
+        let mut list = Attrs::new();
+        // quick-xml's own duplicate check allocates a list per element (two
+        // per variable); the keys are at hand here anyway.
+        for a in e.attributes().with_checks(false) {
             let a: Attribute<'e> = a.map_err(|err| self.error(at, format!("<{element}>: {err}")))?;
+            let key = a.key.into_inner();
+            if list.entries().any(|(k, _)| *k == key) {
+                return Err(self.error(at, format!("<{element}>: the attribute {key} appears twice")));
+            }
             let value =
                 a.normalized_value(self.version).map_err(|err| self.error(at, format!("<{element}>: {err}")))?;
-            list.push((a.key.into_inner(), value));
+            list.push(key, value);
         }
-        Ok(Attrs { list })
+        Ok(list)
     }
 
     /// The children of `<ModelVariables>`, to its end tag.
@@ -514,6 +547,23 @@ mod tests {
         fast.expect_err("an error").0
     }
 
+    #[test]
+    fn attributes_beyond_the_inline_ones_are_found_and_taken_once() {
+        let keys: Vec<String> = (0..INLINE + 3).map(|k| format!("a{k}")).collect();
+        let mut a = Attrs::new();
+        for (k, key) in keys.iter().enumerate() {
+            a.push(key, Cow::Owned(k.to_string()));
+        }
+        for (k, key) in keys.iter().enumerate() {
+            assert_eq!(a.get(key), Some(k.to_string().as_str()));
+        }
+        let last = &keys[INLINE + 2];
+        assert_eq!(a.take(last).as_deref(), Some((INLINE + 2).to_string().as_str()));
+        assert_eq!(a.take(last), None);
+        assert_eq!(a.take("a0").as_deref(), Some("0"));
+        assert_eq!(a.get("a0"), None);
+    }
+
     /// What serde refuses is refused, and the message says where.
     #[test]
     fn errors_name_the_line_and_the_variable() {
@@ -538,6 +588,8 @@ mod tests {
                 "start=\"yes\"",
             ),
             ("<ScalarVariable name=\"x\" valueReference=\"1\"><Real/><Real/></ScalarVariable>", "<Real> appears twice"),
+            ("<ScalarVariable name=\"x\" valueReference=\"1\" causality=\"input\" causality=\"output\"/>", "causality appears twice"),
+            ("<ScalarVariable name=\"x\" valueReference=\"1\"><Real start=\"1\" start=\"2\"/></ScalarVariable>", "start appears twice"),
             ("<ScalarVariable name=\"x\" name=\"y\" valueReference=\"1\"><Real/></ScalarVariable>", "ScalarVariable"),
             ("<ScalarVariable name=\"x\" valueReference=\"1\"><Real></ScalarVariable>", "not well-formed XML"),
         ] {
