@@ -251,8 +251,7 @@ fn load_with(path: &Path, limits: &Limits) -> Result<CheckedSystem, SystemError>
 
 fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
     let ssd = &package.ssd;
-    let components: Vec<Component> =
-        ssd.components.iter().enumerate().map(|(ci, c)| open_component(&package, ci, c)).collect::<Result<_, _>>()?;
+    let components = open_components(&package)?;
     let declared = Declared::of(ssd);
     let mut connections: Vec<Connection> = Vec::new();
     let mut fed = HashMap::new();
@@ -264,6 +263,37 @@ fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
     let name = if ssd.name.is_empty() { ssd.system_name.clone() } else { ssd.name.clone() };
     let experiment = ssd.experiment.clone();
     Ok(CheckedSystem { name, components, connections, experiment, package: Some(package) })
+}
+
+/// Every component of the SSD, opened on up to as many threads as the
+/// machine has cores: unpacking and reading a model description is the
+/// master's own work (no FMU code runs before instantiation, which stays
+/// on the caller's thread), and at 1024 DGs the attack FMU's alone is a
+/// third of loading. The first failure in SSD order is the one reported.
+fn open_components(package: &SspPackage) -> Result<Vec<Component>, SystemError> {
+    let defs = &package.ssd.components;
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(defs.len());
+    if threads <= 1 {
+        return defs.iter().enumerate().map(|(ci, c)| open_component(package, ci, c)).collect();
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut opened: Vec<(usize, Result<Component, SystemError>)> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut mine = Vec::new();
+                    loop {
+                        let ci = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(c) = defs.get(ci) else { return mine };
+                        mine.push((ci, open_component(package, ci, c)));
+                    }
+                })
+            })
+            .collect();
+        workers.into_iter().flat_map(|w| w.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))).collect()
+    });
+    opened.sort_by_key(|(ci, _)| *ci);
+    opened.into_iter().map(|(_, c)| c).collect()
 }
 
 /// The `ci`-th component of the SSD: its FMU opened, its connectors and
