@@ -20,6 +20,7 @@ use quick_xml::events::Event;
 use quick_xml::name::ResolveResult;
 use quick_xml::NsReader;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
 
 const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
@@ -202,12 +203,14 @@ fn read_package_file(root: &Path, source: &str, in_zip: bool) -> Result<String, 
 
 // ---------------------------------------------------------------- parsing
 
-/// A minimal element tree with resolved namespaces.
+/// A minimal element tree with resolved namespaces. Namespaces, element
+/// and attribute names come from a handful of texts, shared ([`Interned`]):
+/// a 1024-DG SSD has some 40,000 elements.
 #[derive(Debug, Clone)]
 struct Node {
-    ns: String,
-    local: String,
-    attrs: Vec<(String, String)>,
+    ns: Rc<str>,
+    local: Rc<str>,
+    attrs: Vec<(Rc<str>, String)>,
     children: Vec<Node>,
     /// Byte offset of the start tag, for messages.
     pos: u64,
@@ -215,13 +218,28 @@ struct Node {
 
 impl Node {
     fn attr(&self, name: &str) -> Option<&str> {
-        self.attrs.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
+        self.attrs.iter().find(|(k, _)| &**k == name).map(|(_, v)| v.as_str())
     }
     fn children<'a>(&'a self, ns: &'a str, local: &'a str) -> impl Iterator<Item = &'a Node> + 'a {
-        self.children.iter().filter(move |c| c.ns == ns && c.local == local)
+        self.children.iter().filter(move |c| &*c.ns == ns && &*c.local == local)
     }
     fn child(&self, ns: &str, local: &str) -> Option<&Node> {
-        self.children.iter().find(|c| c.ns == ns && c.local == local)
+        self.children.iter().find(|c| &*c.ns == ns && &*c.local == local)
+    }
+}
+
+/// The distinct names of one document, each allocated once.
+#[derive(Default)]
+struct Interned(Vec<Rc<str>>);
+
+impl Interned {
+    fn get(&mut self, s: &str) -> Rc<str> {
+        if let Some(r) = self.0.iter().find(|r| &***r == s) {
+            return r.clone();
+        }
+        let r: Rc<str> = Rc::from(s);
+        self.0.push(r.clone());
+        r
     }
 }
 
@@ -265,6 +283,7 @@ fn parse_tree(text: &str, file: &str) -> Result<Node, SspError> {
     let err = |message: String| SspError { file: file.to_string(), message };
     crate::archive::refuse_dtd(text.as_bytes()).map_err(err)?;
     let mut reader = NsReader::from_str(text);
+    let mut names = Interned::default();
     let mut stack: Vec<Node> = Vec::new();
     let mut root: Option<Node> = None;
     loop {
@@ -278,8 +297,8 @@ fn parse_tree(text: &str, file: &str) -> Result<Node, SspError> {
             }
         };
         let ns = match &resolved {
-            ResolveResult::Bound(n) => <_ as AsRef<str>>::as_ref(&n).to_string(),
-            ResolveResult::Unbound => String::new(),
+            ResolveResult::Bound(n) => names.get(<_ as AsRef<str>>::as_ref(&n)),
+            ResolveResult::Unbound => names.get(""),
             ResolveResult::Unknown(p) => {
                 return Err(err(format!("line {}: undeclared namespace prefix `{p}`", line_of(text, pos))))
             }
@@ -293,7 +312,7 @@ fn parse_tree(text: &str, file: &str) -> Result<Node, SspError> {
                     if key.as_namespace_binding().is_some() {
                         continue;
                     }
-                    let local = <_ as AsRef<str>>::as_ref(&key.local_name()).to_string();
+                    let local = names.get(<_ as AsRef<str>>::as_ref(&key.local_name()));
                     let value = a
                         .normalized_value(quick_xml::XmlVersion::Implicit1_0)
                         .map_err(|e| err(format!("line {}: attribute `{local}`: {e}", line_of(text, pos))))?
@@ -302,7 +321,7 @@ fn parse_tree(text: &str, file: &str) -> Result<Node, SspError> {
                 }
                 let node = Node {
                     ns,
-                    local: <_ as AsRef<str>>::as_ref(&e.local_name()).to_string(),
+                    local: names.get(<_ as AsRef<str>>::as_ref(&e.local_name())),
                     attrs,
                     children: Vec::new(),
                     pos,
@@ -341,7 +360,7 @@ fn parse_f64(node: &Node, attr: &str, text: &str, file: &str) -> Result<Option<f
 }
 
 fn connector_type(node: &Node) -> Option<VarType> {
-    node.children.iter().filter(|c| c.ns == NS_SSC).find_map(|c| match c.local.as_str() {
+    node.children.iter().filter(|c| &*c.ns == NS_SSC).find_map(|c| match &*c.local {
         "Real" => Some(VarType::Real),
         "Integer" => Some(VarType::Integer),
         "Boolean" => Some(VarType::Boolean),
@@ -364,11 +383,11 @@ fn parse_parameter_set(set: &Node, text: &str, file: &str) -> Result<Vec<(Parame
             let typed = p
                 .children
                 .iter()
-                .find(|c| c.ns == NS_SSV)
+                .find(|c| &*c.ns == NS_SSV)
                 .ok_or_else(|| err(p, format!("parameter `{name}` has no value element")))?;
             let raw = typed.attr("value").ok_or_else(|| err(typed, format!("parameter `{name}` has no value")))?;
             let bad = |what: &str| err(typed, format!("parameter `{name}`: `{raw}` is not a valid {what}"));
-            let value = match typed.local.as_str() {
+            let value = match &*typed.local {
                 "Real" => ParamValue::Real(raw.trim().parse().map_err(|_| bad("Real"))?),
                 "Integer" | "Enumeration" => ParamValue::Integer(raw.trim().parse().map_err(|_| bad("Integer"))?),
                 "Boolean" => ParamValue::Boolean(match raw.trim() {
@@ -409,7 +428,7 @@ fn parse_bindings_located(
             let ssv_text = read(source).map_err(|m| err(b, m))?;
             let ssv_file = format!("{file} -> {source}");
             let root = parse_tree(&ssv_text, &ssv_file)?;
-            if !(root.ns == NS_SSV && root.local == "ParameterSet") {
+            if !(&*root.ns == NS_SSV && &*root.local == "ParameterSet") {
                 return Err(err(b, format!("`{source}` is not an ssv:ParameterSet")));
             }
             // Messages point at the binding: the lines are the .ssv file's.
@@ -527,7 +546,7 @@ impl SsdReader<'_> {
 
     /// ssd:SystemStructureDescription, SSP version 1.x.
     fn check_root(&self, root: &Node) -> Result<(), SspError> {
-        if !(root.ns == NS_SSD && root.local == "SystemStructureDescription") {
+        if !(&*root.ns == NS_SSD && &*root.local == "SystemStructureDescription") {
             return Err(self.at(
                 root,
                 format!(
@@ -548,7 +567,7 @@ impl SsdReader<'_> {
         let mut components = Vec::new();
         let Some(elements) = system.child(NS_SSD, "Elements") else { return Ok(components) };
         for e in &elements.children {
-            match (e.ns.as_str(), e.local.as_str()) {
+            match (&*e.ns, &*e.local) {
                 (NS_SSD, "Component") => {
                     let component = self.component(e, &components)?;
                     components.push(component);
@@ -627,27 +646,35 @@ impl SsdReader<'_> {
     /// One ssd:Connection between two components' connectors, without
     /// transformations.
     fn connection(&self, c: &Node) -> Result<ConnectionDef, SspError> {
-        let get = |a: &str| c.attr(a).map(str::to_string);
-        let (se, sc, ee, ec) = (get("startElement"), get("startConnector"), get("endElement"), get("endConnector"));
-        let shown = format!(
-            "{}.{} -> {}.{}",
-            se.as_deref().unwrap_or("<system>"),
-            sc.as_deref().unwrap_or("?"),
-            ee.as_deref().unwrap_or("<system>"),
-            ec.as_deref().unwrap_or("?")
-        );
+        let (se, sc, ee, ec) =
+            (c.attr("startElement"), c.attr("startConnector"), c.attr("endElement"), c.attr("endConnector"));
+        // Only an error shows the connection (40,000 of them at 1024 DGs).
+        let shown = || {
+            format!(
+                "{}.{} -> {}.{}",
+                se.unwrap_or("<system>"),
+                sc.unwrap_or("?"),
+                ee.unwrap_or("<system>"),
+                ec.unwrap_or("?")
+            )
+        };
         let (Some(sc), Some(ec)) = (sc, ec) else {
-            return Err(self.at(c, format!("connection {shown} lacks startConnector or endConnector")));
+            return Err(self.at(c, format!("connection {} lacks startConnector or endConnector", shown())));
         };
         let (Some(se), Some(ee)) = (se, ee) else {
             return Err(
-                self.at(c, format!("connection {shown} connects to the system boundary, which is not supported"))
+                self.at(c, format!("connection {} connects to the system boundary, which is not supported", shown()))
             );
         };
-        if c.children.iter().any(|t| t.ns == NS_SSC && t.local.ends_with("Transformation")) {
-            return Err(self.at(c, format!("connection {shown}: transformations are not supported")));
+        if c.children.iter().any(|t| &*t.ns == NS_SSC && t.local.ends_with("Transformation")) {
+            return Err(self.at(c, format!("connection {}: transformations are not supported", shown())));
         }
-        Ok(ConnectionDef { start_element: se, start_connector: sc, end_element: ee, end_connector: ec })
+        Ok(ConnectionDef {
+            start_element: se.to_string(),
+            start_connector: sc.to_string(),
+            end_element: ee.to_string(),
+            end_connector: ec.to_string(),
+        })
     }
 }
 
