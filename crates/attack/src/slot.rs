@@ -52,8 +52,13 @@ impl AttackKind {
     }
 
     /// "0 none, 1 bias, ..." for descriptions and error messages.
-    pub(crate) fn legend() -> String {
-        Self::ALL.iter().map(|k| format!("{} {}", *k as i32, k.name())).collect::<Vec<_>>().join(", ")
+    /// "0 none, 1 bias, ...": in the description of every `kind` variable
+    /// (two per Sigma link), so made once.
+    pub(crate) fn legend() -> &'static str {
+        static LEGEND: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+        LEGEND.get_or_init(|| {
+            Self::ALL.iter().map(|k| format!("{} {}", *k as i32, k.name())).collect::<Vec<_>>().join(", ")
+        })
     }
 }
 

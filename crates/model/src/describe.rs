@@ -175,7 +175,7 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
     let mut sv = ScalarVariable {
         name: v.name.clone(),
         value_reference: v.vr,
-        description: (!v.description.is_empty()).then(|| v.description.clone()),
+        description: (!v.description.is_empty()).then(|| v.description.to_string()),
         causality: Some(v.causality),
         variability: Some(v.variability),
         initial: if v.initial_explicit { v.initial } else { None },
@@ -184,7 +184,7 @@ fn scalar_variable(v: &Variable) -> ScalarVariable {
     match (v.ty, &v.start) {
         (BaseType::Real, start) => {
             sv.real = Some(Box::new(md::RealType {
-                unit: v.unit.clone(),
+                unit: v.unit.as_deref().map(str::to_string),
                 start: start.as_ref().and_then(Start::as_f64),
                 min: lo,
                 max: hi,

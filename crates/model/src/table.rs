@@ -19,6 +19,7 @@ use mgfmu_fmi2::variables::{
     allowed_initials, is_structured_name, settable_before_init, settable_during_run, start_required,
 };
 use mgfmu_fmi2::{BaseType, Causality, Initial, Variability};
+use std::borrow::Cow;
 use std::collections::HashSet;
 use std::marker::PhantomData;
 
@@ -38,8 +39,11 @@ pub struct Variable {
     /// Whether `initial` is written to the XML (false when it is the default).
     pub(crate) initial_explicit: bool,
     pub start: Option<Start>,
-    pub unit: Option<String>,
-    pub description: String,
+    pub unit: Option<Cow<'static, str>>,
+    /// Borrowed when the model states it as a literal (most do; 104,116
+    /// copies of a dozen texts at 1024 DGs were a tenth of building the
+    /// attack model).
+    pub description: Cow<'static, str>,
     /// Bounds, written as `min`/`max` and enforced by `fmi2Set*`.
     pub min: Option<f64>,
     pub max: Option<f64>,
@@ -287,8 +291,8 @@ struct Declaration {
     variability: Option<Variability>,
     initial: Option<Initial>,
     start: Option<Start>,
-    unit: Option<String>,
-    description: String,
+    unit: Option<Cow<'static, str>>,
+    description: Cow<'static, str>,
     min: Option<f64>,
     max: Option<f64>,
     nominal: Option<f64>,
@@ -316,14 +320,17 @@ impl<'t> Declare<'t> {
     }
 
     fn full(&self, name: &str) -> String {
-        if self.prefix.is_empty() {
-            name.to_string()
-        } else {
-            format!("{}.{name}", self.prefix)
+        // Not format!: this runs for every variable (10^5 at 1024 DGs).
+        let mut full = String::with_capacity(self.prefix.len() + 1 + name.len());
+        if !self.prefix.is_empty() {
+            full.push_str(&self.prefix);
+            full.push('.');
         }
+        full.push_str(name);
+        full
     }
 
-    fn spec<T: ValueType>(&mut self, name: &str, description: impl Into<String>) -> Spec<'_, T> {
+    fn spec<T: ValueType>(&mut self, name: &str, description: impl Into<Cow<'static, str>>) -> Spec<'_, T> {
         let name = self.full(name);
         Spec {
             table: self.table,
@@ -349,7 +356,7 @@ impl<'t> Declare<'t> {
     /// The time derivative `der(<state>)` of a continuous-time state (a
     /// local computed by the model), for Model Exchange. Declared at the
     /// top level whatever the prefix, since its name is the state's.
-    pub fn derivative(&mut self, state: Vr<f64>, description: impl Into<String>) -> Spec<'_, f64> {
+    pub fn derivative(&mut self, state: Vr<f64>, description: impl Into<Cow<'static, str>>) -> Spec<'_, f64> {
         let name = self.table.get(state.vr()).map_or_else(String::new, |s| format!("der({})", s.name));
         let mut spec = self.spec::<f64>("", description);
         spec.d.name = name;
@@ -357,19 +364,19 @@ impl<'t> Declare<'t> {
         spec
     }
 
-    pub fn real(&mut self, name: &str, description: impl Into<String>) -> Spec<'_, f64> {
+    pub fn real(&mut self, name: &str, description: impl Into<Cow<'static, str>>) -> Spec<'_, f64> {
         self.spec(name, description)
     }
 
-    pub fn integer(&mut self, name: &str, description: impl Into<String>) -> Spec<'_, i32> {
+    pub fn integer(&mut self, name: &str, description: impl Into<Cow<'static, str>>) -> Spec<'_, i32> {
         self.spec(name, description)
     }
 
-    pub fn boolean(&mut self, name: &str, description: impl Into<String>) -> Spec<'_, bool> {
+    pub fn boolean(&mut self, name: &str, description: impl Into<Cow<'static, str>>) -> Spec<'_, bool> {
         self.spec(name, description)
     }
 
-    pub fn string(&mut self, name: &str, description: impl Into<String>) -> Spec<'_, String> {
+    pub fn string(&mut self, name: &str, description: impl Into<Cow<'static, str>>) -> Spec<'_, String> {
         self.spec(name, description)
     }
 }
@@ -426,8 +433,8 @@ impl<T: ValueType> Spec<'_, T> {
         self
     }
 
-    pub fn unit(mut self, unit: &str) -> Self {
-        self.d.unit = Some(unit.to_string());
+    pub fn unit(mut self, unit: impl Into<Cow<'static, str>>) -> Self {
+        self.d.unit = Some(unit.into());
         self
     }
 
