@@ -85,6 +85,7 @@ pub(crate) fn select_columns(system: &CheckedSystem, patterns: &[String]) -> Res
     // One buffer for the full names: most variables are not recorded, and a
     // 1024-DG system has 150,000 of them.
     let mut full = String::new();
+    let literal: Vec<bool> = patterns.iter().map(|p| !p.contains(['*', '?'])).collect();
     for (ci, c) in system.components.iter().enumerate() {
         for v in c.variables() {
             if matches!(v.base_type(), Some(BaseType::String) | None) {
@@ -99,7 +100,9 @@ pub(crate) fn select_columns(system: &CheckedSystem, patterns: &[String]) -> Res
             } else {
                 let mut any = false;
                 for (k, p) in patterns.iter().enumerate() {
-                    let hit = if p.contains('.') {
+                    let hit = if literal[k] {
+                        *p == full || *p == v.name
+                    } else if p.contains('.') {
                         glob_match(p, &full) || glob_match(p, &v.name)
                     } else {
                         glob_match(p, &v.name)
