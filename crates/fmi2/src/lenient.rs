@@ -588,8 +588,14 @@ mod tests {
                 "start=\"yes\"",
             ),
             ("<ScalarVariable name=\"x\" valueReference=\"1\"><Real/><Real/></ScalarVariable>", "<Real> appears twice"),
-            ("<ScalarVariable name=\"x\" valueReference=\"1\" causality=\"input\" causality=\"output\"/>", "causality appears twice"),
-            ("<ScalarVariable name=\"x\" valueReference=\"1\"><Real start=\"1\" start=\"2\"/></ScalarVariable>", "start appears twice"),
+            (
+                "<ScalarVariable name=\"x\" valueReference=\"1\" causality=\"input\" causality=\"output\"/>",
+                "causality appears twice",
+            ),
+            (
+                "<ScalarVariable name=\"x\" valueReference=\"1\"><Real start=\"1\" start=\"2\"/></ScalarVariable>",
+                "start appears twice",
+            ),
             ("<ScalarVariable name=\"x\" name=\"y\" valueReference=\"1\"><Real/></ScalarVariable>", "ScalarVariable"),
             ("<ScalarVariable name=\"x\" valueReference=\"1\"><Real></ScalarVariable>", "not well-formed XML"),
         ] {
