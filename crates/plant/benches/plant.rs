@@ -20,7 +20,16 @@ struct Row {
     init_s: f64,
     sim_s: f64,
     wall_s: f64,
+    /// CPU time of the stepping thread (s), where Linux tells it: the
+    /// machine is shared, and wall time then counts the other processes too.
+    cpu_s: Option<f64>,
     steps: usize,
+}
+
+/// CPU time this thread has run (s), from /proc/thread-self/schedstat (Linux).
+fn thread_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    Some(s.split_whitespace().next()?.parse::<f64>().ok()? * 1e-9)
 }
 
 fn run(label: &str, system: &System, fidelity: i32, method_dq: i32, sim_s: f64, h: f64) -> Row {
@@ -43,12 +52,14 @@ fn run(label: &str, system: &System, fidelity: i32, method_dq: i32, sim_s: f64, 
     values.set(real("load[1].scale"), 1.2);
     let steps = (sim_s / h).round() as usize;
     let t2 = Instant::now();
+    let cpu0 = thread_cpu_s();
     let mut t = 0.0;
     for _ in 0..steps {
         plant.do_step(&mut values, t, h, &mut log).expect("step");
         t += h;
     }
     let wall_s = t2.elapsed().as_secs_f64();
+    let cpu_s = thread_cpu_s().zip(cpu0).map(|(b, a)| b - a);
     let net = plant.network();
     let label = match plant.dq_solver_counts() {
         Some(c) if method_dq == 2 => format!("{label} [{} steps, {} rejected, {} J]", c.steps, c.rejected, c.jacobians),
@@ -63,45 +74,66 @@ fn run(label: &str, system: &System, fidelity: i32, method_dq: i32, sim_s: f64, 
         init_s,
         sim_s,
         wall_s,
+        cpu_s,
         steps,
     }
 }
 
 fn main() {
+    // `cargo bench -p mgfmu-plant --bench plant -- WORD` runs only the rows
+    // whose label contains WORD (e.g. "ROS34PW2"): the full run takes tens
+    // of seconds, too long to repeat while measuring one integrator.
+    let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with('-'));
+    let wanted = |label: &str| filter.as_ref().is_none_or(|f| label.contains(f.as_str()));
     let reference = System::reference();
     let h = 1e-3;
     // solver.method_dq: 1 = RK4, 2 = ROS34PW2 (0, the default, picks by size).
     let (rk4, rosw) = (1, 2);
-    let mut rows = vec![
-        run("reference, phasor", &reference, 1, rk4, 20.0, h),
-        run("reference, dq, RK4 0.05 ms", &reference, 2, rk4, 5.0, h),
-        run("reference, dq, ROS34PW2", &reference, 2, rosw, 20.0, h),
-    ];
+    let mut rows = Vec::new();
+    let mut add = |rows: &mut Vec<Row>, label: &str, system: &dyn Fn() -> System, fidelity, method, sim_s, h| {
+        if wanted(label) {
+            rows.push(run(label, &system(), fidelity, method, sim_s, h));
+        }
+    };
+    let reference_system = || reference.clone();
+    add(&mut rows, "reference, phasor", &reference_system, 1, rk4, 20.0, h);
+    add(&mut rows, "reference, dq, RK4 0.05 ms", &reference_system, 2, rk4, 5.0, h);
+    add(&mut rows, "reference, dq, ROS34PW2", &reference_system, 2, rosw, 20.0, h);
     for (n, sim) in [(16, 10.0), (64, 5.0), (256, 2.0), (1024, 1.0)] {
-        rows.push(run("generated, phasor", &generated_system(n, 1), 1, rk4, sim, h));
+        add(&mut rows, "generated, phasor", &|| generated_system(n, 1), 1, rk4, sim, h);
     }
     for (n, sim) in [(16, 1.0), (64, 0.5)] {
-        rows.push(run("generated, dq, RK4 0.05 ms", &generated_system(n, 1), 2, rk4, sim, h));
+        add(&mut rows, "generated, dq, RK4 0.05 ms", &|| generated_system(n, 1), 2, rk4, sim, h);
     }
     for (n, sim) in [(16, 5.0), (64, 1.0)] {
-        rows.push(run("generated, dq, ROS34PW2", &generated_system(n, 1), 2, rosw, sim, h));
+        add(&mut rows, "generated, dq, ROS34PW2", &|| generated_system(n, 1), 2, rosw, sim, h);
     }
     // Macro step 10 ms, as table 2's second dq rows: the adaptive steps grow to it.
-    let wide = vec![
-        run("reference, dq, RK4 0.05 ms, h 10 ms", &reference, 2, rk4, 5.0, 1e-2),
-        run("reference, dq, ROS34PW2, h 10 ms", &reference, 2, rosw, 80.0, 1e-2),
-    ];
+    let mut wide = Vec::new();
+    add(&mut wide, "reference, dq, RK4 0.05 ms, h 10 ms", &reference_system, 2, rk4, 5.0, 1e-2);
+    add(&mut wide, "reference, dq, ROS34PW2, h 10 ms", &reference_system, 2, rosw, 80.0, 1e-2);
     println!("plant benchmark, macro step {h} s (release build, one core)");
     println!(
-        "{:<72} {:>5} {:>6} {:>7} {:>9} {:>9} {:>8} {:>11} {:>12}",
-        "case", "DGs", "buses", "L nnz", "build s", "init s", "sim s", "us/step", "sim s/wall s"
+        "{:<72} {:>5} {:>6} {:>7} {:>9} {:>9} {:>8} {:>11} {:>12} {:>11} {:>11}",
+        "case",
+        "DGs",
+        "buses",
+        "L nnz",
+        "build s",
+        "init s",
+        "sim s",
+        "us/step",
+        "sim s/wall s",
+        "CPU us/step",
+        "sim s/CPU s"
     );
     for (k, r) in rows.iter().chain(&wide).enumerate() {
         if k == rows.len() {
             println!("macro step 1e-2 s:");
         }
+        let cpu = |per: fn(&Row, f64) -> f64| r.cpu_s.map_or("-".to_string(), |c| format!("{:.2}", per(r, c)));
         println!(
-            "{:<72} {:>5} {:>6} {:>7} {:>9.4} {:>9.4} {:>8.1} {:>11.2} {:>12.1}",
+            "{:<72} {:>5} {:>6} {:>7} {:>9.4} {:>9.4} {:>8.1} {:>11.2} {:>12.1} {:>11} {:>11}",
             r.label,
             r.n_dg,
             r.buses,
@@ -110,7 +142,9 @@ fn main() {
             r.init_s,
             r.sim_s,
             r.wall_s / r.steps as f64 * 1e6,
-            r.sim_s / r.wall_s
+            r.sim_s / r.wall_s,
+            cpu(|r, c| c / r.steps as f64 * 1e6),
+            cpu(|r, c| r.sim_s / c)
         );
     }
     println!("build = steady state (power flow) + variable table; init = power flow of the inputs + state.");
