@@ -90,7 +90,7 @@ fn main() {
     // solver.method_dq: 1 = RK4, 2 = ROS34PW2 (0, the default, picks by size).
     let (rk4, rosw) = (1, 2);
     let mut rows = Vec::new();
-    let mut add = |rows: &mut Vec<Row>, label: &str, system: &dyn Fn() -> System, fidelity, method, sim_s, h| {
+    let add = |rows: &mut Vec<Row>, label: &str, system: &dyn Fn() -> System, fidelity, method, sim_s, h| {
         if wanted(label) {
             rows.push(run(label, &system(), fidelity, method, sim_s, h));
         }

@@ -31,6 +31,10 @@ use serde::{Deserialize, Serialize};
 
 /// States per DG.
 const NX_DG: usize = 11;
+/// Networks of at most this many buses solve for the bus voltages with a
+/// dense M^-1 (n_bus^2 real products per evaluation) instead of the sparse
+/// complex LDL factors.
+const DENSE_BUS_MAX: usize = 16;
 const DELTA: usize = 0;
 const PF: usize = 1;
 const QF: usize = 2;
@@ -51,6 +55,12 @@ pub(crate) struct Dq {
     m: Ldl,
     stamps: Stamps,
     m_scale: Option<Vec<f64>>,
+    /// M^-1 (real, column-major) on networks of at most DENSE_BUS_MAX buses,
+    /// else empty: at the reference's 5 buses the product is several times
+    /// faster than the complex sparse solves (10 % of the plant's time).
+    /// Derived from `m`: rebuilt with it, and after a restore.
+    #[serde(skip)]
+    m_inv: Vec<f64>,
     rhs: Vec<C64>,
     work: Vec<C64>,
     v_src: Vec<C64>,
@@ -147,6 +157,7 @@ impl Dq {
             m,
             stamps,
             m_scale: None,
+            m_inv: Vec::new(),
             rhs: vec![C64::ZERO; net.n_bus],
             work: Vec::new(),
             v_src: vec![C64::ZERO; n],
@@ -161,12 +172,15 @@ impl Dq {
 
     fn factor_m(
         m: &mut Ldl,
+        m_inv: &mut Vec<f64>,
         stamps: &Stamps,
         key: &mut Option<Vec<f64>>,
         net: &Network,
         scale: &[f64],
     ) -> Result<(), ModelError> {
-        if key.as_deref() == Some(scale) && m.is_factored() {
+        let n_bus = net.n_bus;
+        let dense = n_bus <= DENSE_BUS_MAX;
+        if key.as_deref() == Some(scale) && m.is_factored() && (!dense || m_inv.len() == n_bus * n_bus) {
             return Ok(());
         }
         let re = |g: f64| C64::new(g, 0.0);
@@ -178,6 +192,17 @@ impl Dq {
         );
         m.factor()
             .map_err(|b| ModelError::new(format!("plant: the bus inductance matrix is singular at bus {}", b + 1)))?;
+        m_inv.clear();
+        if dense {
+            // M is real: the solves of the unit vectors have real columns.
+            let (mut e, mut work) = (vec![C64::ZERO; n_bus], Vec::new());
+            for j in 0..n_bus {
+                e.iter_mut().for_each(|v| *v = C64::ZERO);
+                e[j] = C64::new(1.0, 0.0);
+                m.solve(&mut e, &mut work);
+                m_inv.extend(e.iter().map(|v| v.re));
+            }
+        }
         *key = Some(scale.to_vec());
         Ok(())
     }
@@ -187,6 +212,7 @@ impl Dq {
     fn rhs(
         c: &Coef,
         m: &Ldl,
+        m_inv: &[f64],
         rhs: &mut [C64],
         work: &mut Vec<C64>,
         v_src: &mut [C64],
@@ -252,7 +278,18 @@ impl Dq {
         for (k, (l, &(_, r_l))) in net.load.iter().zip(&c.load).enumerate() {
             rhs[l.bus] += (C64::new(r_l, 0.0) + jw) * cur(n + nl + k);
         }
-        m.solve(rhs, work);
+        if m_inv.is_empty() {
+            m.solve(rhs, work);
+        } else {
+            work.clear();
+            work.extend_from_slice(rhs);
+            rhs.iter_mut().for_each(|v| *v = C64::ZERO);
+            for (col, &b) in m_inv.chunks_exact(rhs.len()).zip(work.iter()) {
+                for (v, &mij) in rhs.iter_mut().zip(col) {
+                    *v += b.scale(mij);
+                }
+            }
+        }
         let v = &*rhs;
         let mut put = |k: usize, c: C64| {
             dx[off + 2 * k] = c.re;
@@ -276,19 +313,23 @@ impl Dq {
         h: f64,
         solver: &DqSolver,
     ) -> Result<(), ModelError> {
-        Self::factor_m(&mut self.m, &self.stamps, &mut self.m_scale, net, inp.scale)?;
+        Self::factor_m(&mut self.m, &mut self.m_inv, &self.stamps, &mut self.m_scale, net, inp.scale)?;
         if !self.coef.fits(net) {
             self.coef = Coef::of(net);
         }
-        let (c, m, rhs, work, v_src, p_inst) =
-            (&self.coef, &self.m, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst);
-        let mut f = |x: &[f64], dx: &mut [f64]| Self::rhs(c, m, rhs, work, v_src, p_inst, net, inp, x, dx);
+        let (c, m, m_inv, rhs, work, v_src, p_inst) =
+            (&self.coef, &self.m, &self.m_inv, &mut self.rhs, &mut self.work, &mut self.v_src, &mut self.p_inst);
+        let mut f = |x: &[f64], dx: &mut [f64]| Self::rhs(c, m, m_inv, rhs, work, v_src, p_inst, net, inp, x, dx);
         match *solver {
             DqSolver::Rk4 { h_max } => self.rk.advance(&mut self.x, h, substeps(h, h_max), |x, dx| {
                 f(x, dx);
                 Ok(())
             }),
-            DqSolver::RosW { rtol } => self.ros.advance(&mut self.x, h, rtol, &self.nominal, inp.scale, f),
+            // Each DG's block reads the others only through the branch
+            // currents (and DG1's frequency): W^-1 by blocks.
+            DqSolver::RosW { rtol } => {
+                self.ros.advance(&mut self.x, h, rtol, &self.nominal, inp.scale, (NX_DG, net.n_dg()), f)
+            }
         }
     }
 
@@ -298,15 +339,24 @@ impl Dq {
     }
 
     /// The derivative at the current state (for tests of the rest point).
+    #[cfg(test)]
     pub(crate) fn derivative(&mut self, net: &Network, inp: &Inputs<'_>) -> Result<Vec<f64>, ModelError> {
-        Self::factor_m(&mut self.m, &self.stamps, &mut self.m_scale, net, inp.scale)?;
+        self.evaluate_dx(net, inp)?;
+        Ok(self.dx.clone())
+    }
+
+    /// `dx` = f(x) at the current state, into the buffer it had (no
+    /// allocation per macro step); leaves the bus voltages in `rhs`.
+    fn evaluate_dx(&mut self, net: &Network, inp: &Inputs<'_>) -> Result<(), ModelError> {
+        Self::factor_m(&mut self.m, &mut self.m_inv, &self.stamps, &mut self.m_scale, net, inp.scale)?;
         if !self.coef.fits(net) {
             self.coef = Coef::of(net);
         }
-        let mut dx = vec![0.0; self.x.len()];
+        self.dx.resize(self.x.len(), 0.0);
         Self::rhs(
             &self.coef,
             &self.m,
+            &self.m_inv,
             &mut self.rhs,
             &mut self.work,
             &mut self.v_src,
@@ -314,14 +364,15 @@ impl Dq {
             net,
             inp,
             &self.x,
-            &mut dx,
+            &mut self.dx,
         );
-        Ok(dx)
+        Ok(())
     }
 
     pub(crate) fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
-        // Evaluating f at the state gives the algebraic bus voltages.
-        self.dx = self.derivative(net, inp)?;
+        // Evaluating f at the state gives the algebraic bus voltages (and
+        // the dx that Model Exchange and the derivative outputs report).
+        self.evaluate_dx(net, inp)?;
         let n = net.n_dg();
         let off = NX_DG * n;
         let x = &self.x;

@@ -104,12 +104,16 @@ pub(crate) struct RosW {
     /// Accepted steps since J was evaluated.
     age: u64,
     pub(crate) counts: SolverCounts,
-    /// Inverses of W (column-major) for the step sizes in use, derived from
-    /// J: rebuilt on demand. A product with the inverse is about 4 times
-    /// faster than the LU solves at the reference's 70 states (0.47 against
-    /// 2.0 us: vectorized, no dependency chain), and an inverse serves many steps.
+    /// Inverses of W for the step sizes in use, derived from J: rebuilt on
+    /// demand. A product with the inverse is about 4 times faster than the
+    /// LU solves at the reference's 70 states (0.47 against 2.0 us:
+    /// vectorized, no dependency chain), and an inverse serves many steps.
     #[serde(skip)]
-    w_inv: Vec<(f64, Vec<f64>)>,
+    w_inv: Vec<(f64, WInverse)>,
+    /// How J's sparsity splits the states into independent blocks and a
+    /// border (derived from J: rebuilt with it).
+    #[serde(skip)]
+    partition: Option<Partition>,
     #[serde(skip)]
     work: RosWork,
 }
@@ -131,6 +135,7 @@ struct RosWork {
     fx: Vec<f64>,
     rhs: Vec<f64>,
     x1: Vec<f64>,
+    apply: ApplyWork,
 }
 
 /// ROS34PW2 in the transformed variables u_i = sum_j gamma_ij k_j (Hairer and
@@ -271,31 +276,15 @@ impl Lu {
     }
 }
 
-/// y = A v for a column-major n x n A: column sweeps (contiguous, each y[i]
-/// a sum in column order, so every path below gives the same bits). The
-/// products with W^-1 are most of the adaptive integrator's time; with AVX
-/// (checked at run time: the FMU binaries target baseline x86-64) they take
-/// four lanes instead of two. No FMA, which would round differently.
-fn mat_vec(a: &[f64], v: &[f64], y: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU has AVX, checked on the line above.
-        unsafe { mat_vec_avx(a, v, y) };
-        return;
-    }
-    mat_vec_columns(a, v, y);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-unsafe fn mat_vec_avx(a: &[f64], v: &[f64], y: &mut [f64]) {
-    mat_vec_columns(a, v, y);
-}
-
+/// y += A v for a column-major A of y.len() rows and v.len() columns:
+/// column sweeps (contiguous, each y[i] a sum in column order, so the AVX
+/// and the baseline paths give the same bits). The products with W^-1 are
+/// most of the adaptive integrator's time; the callers run them under
+/// `with_avx`. No FMA, which would round differently.
 #[inline(always)]
-fn mat_vec_columns(a: &[f64], v: &[f64], y: &mut [f64]) {
-    let n = v.len();
-    y.iter_mut().for_each(|y| *y = 0.0);
+fn mat_vec_add(a: &[f64], v: &[f64], y: &mut [f64]) {
+    let n = y.len();
+    debug_assert_eq!(a.len(), n * v.len());
     // Four columns per sweep of y (a quarter of the loads and stores of y),
     // added in column order as one column per sweep would.
     let mut cols = a.chunks_exact(4 * n);
@@ -312,6 +301,216 @@ fn mat_vec_columns(a: &[f64], v: &[f64], y: &mut [f64]) {
     for (col, &vj) in cols.remainder().chunks_exact(n).zip(vs.remainder()) {
         for (y, &aij) in y.iter_mut().zip(col) {
             *y += aij * vj;
+        }
+    }
+}
+
+/// Runs `f` compiled for AVX when the CPU has it (checked at run time: the
+/// FMU binaries target baseline x86-64): four lanes instead of two.
+#[inline(always)]
+fn with_avx<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        #[target_feature(enable = "avx")]
+        unsafe fn avx<R>(f: impl FnOnce() -> R) -> R {
+            f()
+        }
+        // SAFETY: the CPU has AVX, checked on the line above.
+        return unsafe { avx(f) };
+    }
+    f()
+}
+
+/// The dense inverse of a column-major n x n matrix, or Err(column) where
+/// it is singular.
+fn invert(a: Vec<f64>, n: usize) -> Result<Vec<f64>, usize> {
+    let lu = Lu::factor(a, n)?;
+    let mut inv = vec![0.0; n * n];
+    let mut e = vec![0.0; n];
+    for (j, col) in inv.chunks_exact_mut(n).enumerate() {
+        e[j] = 1.0;
+        lu.solve(&e, col);
+        e[j] = 0.0;
+    }
+    Ok(inv)
+}
+
+/// The states reordered as independent blocks, then a border: with W
+/// permuted to [A B; C D], A is block diagonal (a state of one block
+/// appears in no other block's derivative, nor the other way round) and B,
+/// C hold what the blocks and the border read of each other. On the dq
+/// plant the blocks are the DGs' controller and filter states and the
+/// border the branch currents (which every DG voltage reaches through the
+/// bus voltages) plus DG1's filtered P (the common frame's frequency, which
+/// every DG angle reads).
+#[derive(Debug, Clone)]
+struct Partition {
+    /// perm[i] = the state at position i of the reordered vector.
+    perm: Vec<usize>,
+    /// The blocks' lengths in the reordered vector, from position 0.
+    blocks: Vec<usize>,
+    /// States in the blocks (the border starts at position `na`).
+    na: usize,
+}
+
+impl Partition {
+    /// From J (column-major n x n) and the blocks the model proposes
+    /// (`count` blocks of `size` states from state 0): a proposed state
+    /// stays in its block unless the derivative of another block's state
+    /// reads it (moved to the border, all such reads are of the border,
+    /// which A does not hold). Exact zeros are what counts: f does not read
+    /// the other block's states, so the differences are 0 to the bit.
+    fn of(jac: &[f64], n: usize, size: usize, count: usize) -> Partition {
+        let block_of = |s: usize| if size > 0 && s < size * count { Some(s / size) } else { None };
+        let read_elsewhere = |s: usize| {
+            let b = block_of(s);
+            (0..n).any(|r| block_of(r).is_some() && block_of(r) != b && jac[s * n + r] != 0.0)
+        };
+        let inner: Vec<bool> = (0..n).map(|s| block_of(s).is_some() && !read_elsewhere(s)).collect();
+        let mut perm = Vec::with_capacity(n);
+        let mut blocks = Vec::new();
+        for b in 0..count {
+            let before = perm.len();
+            perm.extend((b * size..(b + 1) * size).filter(|&s| inner[s]));
+            if perm.len() > before {
+                blocks.push(perm.len() - before);
+            }
+        }
+        let na = perm.len();
+        perm.extend((0..n).filter(|&s| !inner[s]));
+        Partition { perm, blocks, na }
+    }
+}
+
+/// W^-1 for one step size, in the form whose product is cheaper.
+#[derive(Debug, Clone)]
+enum WInverse {
+    /// Column-major n x n.
+    Dense(Vec<f64>),
+    /// By blocks: y = W^-1 v is, in the reordered vectors,
+    ///   z = A^-1 v_a, y_b = S^-1 (v_b - C z), y_a = z - (A^-1 B) y_b,
+    /// with the Schur complement S = D - C A^-1 B. The same W inverted in
+    /// another order: rounding aside, the same W-method. On the reference
+    /// system some 1900 products in place of 4900.
+    Bordered(Bordered),
+}
+
+#[derive(Debug, Clone)]
+struct Bordered {
+    perm: Vec<usize>,
+    /// (length, A_k^-1 column-major) of each block, in order.
+    a_inv: Vec<(usize, Vec<f64>)>,
+    /// -C restricted to its nonzero columns (nb rows each), and which
+    /// block positions they are.
+    minus_c: Vec<f64>,
+    c_cols: Vec<usize>,
+    /// -(A^-1 B) restricted to the nonzero columns of B (na rows each), and
+    /// which border positions they are.
+    minus_a_inv_b: Vec<f64>,
+    b_cols: Vec<usize>,
+    /// S^-1, nb x nb column-major.
+    s_inv: Vec<f64>,
+}
+
+/// Scratch of the bordered product.
+#[derive(Debug, Clone, Default)]
+struct ApplyWork {
+    v: Vec<f64>,
+    y: Vec<f64>,
+    gather: Vec<f64>,
+}
+
+impl WInverse {
+    /// W^-1 of W (column-major n x n, consumed): by blocks when the
+    /// partition makes the product cheaper, else dense.
+    fn of(w: Vec<f64>, n: usize, part: &Partition) -> Result<WInverse, usize> {
+        let (na, nb) = (part.na, n - part.na);
+        let at = |r: usize, c: usize| w[part.perm[c] * n + part.perm[r]];
+        let b_cols: Vec<usize> = (0..nb).filter(|&c| (0..na).any(|r| at(r, na + c) != 0.0)).collect();
+        let c_cols: Vec<usize> = (0..na).filter(|&c| (0..nb).any(|r| at(na + r, c) != 0.0)).collect();
+        let bordered_cost =
+            part.blocks.iter().map(|k| k * k).sum::<usize>() + nb * (c_cols.len() + nb) + na * b_cols.len() + 2 * n;
+        if part.blocks.is_empty() || bordered_cost >= n * n {
+            return invert(w, n).map(WInverse::Dense);
+        }
+        // A_k^-1, then A^-1 B (B's columns in b_cols only).
+        let mut a_inv = Vec::with_capacity(part.blocks.len());
+        let mut a_inv_b = vec![0.0; na * b_cols.len()];
+        let mut start = 0;
+        for &len in &part.blocks {
+            let block: Vec<f64> = (0..len * len).map(|k| at(start + k % len, start + k / len)).collect();
+            let inv = invert(block, len).map_err(|c| part.perm[start + c])?;
+            for (j, &c) in b_cols.iter().enumerate() {
+                let col: Vec<f64> = (0..len).map(|r| at(start + r, na + c)).collect();
+                mat_vec_add(&inv, &col, &mut a_inv_b[j * na + start..j * na + start + len]);
+            }
+            a_inv.push((len, inv));
+            start += len;
+        }
+        // S = D - C A^-1 B.
+        let mut s: Vec<f64> = (0..nb * nb).map(|k| at(na + k % nb, na + k / nb)).collect();
+        let minus_c: Vec<f64> =
+            c_cols.iter().flat_map(|&c| (0..nb).map(move |r| (r, c))).map(|(r, c)| -at(na + r, c)).collect();
+        for (j, &c) in b_cols.iter().enumerate() {
+            let col: Vec<f64> = c_cols.iter().map(|&k| a_inv_b[j * na + k]).collect();
+            mat_vec_add(&minus_c, &col, &mut s[c * nb..(c + 1) * nb]);
+        }
+        let s_inv = invert(s, nb).map_err(|c| part.perm[na + c])?;
+        let minus_a_inv_b = a_inv_b.iter().map(|v| -v).collect();
+        Ok(WInverse::Bordered(Bordered {
+            perm: part.perm.clone(),
+            a_inv,
+            minus_c,
+            c_cols,
+            minus_a_inv_b,
+            b_cols,
+            s_inv,
+        }))
+    }
+
+    /// y = W^-1 v.
+    fn apply(&self, v: &[f64], y: &mut [f64], work: &mut ApplyWork) {
+        with_avx(
+            #[inline(always)]
+            || match self {
+                WInverse::Dense(a) => {
+                    y.iter_mut().for_each(|y| *y = 0.0);
+                    mat_vec_add(a, v, y);
+                }
+                WInverse::Bordered(b) => b.apply(v, y, work),
+            },
+        )
+    }
+}
+
+impl Bordered {
+    #[inline(always)]
+    fn apply(&self, v: &[f64], y: &mut [f64], work: &mut ApplyWork) {
+        let n = v.len();
+        let na: usize = self.a_inv.iter().map(|(len, _)| len).sum();
+        let ApplyWork { v: vp, y: yp, gather } = work;
+        vp.clear();
+        vp.extend(self.perm.iter().map(|&s| v[s]));
+        yp.clear();
+        yp.resize(n, 0.0);
+        // z = A^-1 v_a, block by block (into y_a).
+        let mut start = 0;
+        for (len, inv) in &self.a_inv {
+            mat_vec_add(inv, &vp[start..start + len], &mut yp[start..start + len]);
+            start += len;
+        }
+        // v_b - C z (in v_b), then y_b = S^-1 (v_b - C z).
+        let (ya, yb) = yp.split_at_mut(na);
+        gather.clear();
+        gather.extend(self.c_cols.iter().map(|&c| ya[c]));
+        mat_vec_add(&self.minus_c, gather, &mut vp[na..]);
+        mat_vec_add(&self.s_inv, &vp[na..], yb);
+        // y_a = z - (A^-1 B) y_b.
+        gather.clear();
+        gather.extend(self.b_cols.iter().map(|&c| yb[c]));
+        mat_vec_add(&self.minus_a_inv_b, gather, ya);
+        for (&s, &yi) in self.perm.iter().zip(yp.iter()) {
+            y[s] = yi;
         }
     }
 }
@@ -345,32 +544,29 @@ impl RosW {
         self.jac_key.extend_from_slice(key);
         self.age = 0;
         self.w_inv.clear();
+        self.partition = None;
         self.counts.jacobians += 1;
     }
 
-    /// The cached inverse of W for step hs, made if missing.
-    fn w_inverse(&mut self, hs: f64, n: usize) -> Result<usize, ModelError> {
+    /// The cached inverse of W for step hs, made if missing. `blocks` =
+    /// (size, count): the model's proposal of independent blocks of states
+    /// (see `Partition::of`).
+    fn w_inverse(&mut self, hs: f64, n: usize, blocks: (usize, usize)) -> Result<usize, ModelError> {
         if let Some(k) = self.w_inv.iter().position(|(h, _)| *h == hs) {
             return Ok(k);
         }
+        let part = self.partition.get_or_insert_with(|| Partition::of(&self.jac, n, blocks.0, blocks.1));
         let diag = 1.0 / (tableau().gamma * hs);
         let mut w: Vec<f64> = self.jac.iter().map(|j| -j).collect();
         for i in 0..n {
             w[i * n + i] += diag;
         }
-        let lu = Lu::factor(w, n).map_err(|c| {
+        let inv = WInverse::of(w, n, part).map_err(|s| {
             ModelError::new(format!(
-                "plant: the Rosenbrock matrix I/(gamma h) - J is singular (column {}, h = {hs} s)",
-                c + 1
+                "plant: the Rosenbrock matrix I/(gamma h) - J is singular (at state {}, h = {hs} s)",
+                s + 1
             ))
         })?;
-        let mut inv = vec![0.0; n * n];
-        let mut e = vec![0.0; n];
-        for (j, col) in inv.chunks_exact_mut(n).enumerate() {
-            e[j] = 1.0;
-            lu.solve(&e, col);
-            e[j] = 0.0;
-        }
         self.counts.inversions += 1;
         if self.w_inv.len() == CACHED_SIZES {
             self.w_inv.remove(0);
@@ -382,7 +578,10 @@ impl RosW {
     /// Advance x by h with error control: the error estimate of every
     /// accepted step is at most rtol times max(|x_i|, scale_i) in each
     /// component. `key` are the inputs whose change makes J worth
-    /// re-evaluating at once (the load scales).
+    /// re-evaluating at once (the load scales). `blocks` = (size, count):
+    /// leading blocks of states that the model expects to be coupled only
+    /// through the rest (checked on J; see `Partition::of`).
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn advance<F>(
         &mut self,
         x: &mut [f64],
@@ -390,6 +589,7 @@ impl RosW {
         rtol: f64,
         scale: &[f64],
         key: &[f64],
+        blocks: (usize, usize),
         mut f: F,
     ) -> Result<(), ModelError>
     where
@@ -426,7 +626,7 @@ impl RosW {
                 )));
             }
             let hs = h * 0.5f64.powi(level as i32);
-            let k = self.w_inverse(hs, n)?;
+            let k = self.w_inverse(hs, n, blocks)?;
             let w_inv = &self.w_inv[k].1;
             let w = &mut self.work;
             for i in 0..4 {
@@ -447,7 +647,7 @@ impl RosW {
                     }
                 }
                 let (_, rest) = w.u.split_at_mut(i);
-                mat_vec(w_inv, &w.fx, &mut rest[0]);
+                w_inv.apply(&w.fx, &mut rest[0], &mut w.apply);
             }
             let mut err: f64 = 0.0;
             for i in 0..n {
@@ -500,5 +700,55 @@ impl RosW {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// W^-1 by blocks is the dense inverse, on a matrix shaped like the dq
+    /// plant's J: blocks coupled through a border, plus one state of block 0
+    /// that another block reads (it must move to the border).
+    #[test]
+    fn bordered_inverse_is_the_inverse() {
+        let (size, count, n) = (5, 3, 21);
+        let mut seed = 12345u64;
+        let mut rand = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let block_of = |s: usize| if s < size * count { Some(s / size) } else { None };
+        let mut jac = vec![0.0; n * n];
+        for c in 0..n {
+            for r in 0..n {
+                let same = block_of(r) == block_of(c);
+                let border = block_of(r).is_none() || block_of(c).is_none();
+                // State 1 (block 0) is read by state 7 (block 1).
+                if same || border || (r == 7 && c == 1) {
+                    jac[c * n + r] = rand();
+                }
+            }
+        }
+        let part = Partition::of(&jac, n, size, count);
+        assert_eq!(part.blocks, vec![4, 5, 5]);
+        assert_eq!(part.perm[part.na], 1, "state 1 moves to the border");
+        let w: Vec<f64> = (0..n * n).map(|k| if k % (n + 1) == 0 { 3.0 } else { 0.0 } - jac[k]).collect();
+        let dense = WInverse::of(w.clone(), n, &Partition { perm: (0..n).collect(), blocks: vec![], na: 0 }).unwrap();
+        let bordered = WInverse::of(w.clone(), n, &part).unwrap();
+        assert!(matches!(bordered, WInverse::Bordered(_)) && matches!(dense, WInverse::Dense(_)));
+        let v: Vec<f64> = (0..n).map(|_| rand()).collect();
+        let (mut y_dense, mut y_blocks) = (vec![0.0; n], vec![0.0; n]);
+        let mut work = ApplyWork::default();
+        dense.apply(&v, &mut y_dense, &mut work);
+        bordered.apply(&v, &mut y_blocks, &mut work);
+        for (a, b) in y_dense.iter().zip(&y_blocks) {
+            assert!((a - b).abs() <= 1e-13 * a.abs().max(1.0), "{a} against {b}");
+        }
+        // And W y = v.
+        for r in 0..n {
+            let wy: f64 = (0..n).map(|c| w[c * n + r] * y_blocks[c]).sum();
+            assert!((wy - v[r]).abs() <= 1e-13, "row {r}: {wy} against {}", v[r]);
+        }
     }
 }
