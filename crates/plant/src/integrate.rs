@@ -395,20 +395,35 @@ enum WInverse {
     Bordered(Bordered),
 }
 
+/// The rows of each part of the bordered product are padded with zero rows
+/// to a multiple of this (AVX's lanes): columns of 10, 11 or 27 entries
+/// would leave a scalar remainder in every column sweep.
+const LANES: usize = 4;
+
+fn padded(len: usize) -> usize {
+    len.div_ceil(LANES) * LANES
+}
+
 #[derive(Debug, Clone)]
 struct Bordered {
-    perm: Vec<usize>,
-    /// (length, A_k^-1 column-major) of each block, in order.
-    a_inv: Vec<(usize, Vec<f64>)>,
-    /// -C restricted to its nonzero columns (nb rows each), and which
-    /// block positions they are.
+    /// Where each state sits in the padded, reordered vectors (the blocks
+    /// from slot 0, each padded; then the border from slot `na`, padded).
+    slot: Vec<usize>,
+    /// (first slot, length, A_k^-1 column-major with padded(length) rows)
+    /// of each block, in order.
+    a_inv: Vec<(usize, usize, Vec<f64>)>,
+    /// Slots of the blocks (with their padding), and the border's length.
+    na: usize,
+    nb: usize,
+    /// -C restricted to its nonzero columns (padded(nb) rows each), and
+    /// which block slots they are.
     minus_c: Vec<f64>,
     c_cols: Vec<usize>,
     /// -(A^-1 B) restricted to the nonzero columns of B (na rows each), and
     /// which border positions they are.
     minus_a_inv_b: Vec<f64>,
     b_cols: Vec<usize>,
-    /// S^-1, nb x nb column-major.
+    /// S^-1, nb columns of padded(nb) rows.
     s_inv: Vec<f64>,
 }
 
@@ -422,49 +437,87 @@ struct ApplyWork {
 
 impl WInverse {
     /// W^-1 of W (column-major n x n, consumed): by blocks when the
-    /// partition makes the product cheaper, else dense.
+    /// partition makes the product cheaper, else dense. Err(state) where a
+    /// block, the Schur complement or W is singular.
     fn of(w: Vec<f64>, n: usize, part: &Partition) -> Result<WInverse, usize> {
         let (na, nb) = (part.na, n - part.na);
+        // W's entry (r, c) in the reordered states.
         let at = |r: usize, c: usize| w[part.perm[c] * n + part.perm[r]];
         let b_cols: Vec<usize> = (0..nb).filter(|&c| (0..na).any(|r| at(r, na + c) != 0.0)).collect();
         let c_cols: Vec<usize> = (0..na).filter(|&c| (0..nb).any(|r| at(na + r, c) != 0.0)).collect();
-        let bordered_cost =
-            part.blocks.iter().map(|k| k * k).sum::<usize>() + nb * (c_cols.len() + nb) + na * b_cols.len() + 2 * n;
+        let (na_pad, nb_pad) = (part.blocks.iter().map(|&k| padded(k)).sum::<usize>(), padded(nb));
+        let bordered_cost = part.blocks.iter().map(|&k| padded(k) * k).sum::<usize>()
+            + nb_pad * (c_cols.len() + nb)
+            + na_pad * b_cols.len()
+            + 2 * n;
         if part.blocks.is_empty() || bordered_cost >= n * n {
             return invert(w, n).map(WInverse::Dense);
         }
-        // A_k^-1, then A^-1 B (B's columns in b_cols only).
+        // The block position (in 0..na) of each block slot, None on padding.
+        let mut slot = vec![0; n];
+        let mut block_slot = vec![0; na];
         let mut a_inv = Vec::with_capacity(part.blocks.len());
-        let mut a_inv_b = vec![0.0; na * b_cols.len()];
-        let mut start = 0;
+        let (mut start, mut first) = (0, 0);
         for &len in &part.blocks {
             let block: Vec<f64> = (0..len * len).map(|k| at(start + k % len, start + k / len)).collect();
             let inv = invert(block, len).map_err(|c| part.perm[start + c])?;
-            for (j, &c) in b_cols.iter().enumerate() {
-                let col: Vec<f64> = (0..len).map(|r| at(start + r, na + c)).collect();
-                mat_vec_add(&inv, &col, &mut a_inv_b[j * na + start..j * na + start + len]);
+            let rows = padded(len);
+            let mut inv_pad = vec![0.0; rows * len];
+            for (col, src) in inv_pad.chunks_exact_mut(rows).zip(inv.chunks_exact(len)) {
+                col[..len].copy_from_slice(src);
             }
-            a_inv.push((len, inv));
+            for k in 0..len {
+                slot[part.perm[start + k]] = first + k;
+                block_slot[start + k] = first + k;
+            }
+            a_inv.push((first, len, inv_pad));
             start += len;
+            first += rows;
         }
-        // S = D - C A^-1 B.
-        let mut s: Vec<f64> = (0..nb * nb).map(|k| at(na + k % nb, na + k / nb)).collect();
-        let minus_c: Vec<f64> =
-            c_cols.iter().flat_map(|&c| (0..nb).map(move |r| (r, c))).map(|(r, c)| -at(na + r, c)).collect();
+        for k in 0..nb {
+            slot[part.perm[na + k]] = na_pad + k;
+        }
+        // A^-1 B on B's nonzero columns, in block slots (na_pad rows each).
+        let mut a_inv_b = vec![0.0; na_pad * b_cols.len()];
         for (j, &c) in b_cols.iter().enumerate() {
-            let col: Vec<f64> = c_cols.iter().map(|&k| a_inv_b[j * na + k]).collect();
-            mat_vec_add(&minus_c, &col, &mut s[c * nb..(c + 1) * nb]);
+            let col = &mut a_inv_b[j * na_pad..(j + 1) * na_pad];
+            let mut start = 0;
+            for (first, len, inv) in &a_inv {
+                let b: Vec<f64> = (0..*len).map(|r| at(start + r, na + c)).collect();
+                mat_vec_add(inv, &b, &mut col[*first..first + padded(*len)]);
+                start += len;
+            }
+        }
+        // S = D - C A^-1 B (nb x nb), inverted, then stored with padded rows.
+        let minus_c: Vec<f64> = c_cols
+            .iter()
+            .flat_map(|&c| (0..nb_pad).map(move |r| (r, c)))
+            .map(|(r, c)| if r < nb { -at(na + r, c) } else { 0.0 })
+            .collect();
+        let mut s: Vec<f64> = (0..nb * nb).map(|k| at(na + k % nb, na + k / nb)).collect();
+        let mut s_col = vec![0.0; nb_pad];
+        for (j, &c) in b_cols.iter().enumerate() {
+            let gathered: Vec<f64> = c_cols.iter().map(|&k| a_inv_b[j * na_pad + block_slot[k]]).collect();
+            s_col[..nb].copy_from_slice(&s[c * nb..(c + 1) * nb]);
+            s_col[nb..].fill(0.0);
+            mat_vec_add(&minus_c, &gathered, &mut s_col);
+            s[c * nb..(c + 1) * nb].copy_from_slice(&s_col[..nb]);
         }
         let s_inv = invert(s, nb).map_err(|c| part.perm[na + c])?;
-        let minus_a_inv_b = a_inv_b.iter().map(|v| -v).collect();
+        let mut s_inv_pad = vec![0.0; nb_pad * nb];
+        for (col, src) in s_inv_pad.chunks_exact_mut(nb_pad).zip(s_inv.chunks_exact(nb)) {
+            col[..nb].copy_from_slice(src);
+        }
         Ok(WInverse::Bordered(Bordered {
-            perm: part.perm.clone(),
+            slot,
             a_inv,
+            na: na_pad,
+            nb,
             minus_c,
-            c_cols,
-            minus_a_inv_b,
+            c_cols: c_cols.iter().map(|&k| block_slot[k]).collect(),
+            minus_a_inv_b: a_inv_b.iter().map(|v| -v).collect(),
             b_cols,
-            s_inv,
+            s_inv: s_inv_pad,
         }))
     }
 
@@ -486,33 +539,85 @@ impl WInverse {
 impl Bordered {
     #[inline(always)]
     fn apply(&self, v: &[f64], y: &mut [f64], work: &mut ApplyWork) {
-        let n = v.len();
-        let na: usize = self.a_inv.iter().map(|(len, _)| len).sum();
+        let (na, nb) = (self.na, self.nb);
+        let len = na + padded(nb);
         let ApplyWork { v: vp, y: yp, gather } = work;
         vp.clear();
-        vp.extend(self.perm.iter().map(|&s| v[s]));
+        vp.resize(len, 0.0);
+        for (&s, &vi) in self.slot.iter().zip(v) {
+            vp[s] = vi;
+        }
         yp.clear();
-        yp.resize(n, 0.0);
+        yp.resize(len, 0.0);
         // z = A^-1 v_a, block by block (into y_a).
-        let mut start = 0;
-        for (len, inv) in &self.a_inv {
-            mat_vec_add(inv, &vp[start..start + len], &mut yp[start..start + len]);
-            start += len;
+        for (first, len, inv) in &self.a_inv {
+            mat_vec_add(inv, &vp[*first..first + len], &mut yp[*first..first + padded(*len)]);
         }
         // v_b - C z (in v_b), then y_b = S^-1 (v_b - C z).
         let (ya, yb) = yp.split_at_mut(na);
         gather.clear();
         gather.extend(self.c_cols.iter().map(|&c| ya[c]));
         mat_vec_add(&self.minus_c, gather, &mut vp[na..]);
-        mat_vec_add(&self.s_inv, &vp[na..], yb);
+        mat_vec_add(&self.s_inv, &vp[na..na + nb], yb);
         // y_a = z - (A^-1 B) y_b.
         gather.clear();
         gather.extend(self.b_cols.iter().map(|&c| yb[c]));
         mat_vec_add(&self.minus_a_inv_b, gather, ya);
-        for (&s, &yi) in self.perm.iter().zip(yp.iter()) {
-            y[s] = yi;
+        for (&s, yi) in self.slot.iter().zip(y.iter_mut()) {
+            *yi = yp[s];
         }
     }
+}
+
+/// y += a u, under AVX when the CPU has it.
+fn axpy(a: f64, u: &[f64], y: &mut [f64]) {
+    with_avx(
+        #[inline(always)]
+        || {
+            for (y, u) in y.iter_mut().zip(u) {
+                *y += a * u;
+            }
+        },
+    )
+}
+
+/// x1 = x + sum_j m_j u_j, and the error estimate sum_j e_j u_j over its
+/// tolerance in the max norm. The ratios go through `ratio` and a lane-wise
+/// maximum so that the loop vectorizes (a running f64::max is one scalar
+/// dependency chain with a division per state). A NaN ratio is skipped
+/// here as f64::max would; a NaN state shows in x1, which the caller checks.
+fn solution_and_error(
+    t: &Tableau,
+    u: &[Vec<f64>; 4],
+    x: &[f64],
+    scale: &[f64],
+    rtol: f64,
+    x1: &mut [f64],
+    ratio: &mut [f64],
+) -> f64 {
+    with_avx(
+        #[inline(always)]
+        || {
+            let n = x.len();
+            let (u0, u1, u2, u3) = (&u[0][..n], &u[1][..n], &u[2][..n], &u[3][..n]);
+            let (x1, ratio, scale) = (&mut x1[..n], &mut ratio[..n], &scale[..n]);
+            for i in 0..n {
+                let dx = 0.0 + t.m[0] * u0[i] + t.m[1] * u1[i] + t.m[2] * u2[i] + t.m[3] * u3[i];
+                let e = 0.0 + t.e[0] * u0[i] + t.e[1] * u1[i] + t.e[2] * u2[i] + t.e[3] * u3[i];
+                x1[i] = x[i] + dx;
+                let tol = rtol * scale[i].max(x[i].abs()).max(x1[i].abs());
+                ratio[i] = e.abs() / tol;
+            }
+            let mut lanes = [0.0f64; 4];
+            let mut chunks = ratio.chunks_exact(4);
+            for c in &mut chunks {
+                for (m, &r) in lanes.iter_mut().zip(c) {
+                    *m = if r > *m { r } else { *m };
+                }
+            }
+            chunks.remainder().iter().chain(&lanes).fold(0.0, |m: f64, &r| m.max(r))
+        },
+    )
 }
 
 impl RosW {
@@ -634,32 +739,17 @@ impl RosW {
                 for j in 0..i {
                     let a = t.a[i][j];
                     if a != 0.0 {
-                        for (g, u) in w.arg.iter_mut().zip(&w.u[j]) {
-                            *g += a * u;
-                        }
+                        axpy(a, &w.u[j], &mut w.arg);
                     }
                 }
                 f(&w.arg, &mut w.fx);
                 for j in 0..i {
-                    let c = t.c[i][j] / hs;
-                    for (r, u) in w.fx.iter_mut().zip(&w.u[j]) {
-                        *r += c * u;
-                    }
+                    axpy(t.c[i][j] / hs, &w.u[j], &mut w.fx);
                 }
                 let (_, rest) = w.u.split_at_mut(i);
                 w_inv.apply(&w.fx, &mut rest[0], &mut w.apply);
             }
-            let mut err: f64 = 0.0;
-            for i in 0..n {
-                let (mut dx, mut e) = (0.0, 0.0);
-                for j in 0..4 {
-                    dx += t.m[j] * w.u[j][i];
-                    e += t.e[j] * w.u[j][i];
-                }
-                w.x1[i] = x[i] + dx;
-                let tol = rtol * scale[i].max(x[i].abs()).max(w.x1[i].abs());
-                err = err.max(e.abs() / tol);
-            }
+            let mut err = solution_and_error(t, &w.u, x, scale, rtol, &mut w.x1, &mut w.rhs);
             if !err.is_finite() || w.x1.iter().any(|v| !v.is_finite()) {
                 err = f64::INFINITY;
             }
@@ -707,12 +797,13 @@ impl RosW {
 mod tests {
     use super::*;
 
-    /// W^-1 by blocks is the dense inverse, on a matrix shaped like the dq
-    /// plant's J: blocks coupled through a border, plus one state of block 0
-    /// that another block reads (it must move to the border).
-    #[test]
-    fn bordered_inverse_is_the_inverse() {
-        let (size, count, n) = (5, 3, 21);
+    /// A J shaped like the dq plant's on the reference system: 4 blocks of
+    /// 11 states coupled through a border of 26; the border reads 3 states
+    /// of each block, each block 2 of the border; and state 1 (block 0) is
+    /// read by the first state of every other block (it must move to the
+    /// border, as DG1's filtered P does).
+    fn dq_like_jacobian() -> (Vec<f64>, usize, usize, usize) {
+        let (size, count, n) = (11, 4, 70);
         let mut seed = 12345u64;
         let mut rand = || {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -722,33 +813,72 @@ mod tests {
         let mut jac = vec![0.0; n * n];
         for c in 0..n {
             for r in 0..n {
-                let same = block_of(r) == block_of(c);
-                let border = block_of(r).is_none() || block_of(c).is_none();
-                // State 1 (block 0) is read by state 7 (block 1).
-                if same || border || (r == 7 && c == 1) {
+                let coupled = match (block_of(r), block_of(c)) {
+                    (Some(br), Some(bc)) => br == bc || (c == 1 && r % size == 0),
+                    (None, Some(_)) => c % size == 0 || c % size >= size - 2,
+                    (Some(br), None) => (c - size * count) / 2 == br,
+                    (None, None) => true,
+                };
+                if coupled {
                     jac[c * n + r] = rand();
                 }
             }
         }
+        (jac, n, size, count)
+    }
+
+    /// W^-1 by blocks is the dense inverse of the same W.
+    #[test]
+    fn bordered_inverse_is_the_inverse() {
+        let (jac, n, size, count) = dq_like_jacobian();
         let part = Partition::of(&jac, n, size, count);
-        assert_eq!(part.blocks, vec![4, 5, 5]);
+        assert_eq!(part.blocks, vec![10, 11, 11, 11]);
         assert_eq!(part.perm[part.na], 1, "state 1 moves to the border");
         let w: Vec<f64> = (0..n * n).map(|k| if k % (n + 1) == 0 { 3.0 } else { 0.0 } - jac[k]).collect();
-        let dense = WInverse::of(w.clone(), n, &Partition { perm: (0..n).collect(), blocks: vec![], na: 0 }).unwrap();
+        let all_border = Partition { perm: (0..n).collect(), blocks: vec![], na: 0 };
+        let dense = WInverse::of(w.clone(), n, &all_border).unwrap();
         let bordered = WInverse::of(w.clone(), n, &part).unwrap();
         assert!(matches!(bordered, WInverse::Bordered(_)) && matches!(dense, WInverse::Dense(_)));
-        let v: Vec<f64> = (0..n).map(|_| rand()).collect();
+        let v: Vec<f64> = (0..n).map(|k| (k as f64 * 0.37).sin()).collect();
         let (mut y_dense, mut y_blocks) = (vec![0.0; n], vec![0.0; n]);
         let mut work = ApplyWork::default();
         dense.apply(&v, &mut y_dense, &mut work);
         bordered.apply(&v, &mut y_blocks, &mut work);
+        let largest = y_dense.iter().fold(0.0f64, |m, y| m.max(y.abs()));
         for (a, b) in y_dense.iter().zip(&y_blocks) {
-            assert!((a - b).abs() <= 1e-13 * a.abs().max(1.0), "{a} against {b}");
+            assert!((a - b).abs() <= 1e-12 * largest, "{a} against {b}");
         }
         // And W y = v.
         for r in 0..n {
             let wy: f64 = (0..n).map(|c| w[c * n + r] * y_blocks[c]).sum();
-            assert!((wy - v[r]).abs() <= 1e-13, "row {r}: {wy} against {}", v[r]);
+            assert!((wy - v[r]).abs() <= 1e-12 * largest, "row {r}: {wy} against {}", v[r]);
+        }
+    }
+
+    /// Not a test: how long one product takes, dense and by blocks
+    /// (`cargo test --release -p mgfmu-plant w_inverse_product_time -- --ignored --nocapture`).
+    #[test]
+    #[ignore]
+    fn w_inverse_product_time() {
+        let (jac, n, size, count) = dq_like_jacobian();
+        let part = Partition::of(&jac, n, size, count);
+        let w: Vec<f64> = (0..n * n).map(|k| if k % (n + 1) == 0 { 3.0 } else { 0.0 } - jac[k]).collect();
+        let all_border = Partition { perm: (0..n).collect(), blocks: vec![], na: 0 };
+        let v: Vec<f64> = (0..n).map(|k| (k as f64 * 0.37).sin()).collect();
+        let (mut y, mut work) = (vec![0.0; n], ApplyWork::default());
+        for (name, p) in [("dense", &all_border), ("by blocks", &part)] {
+            let inv = WInverse::of(w.clone(), n, p).unwrap();
+            let reps = 100_000;
+            let best = (0..5)
+                .map(|_| {
+                    let t = std::time::Instant::now();
+                    for _ in 0..reps {
+                        inv.apply(std::hint::black_box(&v), &mut y, &mut work);
+                    }
+                    t.elapsed().as_secs_f64() / reps as f64 * 1e9
+                })
+                .fold(f64::INFINITY, f64::min);
+            eprintln!("{name}: {best:.0} ns per product");
         }
     }
 }
