@@ -26,10 +26,31 @@ struct Row {
     steps: usize,
 }
 
-/// CPU time this thread has run (s), from /proc/thread-self/schedstat (Linux).
+/// CPU time this thread has run (s), where Linux tells it: clock_gettime's
+/// per-thread clock (exact; /proc's schedstat lags by up to a scheduler tick,
+/// 10 % of a 40 ms run).
+#[cfg(all(target_os = "linux", target_pointer_width = "64"))]
 fn thread_cpu_s() -> Option<f64> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    Some(s.split_whitespace().next()?.parse::<f64>().ok()? * 1e-9)
+    #[repr(C)]
+    struct Timespec {
+        tv_sec: i64,
+        tv_nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, tp: *mut Timespec) -> i32;
+    }
+    /// CLOCK_THREAD_CPUTIME_ID in Linux's <time.h>.
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on the
+    // 64-bit Linux targets) through a valid pointer.
+    let ok = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0;
+    ok.then(|| ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9)
+}
+
+#[cfg(not(all(target_os = "linux", target_pointer_width = "64")))]
+fn thread_cpu_s() -> Option<f64> {
+    None
 }
 
 fn run(label: &str, system: &System, fidelity: i32, method_dq: i32, sim_s: f64, h: f64) -> Row {
