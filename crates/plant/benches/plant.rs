@@ -45,7 +45,7 @@ fn thread_cpu_s() -> Option<f64> {
     // SAFETY: clock_gettime writes one timespec (two 64-bit fields on the
     // 64-bit Linux targets) through a valid pointer.
     let ok = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0;
-    ok.then(|| ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9)
+    ok.then_some(ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9)
 }
 
 #[cfg(not(all(target_os = "linux", target_pointer_width = "64")))]
