@@ -335,22 +335,22 @@ fn invert(a: Vec<f64>, n: usize) -> Result<Vec<f64>, usize> {
     Ok(inv)
 }
 
-/// The states reordered as independent blocks, then a border: with W
-/// permuted to [A B; C D], A is block diagonal (a state of one block
-/// appears in no other block's derivative, nor the other way round) and B,
-/// C hold what the blocks and the border read of each other. On the dq
-/// plant the blocks are the DGs' controller and filter states and the
-/// border the branch currents (which every DG voltage reaches through the
-/// bus voltages) plus DG1's filtered P (the common frame's frequency, which
-/// every DG angle reads).
+/// Independent blocks of states and a border: with W ordered as
+/// [A B; C D] (blocks first), A is block diagonal (no state of a block
+/// appears in another block's derivative) and B, C hold what the blocks and
+/// the border read of each other. On the dq plant the blocks are the DGs'
+/// controller and filter states and the border the branch currents (which
+/// every DG voltage reaches through the bus voltages) plus DG1's filtered P
+/// (the common frame's frequency, which every DG angle reads). The states
+/// keep their order: a block is a range of it, with holes where a state
+/// moved to the border, so that the product needs no permutation.
 #[derive(Debug, Clone)]
 struct Partition {
-    /// perm[i] = the state at position i of the reordered vector.
-    perm: Vec<usize>,
-    /// The blocks' lengths in the reordered vector, from position 0.
-    blocks: Vec<usize>,
-    /// States in the blocks (the border starts at position `na`).
-    na: usize,
+    /// The blocks' ranges, consecutive from state 0.
+    size: usize,
+    count: usize,
+    /// inner[s]: state s stays in its block (else it is in the border).
+    inner: Vec<bool>,
 }
 
 impl Partition {
@@ -361,24 +361,20 @@ impl Partition {
     /// which A does not hold). Exact zeros are what counts: f does not read
     /// the other block's states, so the differences are 0 to the bit.
     fn of(jac: &[f64], n: usize, size: usize, count: usize) -> Partition {
-        let block_of = |s: usize| if size > 0 && s < size * count { Some(s / size) } else { None };
+        let count = n.checked_div(size).map_or(0, |fit| count.min(fit));
+        let block_of = |s: usize| if s < size * count { Some(s / size) } else { None };
         let read_elsewhere = |s: usize| {
             let b = block_of(s);
             (0..n).any(|r| block_of(r).is_some() && block_of(r) != b && jac[s * n + r] != 0.0)
         };
-        let inner: Vec<bool> = (0..n).map(|s| block_of(s).is_some() && !read_elsewhere(s)).collect();
-        let mut perm = Vec::with_capacity(n);
-        let mut blocks = Vec::new();
-        for b in 0..count {
-            let before = perm.len();
-            perm.extend((b * size..(b + 1) * size).filter(|&s| inner[s]));
-            if perm.len() > before {
-                blocks.push(perm.len() - before);
-            }
-        }
-        let na = perm.len();
-        perm.extend((0..n).filter(|&s| !inner[s]));
-        Partition { perm, blocks, na }
+        let inner = (0..n).map(|s| block_of(s).is_some() && !read_elsewhere(s)).collect();
+        Partition { size, count, inner }
+    }
+
+    /// Every state in the border: W^-1 dense.
+    #[cfg(test)]
+    fn none(n: usize) -> Partition {
+        Partition { size: 0, count: 0, inner: vec![false; n] }
     }
 }
 
@@ -387,43 +383,31 @@ impl Partition {
 enum WInverse {
     /// Column-major n x n.
     Dense(Vec<f64>),
-    /// By blocks: y = W^-1 v is, in the reordered vectors,
+    /// By blocks: y = W^-1 v is
     ///   z = A^-1 v_a, y_b = S^-1 (v_b - C z), y_a = z - (A^-1 B) y_b,
     /// with the Schur complement S = D - C A^-1 B. The same W inverted in
     /// another order: rounding aside, the same W-method. On the reference
-    /// system some 1900 products in place of 4900.
+    /// system some 2000 products in place of 4900.
     Bordered(Bordered),
-}
-
-/// The rows of each part of the bordered product are padded with zero rows
-/// to a multiple of this (AVX's lanes): columns of 10, 11 or 27 entries
-/// would leave a scalar remainder in every column sweep.
-const LANES: usize = 4;
-
-fn padded(len: usize) -> usize {
-    len.div_ceil(LANES) * LANES
 }
 
 #[derive(Debug, Clone)]
 struct Bordered {
-    /// Where each state sits in the padded, reordered vectors (the blocks
-    /// from slot 0, each padded; then the border from slot `na`, padded).
-    slot: Vec<usize>,
-    /// (first slot, length, A_k^-1 column-major with padded(length) rows)
-    /// of each block, in order.
-    a_inv: Vec<(usize, usize, Vec<f64>)>,
-    /// Slots of the blocks (with their padding), and the border's length.
-    na: usize,
-    nb: usize,
-    /// -C restricted to its nonzero columns (padded(nb) rows each), and
-    /// which block slots they are.
+    /// (first state, A_k^-1) of each block: size x size column-major, the
+    /// rows and columns of the block's border states zero.
+    a_inv: Vec<(usize, Vec<f64>)>,
+    size: usize,
+    /// The border's states, in the order of S.
+    border: Vec<usize>,
+    /// -C restricted to its nonzero columns (a border's length each), and
+    /// which block states they are.
     minus_c: Vec<f64>,
     c_cols: Vec<usize>,
-    /// -(A^-1 B) restricted to the nonzero columns of B (na rows each), and
-    /// which border positions they are.
+    /// -(A^-1 B) restricted to the nonzero columns of B (each over the
+    /// blocks' whole range of states), and which border positions they are.
     minus_a_inv_b: Vec<f64>,
     b_cols: Vec<usize>,
-    /// S^-1, nb columns of padded(nb) rows.
+    /// S^-1, column-major.
     s_inv: Vec<f64>,
 }
 
@@ -440,84 +424,62 @@ impl WInverse {
     /// partition makes the product cheaper, else dense. Err(state) where a
     /// block, the Schur complement or W is singular.
     fn of(w: Vec<f64>, n: usize, part: &Partition) -> Result<WInverse, usize> {
-        let (na, nb) = (part.na, n - part.na);
-        // W's entry (r, c) in the reordered states.
-        let at = |r: usize, c: usize| w[part.perm[c] * n + part.perm[r]];
-        let b_cols: Vec<usize> = (0..nb).filter(|&c| (0..na).any(|r| at(r, na + c) != 0.0)).collect();
-        let c_cols: Vec<usize> = (0..na).filter(|&c| (0..nb).any(|r| at(na + r, c) != 0.0)).collect();
-        let (na_pad, nb_pad) = (part.blocks.iter().map(|&k| padded(k)).sum::<usize>(), padded(nb));
-        let bordered_cost = part.blocks.iter().map(|&k| padded(k) * k).sum::<usize>()
-            + nb_pad * (c_cols.len() + nb)
-            + na_pad * b_cols.len()
-            + 2 * n;
-        if part.blocks.is_empty() || bordered_cost >= n * n {
+        let (size, count) = (part.size, part.count);
+        let span = size * count;
+        let at = |r: usize, c: usize| w[c * n + r];
+        let border: Vec<usize> = (0..n).filter(|&s| !part.inner[s]).collect();
+        let nb = border.len();
+        let inner: Vec<usize> = (0..span).filter(|&s| part.inner[s]).collect();
+        let b_cols: Vec<usize> = (0..nb).filter(|&j| inner.iter().any(|&r| at(r, border[j]) != 0.0)).collect();
+        let c_cols: Vec<usize> = inner.iter().copied().filter(|&c| border.iter().any(|&r| at(r, c) != 0.0)).collect();
+        let bordered_cost = count * size * size + nb * (c_cols.len() + nb) + span * b_cols.len() + 3 * nb;
+        if inner.is_empty() || bordered_cost >= n * n {
             return invert(w, n).map(WInverse::Dense);
         }
-        // The block position (in 0..na) of each block slot, None on padding.
-        let mut slot = vec![0; n];
-        let mut block_slot = vec![0; na];
-        let mut a_inv = Vec::with_capacity(part.blocks.len());
-        let (mut start, mut first) = (0, 0);
-        for &len in &part.blocks {
-            let block: Vec<f64> = (0..len * len).map(|k| at(start + k % len, start + k / len)).collect();
-            let inv = invert(block, len).map_err(|c| part.perm[start + c])?;
-            let rows = padded(len);
-            let mut inv_pad = vec![0.0; rows * len];
-            for (col, src) in inv_pad.chunks_exact_mut(rows).zip(inv.chunks_exact(len)) {
-                col[..len].copy_from_slice(src);
+        // A_k^-1 on the block's inner states, spread to size x size.
+        let mut a_inv = Vec::with_capacity(count);
+        for k in 0..count {
+            let first = k * size;
+            let states: Vec<usize> = (first..first + size).filter(|&s| part.inner[s]).collect();
+            let m = states.len();
+            let block: Vec<f64> = (0..m * m).map(|q| at(states[q % m], states[q / m])).collect();
+            let inv = invert(block, m).map_err(|c| states[c])?;
+            let mut spread = vec![0.0; size * size];
+            for (j, &c) in states.iter().enumerate() {
+                for (i, &r) in states.iter().enumerate() {
+                    spread[(c - first) * size + (r - first)] = inv[j * m + i];
+                }
             }
-            for k in 0..len {
-                slot[part.perm[start + k]] = first + k;
-                block_slot[start + k] = first + k;
-            }
-            a_inv.push((first, len, inv_pad));
-            start += len;
-            first += rows;
+            a_inv.push((first, spread));
         }
-        for k in 0..nb {
-            slot[part.perm[na + k]] = na_pad + k;
-        }
-        // A^-1 B on B's nonzero columns, in block slots (na_pad rows each).
-        let mut a_inv_b = vec![0.0; na_pad * b_cols.len()];
-        for (j, &c) in b_cols.iter().enumerate() {
-            let col = &mut a_inv_b[j * na_pad..(j + 1) * na_pad];
-            let mut start = 0;
-            for (first, len, inv) in &a_inv {
-                let b: Vec<f64> = (0..*len).map(|r| at(start + r, na + c)).collect();
-                mat_vec_add(inv, &b, &mut col[*first..first + padded(*len)]);
-                start += len;
+        // A^-1 B on B's nonzero columns, over the blocks' range.
+        let mut a_inv_b = vec![0.0; span * b_cols.len()];
+        for (j, &b) in b_cols.iter().enumerate() {
+            let col = &mut a_inv_b[j * span..(j + 1) * span];
+            for (first, inv) in &a_inv {
+                let rows = *first..first + size;
+                let b_col: Vec<f64> =
+                    rows.clone().map(|r| if part.inner[r] { at(r, border[b]) } else { 0.0 }).collect();
+                mat_vec_add(inv, &b_col, &mut col[rows]);
             }
         }
-        // S = D - C A^-1 B (nb x nb), inverted, then stored with padded rows.
-        let minus_c: Vec<f64> = c_cols
-            .iter()
-            .flat_map(|&c| (0..nb_pad).map(move |r| (r, c)))
-            .map(|(r, c)| if r < nb { -at(na + r, c) } else { 0.0 })
-            .collect();
-        let mut s: Vec<f64> = (0..nb * nb).map(|k| at(na + k % nb, na + k / nb)).collect();
-        let mut s_col = vec![0.0; nb_pad];
-        for (j, &c) in b_cols.iter().enumerate() {
-            let gathered: Vec<f64> = c_cols.iter().map(|&k| a_inv_b[j * na_pad + block_slot[k]]).collect();
-            s_col[..nb].copy_from_slice(&s[c * nb..(c + 1) * nb]);
-            s_col[nb..].fill(0.0);
-            mat_vec_add(&minus_c, &gathered, &mut s_col);
-            s[c * nb..(c + 1) * nb].copy_from_slice(&s_col[..nb]);
+        // S = D - C A^-1 B, inverted.
+        let minus_c: Vec<f64> = c_cols.iter().flat_map(|&c| border.iter().map(move |&r| -at(r, c))).collect();
+        let mut s: Vec<f64> = (0..nb * nb).map(|q| at(border[q % nb], border[q / nb])).collect();
+        for (j, &b) in b_cols.iter().enumerate() {
+            let gathered: Vec<f64> = c_cols.iter().map(|&c| a_inv_b[j * span + c]).collect();
+            mat_vec_add(&minus_c, &gathered, &mut s[b * nb..(b + 1) * nb]);
         }
-        let s_inv = invert(s, nb).map_err(|c| part.perm[na + c])?;
-        let mut s_inv_pad = vec![0.0; nb_pad * nb];
-        for (col, src) in s_inv_pad.chunks_exact_mut(nb_pad).zip(s_inv.chunks_exact(nb)) {
-            col[..nb].copy_from_slice(src);
-        }
+        let s_inv = invert(s, nb).map_err(|c| border[c])?;
         Ok(WInverse::Bordered(Bordered {
-            slot,
             a_inv,
-            na: na_pad,
-            nb,
+            size,
+            border,
             minus_c,
-            c_cols: c_cols.iter().map(|&k| block_slot[k]).collect(),
+            c_cols,
             minus_a_inv_b: a_inv_b.iter().map(|v| -v).collect(),
             b_cols,
-            s_inv: s_inv_pad,
+            s_inv,
         }))
     }
 
@@ -525,46 +487,44 @@ impl WInverse {
     fn apply(&self, v: &[f64], y: &mut [f64], work: &mut ApplyWork) {
         with_avx(
             #[inline(always)]
-            || match self {
-                WInverse::Dense(a) => {
-                    y.iter_mut().for_each(|y| *y = 0.0);
-                    mat_vec_add(a, v, y);
+            || {
+                y.iter_mut().for_each(|y| *y = 0.0);
+                match self {
+                    WInverse::Dense(a) => mat_vec_add(a, v, y),
+                    WInverse::Bordered(b) => b.apply(v, y, work),
                 }
-                WInverse::Bordered(b) => b.apply(v, y, work),
             },
         )
     }
 }
 
 impl Bordered {
+    /// y = W^-1 v, y zero on entry.
     #[inline(always)]
     fn apply(&self, v: &[f64], y: &mut [f64], work: &mut ApplyWork) {
-        let (na, nb) = (self.na, self.nb);
-        let len = na + padded(nb);
-        let ApplyWork { v: vp, y: yp, gather } = work;
-        vp.clear();
-        vp.resize(len, 0.0);
-        for (&s, &vi) in self.slot.iter().zip(v) {
-            vp[s] = vi;
+        let size = self.size;
+        let ApplyWork { v: vb, y: yb, gather } = work;
+        // z = A^-1 v_a, block by block, in y (0 at the border states: their
+        // rows of A^-1 are zero).
+        for (first, inv) in &self.a_inv {
+            mat_vec_add(inv, &v[*first..first + size], &mut y[*first..first + size]);
         }
-        yp.clear();
-        yp.resize(len, 0.0);
-        // z = A^-1 v_a, block by block (into y_a).
-        for (first, len, inv) in &self.a_inv {
-            mat_vec_add(inv, &vp[*first..first + len], &mut yp[*first..first + padded(*len)]);
-        }
-        // v_b - C z (in v_b), then y_b = S^-1 (v_b - C z).
-        let (ya, yb) = yp.split_at_mut(na);
+        // v_b - C z, then y_b = S^-1 (v_b - C z).
+        vb.clear();
+        vb.extend(self.border.iter().map(|&s| v[s]));
         gather.clear();
-        gather.extend(self.c_cols.iter().map(|&c| ya[c]));
-        mat_vec_add(&self.minus_c, gather, &mut vp[na..]);
-        mat_vec_add(&self.s_inv, &vp[na..na + nb], yb);
-        // y_a = z - (A^-1 B) y_b.
+        gather.extend(self.c_cols.iter().map(|&c| y[c]));
+        mat_vec_add(&self.minus_c, gather, vb);
+        yb.clear();
+        yb.resize(vb.len(), 0.0);
+        mat_vec_add(&self.s_inv, vb, yb);
+        // y_a = z - (A^-1 B) y_b, then the border's values.
         gather.clear();
-        gather.extend(self.b_cols.iter().map(|&c| yb[c]));
-        mat_vec_add(&self.minus_a_inv_b, gather, ya);
-        for (&s, yi) in self.slot.iter().zip(y.iter_mut()) {
-            *yi = yp[s];
+        gather.extend(self.b_cols.iter().map(|&b| yb[b]));
+        let span = self.minus_a_inv_b.len() / gather.len().max(1);
+        mat_vec_add(&self.minus_a_inv_b, gather, &mut y[..span]);
+        for (&s, &yi) in self.border.iter().zip(yb.iter()) {
+            y[s] = yi;
         }
     }
 }
@@ -832,10 +792,10 @@ mod tests {
     fn bordered_inverse_is_the_inverse() {
         let (jac, n, size, count) = dq_like_jacobian();
         let part = Partition::of(&jac, n, size, count);
-        assert_eq!(part.blocks, vec![10, 11, 11, 11]);
-        assert_eq!(part.perm[part.na], 1, "state 1 moves to the border");
+        let moved: Vec<usize> = (0..size * count).filter(|&s| !part.inner[s]).collect();
+        assert_eq!(moved, vec![1], "state 1 moves to the border, no other");
         let w: Vec<f64> = (0..n * n).map(|k| if k % (n + 1) == 0 { 3.0 } else { 0.0 } - jac[k]).collect();
-        let all_border = Partition { perm: (0..n).collect(), blocks: vec![], na: 0 };
+        let all_border = Partition::none(n);
         let dense = WInverse::of(w.clone(), n, &all_border).unwrap();
         let bordered = WInverse::of(w.clone(), n, &part).unwrap();
         assert!(matches!(bordered, WInverse::Bordered(_)) && matches!(dense, WInverse::Dense(_)));
@@ -863,7 +823,7 @@ mod tests {
         let (jac, n, size, count) = dq_like_jacobian();
         let part = Partition::of(&jac, n, size, count);
         let w: Vec<f64> = (0..n * n).map(|k| if k % (n + 1) == 0 { 3.0 } else { 0.0 } - jac[k]).collect();
-        let all_border = Partition { perm: (0..n).collect(), blocks: vec![], na: 0 };
+        let all_border = Partition::none(n);
         let v: Vec<f64> = (0..n).map(|k| (k as f64 * 0.37).sin()).collect();
         let (mut y, mut work) = (vec![0.0; n], ApplyWork::default());
         for (name, p) in [("dense", &all_border), ("by blocks", &part)] {
