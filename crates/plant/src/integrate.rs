@@ -397,6 +397,8 @@ struct Bordered {
     /// rows and columns of the block's border states zero.
     a_inv: Vec<(usize, Vec<f64>)>,
     size: usize,
+    /// The blocks' range of states, 0..span.
+    span: usize,
     /// The border's states, in the order of S.
     border: Vec<usize>,
     /// -C restricted to its nonzero columns (a border's length each), and
@@ -421,9 +423,35 @@ struct ApplyWork {
 
 impl WInverse {
     /// W^-1 of W (column-major n x n, consumed): by blocks when the
-    /// partition makes the product cheaper, else dense. Err(state) where a
-    /// block, the Schur complement or W is singular.
+    /// partition makes the product cheaper, else dense (also when a block
+    /// or the Schur complement is singular but W need not be: the dense LU
+    /// pivots over all of W). Err(column) where W is singular.
     fn of(w: Vec<f64>, n: usize, part: &Partition) -> Result<WInverse, usize> {
+        match Bordered::of(&w, n, part) {
+            Some(b) => Ok(WInverse::Bordered(b)),
+            None => invert(w, n).map(WInverse::Dense),
+        }
+    }
+
+    /// y = W^-1 v.
+    fn apply(&self, v: &[f64], y: &mut [f64], work: &mut ApplyWork) {
+        with_avx(
+            #[inline(always)]
+            || {
+                y.iter_mut().for_each(|y| *y = 0.0);
+                match self {
+                    WInverse::Dense(a) => mat_vec_add(a, v, y),
+                    WInverse::Bordered(b) => b.apply(v, y, work),
+                }
+            },
+        )
+    }
+}
+
+impl Bordered {
+    /// W^-1 by blocks, or None where it does not pay (more products than
+    /// the dense n^2) or a block or S is singular.
+    fn of(w: &[f64], n: usize, part: &Partition) -> Option<Bordered> {
         let (size, count) = (part.size, part.count);
         let span = size * count;
         let at = |r: usize, c: usize| w[c * n + r];
@@ -434,7 +462,7 @@ impl WInverse {
         let c_cols: Vec<usize> = inner.iter().copied().filter(|&c| border.iter().any(|&r| at(r, c) != 0.0)).collect();
         let bordered_cost = count * size * size + nb * (c_cols.len() + nb) + span * b_cols.len() + 3 * nb;
         if inner.is_empty() || bordered_cost >= n * n {
-            return invert(w, n).map(WInverse::Dense);
+            return None;
         }
         // A_k^-1 on the block's inner states, spread to size x size.
         let mut a_inv = Vec::with_capacity(count);
@@ -443,7 +471,7 @@ impl WInverse {
             let states: Vec<usize> = (first..first + size).filter(|&s| part.inner[s]).collect();
             let m = states.len();
             let block: Vec<f64> = (0..m * m).map(|q| at(states[q % m], states[q / m])).collect();
-            let inv = invert(block, m).map_err(|c| states[c])?;
+            let inv = invert(block, m).ok()?;
             let mut spread = vec![0.0; size * size];
             for (j, &c) in states.iter().enumerate() {
                 for (i, &r) in states.iter().enumerate() {
@@ -470,35 +498,20 @@ impl WInverse {
             let gathered: Vec<f64> = c_cols.iter().map(|&c| a_inv_b[j * span + c]).collect();
             mat_vec_add(&minus_c, &gathered, &mut s[b * nb..(b + 1) * nb]);
         }
-        let s_inv = invert(s, nb).map_err(|c| border[c])?;
-        Ok(WInverse::Bordered(Bordered {
+        let s_inv = invert(s, nb).ok()?;
+        Some(Bordered {
             a_inv,
             size,
+            span,
             border,
             minus_c,
             c_cols,
             minus_a_inv_b: a_inv_b.iter().map(|v| -v).collect(),
             b_cols,
             s_inv,
-        }))
+        })
     }
 
-    /// y = W^-1 v.
-    fn apply(&self, v: &[f64], y: &mut [f64], work: &mut ApplyWork) {
-        with_avx(
-            #[inline(always)]
-            || {
-                y.iter_mut().for_each(|y| *y = 0.0);
-                match self {
-                    WInverse::Dense(a) => mat_vec_add(a, v, y),
-                    WInverse::Bordered(b) => b.apply(v, y, work),
-                }
-            },
-        )
-    }
-}
-
-impl Bordered {
     /// y = W^-1 v, y zero on entry.
     #[inline(always)]
     fn apply(&self, v: &[f64], y: &mut [f64], work: &mut ApplyWork) {
@@ -521,8 +534,7 @@ impl Bordered {
         // y_a = z - (A^-1 B) y_b, then the border's values.
         gather.clear();
         gather.extend(self.b_cols.iter().map(|&b| yb[b]));
-        let span = self.minus_a_inv_b.len() / gather.len().max(1);
-        mat_vec_add(&self.minus_a_inv_b, gather, &mut y[..span]);
+        mat_vec_add(&self.minus_a_inv_b, gather, &mut y[..self.span]);
         for (&s, &yi) in self.border.iter().zip(yb.iter()) {
             y[s] = yi;
         }
@@ -626,10 +638,10 @@ impl RosW {
         for i in 0..n {
             w[i * n + i] += diag;
         }
-        let inv = WInverse::of(w, n, part).map_err(|s| {
+        let inv = WInverse::of(w, n, part).map_err(|c| {
             ModelError::new(format!(
-                "plant: the Rosenbrock matrix I/(gamma h) - J is singular (at state {}, h = {hs} s)",
-                s + 1
+                "plant: the Rosenbrock matrix I/(gamma h) - J is singular (column {}, h = {hs} s)",
+                c + 1
             ))
         })?;
         self.counts.inversions += 1;
