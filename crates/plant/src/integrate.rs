@@ -522,19 +522,28 @@ impl Bordered {
         for (first, inv) in &self.a_inv {
             mat_vec_add(inv, &v[*first..first + size], &mut y[*first..first + size]);
         }
-        // v_b - C z, then y_b = S^-1 (v_b - C z).
-        vb.clear();
-        vb.extend(self.border.iter().map(|&s| v[s]));
-        gather.clear();
-        gather.extend(self.c_cols.iter().map(|&c| y[c]));
-        mat_vec_add(&self.minus_c, gather, vb);
-        yb.clear();
-        yb.resize(vb.len(), 0.0);
+        // v_b - C z, then y_b = S^-1 (v_b - C z). The scratch keeps its
+        // lengths from one product to the next (no clear and refill).
+        let nb = self.border.len();
+        vb.resize(nb, 0.0);
+        yb.resize(nb, 0.0);
+        gather.resize(self.c_cols.len().max(self.b_cols.len()), 0.0);
+        for (d, &s) in vb.iter_mut().zip(&self.border) {
+            *d = v[s];
+        }
+        let c_gather = &mut gather[..self.c_cols.len()];
+        for (g, &c) in c_gather.iter_mut().zip(&self.c_cols) {
+            *g = y[c];
+        }
+        mat_vec_add(&self.minus_c, c_gather, vb);
+        yb.iter_mut().for_each(|y| *y = 0.0);
         mat_vec_add(&self.s_inv, vb, yb);
         // y_a = z - (A^-1 B) y_b, then the border's values.
-        gather.clear();
-        gather.extend(self.b_cols.iter().map(|&b| yb[b]));
-        mat_vec_add(&self.minus_a_inv_b, gather, &mut y[..self.span]);
+        let b_gather = &mut gather[..self.b_cols.len()];
+        for (g, &b) in b_gather.iter_mut().zip(&self.b_cols) {
+            *g = yb[b];
+        }
+        mat_vec_add(&self.minus_a_inv_b, b_gather, &mut y[..self.span]);
         for (&s, &yi) in self.border.iter().zip(yb.iter()) {
             y[s] = yi;
         }
