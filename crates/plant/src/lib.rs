@@ -121,9 +121,9 @@ const METHOD_RK4: i32 = 1;
 const METHOD_ROSW: i32 = 2;
 /// solver.method_dq = 0 takes ROS34PW2 up to this many dq states, RK4 above:
 /// the border of its W^-1 by blocks (every branch current) is a dense
-/// matrix, n_b^2 per stage. The plant bench at 1 ms macro steps (CPU): 1.96
-/// us per step against RK4's 10.7 on the reference (70 states), 12 against
-/// 45 at 16 DGs (about 280), 279 against 166 us at 64 DGs (about 1100).
+/// matrix, n_b^2 per stage. The plant bench at 1 ms macro steps (CPU): 1.92
+/// us per step against RK4's 10.9 on the reference (70 states), 12 against
+/// 45 at 16 DGs (about 280), 284 against 165 us at 64 DGs (about 1100).
 const AUTO_ROSW_MAX_STATES: usize = 300;
 
 /// The secondary-controlled operating point of a network at its rated
