@@ -104,12 +104,16 @@ pub(crate) struct RosW {
     /// Accepted steps since J was evaluated.
     age: u64,
     pub(crate) counts: SolverCounts,
-    /// Inverses of W (column-major) for the step sizes in use, derived from
-    /// J: rebuilt on demand. A product with the inverse is about 4 times
-    /// faster than the LU solves at the reference's 70 states (0.47 against
-    /// 2.0 us: vectorized, no dependency chain), and an inverse serves many steps.
+    /// Inverses of W for the step sizes in use, derived from J: rebuilt on
+    /// demand. A product with the inverse is about 4 times faster than the
+    /// LU solves at the reference's 70 states (0.47 against 2.0 us:
+    /// vectorized, no dependency chain), and an inverse serves many steps.
     #[serde(skip)]
-    w_inv: Vec<(f64, Vec<f64>)>,
+    w_inv: Vec<(f64, WInverse)>,
+    /// How J's sparsity splits the states into independent blocks and a
+    /// border (derived from J: rebuilt with it).
+    #[serde(skip)]
+    partition: Option<Partition>,
     #[serde(skip)]
     work: RosWork,
 }
@@ -131,6 +135,7 @@ struct RosWork {
     fx: Vec<f64>,
     rhs: Vec<f64>,
     x1: Vec<f64>,
+    apply: ApplyWork,
 }
 
 /// ROS34PW2 in the transformed variables u_i = sum_j gamma_ij k_j (Hairer and
@@ -271,31 +276,15 @@ impl Lu {
     }
 }
 
-/// y = A v for a column-major n x n A: column sweeps (contiguous, each y[i]
-/// a sum in column order, so every path below gives the same bits). The
-/// products with W^-1 are most of the adaptive integrator's time; with AVX
-/// (checked at run time: the FMU binaries target baseline x86-64) they take
-/// four lanes instead of two. No FMA, which would round differently.
-fn mat_vec(a: &[f64], v: &[f64], y: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU has AVX, checked on the line above.
-        unsafe { mat_vec_avx(a, v, y) };
-        return;
-    }
-    mat_vec_columns(a, v, y);
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-unsafe fn mat_vec_avx(a: &[f64], v: &[f64], y: &mut [f64]) {
-    mat_vec_columns(a, v, y);
-}
-
+/// y += A v for a column-major A of y.len() rows and v.len() columns:
+/// column sweeps (contiguous, each y[i] a sum in column order, so the AVX
+/// and the baseline paths give the same bits). The products with W^-1 are
+/// most of the adaptive integrator's time; the callers run them under
+/// `with_avx`. No FMA, which would round differently.
 #[inline(always)]
-fn mat_vec_columns(a: &[f64], v: &[f64], y: &mut [f64]) {
-    let n = v.len();
-    y.iter_mut().for_each(|y| *y = 0.0);
+fn mat_vec_add(a: &[f64], v: &[f64], y: &mut [f64]) {
+    let n = y.len();
+    debug_assert_eq!(a.len(), n * v.len());
     // Four columns per sweep of y (a quarter of the loads and stores of y),
     // added in column order as one column per sweep would.
     let mut cols = a.chunks_exact(4 * n);
@@ -314,6 +303,302 @@ fn mat_vec_columns(a: &[f64], v: &[f64], y: &mut [f64]) {
             *y += aij * vj;
         }
     }
+}
+
+/// Runs `f` compiled for AVX when the CPU has it (checked at run time: the
+/// FMU binaries target baseline x86-64): four lanes instead of two.
+#[inline(always)]
+fn with_avx<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        #[target_feature(enable = "avx")]
+        unsafe fn avx<R>(f: impl FnOnce() -> R) -> R {
+            f()
+        }
+        // SAFETY: the CPU has AVX, checked on the line above.
+        return unsafe { avx(f) };
+    }
+    f()
+}
+
+/// The dense inverse of a column-major n x n matrix, or Err(column) where
+/// it is singular.
+fn invert(a: Vec<f64>, n: usize) -> Result<Vec<f64>, usize> {
+    let lu = Lu::factor(a, n)?;
+    let mut inv = vec![0.0; n * n];
+    let mut e = vec![0.0; n];
+    for (j, col) in inv.chunks_exact_mut(n).enumerate() {
+        e[j] = 1.0;
+        lu.solve(&e, col);
+        e[j] = 0.0;
+    }
+    Ok(inv)
+}
+
+/// Independent blocks of states and a border: with W ordered as
+/// [A B; C D] (blocks first), A is block diagonal (no state of a block
+/// appears in another block's derivative) and B, C hold what the blocks and
+/// the border read of each other. On the dq plant the blocks are the DGs'
+/// controller and filter states and the border the branch currents (which
+/// every DG voltage reaches through the bus voltages) plus DG1's filtered P
+/// (the common frame's frequency, which every DG angle reads). The states
+/// keep their order: a block is a range of it, with holes where a state
+/// moved to the border, so that the product needs no permutation.
+#[derive(Debug, Clone)]
+struct Partition {
+    /// The blocks' ranges, consecutive from state 0.
+    size: usize,
+    count: usize,
+    /// inner[s]: state s stays in its block (else it is in the border).
+    inner: Vec<bool>,
+}
+
+impl Partition {
+    /// From J (column-major n x n) and the blocks the model proposes
+    /// (`count` blocks of `size` states from state 0): a proposed state
+    /// stays in its block unless the derivative of another block's state
+    /// reads it (moved to the border, all such reads are of the border,
+    /// which A does not hold). Exact zeros are what counts: f does not read
+    /// the other block's states, so the differences are 0 to the bit.
+    fn of(jac: &[f64], n: usize, size: usize, count: usize) -> Partition {
+        let count = n.checked_div(size).map_or(0, |fit| count.min(fit));
+        let block_of = |s: usize| if s < size * count { Some(s / size) } else { None };
+        let read_elsewhere = |s: usize| {
+            let b = block_of(s);
+            (0..n).any(|r| block_of(r).is_some() && block_of(r) != b && jac[s * n + r] != 0.0)
+        };
+        let inner = (0..n).map(|s| block_of(s).is_some() && !read_elsewhere(s)).collect();
+        Partition { size, count, inner }
+    }
+
+    /// Every state in the border: W^-1 dense.
+    #[cfg(test)]
+    fn none(n: usize) -> Partition {
+        Partition { size: 0, count: 0, inner: vec![false; n] }
+    }
+}
+
+/// W^-1 for one step size, in the form whose product is cheaper.
+#[derive(Debug, Clone)]
+enum WInverse {
+    /// Column-major n x n.
+    Dense(Vec<f64>),
+    /// By blocks: y = W^-1 v is
+    ///   z = A^-1 v_a, y_b = S^-1 (v_b - C z), y_a = z - (A^-1 B) y_b,
+    /// with the Schur complement S = D - C A^-1 B. The same W inverted in
+    /// another order: rounding aside, the same W-method. On the reference
+    /// system some 2000 products in place of 4900.
+    Bordered(Bordered),
+}
+
+#[derive(Debug, Clone)]
+struct Bordered {
+    /// (first state, A_k^-1) of each block: size x size column-major, the
+    /// rows and columns of the block's border states zero.
+    a_inv: Vec<(usize, Vec<f64>)>,
+    size: usize,
+    /// The blocks' range of states, 0..span.
+    span: usize,
+    /// The border's states, in the order of S.
+    border: Vec<usize>,
+    /// -C restricted to its nonzero columns (a border's length each), and
+    /// which block states they are.
+    minus_c: Vec<f64>,
+    c_cols: Vec<usize>,
+    /// -(A^-1 B) restricted to the nonzero columns of B (each over the
+    /// blocks' whole range of states), and which border positions they are.
+    minus_a_inv_b: Vec<f64>,
+    b_cols: Vec<usize>,
+    /// S^-1, column-major.
+    s_inv: Vec<f64>,
+}
+
+/// Scratch of the bordered product.
+#[derive(Debug, Clone, Default)]
+struct ApplyWork {
+    v: Vec<f64>,
+    y: Vec<f64>,
+    gather: Vec<f64>,
+}
+
+impl WInverse {
+    /// W^-1 of W (column-major n x n, consumed): by blocks when the
+    /// partition makes the product cheaper, else dense (also when a block
+    /// or the Schur complement is singular but W need not be: the dense LU
+    /// pivots over all of W). Err(column) where W is singular.
+    fn of(w: Vec<f64>, n: usize, part: &Partition) -> Result<WInverse, usize> {
+        match Bordered::of(&w, n, part) {
+            Some(b) => Ok(WInverse::Bordered(b)),
+            None => invert(w, n).map(WInverse::Dense),
+        }
+    }
+
+    /// y = W^-1 v.
+    fn apply(&self, v: &[f64], y: &mut [f64], work: &mut ApplyWork) {
+        with_avx(
+            #[inline(always)]
+            || {
+                y.iter_mut().for_each(|y| *y = 0.0);
+                match self {
+                    WInverse::Dense(a) => mat_vec_add(a, v, y),
+                    WInverse::Bordered(b) => b.apply(v, y, work),
+                }
+            },
+        )
+    }
+}
+
+impl Bordered {
+    /// W^-1 by blocks, or None where it does not pay (more products than
+    /// the dense n^2) or a block or S is singular.
+    fn of(w: &[f64], n: usize, part: &Partition) -> Option<Bordered> {
+        let (size, count) = (part.size, part.count);
+        let span = size * count;
+        let at = |r: usize, c: usize| w[c * n + r];
+        let border: Vec<usize> = (0..n).filter(|&s| !part.inner[s]).collect();
+        let nb = border.len();
+        let inner: Vec<usize> = (0..span).filter(|&s| part.inner[s]).collect();
+        let b_cols: Vec<usize> = (0..nb).filter(|&j| inner.iter().any(|&r| at(r, border[j]) != 0.0)).collect();
+        let c_cols: Vec<usize> = inner.iter().copied().filter(|&c| border.iter().any(|&r| at(r, c) != 0.0)).collect();
+        let bordered_cost = count * size * size + nb * (c_cols.len() + nb) + span * b_cols.len() + 3 * nb;
+        if inner.is_empty() || bordered_cost >= n * n {
+            return None;
+        }
+        // A_k^-1 on the block's inner states, spread to size x size.
+        let mut a_inv = Vec::with_capacity(count);
+        for k in 0..count {
+            let first = k * size;
+            let states: Vec<usize> = (first..first + size).filter(|&s| part.inner[s]).collect();
+            let m = states.len();
+            let block: Vec<f64> = (0..m * m).map(|q| at(states[q % m], states[q / m])).collect();
+            let inv = invert(block, m).ok()?;
+            let mut spread = vec![0.0; size * size];
+            for (j, &c) in states.iter().enumerate() {
+                for (i, &r) in states.iter().enumerate() {
+                    spread[(c - first) * size + (r - first)] = inv[j * m + i];
+                }
+            }
+            a_inv.push((first, spread));
+        }
+        // A^-1 B on B's nonzero columns, over the blocks' range.
+        let mut a_inv_b = vec![0.0; span * b_cols.len()];
+        for (j, &b) in b_cols.iter().enumerate() {
+            let col = &mut a_inv_b[j * span..(j + 1) * span];
+            for (first, inv) in &a_inv {
+                let rows = *first..first + size;
+                let b_col: Vec<f64> =
+                    rows.clone().map(|r| if part.inner[r] { at(r, border[b]) } else { 0.0 }).collect();
+                mat_vec_add(inv, &b_col, &mut col[rows]);
+            }
+        }
+        // S = D - C A^-1 B, inverted.
+        let minus_c: Vec<f64> = c_cols.iter().flat_map(|&c| border.iter().map(move |&r| -at(r, c))).collect();
+        let mut s: Vec<f64> = (0..nb * nb).map(|q| at(border[q % nb], border[q / nb])).collect();
+        for (j, &b) in b_cols.iter().enumerate() {
+            let gathered: Vec<f64> = c_cols.iter().map(|&c| a_inv_b[j * span + c]).collect();
+            mat_vec_add(&minus_c, &gathered, &mut s[b * nb..(b + 1) * nb]);
+        }
+        let s_inv = invert(s, nb).ok()?;
+        Some(Bordered {
+            a_inv,
+            size,
+            span,
+            border,
+            minus_c,
+            c_cols,
+            minus_a_inv_b: a_inv_b.iter().map(|v| -v).collect(),
+            b_cols,
+            s_inv,
+        })
+    }
+
+    /// y = W^-1 v, y zero on entry.
+    #[inline(always)]
+    fn apply(&self, v: &[f64], y: &mut [f64], work: &mut ApplyWork) {
+        let size = self.size;
+        let ApplyWork { v: vb, y: yb, gather } = work;
+        // z = A^-1 v_a, block by block, in y (0 at the border states: their
+        // rows of A^-1 are zero).
+        for (first, inv) in &self.a_inv {
+            mat_vec_add(inv, &v[*first..first + size], &mut y[*first..first + size]);
+        }
+        // v_b - C z, then y_b = S^-1 (v_b - C z). The scratch keeps its
+        // lengths from one product to the next (no clear and refill).
+        let nb = self.border.len();
+        vb.resize(nb, 0.0);
+        yb.resize(nb, 0.0);
+        gather.resize(self.c_cols.len().max(self.b_cols.len()), 0.0);
+        for (d, &s) in vb.iter_mut().zip(&self.border) {
+            *d = v[s];
+        }
+        let c_gather = &mut gather[..self.c_cols.len()];
+        for (g, &c) in c_gather.iter_mut().zip(&self.c_cols) {
+            *g = y[c];
+        }
+        mat_vec_add(&self.minus_c, c_gather, vb);
+        yb.iter_mut().for_each(|y| *y = 0.0);
+        mat_vec_add(&self.s_inv, vb, yb);
+        // y_a = z - (A^-1 B) y_b, then the border's values.
+        let b_gather = &mut gather[..self.b_cols.len()];
+        for (g, &b) in b_gather.iter_mut().zip(&self.b_cols) {
+            *g = yb[b];
+        }
+        mat_vec_add(&self.minus_a_inv_b, b_gather, &mut y[..self.span]);
+        for (&s, &yi) in self.border.iter().zip(yb.iter()) {
+            y[s] = yi;
+        }
+    }
+}
+
+/// y += a u, under AVX when the CPU has it.
+fn axpy(a: f64, u: &[f64], y: &mut [f64]) {
+    with_avx(
+        #[inline(always)]
+        || {
+            for (y, u) in y.iter_mut().zip(u) {
+                *y += a * u;
+            }
+        },
+    )
+}
+
+/// x1 = x + sum_j m_j u_j, and the error estimate sum_j e_j u_j over its
+/// tolerance in the max norm. The ratios go through `ratio` and a lane-wise
+/// maximum so that the loop vectorizes (a running f64::max is one scalar
+/// dependency chain with a division per state). A NaN ratio is skipped
+/// here as f64::max would; a NaN state shows in x1, which the caller checks.
+fn solution_and_error(
+    t: &Tableau,
+    u: &[Vec<f64>; 4],
+    x: &[f64],
+    scale: &[f64],
+    rtol: f64,
+    x1: &mut [f64],
+    ratio: &mut [f64],
+) -> f64 {
+    with_avx(
+        #[inline(always)]
+        || {
+            let n = x.len();
+            let (u0, u1, u2, u3) = (&u[0][..n], &u[1][..n], &u[2][..n], &u[3][..n]);
+            let (x1, ratio, scale) = (&mut x1[..n], &mut ratio[..n], &scale[..n]);
+            for i in 0..n {
+                let dx = 0.0 + t.m[0] * u0[i] + t.m[1] * u1[i] + t.m[2] * u2[i] + t.m[3] * u3[i];
+                let e = 0.0 + t.e[0] * u0[i] + t.e[1] * u1[i] + t.e[2] * u2[i] + t.e[3] * u3[i];
+                x1[i] = x[i] + dx;
+                let tol = rtol * scale[i].max(x[i].abs()).max(x1[i].abs());
+                ratio[i] = e.abs() / tol;
+            }
+            let mut lanes = [0.0f64; 4];
+            let mut chunks = ratio.chunks_exact(4);
+            for c in &mut chunks {
+                for (m, &r) in lanes.iter_mut().zip(c) {
+                    *m = if r > *m { r } else { *m };
+                }
+            }
+            chunks.remainder().iter().chain(&lanes).fold(0.0, |m: f64, &r| m.max(r))
+        },
+    )
 }
 
 impl RosW {
@@ -345,32 +630,29 @@ impl RosW {
         self.jac_key.extend_from_slice(key);
         self.age = 0;
         self.w_inv.clear();
+        self.partition = None;
         self.counts.jacobians += 1;
     }
 
-    /// The cached inverse of W for step hs, made if missing.
-    fn w_inverse(&mut self, hs: f64, n: usize) -> Result<usize, ModelError> {
+    /// The cached inverse of W for step hs, made if missing. `blocks` =
+    /// (size, count): the model's proposal of independent blocks of states
+    /// (see `Partition::of`).
+    fn w_inverse(&mut self, hs: f64, n: usize, blocks: (usize, usize)) -> Result<usize, ModelError> {
         if let Some(k) = self.w_inv.iter().position(|(h, _)| *h == hs) {
             return Ok(k);
         }
+        let part = self.partition.get_or_insert_with(|| Partition::of(&self.jac, n, blocks.0, blocks.1));
         let diag = 1.0 / (tableau().gamma * hs);
         let mut w: Vec<f64> = self.jac.iter().map(|j| -j).collect();
         for i in 0..n {
             w[i * n + i] += diag;
         }
-        let lu = Lu::factor(w, n).map_err(|c| {
+        let inv = WInverse::of(w, n, part).map_err(|c| {
             ModelError::new(format!(
                 "plant: the Rosenbrock matrix I/(gamma h) - J is singular (column {}, h = {hs} s)",
                 c + 1
             ))
         })?;
-        let mut inv = vec![0.0; n * n];
-        let mut e = vec![0.0; n];
-        for (j, col) in inv.chunks_exact_mut(n).enumerate() {
-            e[j] = 1.0;
-            lu.solve(&e, col);
-            e[j] = 0.0;
-        }
         self.counts.inversions += 1;
         if self.w_inv.len() == CACHED_SIZES {
             self.w_inv.remove(0);
@@ -382,7 +664,10 @@ impl RosW {
     /// Advance x by h with error control: the error estimate of every
     /// accepted step is at most rtol times max(|x_i|, scale_i) in each
     /// component. `key` are the inputs whose change makes J worth
-    /// re-evaluating at once (the load scales).
+    /// re-evaluating at once (the load scales). `blocks` = (size, count):
+    /// leading blocks of states that the model expects to be coupled only
+    /// through the rest (checked on J; see `Partition::of`).
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn advance<F>(
         &mut self,
         x: &mut [f64],
@@ -390,6 +675,7 @@ impl RosW {
         rtol: f64,
         scale: &[f64],
         key: &[f64],
+        blocks: (usize, usize),
         mut f: F,
     ) -> Result<(), ModelError>
     where
@@ -426,7 +712,7 @@ impl RosW {
                 )));
             }
             let hs = h * 0.5f64.powi(level as i32);
-            let k = self.w_inverse(hs, n)?;
+            let k = self.w_inverse(hs, n, blocks)?;
             let w_inv = &self.w_inv[k].1;
             let w = &mut self.work;
             for i in 0..4 {
@@ -434,32 +720,17 @@ impl RosW {
                 for j in 0..i {
                     let a = t.a[i][j];
                     if a != 0.0 {
-                        for (g, u) in w.arg.iter_mut().zip(&w.u[j]) {
-                            *g += a * u;
-                        }
+                        axpy(a, &w.u[j], &mut w.arg);
                     }
                 }
                 f(&w.arg, &mut w.fx);
                 for j in 0..i {
-                    let c = t.c[i][j] / hs;
-                    for (r, u) in w.fx.iter_mut().zip(&w.u[j]) {
-                        *r += c * u;
-                    }
+                    axpy(t.c[i][j] / hs, &w.u[j], &mut w.fx);
                 }
                 let (_, rest) = w.u.split_at_mut(i);
-                mat_vec(w_inv, &w.fx, &mut rest[0]);
+                w_inv.apply(&w.fx, &mut rest[0], &mut w.apply);
             }
-            let mut err: f64 = 0.0;
-            for i in 0..n {
-                let (mut dx, mut e) = (0.0, 0.0);
-                for j in 0..4 {
-                    dx += t.m[j] * w.u[j][i];
-                    e += t.e[j] * w.u[j][i];
-                }
-                w.x1[i] = x[i] + dx;
-                let tol = rtol * scale[i].max(x[i].abs()).max(w.x1[i].abs());
-                err = err.max(e.abs() / tol);
-            }
+            let mut err = solution_and_error(t, &w.u, x, scale, rtol, &mut w.x1, &mut w.rhs);
             if !err.is_finite() || w.x1.iter().any(|v| !v.is_finite()) {
                 err = f64::INFINITY;
             }
@@ -500,5 +771,95 @@ impl RosW {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A J shaped like the dq plant's on the reference system: 4 blocks of
+    /// 11 states coupled through a border of 26; the border reads 3 states
+    /// of each block, each block 2 of the border; and state 1 (block 0) is
+    /// read by the first state of every other block (it must move to the
+    /// border, as DG1's filtered P does).
+    fn dq_like_jacobian() -> (Vec<f64>, usize, usize, usize) {
+        let (size, count, n) = (11, 4, 70);
+        let mut seed = 12345u64;
+        let mut rand = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let block_of = |s: usize| if s < size * count { Some(s / size) } else { None };
+        let mut jac = vec![0.0; n * n];
+        for c in 0..n {
+            for r in 0..n {
+                let coupled = match (block_of(r), block_of(c)) {
+                    (Some(br), Some(bc)) => br == bc || (c == 1 && r % size == 0),
+                    (None, Some(_)) => c % size == 0 || c % size >= size - 2,
+                    (Some(br), None) => (c - size * count) / 2 == br,
+                    (None, None) => true,
+                };
+                if coupled {
+                    jac[c * n + r] = rand();
+                }
+            }
+        }
+        (jac, n, size, count)
+    }
+
+    /// W^-1 by blocks is the dense inverse of the same W.
+    #[test]
+    fn bordered_inverse_is_the_inverse() {
+        let (jac, n, size, count) = dq_like_jacobian();
+        let part = Partition::of(&jac, n, size, count);
+        let moved: Vec<usize> = (0..size * count).filter(|&s| !part.inner[s]).collect();
+        assert_eq!(moved, vec![1], "state 1 moves to the border, no other");
+        let w: Vec<f64> = (0..n * n).map(|k| if k % (n + 1) == 0 { 3.0 } else { 0.0 } - jac[k]).collect();
+        let all_border = Partition::none(n);
+        let dense = WInverse::of(w.clone(), n, &all_border).unwrap();
+        let bordered = WInverse::of(w.clone(), n, &part).unwrap();
+        assert!(matches!(bordered, WInverse::Bordered(_)) && matches!(dense, WInverse::Dense(_)));
+        let v: Vec<f64> = (0..n).map(|k| (k as f64 * 0.37).sin()).collect();
+        let (mut y_dense, mut y_blocks) = (vec![0.0; n], vec![0.0; n]);
+        let mut work = ApplyWork::default();
+        dense.apply(&v, &mut y_dense, &mut work);
+        bordered.apply(&v, &mut y_blocks, &mut work);
+        let largest = y_dense.iter().fold(0.0f64, |m, y| m.max(y.abs()));
+        for (a, b) in y_dense.iter().zip(&y_blocks) {
+            assert!((a - b).abs() <= 1e-12 * largest, "{a} against {b}");
+        }
+        // And W y = v.
+        for r in 0..n {
+            let wy: f64 = (0..n).map(|c| w[c * n + r] * y_blocks[c]).sum();
+            assert!((wy - v[r]).abs() <= 1e-12 * largest, "row {r}: {wy} against {}", v[r]);
+        }
+    }
+
+    /// Not a test: how long one product takes, dense and by blocks
+    /// (`cargo test --release -p mgfmu-plant w_inverse_product_time -- --ignored --nocapture`).
+    #[test]
+    #[ignore]
+    fn w_inverse_product_time() {
+        let (jac, n, size, count) = dq_like_jacobian();
+        let part = Partition::of(&jac, n, size, count);
+        let w: Vec<f64> = (0..n * n).map(|k| if k % (n + 1) == 0 { 3.0 } else { 0.0 } - jac[k]).collect();
+        let all_border = Partition::none(n);
+        let v: Vec<f64> = (0..n).map(|k| (k as f64 * 0.37).sin()).collect();
+        let (mut y, mut work) = (vec![0.0; n], ApplyWork::default());
+        for (name, p) in [("dense", &all_border), ("by blocks", &part)] {
+            let inv = WInverse::of(w.clone(), n, p).unwrap();
+            let reps = 100_000;
+            let best = (0..5)
+                .map(|_| {
+                    let t = std::time::Instant::now();
+                    for _ in 0..reps {
+                        inv.apply(std::hint::black_box(&v), &mut y, &mut work);
+                    }
+                    t.elapsed().as_secs_f64() / reps as f64 * 1e9
+                })
+                .fold(f64::INFINITY, f64::min);
+            eprintln!("{name}: {best:.0} ns per product");
+        }
     }
 }
