@@ -140,6 +140,20 @@ impl SspPackage {
     /// `.ssd` file directly (its folder is the root), with the given archive
     /// limits (also used for the FMUs).
     pub fn open_with(path: &Path, limits: &Limits) -> Result<SspPackage, SspError> {
+        Ok(SspPackage::open_prefetching(path, limits, |_| ())?.0)
+    }
+
+    /// [`SspPackage::open_with`], and `prefetch` run, on a second thread
+    /// while the SSD is read and then on both, for every FMU file the SSD
+    /// text names in a `source="....fmu"` attribute (a plain scan: a source
+    /// it misses is simply not prefetched). Each result comes with the path
+    /// [`SspPackage::resolve`] gives for that source. At 1024 DGs reading
+    /// the SSD takes as long as opening one FMU.
+    pub fn open_prefetching<T: Send>(
+        path: &Path,
+        limits: &Limits,
+        prefetch: impl Fn(&Path) -> T + Sync,
+    ) -> Result<(SspPackage, Vec<(PathBuf, T)>), SspError> {
         let shown = path.display().to_string();
         let err = |message: String| SspError { file: shown.clone(), message };
         let is_ssd = path.is_file() && path.extension().is_some_and(|e| e == "ssd");
@@ -164,10 +178,44 @@ impl SspPackage {
         }
         .map_err(|e| err(format!("cannot read {SSD_FILE}: {e}")))?;
         let in_zip = unpacked.is_some();
-        let (ssd, lines) = parse_ssd_located(&text, &format!("{shown}:{SSD_FILE}"), &|source: &str| {
-            read_package_file(&root, source, in_zip)
-        })?;
-        Ok(SspPackage { root, _unpacked: unpacked, ssd, limits: *limits, lines })
+        let mut hinted: Vec<PathBuf> = Vec::new();
+        for source in fmu_sources_named(&text) {
+            if let Ok(p) = resolve_source(&root, &source, in_zip) {
+                if p.is_file() && !hinted.contains(&p) {
+                    hinted.push(p);
+                }
+            }
+        }
+        // Largest first: the last to start should be a short one.
+        hinted.sort_by_key(|p| std::cmp::Reverse(std::fs::metadata(p).map_or(0, |m| m.len())));
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let work = || {
+            let mut done = Vec::new();
+            while let Some(p) = hinted.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
+                done.push((p.clone(), prefetch(p)));
+            }
+            done
+        };
+        let (parsed, mut prefetched) = std::thread::scope(|scope| {
+            let helper = (!hinted.is_empty()).then(|| scope.spawn(work));
+            let parsed = parse_ssd_located(&text, &format!("{shown}:{SSD_FILE}"), &|source: &str| {
+                read_package_file(&root, source, in_zip)
+            });
+            let mut prefetched = if parsed.is_ok() {
+                work()
+            } else {
+                // Nothing will be opened: let the helper stop.
+                next.store(usize::MAX / 2, std::sync::atomic::Ordering::Relaxed);
+                Vec::new()
+            };
+            if let Some(h) = helper {
+                prefetched.extend(h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)));
+            }
+            (parsed, prefetched)
+        });
+        let (ssd, lines) = parsed?;
+        prefetched.sort_by_key(|(p, _)| hinted.iter().position(|h| h == p));
+        Ok((SspPackage { root, _unpacked: unpacked, ssd, limits: *limits, lines }, prefetched))
     }
 
     /// The path of a component's FMU. Inside a `.ssp` the source must stay
@@ -175,6 +223,24 @@ impl SspPackage {
     pub fn resolve(&self, source: &str) -> Result<PathBuf, String> {
         resolve_source(&self.root, source, self._unpacked.is_some())
     }
+}
+
+/// The values of `source="...fmu"` attributes in an SSD's text, unescaped,
+/// in order; a hint only (see [`SspPackage::open_prefetching`]).
+fn fmu_sources_named(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for (at, _) in text.match_indices("source=") {
+        let rest = &text[at + "source=".len()..];
+        let Some(quote) = rest.chars().next().filter(|c| *c == '"' || *c == '\'') else { continue };
+        let Some(end) = rest[1..].find(quote) else { continue };
+        let raw = &rest[1..1 + end];
+        if raw.len() > 4 && raw.as_bytes()[raw.len() - 4..].eq_ignore_ascii_case(b".fmu") {
+            if let Ok(value) = quick_xml::escape::unescape(raw) {
+                out.push(value.into_owned());
+            }
+        }
+    }
+    out
 }
 
 fn resolve_source(root: &Path, source: &str, in_zip: bool) -> Result<PathBuf, String> {
@@ -798,6 +864,15 @@ pub fn write_ssd(ssd: &Ssd) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_prefetch_hints_are_the_fmu_sources_the_text_names() {
+        let text = "<ssd:Component name=\"a\" source=\"resources/a.fmu\"/>\n\
+                    <ssd:Component name='b' source='resources/b&amp;c.FMU'/>\n\
+                    <ssd:ParameterBinding source=\"resources/p.ssv\"/>\n\
+                    <x source=\"r/\u{3c9}\u{3c9}\"/> <y source=\"unclosed.fmu";
+        assert_eq!(fmu_sources_named(text), ["resources/a.fmu", "resources/b&c.FMU"]);
+    }
 
     fn no_files(_: &str) -> Result<String, String> {
         Err("no files".into())

@@ -245,13 +245,16 @@ pub fn load(path: &Path) -> Result<CheckedSystem, SystemError> {
 
 /// [`load`] with the given archive limits for the `.ssp` and its FMUs.
 fn load_with(path: &Path, limits: &Limits) -> Result<CheckedSystem, SystemError> {
-    let package = SspPackage::open_with(path, limits)?;
-    check(package)
+    let (package, prefetched) = SspPackage::open_prefetching(path, limits, |p| Fmu::open_with(p, limits))?;
+    check(package, prefetched)
 }
 
-fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
+/// An FMU opened ahead of its component, with the path it was opened from.
+type Prefetched = (std::path::PathBuf, Result<Arc<Fmu>, mgfmu_import::LoadError>);
+
+fn check(package: SspPackage, prefetched: Vec<Prefetched>) -> Result<CheckedSystem, SystemError> {
     let ssd = &package.ssd;
-    let components = open_components(&package)?;
+    let components = open_components(&package, prefetched)?;
     let declared = Declared::of(ssd);
     let mut connections: Vec<Connection> = Vec::new();
     let mut fed = HashMap::new();
@@ -270,11 +273,29 @@ fn check(package: SspPackage) -> Result<CheckedSystem, SystemError> {
 /// master's own work (no FMU code runs before instantiation, which stays
 /// on the caller's thread), and at 1024 DGs the attack FMU's alone is a
 /// third of loading. The first failure in SSD order is the one reported.
-fn open_components(package: &SspPackage) -> Result<Vec<Component>, SystemError> {
+///
+/// `prefetched` FMUs (opened while the SSD was read) serve the first component whose source resolves to
+/// their path (a second component of the same FMU opens its own copy, as
+/// without prefetching).
+fn open_components(package: &SspPackage, prefetched: Vec<Prefetched>) -> Result<Vec<Component>, SystemError> {
     let defs = &package.ssd.components;
+    let mut ready: Vec<Option<Prefetched>> = prefetched.into_iter().map(Some).collect();
+    let opened: Vec<Option<Result<Arc<Fmu>, mgfmu_import::LoadError>>> = defs
+        .iter()
+        .map(|c| {
+            let path = package.resolve(&c.source).ok()?;
+            let slot = ready.iter_mut().find(|r| r.as_ref().is_some_and(|(p, _)| *p == path))?;
+            slot.take().map(|(_, fmu)| fmu)
+        })
+        .collect();
+    let opened = std::sync::Mutex::new(opened);
+    let open = |ci: usize, c: &ComponentDef| {
+        let early = opened.lock().ok().and_then(|mut o| o[ci].take());
+        open_component(package, ci, c, early)
+    };
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(defs.len());
     if threads <= 1 {
-        return defs.iter().enumerate().map(|(ci, c)| open_component(package, ci, c)).collect();
+        return defs.iter().enumerate().map(|(ci, c)| open(ci, c)).collect();
     }
     let next = std::sync::atomic::AtomicUsize::new(0);
     let mut opened: Vec<(usize, Result<Component, SystemError>)> = std::thread::scope(|scope| {
@@ -285,7 +306,7 @@ fn open_components(package: &SspPackage) -> Result<Vec<Component>, SystemError> 
                     loop {
                         let ci = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                         let Some(c) = defs.get(ci) else { return mine };
-                        mine.push((ci, open_component(package, ci, c)));
+                        mine.push((ci, open(ci, c)));
                     }
                 })
             })
@@ -298,7 +319,12 @@ fn open_components(package: &SspPackage) -> Result<Vec<Component>, SystemError> 
 
 /// The `ci`-th component of the SSD: its FMU opened, its connectors and
 /// parameter bindings checked against the FMU's variables.
-fn open_component(package: &SspPackage, ci: usize, c: &ComponentDef) -> Result<Component, SystemError> {
+fn open_component(
+    package: &SspPackage,
+    ci: usize,
+    c: &ComponentDef,
+    early: Option<Result<Arc<Fmu>, mgfmu_import::LoadError>>,
+) -> Result<Component, SystemError> {
     let lines = &package.lines;
     let cerr = |message: String| {
         at(
@@ -311,7 +337,7 @@ fn open_component(package: &SspPackage, ci: usize, c: &ComponentDef) -> Result<C
     if !path.is_file() {
         return Err(cerr(format!("the FMU {} does not exist", path.display())));
     }
-    let fmu = Fmu::open_with(&path, &package.limits).map_err(|e| cerr(e.to_string()))?;
+    let fmu = early.unwrap_or_else(|| Fmu::open_with(&path, &package.limits)).map_err(|e| cerr(e.to_string()))?;
     let md = fmu.shared_model_description();
     let mut component = Component::new(&c.name, md, Source::Fmu(fmu));
     for (ki, k) in c.connectors.iter().enumerate() {
@@ -395,9 +421,9 @@ fn check_connection(
     di: usize,
     def: &ConnectionDef,
 ) -> Result<Connection, SystemError> {
-    let shown = def.to_string();
+    // Formatted only for an error (9,472 connections at 1024 DGs).
     let err = |message: String| {
-        at(lines, lines.connections.get(di), SystemError::Connection { connection: shown.clone(), message })
+        at(lines, lines.connections.get(di), SystemError::Connection { connection: def.to_string(), message })
     };
     let end = |element: &str, connector: &str, role: &str| {
         connection_end(ssd, declared, components, element, connector, role).map_err(err)

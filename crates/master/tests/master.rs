@@ -74,6 +74,24 @@ fn broken_systems_get_errors_that_name_the_culprit() {
         "{e}"
     );
 
+    // FMUs are opened while the SSD is read, from the `source="...fmu"`
+    // the text names: a broken FMU named only in a comment is opened for
+    // nothing and does not stop the load; a broken FMU a component uses is
+    // that component's error, as without the prefetch.
+    let dir = folder_system(&ex, &reference_ssd());
+    std::fs::write(dir.path().join("resources/broken.fmu"), b"not a zip").unwrap();
+    let ssd_path = dir.path().join(ssp::SSD_FILE);
+    let text = std::fs::read_to_string(&ssd_path).unwrap();
+    let hinted = text.replacen("<ssd:System ", "<!-- source=\"resources/broken.fmu\" --><ssd:System ", 1);
+    assert_ne!(hinted, text);
+    std::fs::write(&ssd_path, &hinted).unwrap();
+    assert_eq!(mgfmu_master::system::load(dir.path()).expect("the comment names an unused FMU").components.len(), 3);
+    let uses_it = hinted.replacen("resources/mgfmu_attack.fmu\"", "resources/broken.fmu\"", 1);
+    assert_ne!(uses_it, hinted);
+    std::fs::write(&ssd_path, &uses_it).unwrap();
+    let e = mgfmu_master::system::load(dir.path()).map(|_| ()).expect_err("the attack component's FMU is broken");
+    assert!(e.to_string().contains("component `attack`") && e.to_string().contains("broken.fmu"), "{e}");
+
     // Two broken components, opened on different threads: the first in
     // SSD order is the one reported, whichever failed first.
     for _ in 0..5 {
