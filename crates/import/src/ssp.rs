@@ -140,7 +140,7 @@ impl SspPackage {
     /// `.ssd` file directly (its folder is the root), with the given archive
     /// limits (also used for the FMUs).
     pub fn open_with(path: &Path, limits: &Limits) -> Result<SspPackage, SspError> {
-        Ok(SspPackage::open_prefetching(path, limits, |_| ())?.0)
+        Ok(SspPackage::open_inner::<()>(path, limits, None)?.0)
     }
 
     /// [`SspPackage::open_with`], and `prefetch` run, on a second thread
@@ -153,6 +153,14 @@ impl SspPackage {
         path: &Path,
         limits: &Limits,
         prefetch: impl Fn(&Path) -> T + Sync,
+    ) -> Result<(SspPackage, Vec<(PathBuf, T)>), SspError> {
+        SspPackage::open_inner(path, limits, Some(&prefetch))
+    }
+
+    fn open_inner<T: Send>(
+        path: &Path,
+        limits: &Limits,
+        prefetch: Option<&(dyn Fn(&Path) -> T + Sync)>,
     ) -> Result<(SspPackage, Vec<(PathBuf, T)>), SspError> {
         let shown = path.display().to_string();
         let err = |message: String| SspError { file: shown.clone(), message };
@@ -179,7 +187,7 @@ impl SspPackage {
         .map_err(|e| err(format!("cannot read {SSD_FILE}: {e}")))?;
         let in_zip = unpacked.is_some();
         let mut hinted: Vec<PathBuf> = Vec::new();
-        for source in fmu_sources_named(&text) {
+        for source in prefetch.map(|_| fmu_sources_named(&text)).unwrap_or_default() {
             if let Ok(p) = resolve_source(&root, &source, in_zip) {
                 if p.is_file() && !hinted.contains(&p) {
                     hinted.push(p);
@@ -191,12 +199,13 @@ impl SspPackage {
         let next = std::sync::atomic::AtomicUsize::new(0);
         let work = || {
             let mut done = Vec::new();
+            let Some(f) = prefetch else { return done };
             while let Some(p) = hinted.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
-                done.push((p.clone(), prefetch(p)));
+                done.push((p.clone(), f(p)));
             }
             done
         };
-        let (parsed, mut prefetched) = std::thread::scope(|scope| {
+        let (parsed, prefetched) = std::thread::scope(|scope| {
             let helper = (!hinted.is_empty()).then(|| scope.spawn(work));
             let parsed = parse_ssd_located(&text, &format!("{shown}:{SSD_FILE}"), &|source: &str| {
                 read_package_file(&root, source, in_zip)
@@ -214,7 +223,6 @@ impl SspPackage {
             (parsed, prefetched)
         });
         let (ssd, lines) = parsed?;
-        prefetched.sort_by_key(|(p, _)| hinted.iter().position(|h| h == p));
         Ok((SspPackage { root, _unpacked: unpacked, ssd, limits: *limits, lines }, prefetched))
     }
 

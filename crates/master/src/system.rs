@@ -268,53 +268,21 @@ fn check(package: SspPackage, prefetched: Vec<Prefetched>) -> Result<CheckedSyst
     Ok(CheckedSystem { name, components, connections, experiment, package: Some(package) })
 }
 
-/// Every component of the SSD, opened on up to as many threads as the
-/// machine has cores: unpacking and reading a model description is the
-/// master's own work (no FMU code runs before instantiation, which stays
-/// on the caller's thread), and at 1024 DGs the attack FMU's alone is a
-/// third of loading. The first failure in SSD order is the one reported.
-///
-/// `prefetched` FMUs (opened while the SSD was read) serve the first component whose source resolves to
-/// their path (a second component of the same FMU opens its own copy, as
-/// without prefetching).
+/// Every component of the SSD, in order; the first failure is the one
+/// reported. `prefetched` FMUs (opened on two threads while the SSD was
+/// read, [`SspPackage::open_prefetching`]) serve the first component whose
+/// source resolves to their path; a component without one (a second
+/// component of the same FMU, a source the prefetch did not see) opens its
+/// FMU here. No FMU code has run yet: fmi2Instantiate comes later, on the
+/// thread that runs the system.
 fn open_components(package: &SspPackage, prefetched: Vec<Prefetched>) -> Result<Vec<Component>, SystemError> {
-    let defs = &package.ssd.components;
     let mut ready: Vec<Option<Prefetched>> = prefetched.into_iter().map(Some).collect();
-    let opened: Vec<Option<Result<Arc<Fmu>, mgfmu_import::LoadError>>> = defs
-        .iter()
-        .map(|c| {
-            let path = package.resolve(&c.source).ok()?;
-            let slot = ready.iter_mut().find(|r| r.as_ref().is_some_and(|(p, _)| *p == path))?;
-            slot.take().map(|(_, fmu)| fmu)
-        })
-        .collect();
-    let opened = std::sync::Mutex::new(opened);
-    let open = |ci: usize, c: &ComponentDef| {
-        let early = opened.lock().ok().and_then(|mut o| o[ci].take());
-        open_component(package, ci, c, early)
+    let mut take = |source: &str| {
+        let path = package.resolve(source).ok()?;
+        let slot = ready.iter_mut().find(|r| r.as_ref().is_some_and(|(p, _)| *p == path))?;
+        slot.take().map(|(_, fmu)| fmu)
     };
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(defs.len());
-    if threads <= 1 {
-        return defs.iter().enumerate().map(|(ci, c)| open(ci, c)).collect();
-    }
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut opened: Vec<(usize, Result<Component, SystemError>)> = std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads)
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut mine = Vec::new();
-                    loop {
-                        let ci = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        let Some(c) = defs.get(ci) else { return mine };
-                        mine.push((ci, open(ci, c)));
-                    }
-                })
-            })
-            .collect();
-        workers.into_iter().flat_map(|w| w.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))).collect()
-    });
-    opened.sort_by_key(|(ci, _)| *ci);
-    opened.into_iter().map(|(_, c)| c).collect()
+    package.ssd.components.iter().enumerate().map(|(ci, c)| open_component(package, ci, c, take(&c.source))).collect()
 }
 
 /// The `ci`-th component of the SSD: its FMU opened, its connectors and

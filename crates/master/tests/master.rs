@@ -92,15 +92,12 @@ fn broken_systems_get_errors_that_name_the_culprit() {
     let e = mgfmu_master::system::load(dir.path()).map(|_| ()).expect_err("the attack component's FMU is broken");
     assert!(e.to_string().contains("component `attack`") && e.to_string().contains("broken.fmu"), "{e}");
 
-    // Two broken components, opened on different threads: the first in
-    // SSD order is the one reported, whichever failed first.
-    for _ in 0..5 {
-        let mut s = reference_ssd();
-        s.components[1].source = "resources/no_such_attack.fmu".into();
-        s.components[2].source = "resources/no_such_controller.fmu".into();
-        let e = load_err(&ex, &s);
-        assert!(e.contains("component `attack`") && !e.contains("no_such_controller"), "{e}");
-    }
+    // Two broken components: the first in SSD order is the one reported.
+    let mut s = reference_ssd();
+    s.components[1].source = "resources/no_such_attack.fmu".into();
+    s.components[2].source = "resources/no_such_controller.fmu".into();
+    let e = load_err(&ex, &s);
+    assert!(e.contains("component `attack`") && !e.contains("no_such_controller"), "{e}");
 
     // A wrong connector name in a connection (declared nowhere, not in the FMU).
     let mut s = reference_ssd();
