@@ -243,33 +243,106 @@ fn html_escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-/// documentation/index.html: what the model is and every variable.
-fn documentation(info: &ModelInfo, table: &VariableTable) -> String {
-    let mut rows = String::new();
-    for v in table.iter() {
-        let start = v.start.as_ref().map(|s| match s {
+/// Variables that differ only in their indices, more than this many, are
+/// one row of the documentation: a 10,000-DG attack FMU would otherwise
+/// carry 220 MB of HTML. The reference system's largest such group (an LTI
+/// matrix of 4 x 4) stays listed in full.
+const DOC_FOLD_ABOVE: usize = 16;
+
+/// A variable's name with the numbers inside its brackets replaced by
+/// index letters (`rx[12,40].omega` -> `rx[i,j].omega`), and how many
+/// indices it has.
+fn index_pattern(name: &str) -> (String, usize) {
+    const LETTERS: [char; 4] = ['i', 'j', 'k', 'l'];
+    let mut out = String::with_capacity(name.len());
+    let (mut depth, mut indices, mut in_number) = (0usize, 0usize, false);
+    for c in name.chars() {
+        let digit = c.is_ascii_digit() && depth > 0;
+        if digit && !in_number {
+            out.push(LETTERS.get(indices).copied().unwrap_or('n'));
+            indices += 1;
+        } else if !digit {
+            out.push(c);
+        }
+        in_number = digit;
+        match c {
+            '[' => depth += 1,
+            ']' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    (out, indices)
+}
+
+fn start_text(start: Option<&mgfmu_model::Start>) -> String {
+    start
+        .map(|s| match s {
             mgfmu_model::Start::Real(x) => mgfmu_fmi2::variables::format_real(*x),
             mgfmu_model::Start::Integer(i) => i.to_string(),
             mgfmu_model::Start::Boolean(b) => b.to_string(),
             mgfmu_model::Start::String(s) => html_escape(s),
-        });
+        })
+        .unwrap_or_default()
+}
+
+/// documentation/index.html: what the model is and every variable (groups
+/// of more than [`DOC_FOLD_ABOVE`] that differ only in their indices as
+/// one row each).
+fn documentation(info: &ModelInfo, table: &VariableTable) -> String {
+    use std::collections::HashMap;
+    // (pattern, causality, variability, unit) -> the group's members.
+    let mut groups: HashMap<(String, &str, &str, Option<&str>), Vec<usize>> = HashMap::new();
+    let mut key_of = Vec::with_capacity(table.len());
+    for (k, v) in table.iter().enumerate() {
+        let (pattern, indices) = index_pattern(&v.name);
+        let key = (pattern, v.causality.xml_name(), v.variability.xml_name(), v.unit.as_deref());
+        key_of.push((indices > 0).then(|| key.clone()));
+        if indices > 0 {
+            groups.entry(key).or_default().push(k);
+        }
+    }
+    let vars: Vec<_> = table.iter().collect();
+    let mut rows = String::new();
+    let mut folded = 0usize;
+    for (k, v) in vars.iter().enumerate() {
+        let group = key_of[k].as_ref().and_then(|key| groups.get(key)).filter(|g| g.len() > DOC_FOLD_ABOVE);
+        let (vr, name, start, description) = match group {
+            Some(g) if g[0] != k => continue,
+            Some(g) => {
+                folded += 1;
+                let first_start = start_text(v.start.as_ref());
+                let same_start = g.iter().all(|&m| start_text(vars[m].start.as_ref()) == first_start);
+                let pattern = key_of[k].as_ref().map_or("", |key| key.0.as_str());
+                (
+                    format!("{}, ... ({} variables)", v.vr, g.len()),
+                    html_escape(pattern),
+                    if same_start { first_start } else { "varies".to_string() },
+                    format!("{}: {}", html_escape(&v.name), html_escape(&v.description)),
+                )
+            }
+            None => (v.vr.to_string(), html_escape(&v.name), start_text(v.start.as_ref()), html_escape(&v.description)),
+        };
         rows.push_str(&format!(
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            v.vr,
-            html_escape(&v.name),
+            "<tr><td>{vr}</td><td>{name}</td><td>{}</td><td>{}</td><td>{}</td><td>{start}</td><td>{description}</td></tr>\n",
             v.causality.xml_name(),
             v.variability.xml_name(),
             v.unit.as_deref().map(html_escape).unwrap_or_default(),
-            start.unwrap_or_default(),
-            html_escape(&v.description)
         ));
     }
     let n_in = table.iter().filter(|v| v.causality == Causality::Input).count();
     let n_out = table.iter().filter(|v| v.causality == Causality::Output).count();
+    let folding = if folded > 0 {
+        format!(
+            " Groups of more than {DOC_FOLD_ABOVE} variables that differ only in their indices ({folded} groups) are one \
+             row each; modelDescription.xml lists every variable."
+        )
+    } else {
+        String::new()
+    };
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n\
          <h1>{name}</h1>\n<p>{desc}</p>\n<p>FMI 2.0 Co-Simulation, modelIdentifier <code>{id}</code>, \
-         generated by {tool}. {n} variables ({n_in} inputs, {n_out} outputs). Units are SI.</p>\n\
+         generated by {tool}. {n} variables ({n_in} inputs, {n_out} outputs). Units are SI.{folding}</p>\n\
          <table border=\"1\"><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th>\
          <th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
         name = html_escape(&info.model_name),
@@ -404,4 +477,48 @@ pub fn model_descriptions(system: &System, kinds: &[Kind]) -> Result<Vec<(String
             Ok((format!("{}.xml", info.model_identifier), mgfmu_model::model_description(&info, &table).to_xml()))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn index_patterns_replace_the_numbers_in_brackets() {
+        assert_eq!(index_pattern("rx[12,40].omega"), ("rx[i,j].omega".to_string(), 2));
+        assert_eq!(index_pattern("der(dq.dg[3].i_ld)"), ("der(dq.dg[i].i_ld)".to_string(), 1));
+        assert_eq!(index_pattern("lti.omega.F[1,2]"), ("lti.omega.F[i,j]".to_string(), 2));
+        assert_eq!(index_pattern("beta2"), ("beta2".to_string(), 0));
+    }
+
+    /// The reference system's page lists every variable; a 64-DG attack
+    /// FMU's folds its per-link groups into one row each, with their count.
+    #[test]
+    fn the_documentation_folds_large_index_groups_only() {
+        let system = System::reference();
+        let (info, table) = describe(Kind::Attack, &system).unwrap();
+        let page = documentation(&info, &table);
+        assert!(!page.contains("are one row each"));
+        for v in table.iter() {
+            assert!(page.contains(&format!("<td>{}</td>", html_escape(&v.name))), "{} missing", v.name);
+        }
+
+        let system = mgfmu_system::generated_system(64, 7);
+        let (info, table) = describe(Kind::Attack, &system).unwrap();
+        let page = documentation(&info, &table);
+        let rx: Vec<_> = table.iter().filter(|v| index_pattern(&v.name).0 == "rx[i,j].omega").collect();
+        assert!(rx.len() > DOC_FOLD_ABOVE, "{} receivers", rx.len());
+        let row = format!("<tr><td>{}, ... ({} variables)</td><td>rx[i,j].omega</td>", rx[0].vr, rx.len());
+        assert!(page.contains(&row), "no folded row {row}");
+        assert!(page.contains(&format!("{}: {}", rx[0].name, html_escape(&rx[0].description))));
+        assert!(!page.contains(&format!("<td>{}</td>", rx[1].name)), "a folded member is listed");
+        assert!(page.contains("are one row each; modelDescription.xml lists every variable"));
+        // A group whose start values differ says so (each link's noise has
+        // its own seed); one whose starts agree shows the value.
+        let row_of = |pattern: &str| {
+            page.lines().find(|l| l.contains(&format!("<td>{pattern}</td>"))).unwrap_or_default().to_string()
+        };
+        assert!(row_of("link[i,j].omega.seed").contains("<td>varies</td>"), "{}", row_of("link[i,j].omega.seed"));
+        assert!(row_of("link[i,j].omega.t_rec").contains("<td>0.0</td>"), "{}", row_of("link[i,j].omega.t_rec"));
+    }
 }
