@@ -290,31 +290,38 @@ fn start_text(start: Option<&mgfmu_model::Start>) -> String {
 /// one row each).
 fn documentation(info: &ModelInfo, table: &VariableTable) -> String {
     use std::collections::HashMap;
-    // (pattern, causality, variability, unit) -> the group's members.
-    let mut groups: HashMap<(String, &str, &str, Option<&str>), Vec<usize>> = HashMap::new();
-    let mut key_of = Vec::with_capacity(table.len());
+    // Each variable with indices in its name is in the group of its
+    // (pattern, causality, variability, unit); `members` in table order.
+    let mut group_of: HashMap<(String, &str, &str, Option<&str>), usize> = HashMap::new();
+    let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+    let mut in_group: Vec<Option<usize>> = Vec::with_capacity(table.len());
     for (k, v) in table.iter().enumerate() {
         let (pattern, indices) = index_pattern(&v.name);
-        let key = (pattern, v.causality.xml_name(), v.variability.xml_name(), v.unit.as_deref());
-        key_of.push((indices > 0).then(|| key.clone()));
-        if indices > 0 {
-            groups.entry(key).or_default().push(k);
+        if indices == 0 {
+            in_group.push(None);
+            continue;
         }
+        let key = (pattern.clone(), v.causality.xml_name(), v.variability.xml_name(), v.unit.as_deref());
+        let g = *group_of.entry(key).or_insert_with(|| {
+            groups.push((pattern, Vec::new()));
+            groups.len() - 1
+        });
+        groups[g].1.push(k);
+        in_group.push(Some(g));
     }
     let vars: Vec<_> = table.iter().collect();
     let mut rows = String::new();
     let mut folded = 0usize;
     for (k, v) in vars.iter().enumerate() {
-        let group = key_of[k].as_ref().and_then(|key| groups.get(key)).filter(|g| g.len() > DOC_FOLD_ABOVE);
+        let group = in_group[k].map(|g| &groups[g]).filter(|(_, members)| members.len() > DOC_FOLD_ABOVE);
         let (vr, name, start, description) = match group {
-            Some(g) if g[0] != k => continue,
-            Some(g) => {
+            Some((_, members)) if members[0] != k => continue,
+            Some((pattern, members)) => {
                 folded += 1;
                 let first_start = start_text(v.start.as_ref());
-                let same_start = g.iter().all(|&m| start_text(vars[m].start.as_ref()) == first_start);
-                let pattern = key_of[k].as_ref().map_or("", |key| key.0.as_str());
+                let same_start = members.iter().all(|&m| start_text(vars[m].start.as_ref()) == first_start);
                 (
-                    format!("{}, ... ({} variables)", v.vr, g.len()),
+                    format!("{}, ... ({} variables)", v.vr, members.len()),
                     html_escape(pattern),
                     if same_start { first_start } else { "varies".to_string() },
                     format!("{}: {}", html_escape(&v.name), html_escape(&v.description)),
