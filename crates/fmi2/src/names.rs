@@ -57,14 +57,12 @@ impl NameIndex {
         NameIndex { by_hash: HashMap::with_capacity_and_hasher(n, Default::default()), overflow: HashMap::new(), hash }
     }
 
-    /// The index of `names` in order; of two equal names the later one is
-    /// found, as a map of the names would have it.
-    pub fn of<'a>(names: impl ExactSizeIterator<Item = &'a str>) -> NameIndex {
-        let mut index = NameIndex::with_capacity(names.len());
-        let mut seen: Vec<&str> = Vec::with_capacity(names.len());
-        for (i, name) in names.enumerate() {
-            seen.push(name);
-            index.insert(name, i as u32, |k| seen[k as usize]);
+    /// The index of `len` names, the k-th being `name_of(k)`; of two equal
+    /// names the later one is found, as a map of the names would have it.
+    pub fn of<'n>(len: usize, name_of: impl Fn(u32) -> &'n str) -> NameIndex {
+        let mut index = NameIndex::with_capacity(len);
+        for k in 0..len as u32 {
+            index.insert(name_of(k), k, &name_of);
         }
         index
     }
@@ -107,7 +105,7 @@ mod tests {
         for (i, n) in names.iter().enumerate() {
             colliding.insert(n, i as u32, name_of);
         }
-        for index in [NameIndex::of(names.iter().copied()), colliding] {
+        for index in [NameIndex::of(names.len(), name_of), colliding] {
             assert_eq!(index.get("dg[1].omega", name_of), Some(0));
             assert_eq!(index.get("beta", name_of), Some(2));
             assert_eq!(index.get("rx[1,4].omega", name_of), Some(3));

@@ -83,7 +83,8 @@ pub struct Component {
 
 impl Component {
     pub fn new(name: &str, md: Arc<ModelDescription>, source: Source) -> Component {
-        let by_name = NameIndex::of(md.variables().iter().map(|v| v.name.as_str()));
+        let vars = md.variables();
+        let by_name = NameIndex::of(vars.len(), |k| &vars[k as usize].name);
         Component { name: name.to_string(), md, by_name, source, parameters: Vec::new() }
     }
 
