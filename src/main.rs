@@ -714,12 +714,10 @@ fn confine_sweep(args: &SweepArgs) -> Result<Option<i32>> {
     let record = scratch.path().join("record");
     std::fs::File::create(&record).with_context(|| format!("cannot create {}", record.display()))?;
     std::fs::File::create(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
-    let status = std::process::Command::new(std::env::current_exe().context("cannot find this program")?)
-        .args(std::env::args_os().skip(1))
-        .env(SWEEP_CHILD_ENV, scratch.path())
-        .env("TMPDIR", scratch.path())
-        .status()
-        .context("cannot start the confined sweep")?;
+    let mut child = std::process::Command::new(std::env::current_exe().context("cannot find this program")?);
+    child.args(std::env::args_os().skip(1)).env(SWEEP_CHILD_ENV, scratch.path()).env("TMPDIR", scratch.path());
+    mgfmu_master::guard::tune_allocator(&mut child);
+    let status = child.status().context("cannot start the confined sweep")?;
     // What the sandbox refused; where a crashed worker was.
     let code = mgfmu_master::guard::report_child_exit(status, &record, "sweep");
     Ok(Some(code))
@@ -774,6 +772,10 @@ struct BenchScaleArgs {
     /// exporting it again (to profile load + init alone).
     #[arg(long = "reuse-export")]
     reuse_export: bool,
+    /// Only export the system into --dir (table 3 times it in a process of
+    /// its own, as `mgfmu export` runs).
+    #[arg(long = "export-only")]
+    export_only: bool,
 }
 
 fn bench_scale(args: BenchScaleArgs) -> Result<()> {
@@ -783,6 +785,7 @@ fn bench_scale(args: BenchScaleArgs) -> Result<()> {
         step: args.step,
         phasor_substep: args.phasor_substep,
         reuse_export: args.reuse_export,
+        export_only: args.export_only,
     };
     println!("{}", bench::scale_child(&run, &args.dir, args.lib_dir.as_deref())?);
     Ok(())

@@ -514,18 +514,24 @@ pub struct ScaleRun {
     pub phasor_substep: Option<f64>,
     /// Load `dir/generated_<n>.ssp` as an earlier run exported it.
     pub reuse_export: bool,
+    /// Only export (as `mgfmu export` does, in a process of its own).
+    pub export_only: bool,
 }
 
 /// `mgfmu __bench-scale`: one size, in this (child) process. Returns a
 /// JSON line.
 pub fn scale_child(run: &ScaleRun, dir: &Path, library: Option<&Path>) -> Result<String> {
-    let ScaleRun { n, stop, step, phasor_substep, reuse_export } = *run;
+    let ScaleRun { n, stop, step, phasor_substep, reuse_export, export_only } = *run;
     let t0 = Instant::now();
     let system = scale_system(n, 7);
     std::fs::create_dir_all(dir)?;
     let earlier = dir.join(format!("{}.ssp", system.name));
-    let ssp = if reuse_export && earlier.is_file() { earlier } else { export_system(&system, library, dir)? };
+    let reused = reuse_export && earlier.is_file();
+    let ssp = if reused { earlier } else { export_system(&system, library, dir)? };
     let export_s = t0.elapsed().as_secs_f64();
+    if export_only {
+        return Ok(serde_json::json!({"n": n, "export_s": export_s, "peak_mb": peak_memory_mb()}).to_string());
+    }
     let t1 = Instant::now();
     let cpu1 = cpu_seconds();
     let checked = mgfmu_master::system::load(&ssp)?;
@@ -549,7 +555,7 @@ pub fn scale_child(run: &ScaleRun, dir: &Path, library: Option<&Path>) -> Result
         "buses": system.electrical.buses,
         "links": links,
         "connections": checked.connections.len(),
-        "export_s": export_s,
+        "export_s": (!reused).then_some(export_s),
         "load_s": load_s,
         "init_s": total - run_s,
         // CPU (all threads) of load + init + run: on a busy machine the wall
@@ -581,35 +587,47 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
     let mut base: Option<f64> = None;
     for n in [4usize, 16, 64, 256, 1024, 10_000].into_iter().filter(|&n| n <= opts.max_dg) {
         let dir = opts.dir.join(format!("scale_{n}"));
-        let mut cmd = std::process::Command::new(&exe);
-        cmd.args([
-            "__bench-scale",
-            "--n",
-            &n.to_string(),
-            "--stop",
-            "10",
-            "--step",
-            "0.01",
-            "--phasor-substep",
-            "0.01",
-            "--dir",
-            &dir.display().to_string(),
-        ]);
-        if let Some(l) = &opts.lib_dir {
-            cmd.arg("--lib-dir").arg(l);
-        }
-        let out = cmd.output().with_context(|| format!("cannot run {}", exe.display()))?;
-        let text = String::from_utf8_lossy(&out.stdout);
-        let Some(line) = text.lines().rev().find(|l| l.starts_with('{')) else {
-            writeln!(
-                t,
-                "| {n} | failed: {} | | | | | | | | | | | |",
-                String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or("no output")
-            )?;
-            continue;
+        // Export in a process of its own, as `mgfmu export` does; then load,
+        // initialize and run in a fresh one started as `mgfmu run` starts its
+        // guarded child (with the allocator tunable).
+        let child = |stage: &[&str]| -> Result<std::result::Result<serde_json::Value, String>> {
+            let mut cmd = std::process::Command::new(&exe);
+            cmd.args(["__bench-scale", "--n", &n.to_string(), "--stop", "10", "--step", "0.01"]);
+            cmd.args(["--phasor-substep", "0.01", "--dir", &dir.display().to_string()]);
+            cmd.args(stage);
+            if stage.contains(&"--reuse-export") {
+                mgfmu_master::guard::tune_allocator(&mut cmd);
+            }
+            if let Some(l) = &opts.lib_dir {
+                cmd.arg("--lib-dir").arg(l);
+            }
+            let out = cmd.output().with_context(|| format!("cannot run {}", exe.display()))?;
+            let text = String::from_utf8_lossy(&out.stdout);
+            Ok(match text.lines().rev().find(|l| l.starts_with('{')) {
+                Some(line) => Ok(serde_json::from_str(line)?),
+                None => Err(String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or("no output").to_string()),
+            })
         };
-        let v: serde_json::Value = serde_json::from_str(line)?;
-        let f = |k: &str| v.get(k).and_then(|x| x.as_f64()).unwrap_or(f64::NAN);
+        let both = match child(&["--export-only"])? {
+            Ok(exported) => child(&["--reuse-export"])?.map(|v| (exported, v)),
+            Err(why) => Err(why),
+        };
+        let (exported, v) = match both {
+            Ok(both) => both,
+            Err(why) => {
+                writeln!(t, "| {n} | failed: {why} | | | | | | | | | | | |")?;
+                continue;
+            }
+        };
+        let f = |k: &str| {
+            match k {
+                "export_s" => exported.get(k),
+                _ => v.get(k),
+            }
+            .and_then(|x| x.as_f64())
+            .unwrap_or(f64::NAN)
+        };
+        let peak_mb = f("peak_mb").max(exported.get("peak_mb").and_then(|x| x.as_f64()).unwrap_or(0.0));
         let per_s = f("run_s") / f("sim_s");
         let nlogn = n as f64 * (n as f64).log2().max(1.0);
         let rel = per_s / nlogn;
@@ -628,7 +646,7 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
             rel / b,
             f("export_s") + f("init_s") + f("run_s"),
             f("load_init_run_cpu_s"),
-            f("peak_mb")
+            peak_mb
         )?;
         let _ = std::fs::remove_dir_all(&dir);
     }
