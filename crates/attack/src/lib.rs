@@ -103,6 +103,10 @@ pub struct AttackModel {
     /// unchanged parameters was most of a pass-through step.
     #[serde(skip)]
     params_cached: bool,
+    /// The two layers' LTI states of the step before, kept as the buffers
+    /// the next step's copies are made in (not state).
+    #[serde(skip)]
+    spare_lti: Vec<Lti>,
 }
 
 fn info(config: &AttackConfig) -> ModelInfo {
@@ -147,7 +151,13 @@ impl AttackModel {
             let link = ports.link.iter().map(|p| p.fixed(&values).map(Slot::new)).collect::<Result<_, _>>()?;
             Ok(Layer { ports, sender, link, lti: Lti::new(m, n), scratch: Scratch::default() })
         };
-        let model = AttackModel { links, lti_link, layers: [layer(omega)?, layer(mpp)?], params_cached: false };
+        let model = AttackModel {
+            links,
+            lti_link,
+            layers: [layer(omega)?, layer(mpp)?],
+            params_cached: false,
+            spare_lti: Vec::new(),
+        };
         Ok(Built { model, table, info: info(config) })
     }
 
@@ -280,13 +290,20 @@ impl SimModel for AttackModel {
         // copies, so a failure in the second leaves the first untouched.
         let running = |l: &Layer| l.scratch.lti_p.in_force(tau) && l.scratch.lti_p.on.iter().any(|&o| o);
         if self.layers.iter().any(running) {
-            let mut next = [self.layers[0].lti.clone(), self.layers[1].lti.clone()];
+            let mut next = std::mem::take(&mut self.spare_lti);
+            for (k, layer) in self.layers.iter().enumerate() {
+                match next.get_mut(k) {
+                    Some(lti) => lti.assign(&layer.lti),
+                    None => next.push(layer.lti.clone()),
+                }
+            }
             for (lti, layer) in next.iter_mut().zip(&self.layers) {
                 lti.step(&layer.scratch.lti_p, &layer.scratch.x, t, h)?;
             }
-            for (layer, lti) in self.layers.iter_mut().zip(next) {
-                layer.lti = lti;
+            for (layer, lti) in self.layers.iter_mut().zip(next.iter_mut()) {
+                std::mem::swap(&mut layer.lti, lti);
             }
+            self.spare_lti = next;
         } else {
             for layer in &mut self.layers {
                 layer.lti.step(&layer.scratch.lti_p, &layer.scratch.x, t, h)?;

@@ -68,6 +68,15 @@ impl Lti {
         Lti { m, n, d: vec![0.0; m], on: vec![false; m], cache: None }
     }
 
+    /// Become a copy of `other` in the buffers already held.
+    pub(crate) fn assign(&mut self, other: &Lti) {
+        self.m = other.m;
+        self.n = other.n;
+        self.d.clone_from(&other.d);
+        self.on.clone_from(&other.on);
+        self.cache.clone_from(&other.cache);
+    }
+
     pub(crate) fn d(&self) -> &[f64] {
         &self.d
     }

@@ -154,31 +154,33 @@ impl Law<'_> {
         }
     }
 
-    /// Advance y over h with `n_sub` classical RK4 sub-steps, inputs held.
-    pub(crate) fn advance(&self, y: &mut [f64], inp: &Inputs, h: f64, n_sub: usize) {
+    /// Advance y over h with `n_sub` classical RK4 sub-steps, inputs held;
+    /// `buf` is scratch.
+    pub(crate) fn advance(&self, y: &mut [f64], inp: &Inputs, h: f64, n_sub: usize, buf: &mut Vec<f64>) {
         let m = y.len();
         let n_sub = n_sub.max(1);
         let hs = h / n_sub as f64;
-        let mut k = vec![0.0; 4 * m];
-        let mut tmp = vec![0.0; m];
-        let mut scratch = vec![0.0; 2 * self.n()];
+        buf.clear();
+        buf.resize(5 * m + 2 * self.n(), 0.0);
+        let (k, rest) = buf.split_at_mut(4 * m);
+        let (tmp, scratch) = rest.split_at_mut(m);
         for _ in 0..n_sub {
             let (k1, rest) = k.split_at_mut(m);
             let (k2, rest) = rest.split_at_mut(m);
             let (k3, k4) = rest.split_at_mut(m);
-            self.rhs(y, inp, k1, &mut scratch);
+            self.rhs(y, inp, k1, scratch);
             for q in 0..m {
                 tmp[q] = y[q] + 0.5 * hs * k1[q];
             }
-            self.rhs(&tmp, inp, k2, &mut scratch);
+            self.rhs(tmp, inp, k2, scratch);
             for q in 0..m {
                 tmp[q] = y[q] + 0.5 * hs * k2[q];
             }
-            self.rhs(&tmp, inp, k3, &mut scratch);
+            self.rhs(tmp, inp, k3, scratch);
             for q in 0..m {
                 tmp[q] = y[q] + hs * k3[q];
             }
-            self.rhs(&tmp, inp, k4, &mut scratch);
+            self.rhs(tmp, inp, k4, scratch);
             for q in 0..m {
                 y[q] += hs / 6.0 * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q]);
             }
@@ -257,7 +259,7 @@ mod tests {
         // From h_sub = 0.0625 s (rho h_sub ~ 0.3, the asymptotic range) down.
         for n_sub in [8usize, 16, 32, 64, 128] {
             let mut y = y0.clone();
-            law.advance(&mut y, &inp, h, n_sub);
+            law.advance(&mut y, &inp, h, n_sub, &mut Vec::new());
             let e = y.iter().zip(&y_ref).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
             errs.push(e);
         }
@@ -275,7 +277,7 @@ mod tests {
         // fraction of what the step changes, even for this long macro step.
         let mut y = y0.clone();
         let k = law.substeps(h);
-        law.advance(&mut y, &inp, h, k);
+        law.advance(&mut y, &inp, h, k, &mut Vec::new());
         let e = y.iter().zip(&y_ref).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         let change = y_ref.iter().zip(&y0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         println!("default rule: {k} sub-steps, max error {e:.2e} against a change of {change:.3} over the step");

@@ -224,9 +224,19 @@ pub struct Controller {
     refused: Vec<bool>,
     nb: Neighbours,
     detectors: Vec<Detector>,
+    /// Buffers of one step, kept so a step allocates nothing; not state.
+    #[serde(skip)]
+    work: Work,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Work {
+    measured: Measured,
+    buf: Vec<f64>,
 }
 
 /// The inputs of one communication point.
+#[derive(Debug, Clone, Default)]
 struct Measured {
     omega: Vec<f64>,
     x: Vec<f64>,
@@ -315,6 +325,7 @@ fn build(config: &ControllerConfig) -> Result<Built<Controller>, ModelError> {
         refused: vec![false; n_edges],
         nb: Vec::new(),
         detectors: vec![Detector::default(); n_links],
+        work: Work::default(),
     };
     let info = ModelInfo {
         kind: Controller::KIND,
@@ -412,7 +423,8 @@ impl Controller {
     }
 
     /// Read the inputs, rejecting non-finite values with the variable's name.
-    fn read_inputs(&self, values: &Values) -> Result<Measured, ModelError> {
+    /// The inputs into `m`, each checked to be finite.
+    fn read_inputs(&self, values: &Values, m: &mut Measured) -> Result<(), ModelError> {
         let v = &self.vars;
         let get = |vr: Vr<f64>, what: &dyn Fn() -> String| {
             let x = values[vr];
@@ -422,19 +434,19 @@ impl Controller {
                 Err(ModelError::new(format!("controller: input {} = {x} is not finite", what())))
             }
         };
-        let mut omega = Vec::with_capacity(self.n());
-        let mut x = Vec::with_capacity(self.n());
+        let Measured { omega, x, rx_omega, rx_x } = m;
+        for v in [&mut *omega, &mut *x, &mut *rx_omega, &mut *rx_x] {
+            v.clear();
+        }
         for (i, dg) in v.dg_in.iter().enumerate() {
             omega.push(get(dg.omega, &|| format!("dg[{}].omega", i + 1))?);
             x.push(get(dg.mP_P, &|| format!("dg[{}].mP_P", i + 1))?);
         }
-        let mut rx_omega = Vec::with_capacity(self.links.len());
-        let mut rx_x = Vec::with_capacity(self.links.len());
         for (l, lv) in v.link.iter().enumerate() {
             rx_omega.push(get(lv.rx_omega, &|| format!("{}.omega", self.link_name(l)))?);
             rx_x.push(get(lv.rx_mP_P, &|| format!("{}.mP_P", self.link_name(l)))?);
         }
-        Ok(Measured { omega, x, rx_omega, rx_x })
+        Ok(())
     }
 
     /// Read and check the fixed parameters into the run state.
@@ -505,18 +517,21 @@ impl Controller {
         Ok(())
     }
 
-    fn write_outputs(&self, values: &mut Values, m: &Measured) {
+    /// The outputs of the inputs `m` and the state; `buf` is scratch.
+    fn write_outputs(&self, values: &mut Values, m: &Measured, buf: &mut Vec<f64>) {
         let n = self.n();
         let inp = m.inputs();
         let Inputs { omega, x, rx_omega, rx_x } = inp;
         let law = Law { nb: &self.nb, pinning: &self.pinning, gains: self.gains };
-        let mut u_omega = vec![0.0; n];
-        let mut u_p = vec![0.0; n];
-        law.controls(&self.y, &inp, &mut u_omega, &mut u_p);
+        buf.clear();
+        buf.resize(7 * n, 0.0);
+        let (u_omega, rest) = buf.split_at_mut(n);
+        let (u_p, rest) = rest.split_at_mut(n);
+        let (dy, scratch) = rest.split_at_mut(3 * n);
+        law.controls(&self.y, &inp, u_omega, u_p);
         let v = &self.vars;
-        let mut dy = vec![0.0; 3 * n];
-        law.rhs(&self.y, &inp, &mut dy, &mut vec![0.0; 2 * n]);
-        for (&vr, &d) in v.der.iter().zip(&dy) {
+        law.rhs(&self.y, &inp, dy, scratch);
+        for (&vr, &d) in v.der.iter().zip(&*dy) {
             values[vr] = d;
         }
         for (i, dg) in v.dg_out.iter().enumerate() {
@@ -655,8 +670,10 @@ impl SimModel for Controller {
         self.refused.iter_mut().for_each(|r| *r = false);
         self.detectors.iter_mut().for_each(|d| *d = Detector::default());
         self.rebuild_neighbours();
-        let m = self.read_inputs(values)?;
-        self.write_outputs(values, &m);
+        let mut w = std::mem::take(&mut self.work);
+        self.read_inputs(values, &mut w.measured)?;
+        self.write_outputs(values, &w.measured, &mut w.buf);
+        self.work = w;
         Ok(())
     }
 
@@ -669,24 +686,27 @@ impl SimModel for Controller {
             log.info(&format!("controller: auxiliary layer switched {} at t = {t} s", if aux { "on" } else { "off" }));
             self.gains.aux = aux;
         }
-        let m = self.read_inputs(values)?;
+        let mut w = std::mem::take(&mut self.work);
+        self.read_inputs(values, &mut w.measured)?;
+        let m = &w.measured;
         let isolate = values[self.vars.p.isolate];
         if !isolate {
             self.restore_all(t, log);
         }
         // Alarms rise at t + h (the dwell ends with this step), so an edge
         // they isolate leaves the graph from t + h on: after the integration.
-        self.detect(&m, t, h, log);
+        self.detect(m, t, h, log);
         let inp = m.inputs();
         let law = Law { nb: &self.nb, pinning: &self.pinning, gains: self.gains };
         let n_sub = law.substeps(h);
         let mut y = std::mem::take(&mut self.y);
-        law.advance(&mut y, &inp, h, n_sub);
+        law.advance(&mut y, &inp, h, n_sub, &mut w.buf);
         self.y = y;
         if isolate {
             self.isolate_alarmed(t + h, log);
         }
-        self.write_outputs(values, &m);
+        self.write_outputs(values, &w.measured, &mut w.buf);
+        self.work = w;
         Ok(())
     }
 
@@ -712,20 +732,24 @@ impl ModelExchange for Controller {
     }
 
     fn evaluate(&mut self, values: &mut Values, _t: f64, dx: &mut [f64], z: &mut [f64]) -> Result<(), ModelError> {
-        let m = self.read_inputs(values)?;
+        let mut w = std::mem::take(&mut self.work);
+        self.read_inputs(values, &mut w.measured)?;
+        let m = &w.measured;
         let law = Law { nb: &self.nb, pinning: &self.pinning, gains: self.gains };
-        let mut scratch = vec![0.0; 2 * self.n()];
-        law.rhs(&self.y, &m.inputs(), dx, &mut scratch);
+        w.buf.clear();
+        w.buf.resize(2 * self.n(), 0.0);
+        law.rhs(&self.y, &m.inputs(), dx, &mut w.buf);
         for (l, zl) in z.iter_mut().enumerate() {
             *zl = if self.gains.aux {
-                let (w_hat, x_hat) = self.estimates(&m, l);
+                let (w_hat, x_hat) = self.estimates(m, l);
                 detection::indicator(&self.settings, m.rx_omega[l] - w_hat, m.rx_x[l] - x_hat)
             } else {
                 // Detection is off: no event to locate.
                 -1.0
             };
         }
-        self.write_outputs(values, &m);
+        self.write_outputs(values, &w.measured, &mut w.buf);
+        self.work = w;
         Ok(())
     }
 
@@ -735,7 +759,9 @@ impl ModelExchange for Controller {
             log.info(&format!("controller: auxiliary layer switched {} at t = {t} s", if aux { "on" } else { "off" }));
             self.gains.aux = aux;
         }
-        let m = self.read_inputs(values)?;
+        let mut w = std::mem::take(&mut self.work);
+        self.read_inputs(values, &mut w.measured)?;
+        let m = &w.measured;
         let isolate = values[self.vars.p.isolate];
         if !isolate {
             self.restore_all(t, log);
@@ -743,7 +769,7 @@ impl ModelExchange for Controller {
         let mut next: Option<f64> = None;
         if self.gains.aux {
             for l in 0..self.links.len() {
-                let (w_hat, x_hat) = self.estimates(&m, l);
+                let (w_hat, x_hat) = self.estimates(m, l);
                 let set = self.settings;
                 let (change, due) = self.detectors[l].event(&set, (m.rx_omega[l], w_hat), (m.rx_x[l], x_hat), t);
                 self.log_alarm(l, change, t, log);
@@ -758,6 +784,7 @@ impl ModelExchange for Controller {
         if isolate {
             self.isolate_alarmed(t, log);
         }
+        self.work = w;
         Ok(EventUpdate { next_time_event: next, ..EventUpdate::default() })
     }
 }

@@ -127,9 +127,13 @@ impl Slave for FmuSlave {
         self.instance.has_failed()
     }
     fn take_messages(&mut self) -> Vec<Message> {
+        let records = self.instance.take_records();
+        if records.is_empty() {
+            // Every step asks: no allocation for the usual nothing.
+            return Vec::new();
+        }
         let name = self.instance.name().to_string();
-        self.instance
-            .take_records()
+        records
             .into_iter()
             .map(|r| Message {
                 // The FMU names itself in the record; one that passes NULL or

@@ -398,7 +398,8 @@ impl Dq {
             loss += l.r * cur(n + k).norm_sqr();
         }
         out.p_loss = loss;
-        out.p_load = net.load.iter().enumerate().map(|(k, l)| (v[l.bus] * cur(n + nl + k).conj()).re).collect();
+        out.p_load.clear();
+        out.p_load.extend(net.load.iter().enumerate().map(|(k, l)| (v[l.bus] * cur(n + nl + k).conj()).re));
         Ok(())
     }
 }

@@ -469,11 +469,12 @@ impl PhasorNet {
             self.refactor(net, omega, scale)?;
         }
         self.rhs.iter_mut().for_each(|v| *v = C64::ZERO);
-        let mut y_dg = Vec::with_capacity(net.n_dg());
+        // i_dg holds each DG's series admittance until the currents are known.
+        out.i_dg.clear();
         for (d, &ei) in net.dg.iter().zip(e) {
             let y = y_rl(d.r, d.l, omega);
             self.rhs[d.bus] += y * ei;
-            y_dg.push(y);
+            out.i_dg.push(y);
         }
         match near {
             Some(omega_f) => {
@@ -491,17 +492,22 @@ impl PhasorNet {
         }
         out.v_bus.clear();
         out.v_bus.extend_from_slice(&self.rhs);
-        out.i_dg.clear();
-        for ((d, &ei), y) in net.dg.iter().zip(e).zip(y_dg) {
-            out.i_dg.push(y * (ei - out.v_bus[d.bus]));
+        for ((d, &ei), i) in net.dg.iter().zip(e).zip(out.i_dg.iter_mut()) {
+            *i = *i * (ei - out.v_bus[d.bus]);
         }
         Ok(())
     }
 }
 
-/// Losses (peak-dq convention, W) in the DG series branches and the lines,
-/// and the load powers, of a phasor flow.
-pub(crate) fn phasor_losses_and_loads(net: &Network, omega: f64, scale: &[f64], flow: &PhasorFlow) -> (f64, Vec<f64>) {
+/// Losses (peak-dq convention, W) in the DG series branches and the lines
+/// of a phasor flow; its load powers into `loads`.
+pub(crate) fn phasor_losses_and_loads(
+    net: &Network,
+    omega: f64,
+    scale: &[f64],
+    flow: &PhasorFlow,
+    loads: &mut Vec<f64>,
+) -> f64 {
     let mut loss = 0.0;
     for (d, i) in net.dg.iter().zip(&flow.i_dg) {
         loss += d.r * i.norm_sqr();
@@ -510,16 +516,12 @@ pub(crate) fn phasor_losses_and_loads(net: &Network, omega: f64, scale: &[f64], 
         let i = y_rl(l.r, l.l, omega) * (flow.v_bus[l.from] - flow.v_bus[l.to]);
         loss += l.r * i.norm_sqr();
     }
-    let loads = net
-        .load
-        .iter()
-        .zip(scale)
-        .map(|(l, &s)| {
-            let v = flow.v_bus[l.bus];
-            (v * (y_rl(l.r, l.l, omega).scale(s) * v).conj()).re
-        })
-        .collect();
-    (loss, loads)
+    loads.clear();
+    loads.extend(net.load.iter().zip(scale).map(|(l, &s)| {
+        let v = flow.v_bus[l.bus];
+        (v * (y_rl(l.r, l.l, omega).scale(s) * v).conj()).re
+    }));
+    loss
 }
 
 #[cfg(test)]

@@ -106,9 +106,7 @@ impl Phasor {
             out.delta.push(x[i]);
         }
         out.v_bus.extend(self.flow.v_bus.iter().map(|v| v.abs()));
-        let (loss, loads) = phasor_losses_and_loads(net, w, inp.scale, &self.flow);
-        out.p_loss = loss;
-        out.p_load = loads;
+        out.p_loss = phasor_losses_and_loads(net, w, inp.scale, &self.flow, &mut out.p_load);
         Ok(())
     }
 }
