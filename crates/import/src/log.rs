@@ -6,6 +6,7 @@
 
 use fmi::fmi2::binding::{fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2Status, fmi2String};
 use std::ffi::{c_char, c_int, c_void, CStr};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
 /// One message an FMU sent to its logger.
@@ -44,6 +45,9 @@ type Echo = Box<dyn Fn(&LogRecord) + Send + Sync>;
 pub struct LogEnv {
     sink: Sink,
     records: Mutex<Vec<LogRecord>>,
+    /// Set after each message is kept: [`LogEnv::take`], asked after every
+    /// fmi2 call, takes the lock only when there is something to take.
+    pending: AtomicBool,
     echo: Option<Echo>,
 }
 
@@ -81,13 +85,14 @@ unsafe extern "C" fn sink(
             echo(&record);
         }
         env_ref.records.lock().unwrap_or_else(|p| p.into_inner()).push(record);
+        env_ref.pending.store(true, Ordering::Release);
     });
 }
 
 impl LogEnv {
     /// A boxed environment (its address must not move while an FMU holds it).
     pub fn new(echo: Option<Echo>) -> Box<LogEnv> {
-        Box::new(LogEnv { sink, records: Mutex::new(Vec::new()), echo })
+        Box::new(LogEnv { sink, records: Mutex::new(Vec::new()), pending: AtomicBool::new(false), echo })
     }
 
     /// Callbacks for `fmi2Instantiate` that log into this environment.
@@ -105,9 +110,17 @@ impl LogEnv {
         self as *const LogEnv as usize
     }
 
-    /// Take the messages received so far.
+    /// Take the messages received so far. `pending` is cleared under the
+    /// lock, and a message sets it after it is in the list (after the lock
+    /// is released): one kept while this runs is taken now or by the next
+    /// call, never left behind.
     pub fn take(&self) -> Vec<LogRecord> {
-        std::mem::take(&mut *self.records.lock().unwrap_or_else(|p| p.into_inner()))
+        if !self.pending.load(Ordering::Acquire) {
+            return Vec::new();
+        }
+        let mut records = self.records.lock().unwrap_or_else(|p| p.into_inner());
+        self.pending.store(false, Ordering::Relaxed);
+        std::mem::take(&mut *records)
     }
 }
 
@@ -133,4 +146,34 @@ unsafe extern "C" fn calloc_callback(n: usize, size: usize) -> *mut c_void {
 unsafe extern "C" fn free_callback(p: *mut c_void) {
     // SAFETY: the FMU frees what allocateMemory returned (or NULL).
     unsafe { free(p) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Messages from another thread (an FMU's own threads may log) while
+    /// the importer takes after each call: none is lost or taken twice.
+    #[test]
+    fn messages_logged_while_taking_are_taken_once() {
+        const N: usize = 20_000;
+        let env = LogEnv::new(None);
+        let address = env.env_ptr();
+        let logger = std::thread::spawn(move || {
+            let (instance, category) = (c"i".as_ptr(), c"logAll".as_ptr());
+            for k in 0..N {
+                let message = std::ffi::CString::new(k.to_string()).unwrap();
+                // SAFETY: `address` is the LogEnv, alive until after the join.
+                unsafe { sink(address as *mut c_void, instance, 0, category, message.as_ptr()) };
+            }
+        });
+        let mut seen = Vec::new();
+        while !logger.is_finished() {
+            seen.extend(env.take().into_iter().map(|r| r.message.parse::<usize>().unwrap()));
+        }
+        logger.join().unwrap();
+        seen.extend(env.take().into_iter().map(|r| r.message.parse::<usize>().unwrap()));
+        assert_eq!(seen, (0..N).collect::<Vec<_>>());
+        assert!(env.take().is_empty());
+    }
 }
