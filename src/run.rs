@@ -7,6 +7,7 @@ use mgfmu_import::CallRecorder;
 use mgfmu_master::execution::Interruption;
 use mgfmu_master::observer::{Observer, ObserverError};
 use mgfmu_master::scenario::Scenario;
+use mgfmu_master::system::InstanceOptions;
 use mgfmu_master::{summary, AlgorithmKind, Hooks, InitialInputs, MasterError, Message, Outcome, RunOptions};
 use mgfmu_package::Binaries;
 use mgfmu_system::{Kind, System};
@@ -152,13 +153,16 @@ pub fn run_into(
         opts.memory.get_or_insert_with(|| scenario.paper.iter().flat_map(|c| c.signals()).map(String::from).collect());
     }
     let label = if scenario.name.is_empty() { "run".to_string() } else { scenario.name.clone() };
-    let checked = mgfmu_master::system::load(system)?;
-    let settings = mgfmu_master::settings(&checked, scenario, &opts)?;
-    let console = Console::new(&label, settings.start, settings.stop, quiet);
+    // Watched from the start: fmi2Instantiate runs while the FMUs load.
     let recorder = guarded_recorder();
     let _watch = watch(&recorder);
-    let result = mgfmu_master::run_checked(
+    let made_with = InstanceOptions { logging_on: opts.fmu_logging, recorder: Some(Arc::clone(&recorder)) };
+    let (checked, instances) = mgfmu_master::system::load_for_run(system, &made_with)?;
+    let settings = mgfmu_master::settings(&checked, scenario, &opts)?;
+    let console = Console::new(&label, settings.start, settings.stop, quiet);
+    let result = mgfmu_master::run_loaded(
         &checked,
+        instances,
         scenario,
         &opts,
         &mut console.progress(),

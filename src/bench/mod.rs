@@ -534,7 +534,8 @@ pub fn scale_child(run: &ScaleRun, dir: &Path, library: Option<&Path>) -> Result
     }
     let t1 = Instant::now();
     let cpu1 = cpu_seconds();
-    let checked = mgfmu_master::system::load(&ssp)?;
+    // As `mgfmu run` loads: each FMU instantiated as soon as it is open.
+    let (checked, instances) = mgfmu_master::system::load_for_run(&ssp, &Default::default())?;
     let load_s = t1.elapsed().as_secs_f64();
     let links = system.communication.directed_links().len();
     let opts = quiet_opts(stop, step, "plant.dg[1].omega");
@@ -543,7 +544,7 @@ pub fn scale_child(run: &ScaleRun, dir: &Path, library: Option<&Path>) -> Result
         scenario.events.push(event("plant.solver.h_max_phasor", EventValue::Real(h)));
     }
     let mut recorder = Recorder::default();
-    let o = mgfmu_master::run_checked(&checked, &scenario, &opts, &mut recorder, &mut NoHooks, None)
+    let o = mgfmu_master::run_loaded(&checked, instances, &scenario, &opts, &mut recorder, &mut NoHooks, None)
         .map_err(|e| anyhow!("{e}"))?;
     // The result, to compare substeps and builds by.
     let omega_1_end = recorder.column("plant.dg[1].omega").and_then(|c| c.last().copied());

@@ -21,6 +21,7 @@ use quick_xml::name::ResolveResult;
 use quick_xml::NsReader;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
@@ -140,27 +141,41 @@ impl SspPackage {
     /// `.ssd` file directly (its folder is the root), with the given archive
     /// limits (also used for the FMUs).
     pub fn open_with(path: &Path, limits: &Limits) -> Result<SspPackage, SspError> {
-        Ok(SspPackage::open_inner::<()>(path, limits, None)?.0)
+        Ok(SspPackage::open_inner::<()>(path, limits, None, &mut |_: Ready<'_>, _: &Path, _: &()| {})?.0)
     }
 
     /// [`SspPackage::open_with`], and `prefetch` run, on a second thread
     /// while the SSD is read and then on both, for every FMU file the SSD
     /// text names in a `source="....fmu"` attribute (a plain scan: a source
-    /// it misses is simply not prefetched). Each result comes with the path
-    /// [`SspPackage::resolve`] gives for that source. At 1024 DGs reading
-    /// the SSD takes as long as opening one FMU.
+    /// it misses is simply not prefetched), the largest first. Each result
+    /// comes with the path [`SspPackage::resolve`] gives for that source.
+    /// At 1024 DGs reading the SSD takes as long as opening one FMU.
     pub fn open_prefetching<T: Send>(
         path: &Path,
         limits: &Limits,
         prefetch: impl Fn(&Path) -> T + Sync,
     ) -> Result<(SspPackage, Vec<(PathBuf, T)>), SspError> {
-        SspPackage::open_inner(path, limits, Some(&prefetch))
+        SspPackage::open_inner(path, limits, Some(&prefetch), &mut |_: Ready<'_>, _: &Path, _: &T| {})
+    }
+
+    /// [`SspPackage::open_prefetching`], and `ready` called on this thread
+    /// with each prefetched result as soon as it is there (in the order they
+    /// complete, also those of the other thread), once the SSD was read:
+    /// the caller can start on an FMU while the others are still opening.
+    pub fn open_prefetching_with<T: Send>(
+        path: &Path,
+        limits: &Limits,
+        prefetch: impl Fn(&Path) -> T + Sync,
+        ready: &mut dyn FnMut(Ready<'_>, &Path, &T),
+    ) -> Result<(SspPackage, Vec<(PathBuf, T)>), SspError> {
+        SspPackage::open_inner(path, limits, Some(&prefetch), ready)
     }
 
     fn open_inner<T: Send>(
         path: &Path,
         limits: &Limits,
         prefetch: Option<&(dyn Fn(&Path) -> T + Sync)>,
+        ready: &mut dyn FnMut(Ready<'_>, &Path, &T),
     ) -> Result<(SspPackage, Vec<(PathBuf, T)>), SspError> {
         let shown = path.display().to_string();
         let err = |message: String| SspError { file: shown.clone(), message };
@@ -194,31 +209,59 @@ impl SspPackage {
                 }
             }
         }
-        // Largest first: the last to start should be a short one.
-        hinted.sort_by_key(|p| std::cmp::Reverse(std::fs::metadata(p).map_or(0, |m| m.len())));
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let work = || {
-            let mut done = Vec::new();
-            let Some(f) = prefetch else { return done };
-            while let Some(p) = hinted.get(next.fetch_add(1, std::sync::atomic::Ordering::Relaxed)) {
-                done.push((p.clone(), f(p)));
-            }
-            done
-        };
+        let hinted = largest_first(hinted);
+        let next = AtomicUsize::new(0);
+        let take = || hinted.get(next.fetch_add(1, Ordering::Relaxed));
         let (parsed, prefetched) = std::thread::scope(|scope| {
-            let helper = (!hinted.is_empty()).then(|| scope.spawn(work));
+            let (done_tx, done_rx) = std::sync::mpsc::channel::<(PathBuf, T)>();
+            let helper = match prefetch {
+                Some(f) if !hinted.is_empty() => Some(scope.spawn(move || {
+                    while let Some(p) = take() {
+                        if done_tx.send((p.clone(), f(p))).is_err() {
+                            break;
+                        }
+                    }
+                })),
+                _ => {
+                    drop(done_tx);
+                    None
+                }
+            };
             let parsed = parse_ssd_located(&text, &format!("{shown}:{SSD_FILE}"), &|source: &str| {
                 read_package_file(&root, source, in_zip)
             });
-            let mut prefetched = if parsed.is_ok() {
-                work()
-            } else {
-                // Nothing will be opened: let the helper stop.
-                next.store(usize::MAX / 2, std::sync::atomic::Ordering::Relaxed);
-                Vec::new()
-            };
+            let mut prefetched = Vec::new();
+            match (&parsed, prefetch) {
+                (Ok((ssd, _)), Some(f)) => {
+                    let resolve = |source: &str| resolve_source(&root, source, in_zip);
+                    let mut arrived = |(p, result): (PathBuf, T), done: &mut Vec<(PathBuf, T)>| {
+                        ready(Ready { ssd, resolve: &resolve }, &p, &result);
+                        done.push((p, result));
+                    };
+                    loop {
+                        while let Ok(x) = done_rx.try_recv() {
+                            arrived(x, &mut prefetched);
+                        }
+                        if let Some(p) = take() {
+                            let result = f(p);
+                            arrived((p.clone(), result), &mut prefetched);
+                            continue;
+                        }
+                        // Nothing left to start: what the helper still opens.
+                        match done_rx.recv() {
+                            Ok(x) => arrived(x, &mut prefetched),
+                            Err(_) => break,
+                        }
+                    }
+                }
+                _ => {
+                    // Nothing will be opened: let the helper stop.
+                    next.store(usize::MAX / 2, Ordering::Relaxed);
+                    drop(done_rx);
+                }
+            }
             if let Some(h) = helper {
-                prefetched.extend(h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)));
+                h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
             }
             (parsed, prefetched)
         });
@@ -231,6 +274,40 @@ impl SspPackage {
     pub fn resolve(&self, source: &str) -> Result<PathBuf, String> {
         resolve_source(&self.root, source, self._unpacked.is_some())
     }
+}
+
+/// What [`SspPackage::open_prefetching_with`] tells of the package while
+/// it opens the FMUs: the SSD as read, and where a component's source is.
+#[derive(Clone, Copy)]
+pub struct Ready<'a> {
+    pub ssd: &'a Ssd,
+    resolve: &'a dyn Fn(&str) -> Result<PathBuf, String>,
+}
+
+impl Ready<'_> {
+    /// As [`SspPackage::resolve`].
+    pub fn resolve(&self, source: &str) -> Result<PathBuf, String> {
+        (self.resolve)(source)
+    }
+}
+
+/// Largest first, by what the archives unpack to (the work of opening
+/// one, which their file sizes do not tell: a 30 MB model description
+/// deflates to 1 MB), so that the last FMU to start is a short one.
+fn largest_first(paths: Vec<PathBuf>) -> Vec<PathBuf> {
+    let mut sized: Vec<(u64, PathBuf)> = paths.into_iter().map(|p| (unpacked_size(&p), p)).collect();
+    sized.sort_by_key(|(size, _)| std::cmp::Reverse(*size));
+    sized.into_iter().map(|(_, p)| p).collect()
+}
+
+/// What an FMU archive unpacks to (its central directory's sizes), 0 when
+/// it cannot be read: an ordering hint only, the unpacker checks the archive.
+fn unpacked_size(path: &Path) -> u64 {
+    let size = std::fs::File::open(path)
+        .ok()
+        .and_then(|f| zip::ZipArchive::new(std::io::BufReader::new(f)).ok())
+        .and_then(|z| z.decompressed_size());
+    size.map_or(0, |s| u64::try_from(s).unwrap_or(u64::MAX))
 }
 
 /// The values of `source="...fmu"` attributes in an SSD's text, unescaped,
@@ -880,6 +957,54 @@ mod tests {
                     <ssd:ParameterBinding source=\"resources/p.ssv\"/>\n\
                     <x source=\"r/\u{3c9}\u{3c9}\"/> <y source=\"unclosed.fmu";
         assert_eq!(fmu_sources_named(text), ["resources/a.fmu", "resources/b&c.FMU"]);
+    }
+
+    fn zip_of(path: &Path, entry: &[u8]) {
+        let mut z = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
+        z.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+        std::io::Write::write_all(&mut z, entry).unwrap();
+        z.finish().unwrap();
+    }
+
+    #[test]
+    fn prefetched_fmus_are_ready_on_the_calling_thread_once_each_largest_first() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("resources")).unwrap();
+        // a.fmu: the larger file (incompressible bytes); b.fmu: the larger
+        // model (1 MB of zeros deflates to 1 kB).
+        let mut seed = 1u64;
+        let noise: Vec<u8> = (0..100_000)
+            .map(|_| {
+                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (seed >> 56) as u8
+            })
+            .collect();
+        let (a, b) = (dir.path().join("resources/a.fmu"), dir.path().join("resources/b.fmu"));
+        zip_of(&a, &noise);
+        zip_of(&b, &vec![0u8; 1_000_000]);
+        assert!(std::fs::metadata(&a).unwrap().len() > std::fs::metadata(&b).unwrap().len());
+        assert_eq!(largest_first(vec![a.clone(), b.clone()]), [b.clone(), a.clone()]);
+        std::fs::write(dir.path().join(SSD_FILE), write_ssd(&sample())).unwrap();
+        let caller = std::thread::current().id();
+        let mut seen: Vec<(PathBuf, usize)> = Vec::new();
+        let (package, prefetched) = SspPackage::open_prefetching_with(
+            dir.path(),
+            &Limits::default(),
+            |p| p.file_name().unwrap().to_string_lossy().into_owned(),
+            &mut |ready, path, name| {
+                assert_eq!(std::thread::current().id(), caller, "ready is called on the calling thread");
+                assert_eq!(ready.resolve("resources/a.fmu").unwrap(), a);
+                assert_eq!(*name, path.file_name().unwrap().to_string_lossy());
+                seen.push((path.to_path_buf(), ready.ssd.components.len()));
+            },
+        )
+        .unwrap();
+        seen.sort();
+        assert_eq!(seen, [(a.clone(), 2), (b.clone(), 2)], "each once, with the SSD as read");
+        let mut got: Vec<PathBuf> = prefetched.into_iter().map(|(p, _)| p).collect();
+        got.sort();
+        assert_eq!(got, [a, b]);
+        assert_eq!(package.ssd.components.len(), 2);
     }
 
     fn no_files(_: &str) -> Result<String, String> {

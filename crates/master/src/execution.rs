@@ -155,7 +155,8 @@ pub(crate) struct Execution<'a> {
 impl<'a> Execution<'a> {
     /// Instantiate every component and plan the data exchange. Events at
     /// or before the start time are applied as start values.
-    /// `algorithm`: instead of the one `settings` names.
+    /// `algorithm`: instead of the one `settings` names; `instances`: those
+    /// made while loading, used where made with these settings.
     pub(crate) fn new(
         system: &'a CheckedSystem,
         settings: Settings,
@@ -163,6 +164,7 @@ impl<'a> Execution<'a> {
         columns: &[Column],
         recorder: Option<Arc<CallRecorder>>,
         algorithm: Option<Box<dyn Algorithm>>,
+        mut instances: crate::system::Instances,
     ) -> Result<Self, RunError> {
         if !(settings.step.is_finite() && settings.step > 0.0) {
             return Err(RunError::Setup(format!("the step size {} must be positive", settings.step)));
@@ -182,8 +184,11 @@ impl<'a> Execution<'a> {
         }
         events.sort_by(|a, b| a.time.total_cmp(&b.time));
         let mut slaves = Vec::with_capacity(system.components.len());
-        for c in &system.components {
-            slaves.push(c.instantiate(settings.fmu_logging, recorder.as_ref()).map_err(RunError::Setup)?);
+        let options = crate::system::InstanceOptions { logging_on: settings.fmu_logging, recorder: recorder.clone() };
+        for (ci, c) in system.components.iter().enumerate() {
+            let made = instances.take(ci, &options);
+            let slave = made.unwrap_or_else(|| c.instantiate(settings.fmu_logging, recorder.as_ref()));
+            slaves.push(slave.map_err(RunError::Setup)?);
         }
         let mut coupling = Coupling::new(system, slaves);
         let mut algorithm = algorithm.unwrap_or_else(|| settings.algorithm.build());

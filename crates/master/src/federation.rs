@@ -222,6 +222,7 @@ impl Plan {
             format: self.format,
             algorithm: Some(Box::new(algorithm)),
             memory: None,
+            instances: Default::default(),
         };
         crate::execute(&self.system, job, progress, hooks, recorder)
     }

@@ -314,6 +314,20 @@ pub fn run_checked(
     hooks: &mut dyn Hooks,
     recorder: Option<std::sync::Arc<mgfmu_import::CallRecorder>>,
 ) -> Result<Outcome, MasterError> {
+    run_loaded(system, system::Instances::default(), scenario, opts, progress, hooks, recorder)
+}
+
+/// [`run_checked`] with the instances [`system::load_for_run`] made: those
+/// made with `opts.fmu_logging` and `recorder` are this run's.
+pub fn run_loaded(
+    system: &CheckedSystem,
+    instances: system::Instances,
+    scenario: &Scenario,
+    opts: &RunOptions,
+    progress: &mut dyn Observer,
+    hooks: &mut dyn Hooks,
+    recorder: Option<std::sync::Arc<mgfmu_import::CallRecorder>>,
+) -> Result<Outcome, MasterError> {
     let settings = settings(system, scenario, opts)?;
     let events = resolve_events(system, scenario, &opts.set, settings.start)?;
     let columns = observer::select_columns(system, &opts.outputs)?;
@@ -325,6 +339,7 @@ pub fn run_checked(
         format: opts.format,
         algorithm: None,
         memory: opts.memory.clone(),
+        instances,
     };
     execute(system, job, progress, hooks, recorder)
 }
@@ -341,6 +356,8 @@ struct Job {
     algorithm: Option<Box<dyn algorithm::Algorithm>>,
     /// [`RunOptions::memory`].
     memory: Option<Vec<String>>,
+    /// Instances made while loading ([`system::load_for_run`]).
+    instances: system::Instances,
 }
 
 /// Instantiate, initialize and run; the rows go to memory, the result
@@ -352,7 +369,7 @@ fn execute(
     hooks: &mut dyn Hooks,
     recorder: Option<std::sync::Arc<mgfmu_import::CallRecorder>>,
 ) -> Result<Outcome, MasterError> {
-    let Job { settings, events, columns, results, format, algorithm, memory } = job;
+    let Job { settings, events, columns, results, format, algorithm, memory, instances } = job;
     let steps = ((settings.stop - settings.start) / settings.step).ceil().max(1.0) as usize;
     let kept = memory.map(|patterns| {
         let keep = |name: &str| patterns.iter().any(|p| observer::glob_match(p, name));
@@ -367,7 +384,7 @@ fn execute(
     }
     let failed = |failure: Failure| MasterError::Failed { failure: Box::new(failure), results: results.clone() };
     let at_start = |error: RunError| Failure { error, stopped_at: settings.start, rows: 0 };
-    let result = Execution::new(system, settings.clone(), events, &columns, recorder, algorithm)
+    let result = Execution::new(system, settings.clone(), events, &columns, recorder, algorithm, instances)
         .map_err(at_start)
         .and_then(|mut ex| {
             ex.initialize(&mut observers, hooks).map_err(at_start)?;

@@ -108,23 +108,7 @@ impl Component {
         recorder: Option<&Arc<CallRecorder>>,
     ) -> Result<Box<dyn Slave>, String> {
         match &self.source {
-            Source::Fmu(fmu) => {
-                let library = fmu.library().map_err(|e| e.to_string())?;
-                let missing: Vec<&str> = MASTER_CALLS.iter().filter(|c| !library.has(**c)).map(|c| c.name()).collect();
-                if !missing.is_empty() {
-                    return Err(format!(
-                        "cannot instantiate `{}` from {}: the binary does not export {}",
-                        self.name,
-                        fmu.path.display(),
-                        missing.join(", ")
-                    ));
-                }
-                let options = Options { logging_on, recorder: recorder.cloned(), ..Default::default() };
-                let instance =
-                    mgfmu_import::Instance::new(&library, &self.name, &self.md.guid, &fmu.resource_uri(), &options)
-                        .map_err(|e| format!("cannot instantiate `{}` from {}: {e}", self.name, fmu.path.display()))?;
-                Ok(Box::new(FmuSlave::new(instance)))
-            }
+            Source::Fmu(fmu) => instantiate_fmu(fmu, &self.name, &self.md.guid, logging_on, recorder),
             Source::InProcess(make) => {
                 let (logger, inbox) = in_process_logger(&self.name, logging_on);
                 let instance =
@@ -132,6 +116,68 @@ impl Component {
                 Ok(Box::new(InProcessSlave::new(instance, inbox, recorder.cloned())))
             }
         }
+    }
+}
+
+/// fmi2Instantiate of `fmu` as the instance `name`.
+fn instantiate_fmu(
+    fmu: &Fmu,
+    name: &str,
+    guid: &str,
+    logging_on: bool,
+    recorder: Option<&Arc<CallRecorder>>,
+) -> Result<Box<dyn Slave>, String> {
+    let library = fmu.library().map_err(|e| e.to_string())?;
+    let missing: Vec<&str> = MASTER_CALLS.iter().filter(|c| !library.has(**c)).map(|c| c.name()).collect();
+    if !missing.is_empty() {
+        return Err(format!(
+            "cannot instantiate `{name}` from {}: the binary does not export {}",
+            fmu.path.display(),
+            missing.join(", ")
+        ));
+    }
+    let options = Options { logging_on, recorder: recorder.cloned(), ..Default::default() };
+    let instance = mgfmu_import::Instance::new(&library, name, guid, &fmu.resource_uri(), &options)
+        .map_err(|e| format!("cannot instantiate `{name}` from {}: {e}", fmu.path.display()))?;
+    Ok(Box::new(FmuSlave::new(instance)))
+}
+
+/// How the instances of a run are made: fmi2Instantiate's loggingOn and the
+/// flight recorder that notes every call.
+#[derive(Clone, Default)]
+pub struct InstanceOptions {
+    pub logging_on: bool,
+    pub recorder: Option<Arc<CallRecorder>>,
+}
+
+impl InstanceOptions {
+    fn same(&self, other: &InstanceOptions) -> bool {
+        self.logging_on == other.logging_on
+            && match (&self.recorder, &other.recorder) {
+                (None, None) => true,
+                (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+                _ => false,
+            }
+    }
+}
+
+/// Instances made while the system was loaded ([`load_for_run`]), one slot
+/// per component: for the first run on the thread that loaded it, with
+/// the same [`InstanceOptions`]. Not `Send`: an FMU's instance stays on
+/// the thread that made it.
+#[derive(Default)]
+pub struct Instances {
+    options: InstanceOptions,
+    made: Vec<Option<Result<Box<dyn Slave>, String>>>,
+}
+
+impl Instances {
+    /// Component `c`'s instance, if one was made with `options`.
+    pub(crate) fn take(&mut self, c: usize, options: &InstanceOptions) -> Option<Result<Box<dyn Slave>, String>> {
+        if !self.options.same(options) {
+            return None;
+        }
+        self.made.get_mut(c).and_then(Option::take)
     }
 }
 
@@ -248,6 +294,36 @@ pub fn load(path: &Path) -> Result<CheckedSystem, SystemError> {
 fn load_with(path: &Path, limits: &Limits) -> Result<CheckedSystem, SystemError> {
     let (package, prefetched) = SspPackage::open_prefetching(path, limits, |p| Fmu::open_with(p, limits))?;
     check(package, prefetched)
+}
+
+/// [`load`] for one run on this thread: each FMU is instantiated here for
+/// the first component that uses it as soon as it is open, while the other
+/// thread still opens the rest (fmi2Instantiate of a large model is a
+/// quarter of loading it). The instances serve the first execution with the
+/// same `options` ([`crate::run_loaded`]); components without one (a
+/// second component of an FMU) are instantiated then, as in [`load`].
+/// Nothing else changes: a system that does not check is an error as
+/// before (its instances are freed), and an instance that could not be
+/// made is the first run's error, as it would be without this.
+pub fn load_for_run(path: &Path, options: &InstanceOptions) -> Result<(CheckedSystem, Instances), SystemError> {
+    let limits = Limits::from_env();
+    let mut made: Vec<Option<Result<Box<dyn Slave>, String>>> = Vec::new();
+    let mut ready =
+        |ready: mgfmu_import::ssp::Ready<'_>, path: &Path, fmu: &Result<Arc<Fmu>, mgfmu_import::LoadError>| {
+            let Ok(fmu) = fmu else { return };
+            made.resize_with(ready.ssd.components.len(), || None);
+            // The component the prefetched FMU will serve: the first with this source.
+            let first = ready.ssd.components.iter().position(|c| ready.resolve(&c.source).is_ok_and(|p| p == path));
+            if let Some(ci) = first.filter(|&ci| made[ci].is_none()) {
+                let name = &ready.ssd.components[ci].name;
+                let guid = &fmu.model_description().guid;
+                made[ci] = Some(instantiate_fmu(fmu, name, guid, options.logging_on, options.recorder.as_ref()));
+            }
+        };
+    let (package, prefetched) =
+        SspPackage::open_prefetching_with(path, &limits, |p| Fmu::open_with(p, &limits), &mut ready)?;
+    let system = check(package, prefetched)?;
+    Ok((system, Instances { options: options.clone(), made }))
 }
 
 /// An FMU opened ahead of its component, with the path it was opened from.

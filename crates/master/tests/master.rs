@@ -177,6 +177,53 @@ fn run(ssp: &Path, scenario: &Scenario, opts: &RunOptions) -> Result<Outcome, Ma
     mgfmu_master::run(ssp, scenario, opts, &mut NoProgress, &mut NoHooks)
 }
 
+/// `load_for_run` instantiates each FMU while the others still open (on
+/// the loading thread); the run uses those instances and nothing else
+/// changes: the same rows as `load` + `run_checked`, the same errors.
+#[test]
+fn a_system_loaded_for_a_run_is_instantiated_once_while_it_loads() {
+    use mgfmu_master::system::{load_for_run, InstanceOptions};
+    let ex = export_reference();
+    let names = std::sync::Arc::new(std::sync::Mutex::new(Vec::<String>::new()));
+    let sink = std::sync::Arc::clone(&names);
+    let on_register = Box::new(move |_: u64, _: usize, name: &str| sink.lock().unwrap().push(name.to_string()));
+    let recorder = std::sync::Arc::new(mgfmu_import::CallRecorder::new(Some(on_register)));
+    let made_with = InstanceOptions { logging_on: false, recorder: Some(std::sync::Arc::clone(&recorder)) };
+    let registered = || {
+        let mut n = names.lock().unwrap().clone();
+        n.sort();
+        n
+    };
+    let (checked, instances) = load_for_run(&ex.ssp, &made_with).expect("load for a run");
+    assert_eq!(registered(), ["attack", "controller", "plant"], "each instantiated while loading");
+    let opts = RunOptions { stop: Some(0.2), ..Default::default() };
+    let run_loaded = |checked, instances, opts: &RunOptions| {
+        let rec = Some(std::sync::Arc::clone(&recorder));
+        mgfmu_master::run_loaded(checked, instances, &Scenario::default(), opts, &mut NoProgress, &mut NoHooks, rec)
+    };
+    let loaded = run_loaded(&checked, instances, &opts).expect("run");
+    assert_eq!(names.lock().unwrap().len(), 3, "the run used the instances made while loading");
+    let plain = run(&ex.ssp, &Scenario::default(), &opts).expect("run");
+    assert_eq!(loaded.recorder.data, plain.recorder.data, "the same rows as load + run_checked");
+
+    // Made with other options (loggingOn): not used, made again for the run.
+    let (checked, instances) = load_for_run(&ex.ssp, &made_with).expect("load for a run");
+    assert_eq!(names.lock().unwrap().len(), 6);
+    let logging = RunOptions { fmu_logging: true, ..opts.clone() };
+    let again = run_loaded(&checked, instances, &logging).expect("run");
+    assert_eq!(names.lock().unwrap().len(), 9, "instantiated again with loggingOn");
+    assert_eq!(again.recorder.data, plain.recorder.data);
+
+    // A system that does not check: the error load gives.
+    let mut ssd = reference_ssd();
+    find_conn(&mut ssd, "dg[1].omega_n").start_connector = "dg[1].nonexistent".into();
+    let dir = folder_system(&ex, &ssd);
+    let err = load_for_run(dir.path(), &made_with).err().expect("the broken system loaded");
+    let plain_err = mgfmu_master::system::load(dir.path()).err().expect("the broken system loaded");
+    assert_eq!(err.to_string(), plain_err.to_string());
+    assert!(err.to_string().contains("has no connector `dg[1].nonexistent`"), "{err}");
+}
+
 #[test]
 fn reference_system_runs_and_writes_every_output() {
     let ex = export_reference();
