@@ -589,16 +589,12 @@ pub fn table_scale(opts: &BenchOptions) -> Result<String> {
     for n in [4usize, 16, 64, 256, 1024, 10_000].into_iter().filter(|&n| n <= opts.max_dg) {
         let dir = opts.dir.join(format!("scale_{n}"));
         // Export in a process of its own, as `mgfmu export` does; then load,
-        // initialize and run in a fresh one started as `mgfmu run` starts its
-        // guarded child (with the allocator tunable).
+        // initialize and run in a fresh one, as `mgfmu run` does.
         let child = |stage: &[&str]| -> Result<std::result::Result<serde_json::Value, String>> {
             let mut cmd = std::process::Command::new(&exe);
             cmd.args(["__bench-scale", "--n", &n.to_string(), "--stop", "10", "--step", "0.01"]);
             cmd.args(["--phasor-substep", "0.01", "--dir", &dir.display().to_string()]);
             cmd.args(stage);
-            if stage.contains(&"--reuse-export") {
-                mgfmu_master::guard::tune_allocator(&mut cmd);
-            }
             if let Some(l) = &opts.lib_dir {
                 cmd.arg("--lib-dir").arg(l);
             }

@@ -341,40 +341,6 @@ extern "C" fn forward(sig: c_int) {
     }
 }
 
-/// The glibc tunable a process that loads FMUs starts with: malloc asks the
-/// kernel for transparent huge pages (`madvise`) for its heap and its large
-/// chunks. Loading a large system touches a few hundred MB once (the model
-/// descriptions, the variable tables of the importer and of the FMUs'
-/// instances): in 4 kB pages that is about 70,000 page faults, a third of
-/// the CPU of loading and initializing 1024 DGs (docs/performance.md). glibc
-/// reads it at start only, so the parent passes it to the child; other C
-/// libraries ignore it, and a kernel whose THP setting is `never` ignores
-/// the advice.
-pub const ALLOCATOR_TUNABLE: &str = "glibc.malloc.hugetlb=1";
-
-/// `GLIBC_TUNABLES` for a child given the current value: the current one
-/// with [`ALLOCATOR_TUNABLE`] appended, or `None` (leave it) where the user
-/// already chose `glibc.malloc.hugetlb` or the platform has no glibc.
-pub fn allocator_tunables(current: Option<&str>) -> Option<String> {
-    if !cfg!(all(target_os = "linux", target_env = "gnu")) {
-        return None;
-    }
-    match current.filter(|c| !c.is_empty()) {
-        None => Some(ALLOCATOR_TUNABLE.to_string()),
-        Some(c) if c.split(':').any(|t| t.trim_start().starts_with("glibc.malloc.hugetlb=")) => None,
-        Some(c) => Some(format!("{c}:{ALLOCATOR_TUNABLE}")),
-    }
-}
-
-/// Start `cmd`, a process of this program that loads FMUs, with
-/// [`ALLOCATOR_TUNABLE`] (see [`allocator_tunables`]).
-pub fn tune_allocator(cmd: &mut std::process::Command) {
-    let current = std::env::var("GLIBC_TUNABLES").ok();
-    if let Some(v) = allocator_tunables(current.as_deref()) {
-        cmd.env("GLIBC_TUNABLES", v);
-    }
-}
-
 /// Should this process supervise a child rather than run?
 pub fn should_supervise() -> bool {
     std::env::var_os(CHILD_ENV).is_none() && std::env::var_os(NO_GUARD_ENV).is_none_or(|v| v.is_empty() || v == "0")
@@ -473,7 +439,6 @@ pub fn supervise() -> i32 {
     };
     let mut cmd = std::process::Command::new(exe);
     cmd.args(std::env::args_os().skip(1)).env(CHILD_ENV, "1").env(RECORD_ENV, &record).env("TMPDIR", &tmp);
-    tune_allocator(&mut cmd);
     // The rows come back through a shared ring; without one the child
     // writes the file.
     let ring = match handoff::Ring::create(guard.path(), handoff::RING_BYTES).and_then(|r| {
@@ -592,19 +557,6 @@ fn report_child_exit_with_rows(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    fn the_allocator_tunable_joins_the_users_and_never_overrides_them() {
-        assert_eq!(allocator_tunables(None).as_deref(), Some("glibc.malloc.hugetlb=1"));
-        assert_eq!(allocator_tunables(Some("")).as_deref(), Some("glibc.malloc.hugetlb=1"));
-        assert_eq!(
-            allocator_tunables(Some("glibc.malloc.arena_max=2")).as_deref(),
-            Some("glibc.malloc.arena_max=2:glibc.malloc.hugetlb=1")
-        );
-        assert_eq!(allocator_tunables(Some("glibc.malloc.hugetlb=0")), None);
-        assert_eq!(allocator_tunables(Some("glibc.malloc.arena_max=2:glibc.malloc.hugetlb=2")), None);
-    }
 
     #[test]
     fn records_are_read_back() {
