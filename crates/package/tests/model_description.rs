@@ -107,7 +107,22 @@ fn the_three_fmus_and_the_ssp_share_one_default_experiment() {
     let dir = tempfile::tempdir().unwrap();
     let binaries = package::Binaries::host(&Kind::ALL, Some(mgfmu_testkit::lib_dir())).unwrap();
     let (_, ssp) = package::export_with_ssp(&system, &Kind::ALL, &binaries, dir.path()).unwrap();
-    let ssp = mgfmu_import::ssp::SspPackage::open_with(&ssp.unwrap(), &Default::default()).unwrap();
+    let ssp = ssp.unwrap();
+    // The SSP stores its FMUs (archives already) and deflates the rest.
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&ssp).unwrap()).unwrap();
+    let methods: Vec<(String, zip::CompressionMethod)> = (0..zip.len())
+        .map(|k| {
+            let entry = zip.by_index(k).unwrap();
+            (entry.name().to_string(), entry.compression())
+        })
+        .collect();
+    assert_eq!(methods.len(), 4, "{methods:?}");
+    for (name, method) in &methods {
+        let stored = name.ends_with(".fmu");
+        assert_eq!(*method == zip::CompressionMethod::Stored, stored, "{name}: {method:?}");
+        assert!(stored || *method == zip::CompressionMethod::Deflated, "{name}: {method:?}");
+    }
+    let ssp = mgfmu_import::ssp::SspPackage::open_with(&ssp, &Default::default()).unwrap();
     let e = ssp.ssd.experiment;
     assert_eq!((e.start, e.stop, e.step), (Some(first.start_time), Some(first.stop_time), Some(first.step_size)));
 }
