@@ -541,33 +541,51 @@ impl Lu {
 /// explicit fill edges. Build-time only; a bucket of degrees keeps it fast
 /// on the low-degree graphs of distribution networks.
 fn minimum_degree(n: usize, offdiag: &[(usize, usize)]) -> Vec<usize> {
-    use std::collections::BTreeSet;
-    let mut adj: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); n];
-    for &(i, j) in offdiag {
-        if i != j {
-            adj[i].insert(j);
-            adj[j].insert(i);
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    // Sorted neighbour lists: the networks are sparse (a few neighbours per
+    // bus, a few more with fill), where a binary search in a short vector
+    // beats a tree. A min-heap of (degree, node) with stale entries skipped
+    // pops what an ordered set of the current (degree, node) pairs would:
+    // the same order, ties to the lower index.
+    fn insert(list: &mut Vec<usize>, x: usize) {
+        if let Err(at) = list.binary_search(&x) {
+            list.insert(at, x);
         }
     }
-    let mut queue: BTreeSet<(usize, usize)> = (0..n).map(|i| (adj[i].len(), i)).collect();
+    let mut adj: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for &(i, j) in offdiag {
+        if i != j {
+            insert(&mut adj[i], j);
+            insert(&mut adj[j], i);
+        }
+    }
+    let mut eliminated = vec![false; n];
+    let mut queue: BinaryHeap<Reverse<(usize, usize)>> = (0..n).map(|i| Reverse((adj[i].len(), i))).collect();
     let mut order = Vec::with_capacity(n);
-    while let Some((_, v)) = queue.pop_first() {
+    let mut nbrs = Vec::new();
+    while let Some(Reverse((degree, v))) = queue.pop() {
+        if eliminated[v] || degree != adj[v].len() {
+            continue;
+        }
+        eliminated[v] = true;
         order.push(v);
-        let nbrs: Vec<usize> = adj[v].iter().copied().collect();
+        nbrs.clear();
+        nbrs.append(&mut adj[v]);
         for &a in &nbrs {
-            queue.remove(&(adj[a].len(), a));
-            adj[a].remove(&v);
+            if let Ok(at) = adj[a].binary_search(&v) {
+                adj[a].remove(at);
+            }
         }
         for (x, &a) in nbrs.iter().enumerate() {
             for &b in &nbrs[x + 1..] {
-                adj[a].insert(b);
-                adj[b].insert(a);
+                insert(&mut adj[a], b);
+                insert(&mut adj[b], a);
             }
         }
         for &a in &nbrs {
-            queue.insert((adj[a].len(), a));
+            queue.push(Reverse((adj[a].len(), a)));
         }
-        adj[v].clear();
     }
     order
 }
@@ -575,6 +593,61 @@ fn minimum_degree(n: usize, offdiag: &[(usize, usize)]) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The ordering as it was computed before (ordered sets of neighbours
+    /// and of (degree, node)): the reference the faster one must equal.
+    fn minimum_degree_by_trees(n: usize, offdiag: &[(usize, usize)]) -> Vec<usize> {
+        use std::collections::BTreeSet;
+        let mut adj: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); n];
+        for &(i, j) in offdiag {
+            if i != j {
+                adj[i].insert(j);
+                adj[j].insert(i);
+            }
+        }
+        let mut queue: BTreeSet<(usize, usize)> = (0..n).map(|i| (adj[i].len(), i)).collect();
+        let mut order = Vec::with_capacity(n);
+        while let Some((_, v)) = queue.pop_first() {
+            order.push(v);
+            let nbrs: Vec<usize> = adj[v].iter().copied().collect();
+            for &a in &nbrs {
+                queue.remove(&(adj[a].len(), a));
+                adj[a].remove(&v);
+            }
+            for (x, &a) in nbrs.iter().enumerate() {
+                for &b in &nbrs[x + 1..] {
+                    adj[a].insert(b);
+                    adj[b].insert(a);
+                }
+            }
+            for &a in &nbrs {
+                queue.insert((adj[a].len(), a));
+            }
+            adj[v].clear();
+        }
+        order
+    }
+
+    #[test]
+    fn minimum_degree_orders_as_the_ordered_set_version() {
+        let mut seed = 7u64;
+        let mut rand = |m: usize| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 33) as usize % m
+        };
+        for n in [1usize, 2, 5, 30, 200, 2000] {
+            // A random tree plus chords (meshed networks), and a denser graph.
+            // (The denser graph only while its fill stays small enough for
+            // the reference to be quick.)
+            for chords in [0, n / 8 + 1, if n <= 200 { 3 * n } else { n / 4 }] {
+                let mut edges: Vec<(usize, usize)> = (1..n).map(|i| (i, rand(i))).collect();
+                for _ in 0..chords {
+                    edges.push((rand(n), rand(n)));
+                }
+                assert_eq!(minimum_degree(n, &edges), minimum_degree_by_trees(n, &edges), "n = {n}, {chords} chords");
+            }
+        }
+    }
 
     /// A random sparse complex symmetric matrix with positive definite real
     /// part: the solve must reproduce a known solution.
