@@ -83,8 +83,7 @@ pub struct Component {
 
 impl Component {
     pub fn new(name: &str, md: Arc<ModelDescription>, source: Source) -> Component {
-        let vars = md.variables();
-        let by_name = NameIndex::of(vars.len(), |k| &vars[k as usize].name);
+        let by_name = index_by_name(&md);
         Component { name: name.to_string(), md, by_name, source, parameters: Vec::new() }
     }
 
@@ -292,8 +291,27 @@ pub fn load(path: &Path) -> Result<CheckedSystem, SystemError> {
 
 /// [`load`] with the given archive limits for the `.ssp` and its FMUs.
 fn load_with(path: &Path, limits: &Limits) -> Result<CheckedSystem, SystemError> {
-    let (package, prefetched) = SspPackage::open_prefetching(path, limits, |p| Fmu::open_with(p, limits))?;
+    let (package, prefetched) = SspPackage::open_prefetching(path, limits, |p| open_fmu(p, limits))?;
     check(package, prefetched)
+}
+
+fn index_by_name(md: &ModelDescription) -> NameIndex {
+    let vars = md.variables();
+    NameIndex::of(vars.len(), |k| &vars[k as usize].name)
+}
+
+/// An FMU opened ahead of its component, with the index of its variables by
+/// name, made on the thread that opened it (at 1024 DGs the three take
+/// 10-15 ms, which the loading thread then does not spend).
+struct Opened {
+    fmu: Arc<Fmu>,
+    by_name: NameIndex,
+}
+
+fn open_fmu(path: &Path, limits: &Limits) -> Result<Opened, mgfmu_import::LoadError> {
+    let fmu = Fmu::open_with(path, limits)?;
+    let by_name = index_by_name(fmu.model_description());
+    Ok(Opened { fmu, by_name })
 }
 
 /// [`load`] for one run on this thread: each FMU is instantiated here for
@@ -309,8 +327,8 @@ pub fn load_for_run(path: &Path, options: &InstanceOptions) -> Result<(CheckedSy
     let limits = Limits::from_env();
     let mut made: Vec<Option<Result<Box<dyn Slave>, String>>> = Vec::new();
     let mut ready =
-        |ready: mgfmu_import::ssp::Ready<'_>, path: &Path, fmu: &Result<Arc<Fmu>, mgfmu_import::LoadError>| {
-            let Ok(fmu) = fmu else { return };
+        |ready: mgfmu_import::ssp::Ready<'_>, path: &Path, opened: &Result<Opened, mgfmu_import::LoadError>| {
+            let Ok(Opened { fmu, .. }) = opened else { return };
             made.resize_with(ready.ssd.components.len(), || None);
             // The component the prefetched FMU will serve: the first with this source.
             let first = ready.ssd.components.iter().position(|c| ready.resolve(&c.source).is_ok_and(|p| p == path));
@@ -320,14 +338,13 @@ pub fn load_for_run(path: &Path, options: &InstanceOptions) -> Result<(CheckedSy
                 made[ci] = Some(instantiate_fmu(fmu, name, guid, options.logging_on, options.recorder.as_ref()));
             }
         };
-    let (package, prefetched) =
-        SspPackage::open_prefetching_with(path, &limits, |p| Fmu::open_with(p, &limits), &mut ready)?;
+    let (package, prefetched) = SspPackage::open_prefetching_with(path, &limits, |p| open_fmu(p, &limits), &mut ready)?;
     let system = check(package, prefetched)?;
     Ok((system, Instances { options: options.clone(), made }))
 }
 
 /// An FMU opened ahead of its component, with the path it was opened from.
-type Prefetched = (std::path::PathBuf, Result<Arc<Fmu>, mgfmu_import::LoadError>);
+type Prefetched = (std::path::PathBuf, Result<Opened, mgfmu_import::LoadError>);
 
 fn check(package: SspPackage, prefetched: Vec<Prefetched>) -> Result<CheckedSystem, SystemError> {
     let ssd = &package.ssd;
@@ -368,7 +385,7 @@ fn open_component(
     package: &SspPackage,
     ci: usize,
     c: &ComponentDef,
-    early: Option<Result<Arc<Fmu>, mgfmu_import::LoadError>>,
+    early: Option<Result<Opened, mgfmu_import::LoadError>>,
 ) -> Result<Component, SystemError> {
     let lines = &package.lines;
     let cerr = |message: String| {
@@ -382,9 +399,11 @@ fn open_component(
     if !path.is_file() {
         return Err(cerr(format!("the FMU {} does not exist", path.display())));
     }
-    let fmu = early.unwrap_or_else(|| Fmu::open_with(&path, &package.limits)).map_err(|e| cerr(e.to_string()))?;
+    let Opened { fmu, by_name } =
+        early.unwrap_or_else(|| open_fmu(&path, &package.limits)).map_err(|e| cerr(e.to_string()))?;
     let md = fmu.shared_model_description();
-    let mut component = Component::new(&c.name, md, Source::Fmu(fmu));
+    let mut component =
+        Component { name: c.name.clone(), md, by_name, source: Source::Fmu(fmu), parameters: Vec::new() };
     for (ki, k) in c.connectors.iter().enumerate() {
         let kline = lines.connectors.get(ci).and_then(|l| l.get(ki));
         check_connector(&component, k).map_err(|message| {
