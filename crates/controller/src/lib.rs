@@ -422,8 +422,7 @@ impl Controller {
         self.nb = nb;
     }
 
-    /// Read the inputs, rejecting non-finite values with the variable's name.
-    /// The inputs into `m`, each checked to be finite.
+    /// Read the inputs into `m`, rejecting non-finite values with the variable's name.
     fn read_inputs(&self, values: &Values, m: &mut Measured) -> Result<(), ModelError> {
         let v = &self.vars;
         let get = |vr: Vr<f64>, what: &dyn Fn() -> String| {
