@@ -214,6 +214,19 @@ fn a_system_loaded_for_a_run_is_instantiated_once_while_it_loads() {
     assert_eq!(names.lock().unwrap().len(), 9, "instantiated again with loggingOn");
     assert_eq!(again.recorder.data, plain.recorder.data);
 
+    // A second component of one FMU: the prefetched FMU is instantiated for
+    // the first while loading, the second when the run starts.
+    let mut ssd = reference_ssd();
+    let attack = ssd.components.iter().find(|c| c.name == "attack").unwrap().clone();
+    ssd.components.push(mgfmu_import::ssp::ComponentDef { name: "attack2".into(), ..attack });
+    let dir = folder_system(&ex, &ssd);
+    names.lock().unwrap().clear();
+    let (checked, instances) = load_for_run(dir.path(), &made_with).expect("load for a run");
+    assert_eq!(registered(), ["attack", "controller", "plant"]);
+    let twice = run_loaded(&checked, instances, &opts).expect("run");
+    assert_eq!(registered(), ["attack", "attack2", "controller", "plant"]);
+    assert_eq!(twice.recorder.column("plant.dg[1].omega"), plain.recorder.column("plant.dg[1].omega"));
+
     // A system that does not check: the error load gives.
     let mut ssd = reference_ssd();
     find_conn(&mut ssd, "dg[1].omega_n").start_connector = "dg[1].nonexistent".into();
