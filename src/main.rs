@@ -714,9 +714,12 @@ fn confine_sweep(args: &SweepArgs) -> Result<Option<i32>> {
     let record = scratch.path().join("record");
     std::fs::File::create(&record).with_context(|| format!("cannot create {}", record.display()))?;
     std::fs::File::create(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
-    let mut child = std::process::Command::new(std::env::current_exe().context("cannot find this program")?);
-    child.args(std::env::args_os().skip(1)).env(SWEEP_CHILD_ENV, scratch.path()).env("TMPDIR", scratch.path());
-    let status = child.status().context("cannot start the confined sweep")?;
+    let status = std::process::Command::new(std::env::current_exe().context("cannot find this program")?)
+        .args(std::env::args_os().skip(1))
+        .env(SWEEP_CHILD_ENV, scratch.path())
+        .env("TMPDIR", scratch.path())
+        .status()
+        .context("cannot start the confined sweep")?;
     // What the sandbox refused; where a crashed worker was.
     let code = mgfmu_master::guard::report_child_exit(status, &record, "sweep");
     Ok(Some(code))
