@@ -187,7 +187,7 @@ impl<'a> Execution<'a> {
         let options = crate::system::InstanceOptions { logging_on: settings.fmu_logging, recorder: recorder.clone() };
         for (ci, c) in system.components.iter().enumerate() {
             let made = instances.take(ci, &options);
-            let slave = made.unwrap_or_else(|| c.instantiate(settings.fmu_logging, recorder.as_ref()));
+            let slave = made.unwrap_or_else(|| c.instantiate(&options));
             slaves.push(slave.map_err(RunError::Setup)?);
         }
         let mut coupling = Coupling::new(system, slaves);

@@ -101,31 +101,21 @@ impl Component {
     }
 
     /// Make a slave of this component.
-    pub(crate) fn instantiate(
-        &self,
-        logging_on: bool,
-        recorder: Option<&Arc<CallRecorder>>,
-    ) -> Result<Box<dyn Slave>, String> {
+    pub(crate) fn instantiate(&self, options: &InstanceOptions) -> Result<Box<dyn Slave>, String> {
         match &self.source {
-            Source::Fmu(fmu) => instantiate_fmu(fmu, &self.name, &self.md.guid, logging_on, recorder),
+            Source::Fmu(fmu) => instantiate_fmu(fmu, &self.name, &self.md.guid, options),
             Source::InProcess(make) => {
-                let (logger, inbox) = in_process_logger(&self.name, logging_on);
+                let (logger, inbox) = in_process_logger(&self.name, options.logging_on);
                 let instance =
                     make(&self.name, logger).map_err(|e| format!("cannot instantiate `{}`: {e}", self.name))?;
-                Ok(Box::new(InProcessSlave::new(instance, inbox, recorder.cloned())))
+                Ok(Box::new(InProcessSlave::new(instance, inbox, options.recorder.clone())))
             }
         }
     }
 }
 
 /// fmi2Instantiate of `fmu` as the instance `name`.
-fn instantiate_fmu(
-    fmu: &Fmu,
-    name: &str,
-    guid: &str,
-    logging_on: bool,
-    recorder: Option<&Arc<CallRecorder>>,
-) -> Result<Box<dyn Slave>, String> {
+fn instantiate_fmu(fmu: &Fmu, name: &str, guid: &str, options: &InstanceOptions) -> Result<Box<dyn Slave>, String> {
     let library = fmu.library().map_err(|e| e.to_string())?;
     let missing: Vec<&str> = MASTER_CALLS.iter().filter(|c| !library.has(**c)).map(|c| c.name()).collect();
     if !missing.is_empty() {
@@ -135,8 +125,8 @@ fn instantiate_fmu(
             missing.join(", ")
         ));
     }
-    let options = Options { logging_on, recorder: recorder.cloned(), ..Default::default() };
-    let instance = mgfmu_import::Instance::new(&library, name, guid, &fmu.resource_uri(), &options)
+    let import = Options { logging_on: options.logging_on, recorder: options.recorder.clone(), ..Default::default() };
+    let instance = mgfmu_import::Instance::new(&library, name, guid, &fmu.resource_uri(), &import)
         .map_err(|e| format!("cannot instantiate `{name}` from {}: {e}", fmu.path.display()))?;
     Ok(Box::new(FmuSlave::new(instance)))
 }
@@ -335,7 +325,7 @@ pub fn load_for_run(path: &Path, options: &InstanceOptions) -> Result<(CheckedSy
             if let Some(ci) = first.filter(|&ci| made[ci].is_none()) {
                 let name = &ready.ssd.components[ci].name;
                 let guid = &fmu.model_description().guid;
-                made[ci] = Some(instantiate_fmu(fmu, name, guid, options.logging_on, options.recorder.as_ref()));
+                made[ci] = Some(instantiate_fmu(fmu, name, guid, options));
             }
         };
     let (package, prefetched) = SspPackage::open_prefetching_with(path, &limits, |p| open_fmu(p, &limits), &mut ready)?;
