@@ -21,13 +21,14 @@
 //! outputs that are read for outside with the others (see
 //! [`Coupling::attach_boundary`]).
 
+use crate::clock;
 use crate::execution::RunError;
 use crate::slave::Slave;
 use crate::system::CheckedSystem;
 use mgfmu_fmi2::md::ScalarVariable;
 use mgfmu_fmi2::BaseType;
 use mgfmu_import::CallError;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// The algorithms by name (the CLI's `--algorithm`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -234,8 +235,11 @@ pub(crate) struct Coupling {
     ports: Vec<Ports>,
     order: Vec<usize>,
     ibuf: Vec<i32>,
-    /// Time spent inside fmi2DoStep, all components together.
-    pub(crate) in_do_step: Duration,
+    /// Ticks spent inside fmi2DoStep, all components together (see
+    /// `in_do_step`).
+    do_step_ticks: u64,
+    /// What the ticks are converted by: the span since the coupling was made.
+    clock: clock::Span,
     /// The values of the inputs fed from outside (the boundary), set by
     /// whoever brings them before `set_inputs`.
     pub(crate) external_in: Vec<f64>,
@@ -262,7 +266,8 @@ impl Coupling {
             ports,
             order: system.connection_order(),
             ibuf: Vec::new(),
-            in_do_step: Duration::ZERO,
+            do_step_ticks: 0,
+            clock: clock::Span::start(),
             external_in: Vec::new(),
             external_out: Vec::new(),
             in_exchange: Duration::ZERO,
@@ -329,6 +334,11 @@ impl Coupling {
         Ok(())
     }
 
+    /// Time spent inside fmi2DoStep so far, all components together.
+    pub(crate) fn in_do_step(&self) -> Duration {
+        self.clock.duration(self.do_step_ticks)
+    }
+
     /// Read component `c`'s outputs that feed connections.
     pub(crate) fn get_outputs(&mut self, c: usize) -> Result<(), CallError> {
         for k in KINDS {
@@ -341,9 +351,9 @@ impl Coupling {
     }
 
     fn do_step(&mut self, c: usize, t: f64, h: f64) -> Result<(), CallError> {
-        let t0 = Instant::now();
+        let t0 = clock::ticks();
         let r = self.slaves[c].do_step(t, h);
-        self.in_do_step += t0.elapsed();
+        self.do_step_ticks += clock::ticks().wrapping_sub(t0);
         r
     }
 

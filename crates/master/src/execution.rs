@@ -368,7 +368,7 @@ impl<'a> Execution<'a> {
 
     fn take_times(&mut self, wall: Instant) {
         self.stats.wall = wall.elapsed();
-        self.stats.in_do_step = self.coupling.in_do_step;
+        self.stats.in_do_step = self.coupling.in_do_step();
         self.stats.in_exchange = self.coupling.in_exchange;
     }
 

@@ -29,6 +29,7 @@
 //! [`federation::Plan::run`] for `mgfmu federate`.
 
 mod algorithm;
+mod clock;
 pub mod execution;
 pub mod federation;
 #[cfg(unix)]
