@@ -89,6 +89,10 @@ pub struct Instance {
     /// infinity with fmi2OK (finite but huge inputs can overflow a model's
     /// arithmetic).
     computed: Vec<(u32, usize)>,
+    /// The slots of `computed` as sorted runs of consecutive slots: the
+    /// check after every step reads them as slices (a branch-free scan that
+    /// vectorizes), `computed` only names the culprit.
+    computed_runs: Vec<std::ops::Range<usize>>,
     /// Model Exchange: the cache of the last evaluation; the state
     /// derivatives' value references (for messages) and the states'
     /// nominals, in state-vector order.
@@ -227,6 +231,21 @@ fn type_matches(ty: BaseType, want: BaseType) -> bool {
     ty == want || (want == BaseType::Integer && ty == BaseType::Enumeration)
 }
 
+/// The slots as sorted runs of consecutive values.
+fn runs(slots: impl Iterator<Item = usize>) -> Vec<std::ops::Range<usize>> {
+    let mut sorted: Vec<usize> = slots.collect();
+    sorted.sort_unstable();
+    sorted.dedup();
+    let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+    for s in sorted {
+        match runs.last_mut() {
+            Some(r) if r.end == s => r.end = s + 1,
+            _ => runs.push(s..s + 1),
+        }
+    }
+    runs
+}
+
 impl Instance {
     pub(crate) fn new(
         name: String,
@@ -246,7 +265,8 @@ impl Instance {
             .iter()
             .filter(|v| v.is_computed() && v.ty == BaseType::Real)
             .map(|v| (v.vr, v.slot as usize))
-            .collect();
+            .collect::<Vec<_>>();
+        let computed_runs = runs(computed.iter().map(|&(_, slot)| slot));
         Instance {
             name,
             guid,
@@ -265,6 +285,7 @@ impl Instance {
             next_state_id: 1,
             c_strings: Vec::new(),
             computed,
+            computed_runs,
             me: MeCache::new(nominals.len(), event_indicators),
             derivative_vrs,
             nominals,
@@ -301,6 +322,10 @@ impl Instance {
 
     /// The first computed value that is not finite, as `name = value`.
     fn non_finite_computed(&self) -> Option<String> {
+        let real = &self.values.real;
+        if self.computed_runs.iter().all(|r| real[r.clone()].iter().fold(true, |ok, v| ok & v.is_finite())) {
+            return None;
+        }
         let &(vr, slot) = self.computed.iter().find(|&&(_, slot)| !self.values.real[slot].is_finite())?;
         let name = self.table.get(vr).map_or("?", |v| v.name.as_str());
         Some(format!("`{name}` = {} is not finite", self.values.real[slot]))
@@ -1141,6 +1166,12 @@ mod tests {
         assert_eq!(inst.state, State::StepComplete);
         assert_eq!(inst.do_step(0.0, 0.5), Status::Ok, "fail = false again: the set was rolled back");
         assert_eq!(take(&lines).len(), 1, "only the failed step logged");
+    }
+
+    #[test]
+    fn slots_become_sorted_runs_of_consecutive_values() {
+        assert_eq!(runs([7, 3, 4, 5, 9, 8, 0, 4].into_iter()), vec![0..1, 3..6, 7..10]);
+        assert!(runs(std::iter::empty()).is_empty());
     }
 
     #[test]
