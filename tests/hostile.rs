@@ -315,6 +315,44 @@ fn xml_entity_bombs_are_refused_before_parsing() {
     refused(&w, &sys, &[], &["system.ssp:SystemStructure.ssd", "line 2", "entity bomb"]);
 }
 
+/// The folder an opened FMU was unpacked into (the parent of its resources).
+fn unpacked_root(fmu: &mgfmu_import::Fmu) -> PathBuf {
+    let uri = fmu.resource_uri();
+    let path = uri.strip_prefix("file://").expect("a file URI");
+    assert!(!path.contains('%'), "{uri}: the test reads the path as is");
+    Path::new(path).parent().expect("resources has a parent").to_path_buf()
+}
+
+/// mgfmu's own FMUs never read modelDescription.xml (their binaries build the
+/// model from resources/ and check it against the GUID), so loading leaves
+/// it unwritten; an FMU another tool made finds it beside resources/ as in
+/// its archive, byte for byte.
+#[test]
+fn only_other_tools_fmus_are_unpacked_with_their_model_description() {
+    let dir = tempfile::tempdir().unwrap();
+    let ours = dir.path().join("ours.fmu");
+    std::fs::write(&ours, fmu_bytes(Kind::Controller)).unwrap();
+    let mut entries = entries_of(&fmu_bytes(Kind::Controller));
+    edit_md(&mut entries, |md| {
+        let tool = md.split("generationTool=\"").nth(1).and_then(|r| r.split('"').next()).expect("generationTool");
+        assert!(tool.starts_with("mgfmu "), "{tool}");
+        md.replacen(&format!("generationTool=\"{tool}\""), "generationTool=\"another tool 1.0\"", 1)
+    });
+    let md = entries.iter().find(|(n, _)| n == "modelDescription.xml").unwrap().1.clone();
+    let theirs = dir.path().join("theirs.fmu");
+    std::fs::write(&theirs, zip_of(&entries)).unwrap();
+    let limits = mgfmu_import::Limits::default();
+
+    let fmu = mgfmu_import::Fmu::open_with(&ours, &limits).unwrap();
+    let root = unpacked_root(&fmu);
+    assert!(root.join("resources").is_dir() && root.join("binaries").is_dir(), "{}", root.display());
+    assert!(!root.join("modelDescription.xml").exists(), "ours: {}", root.display());
+
+    let fmu = mgfmu_import::Fmu::open_with(&theirs, &limits).unwrap();
+    assert_eq!(fmu.model_description().generation_tool.as_deref(), Some("another tool 1.0"));
+    assert_eq!(std::fs::read(unpacked_root(&fmu).join("modelDescription.xml")).unwrap(), md);
+}
+
 #[test]
 fn missing_and_foreign_binaries_guid_and_fmi_version() {
     let so = "binaries/linux64/mgfmu_attack.so";

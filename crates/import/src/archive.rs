@@ -176,8 +176,9 @@ pub fn unpack(archive: &Path, dir: &Path, limits: &Limits, policy: Policy) -> Re
 /// [`unpack`] for running the archive's model(s), stopping at the first
 /// error: `documentation/` is checked and listed like every entry but not
 /// written (it is for people; a 1024-DG FMU's is 22 MB), and the entry
-/// named `keep` is also returned in memory, so its reader need not read
-/// back what was just written.
+/// named `keep` is returned in memory instead of written: its reader
+/// decides whether the folder needs it (a 1024-DG system's three model
+/// descriptions are 60 MB, a seventh of loading it).
 pub fn unpack_to_run(archive: &Path, dir: &Path, limits: &Limits, keep: &str) -> Result<Listing, OpenError> {
     unpack_as(archive, dir, limits, Policy::StopAtFirstError, Purpose::Run { keep })
 }
@@ -302,18 +303,16 @@ impl Unpacker<'_> {
         }
         // Streamed with a cap of one byte past the limit: the header's size may lie.
         let limit = limits.max_entry_bytes.min(limits.max_total_bytes.saturating_sub(self.out.total_bytes));
-        let written = std::fs::File::create(target).and_then(|mut f| {
-            if keep {
-                // The declared size only sizes the buffer; the cap is what counts.
-                let mut content = Vec::with_capacity(declared.min(limit) as usize);
-                let n = entry.take(limit + 1).read_to_end(&mut content)? as u64;
-                std::io::Write::write_all(&mut f, &content)?;
+        let written = if keep {
+            // The declared size only sizes the buffer; the cap is what counts.
+            let mut content = Vec::with_capacity(declared.min(limit) as usize);
+            entry.take(limit + 1).read_to_end(&mut content).map(|n| {
                 self.out.kept = Some(content);
-                Ok(n)
-            } else {
-                std::io::copy(&mut entry.take(limit + 1), &mut f)
-            }
-        });
+                n as u64
+            })
+        } else {
+            std::fs::File::create(target).and_then(|mut f| std::io::copy(&mut entry.take(limit + 1), &mut f))
+        };
         match written {
             Err(e) => {
                 let _ = std::fs::remove_file(target);
@@ -337,7 +336,7 @@ impl Unpacker<'_> {
             Ok(n) => self.out.total_bytes += n,
         }
         #[cfg(unix)]
-        if let Some(mode) = entry.unix_mode() {
+        if let (false, Some(mode)) = (keep, entry.unix_mode()) {
             use std::os::unix::fs::PermissionsExt;
             // The executable bits, nothing else (no setuid from an archive).
             let _ = std::fs::set_permissions(target, std::fs::Permissions::from_mode((mode & 0o755) | 0o600));
@@ -427,7 +426,7 @@ mod tests {
     }
 
     #[test]
-    fn unpacking_to_run_leaves_out_the_documentation_and_keeps_one_entry() {
+    fn unpacking_to_run_leaves_out_the_documentation_and_hands_over_one_entry() {
         let dir = tempfile::tempdir().unwrap();
         let zip_path = dir.path().join("m.fmu");
         let md: &[u8] = b"<fmiModelDescription/>";
@@ -445,7 +444,7 @@ mod tests {
         let listing = unpack_to_run(&zip_path, &out, &Limits::default(), "modelDescription.xml").unwrap();
         assert!(listing.issues.is_empty(), "{:?}", listing.issues);
         assert_eq!(listing.kept.as_deref(), Some(md));
-        assert_eq!(std::fs::read(out.join("modelDescription.xml")).unwrap(), md);
+        assert!(!out.join("modelDescription.xml").exists(), "the kept entry is handed over, not written");
         assert!(out.join("binaries/linux64/m.so").is_file());
         assert!(out.join("documentationX/kept.txt").is_file());
         assert!(!out.join("documentation").exists());

@@ -55,6 +55,14 @@ pub(crate) fn unpack_zip(
     }
 }
 
+/// Whether mgfmu made the FMU (its generationTool), whose binaries build
+/// their model from resources/ and check it against the GUID, never
+/// reading modelDescription.xml: the importer then leaves that file
+/// unwritten (60 MB at 1024 DGs, about 40 ms of a 0.3 s load).
+fn built_by_mgfmu(md: &ModelDescription) -> bool {
+    md.generation_tool.as_deref().is_some_and(|t| t.split(' ').next() == Some("mgfmu"))
+}
+
 /// `file://` URI of a folder (FMI 2.0 section 2.1.5), percent-encoded.
 pub fn file_uri(path: &Path) -> String {
     let mut s = String::from("file://");
@@ -282,6 +290,14 @@ impl Fmu {
         let Some(cs) = md.co_simulation.as_ref() else {
             return Err(LoadError::NotCoSimulation { path: shown });
         };
+        if !built_by_mgfmu(&md) {
+            // The unpacked FMU as its binary may expect it: some read their
+            // own model description from beside resources/ at run time.
+            std::fs::write(dir.path().join("modelDescription.xml"), xml.as_bytes()).map_err(|e| LoadError::Read {
+                path: shown.clone(),
+                message: format!("cannot write the unpacked modelDescription.xml: {e}"),
+            })?;
+        }
         let binary = check_binary(dir.path(), &cs.model_identifier)
             .map_err(|message| LoadError::Binary { path: shown.clone(), message })?;
         Ok(Arc::new(Fmu {
