@@ -318,6 +318,29 @@ struct NearScratch {
     dy_load: Vec<C64>,
     b: Vec<C64>,
     v: Vec<C64>,
+    /// The branches' admittances at the factor's frequency (loads unscaled),
+    /// and that frequency: a near solve computes only those at its own
+    /// (at 10,000 DGs, 35,000 complex inversions a solve fewer). Derived
+    /// from the factor's key: rebuilt when its frequency differs.
+    at: Option<f64>,
+    y_f_dg: Vec<C64>,
+    y_f_line: Vec<C64>,
+    y_f_load: Vec<C64>,
+}
+
+impl NearScratch {
+    fn admittances_at(&mut self, net: &Network, omega_f: f64) {
+        if self.at == Some(omega_f) {
+            return;
+        }
+        self.y_f_dg.clear();
+        self.y_f_dg.extend(net.dg.iter().map(|d| y_rl(d.r, d.l, omega_f)));
+        self.y_f_line.clear();
+        self.y_f_line.extend(net.line.iter().map(|l| y_rl(l.r, l.l, omega_f)));
+        self.y_f_load.clear();
+        self.y_f_load.extend(net.load.iter().map(|l| y_rl(l.r, l.l, omega_f)));
+        self.at = Some(omega_f);
+    }
 }
 
 fn max_abs(v: &[C64]) -> f64 {
@@ -377,15 +400,21 @@ impl PhasorNet {
     /// left, estimated from the contraction of the updates, is below
     /// round-off of v; `false` when it converges too slowly (the caller
     /// refactors).
-    fn solve_near(&mut self, net: &Network, omega: f64, omega_f: f64, scale: &[f64]) -> bool {
+    /// `y_dg`: the DGs' series admittances at omega.
+    fn solve_near(&mut self, net: &Network, omega: f64, omega_f: f64, scale: &[f64], y_dg: &[C64]) -> bool {
         let near = &mut self.near;
+        near.admittances_at(net, omega_f);
         near.dy_dg.clear();
-        near.dy_dg.extend(net.dg.iter().map(|d| y_rl(d.r, d.l, omega) - y_rl(d.r, d.l, omega_f)));
+        near.dy_dg.extend(y_dg.iter().zip(&near.y_f_dg).map(|(&y, &y_f)| y - y_f));
         near.dy_line.clear();
-        near.dy_line.extend(net.line.iter().map(|l| y_rl(l.r, l.l, omega) - y_rl(l.r, l.l, omega_f)));
+        near.dy_line.extend(net.line.iter().zip(&near.y_f_line).map(|(l, &y_f)| y_rl(l.r, l.l, omega) - y_f));
         near.dy_load.clear();
         near.dy_load.extend(
-            net.load.iter().zip(scale).map(|(l, &s)| (y_rl(l.r, l.l, omega) - y_rl(l.r, l.l, omega_f)).scale(s)),
+            net.load
+                .iter()
+                .zip(&near.y_f_load)
+                .zip(scale)
+                .map(|((l, &y_f), &s)| (y_rl(l.r, l.l, omega) - y_f).scale(s)),
         );
         near.b.clear();
         near.b.extend_from_slice(&self.rhs);
@@ -478,7 +507,7 @@ impl PhasorNet {
         }
         match near {
             Some(omega_f) => {
-                if !self.solve_near(net, omega, omega_f, scale) {
+                if !self.solve_near(net, omega, omega_f, scale, &out.i_dg) {
                     // Too far from the factor: refactor here, solve directly.
                     self.rhs.copy_from_slice(&self.near.b);
                     self.refactor(net, omega, scale)?;
