@@ -102,30 +102,57 @@ impl Law<'_> {
         }
     }
 
-    /// dy/dt for y = (z, zeta, omega_n); `scratch` holds 2n values.
+    /// dy/dt for y = (z, zeta, omega_n); `scratch` holds 4n values.
     pub(crate) fn rhs(&self, y: &[f64], inp: &Inputs, dy: &mut [f64], scratch: &mut [f64]) {
+        self.input_sums(inp, scratch);
+        self.rhs_with(y, inp, scratch, dy);
+    }
+
+    /// The neighbour sums that read the inputs alone (sigma_w, sigma_x,
+    /// pi_w, pi_x; n each in `sums`): held with the inputs over a step, so
+    /// the RK4 stages sum only the auxiliary states' differences.
+    fn input_sums(&self, inp: &Inputs, sums: &mut [f64]) {
         let n = self.n();
-        let (u_omega, u_p) = scratch.split_at_mut(n);
-        self.controls(y, inp, u_omega, u_p);
-        let (z, zeta) = (&y[..n], &y[n..2 * n]);
-        let Gains { beta, omega_star, c_omega, c_p, aux } = self.gains;
+        let (sig_w, rest) = sums.split_at_mut(n);
+        let (sig_x, rest) = rest.split_at_mut(n);
+        let (pi_w, pi_x) = rest.split_at_mut(n);
         for i in 0..n {
-            dy[2 * n + i] = u_omega[i] + u_p[i];
+            let (mut sw, mut sx, mut pw, mut px) = (0.0, 0.0, 0.0, 0.0);
+            for nb in &self.nb[i] {
+                sw += nb.a * (inp.rx_omega[nb.link] - inp.omega[i]);
+                sx += nb.a * (inp.x[i] - inp.rx_x[nb.link]);
+                pw += nb.a * (inp.omega[i] - inp.omega[nb.j]);
+                px += nb.a * (inp.x[i] - inp.x[nb.j]);
+            }
+            (sig_w[i], sig_x[i], pi_w[i], pi_x[i]) = (sw, sx, pw, px);
+        }
+    }
+
+    /// dy/dt with the inputs' sums from [`Law::input_sums`]; the same
+    /// expressions as [`Law::controls`] for u_w and u_P.
+    fn rhs_with(&self, y: &[f64], inp: &Inputs, sums: &[f64], dy: &mut [f64]) {
+        let n = self.n();
+        let (z, zeta) = (&y[..n], &y[n..2 * n]);
+        let (sig_w, sig_x, pi_w, pi_x) = (&sums[..n], &sums[n..2 * n], &sums[2 * n..3 * n], &sums[3 * n..4 * n]);
+        let Gains { beta, omega_star, c_omega, c_p, aux } = self.gains;
+        let b = if aux { beta } else { 0.0 };
+        for i in 0..n {
+            let g = self.pinning[i];
+            let (mut pi_z, mut pi_zeta) = (0.0, 0.0);
+            for nb in &self.nb[i] {
+                pi_z += nb.a * (z[i] - z[nb.j]);
+                pi_zeta += nb.a * (zeta[i] - zeta[nb.j]);
+            }
+            let u_omega = c_omega * (sig_w[i] - g * (inp.omega[i] - omega_star) - b * (pi_z + g * z[i]));
+            let u_p = c_p * (-sig_x[i] + b * pi_zeta);
+            dy[2 * n + i] = u_omega + u_p;
             if !aux {
                 dy[i] = 0.0;
                 dy[n + i] = 0.0;
                 continue;
             }
-            let g = self.pinning[i];
-            let (mut pi_z, mut pi_w, mut pi_zeta, mut pi_x) = (0.0, 0.0, 0.0, 0.0);
-            for nb in &self.nb[i] {
-                pi_z += nb.a * (z[i] - z[nb.j]);
-                pi_w += nb.a * (inp.omega[i] - inp.omega[nb.j]);
-                pi_zeta += nb.a * (zeta[i] - zeta[nb.j]);
-                pi_x += nb.a * (inp.x[i] - inp.x[nb.j]);
-            }
-            dy[i] = c_omega * (-pi_z - g * z[i] + beta * (pi_w + g * (inp.omega[i] - omega_star)));
-            dy[n + i] = c_p * (-pi_zeta - beta * pi_x);
+            dy[i] = c_omega * (-pi_z - g * z[i] + beta * (pi_w[i] + g * (inp.omega[i] - omega_star)));
+            dy[n + i] = c_p * (-pi_zeta - beta * pi_x[i]);
         }
     }
 
@@ -161,26 +188,28 @@ impl Law<'_> {
         let n_sub = n_sub.max(1);
         let hs = h / n_sub as f64;
         buf.clear();
-        buf.resize(5 * m + 2 * self.n(), 0.0);
+        buf.resize(5 * m + 4 * self.n(), 0.0);
         let (k, rest) = buf.split_at_mut(4 * m);
-        let (tmp, scratch) = rest.split_at_mut(m);
+        let (tmp, sums) = rest.split_at_mut(m);
+        self.input_sums(inp, sums);
+        let sums = &*sums;
         for _ in 0..n_sub {
             let (k1, rest) = k.split_at_mut(m);
             let (k2, rest) = rest.split_at_mut(m);
             let (k3, k4) = rest.split_at_mut(m);
-            self.rhs(y, inp, k1, scratch);
+            self.rhs_with(y, inp, sums, k1);
             for q in 0..m {
                 tmp[q] = y[q] + 0.5 * hs * k1[q];
             }
-            self.rhs(tmp, inp, k2, scratch);
+            self.rhs_with(tmp, inp, sums, k2);
             for q in 0..m {
                 tmp[q] = y[q] + 0.5 * hs * k2[q];
             }
-            self.rhs(tmp, inp, k3, scratch);
+            self.rhs_with(tmp, inp, sums, k3);
             for q in 0..m {
                 tmp[q] = y[q] + hs * k3[q];
             }
-            self.rhs(tmp, inp, k4, scratch);
+            self.rhs_with(tmp, inp, sums, k4);
             for q in 0..m {
                 y[q] += hs / 6.0 * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q]);
             }
@@ -208,7 +237,7 @@ mod tests {
     /// the augmented matrix [[M, b], [0, 0]].
     fn exact(law: &Law, inp: &Inputs, y0: &[f64], h: f64) -> Vec<f64> {
         let m = y0.len();
-        let mut scratch = vec![0.0; 2 * law.n()];
+        let mut scratch = vec![0.0; 4 * law.n()];
         let mut b = vec![0.0; m];
         law.rhs(&vec![0.0; m], inp, &mut b, &mut scratch);
         let mut aug = DMatrix::<f64>::zeros(m + 1, m + 1);

@@ -523,7 +523,7 @@ impl Controller {
         let Inputs { omega, x, rx_omega, rx_x } = inp;
         let law = Law { nb: &self.nb, pinning: &self.pinning, gains: self.gains };
         buf.clear();
-        buf.resize(7 * n, 0.0);
+        buf.resize(9 * n, 0.0);
         let (u_omega, rest) = buf.split_at_mut(n);
         let (u_p, rest) = rest.split_at_mut(n);
         let (dy, scratch) = rest.split_at_mut(3 * n);
@@ -736,7 +736,7 @@ impl ModelExchange for Controller {
         let m = &w.measured;
         let law = Law { nb: &self.nb, pinning: &self.pinning, gains: self.gains };
         w.buf.clear();
-        w.buf.resize(2 * self.n(), 0.0);
+        w.buf.resize(4 * self.n(), 0.0);
         law.rhs(&self.y, &m.inputs(), dx, &mut w.buf);
         for (l, zl) in z.iter_mut().enumerate() {
             *zl = if self.gains.aux {
