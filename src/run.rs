@@ -192,8 +192,16 @@ pub fn run_into(
 
 pub fn run_stats_line(o: &Outcome) -> String {
     let s = &o.stats;
+    let by_component = if s.in_do_step_by_component.len() > 1 {
+        let each: Vec<String> =
+            s.in_do_step_by_component.iter().map(|(name, d)| format!("{name} {:.2}", d.as_secs_f64())).collect();
+        format!(" ({})", each.join(", "))
+    } else {
+        String::new()
+    };
     format!(
-        "  {} macro steps of {} s ({}), {} rows; wall {:.2} s, in fmi2DoStep {:.2} s, master overhead {:.1} us/step\n",
+        "  {} macro steps of {} s ({}), {} rows; wall {:.2} s, in fmi2DoStep {:.2} s{by_component}, master overhead {:.1} \
+         us/step\n",
         s.steps,
         o.settings.step,
         o.settings.algorithm.name(),

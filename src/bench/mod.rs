@@ -144,6 +144,9 @@ fn attack_only_ssp(system: &System, dir: &Path) -> Result<PathBuf> {
 struct Timed {
     wall: f64,
     in_do_step: f64,
+    /// The part of `in_do_step` inside the plant's fmi2DoStep (the
+    /// component named `plant`; 0 when there is none).
+    plant_do_step: f64,
     steps: usize,
     recorder: Recorder,
 }
@@ -155,6 +158,9 @@ fn run_mgfmu(ssp: &Path, scenario: &Scenario, opts: RunOptions) -> Result<Timed>
     Ok(Timed {
         wall: o.stats.wall.as_secs_f64(),
         in_do_step: o.stats.in_do_step.as_secs_f64(),
+        plant_do_step: (o.stats.in_do_step_by_component.iter())
+            .find(|(name, _)| name == "plant")
+            .map_or(0.0, |(_, d)| d.as_secs_f64()),
         steps: o.stats.steps,
         recorder: o.recorder,
     })
@@ -350,7 +356,7 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
     let mut t = String::new();
     writeln!(t, "### 2. Real-time factor, the paper's case 3 (80 simulated seconds; best of two runs)\n")?;
     writeln!(t, "Machine: {}\n", machine())?;
-    writeln!(t, "| fidelity | macro step | plant integrator | output | wall (s) | real-time factor | in fmi2DoStep (s) | plant alone (80 s / in fmi2DoStep) | master (us/step) | DG1,2 P 45-50 s (kW) | DG3,4 P 45-50 s (kW) | max abs(omega - 314) 10-80 s (rad/s) | first alarm (s) | dq state error vs RK4 0.05 ms, 30-80 s: per kind; of the largest state |")?;
+    writeln!(t, "| fidelity | macro step | plant integrator | output | wall (s) | real-time factor | in fmi2DoStep (s) | the plant's fmi2DoStep (s; 80 s over it) | master (us/step) | DG1,2 P 45-50 s (kW) | DG3,4 P 45-50 s (kW) | max abs(omega - 314) 10-80 s (rad/s) | first alarm (s) | dq state error vs RK4 0.05 ms, 30-80 s: per kind; of the largest state |")?;
     writeln!(t, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")?;
     let csv = fmus.join("case3.csv");
     // (fidelity, code, macro step, plant solver settings); no settings: the
@@ -454,12 +460,13 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
                 };
                 writeln!(
                     t,
-                    "| {fid} | {} ms | {sub} | {output} | {:.3} | **{:.0}x** | {:.3} | {:.0}x | {:.2} | {p12:.3} | {p34:.3} | {dev:.3} | {first_alarm:.3} | {accuracy} |",
+                    "| {fid} | {} ms | {sub} | {output} | {:.3} | **{:.0}x** | {:.3} | {:.3} ({:.0}x) | {:.2} | {p12:.3} | {p34:.3} | {dev:.3} | {first_alarm:.3} | {accuracy} |",
                     h * 1e3,
                     r.wall,
                     stop / r.wall,
                     r.in_do_step,
-                    stop / r.in_do_step,
+                    r.plant_do_step,
+                    stop / r.plant_do_step,
                     (r.wall - r.in_do_step) / r.steps as f64 * 1e6
                 )?;
             }
@@ -468,10 +475,10 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
     writeln!(
         t,
         "\nGoal (issue 13): averaged dq case 3 at >= 500x real time at the plant's default settings, with the \
-         state error against RK4 at 0.05 ms <= 1e-6 after the load step (30 s). \"plant alone\" is the plant's own \
-         time (80 s over the time inside the three FMUs' fmi2DoStep, the plant's being nearly all of it for dq); \
-         the whole run also pays the master and the other FMUs, which cap even the phasor plant at 1 ms macro \
-         steps. State error: the recorded dq states every 10 ms from 30 s to 80 s; per kind = over the largest \
+         state error against RK4 at 0.05 ms <= 1e-6 after the load step (30 s). \"The plant's fmi2DoStep\" is the time \
+         inside the plant FMU's fmi2DoStep alone (the FMI layer's checks included; the plant bench, without \
+         FMI and without the other FMUs sharing the caches, is faster); the whole run also pays the controller, \
+         the attack FMU and the master, which cap even the phasor plant at 1 ms macro steps. State error: the recorded dq states every 10 ms from 30 s to 80 s; per kind = over the largest \
          |x_ref| of the same quantity (d and q axes together, all branch currents together), and over the \
          largest |x_ref| of all states."
     )?;

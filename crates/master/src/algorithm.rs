@@ -235,9 +235,8 @@ pub(crate) struct Coupling {
     ports: Vec<Ports>,
     order: Vec<usize>,
     ibuf: Vec<i32>,
-    /// Ticks spent inside fmi2DoStep, all components together (see
-    /// `in_do_step`).
-    do_step_ticks: u64,
+    /// Ticks spent inside fmi2DoStep, per component (see `in_do_step`).
+    do_step_ticks: Vec<u64>,
     /// What the ticks are converted by: the span since the coupling was made.
     clock: clock::Span,
     /// The values of the inputs fed from outside (the boundary), set by
@@ -252,6 +251,7 @@ pub(crate) struct Coupling {
 
 impl Coupling {
     pub(crate) fn new(system: &CheckedSystem, slaves: Vec<Box<dyn Slave>>) -> Coupling {
+        let n_slaves = slaves.len();
         let mut ports: Vec<Ports> = (0..system.components.len()).map(|_| Ports::default()).collect();
         for c in &system.connections {
             let k = kind_of(c.from.base_type()) as usize;
@@ -266,7 +266,7 @@ impl Coupling {
             ports,
             order: system.connection_order(),
             ibuf: Vec::new(),
-            do_step_ticks: 0,
+            do_step_ticks: vec![0; n_slaves],
             clock: clock::Span::start(),
             external_in: Vec::new(),
             external_out: Vec::new(),
@@ -336,7 +336,12 @@ impl Coupling {
 
     /// Time spent inside fmi2DoStep so far, all components together.
     pub(crate) fn in_do_step(&self) -> Duration {
-        self.clock.duration(self.do_step_ticks)
+        self.clock.duration(self.do_step_ticks.iter().sum())
+    }
+
+    /// Time spent inside component `c`'s fmi2DoStep so far.
+    pub(crate) fn in_do_step_of(&self, c: usize) -> Duration {
+        self.do_step_ticks.get(c).map_or(Duration::ZERO, |&t| self.clock.duration(t))
     }
 
     /// Read component `c`'s outputs that feed connections.
@@ -353,7 +358,7 @@ impl Coupling {
     fn do_step(&mut self, c: usize, t: f64, h: f64) -> Result<(), CallError> {
         let t0 = clock::ticks();
         let r = self.slaves[c].do_step(t, h);
-        self.do_step_ticks += clock::ticks().wrapping_sub(t0);
+        self.do_step_ticks[c] += clock::ticks().wrapping_sub(t0);
         r
     }
 

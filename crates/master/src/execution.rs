@@ -88,6 +88,8 @@ pub struct RunStats {
     pub wall: Duration,
     /// Time spent inside fmi2DoStep, all components together.
     pub in_do_step: Duration,
+    /// The same per component (instance name, time), in the system's order.
+    pub in_do_step_by_component: Vec<(String, Duration)>,
     /// Time spent waiting for the rest of a federation (zero outside one).
     pub in_exchange: Duration,
     final_time: f64,
@@ -369,6 +371,9 @@ impl<'a> Execution<'a> {
     fn take_times(&mut self, wall: Instant) {
         self.stats.wall = wall.elapsed();
         self.stats.in_do_step = self.coupling.in_do_step();
+        self.stats.in_do_step_by_component = (self.system.components.iter().enumerate())
+            .map(|(c, component)| (component.name.clone(), self.coupling.in_do_step_of(c)))
+            .collect();
         self.stats.in_exchange = self.coupling.in_exchange;
     }
 

@@ -245,6 +245,14 @@ fn reference_system_runs_and_writes_every_output() {
     let out = run(&ex.ssp, &Scenario::default(), &opts).expect("run");
     assert_eq!(out.settings.step, 1e-3, "the step comes from the SSP's osp annotation");
     assert_eq!(out.stats.steps, 500);
+    // Each component's time inside fmi2DoStep, named, adding up to the total.
+    let by: Vec<&str> = out.stats.in_do_step_by_component.iter().map(|(name, _)| name.as_str()).collect();
+    assert_eq!(by.len(), 3, "{by:?}");
+    assert!(["plant", "attack", "controller"].iter().all(|c| by.contains(c)), "{by:?}");
+    let sum: f64 = out.stats.in_do_step_by_component.iter().map(|(_, d)| d.as_secs_f64()).sum();
+    let total = out.stats.in_do_step.as_secs_f64();
+    assert!(total > 0.0 && (sum - total).abs() <= 1e-6 + 1e-9 * total, "{sum} against {total}");
+    assert!(out.stats.in_do_step_by_component.iter().all(|(_, d)| !d.is_zero() && *d <= out.stats.wall));
     let back = read_csv(&csv).unwrap();
     assert_eq!(back.rows(), 501);
     assert_eq!(back.time[0], 0.0);
