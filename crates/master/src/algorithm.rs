@@ -358,7 +358,7 @@ impl Coupling {
     fn do_step(&mut self, c: usize, t: f64, h: f64) -> Result<(), CallError> {
         let t0 = clock::ticks();
         let r = self.slaves[c].do_step(t, h);
-        self.do_step_ticks[c] += clock::ticks().wrapping_sub(t0);
+        self.do_step_ticks[c] += clock::ticks().saturating_sub(t0);
         r
     }
 

@@ -11,7 +11,9 @@ use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 /// Whether the time-stamp counter runs at a constant rate in every power
-/// state (CPUID 8000_0007h, EDX bit 8), so that ticks measure time.
+/// state (CPUID 8000_0007h, EDX bit 8), so that ticks measure time, and,
+/// on Linux, the kernel keeps it as its clock source (it falls back to
+/// another when it finds the cores' counters out of step).
 #[cfg(target_arch = "x86_64")]
 fn invariant_tsc() -> bool {
     static INVARIANT: OnceLock<bool> = OnceLock::new();
@@ -20,9 +22,11 @@ fn invariant_tsc() -> bool {
         #[allow(unused_unsafe)]
         // SAFETY: CPUID exists on every x86_64 CPU; leaves past the highest
         // reported one are not read.
-        unsafe {
-            __cpuid(0x8000_0000).eax >= 0x8000_0007 && __cpuid(0x8000_0007).edx & (1 << 8) != 0
-        }
+        let invariant = unsafe { __cpuid(0x8000_0000).eax >= 0x8000_0007 && __cpuid(0x8000_0007).edx & (1 << 8) != 0 };
+        let kernel_uses_it = !cfg!(target_os = "linux")
+            || std::fs::read_to_string("/sys/devices/system/clocksource/clocksource0/current_clocksource")
+                .is_ok_and(|s| s.trim() == "tsc");
+        invariant && kernel_uses_it
     })
 }
 
@@ -32,7 +36,9 @@ fn epoch() -> Instant {
 }
 
 /// The current tick: the time-stamp counter where it is invariant, else
-/// nanoseconds from a process-wide epoch.
+/// nanoseconds from a process-wide epoch. Differences of two ticks are
+/// taken with `saturating_sub`: a thread moved to another core between
+/// them may read a counter a little behind.
 #[inline]
 pub(crate) fn ticks() -> u64 {
     #[cfg(target_arch = "x86_64")]
