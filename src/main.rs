@@ -694,6 +694,7 @@ fn confine_sweep(args: &SweepArgs) -> Result<Option<i32>> {
         // call and time in the record (each worker watches its own run).
         mgfmu_master::guard::install_crash_handlers_with_record(&scratch.join("record"));
         let log = std::fs::OpenOptions::new().append(true).open(scratch.join("record"))?;
+        mgfmu_master::choose_clock_source();
         let mut policy = mgfmu_sandbox::Policy::new(limits).with_python_environment();
         policy.read.extend([args.system.clone(), args.sweep.clone()]);
         policy.read.extend(args.system.parent().filter(|_| args.system.is_file()).map(Path::to_path_buf));

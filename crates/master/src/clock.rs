@@ -30,6 +30,15 @@ fn invariant_tsc() -> bool {
     })
 }
 
+/// Decide the tick source now: the check reads the kernel's clock source
+/// from /sys, which a confined process may not read (the confinement
+/// policies do not grant it), so the confined run and sweep children call
+/// this before their policy applies.
+pub fn choose_source() {
+    #[cfg(target_arch = "x86_64")]
+    invariant_tsc();
+}
+
 fn epoch() -> Instant {
     static EPOCH: OnceLock<Instant> = OnceLock::new();
     *EPOCH.get_or_init(Instant::now)

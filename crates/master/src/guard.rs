@@ -267,6 +267,7 @@ pub fn confine_child(limits: Option<mgfmu_sandbox::Limits>, read: &[std::path::P
         eprintln!("sandbox: off ({NO_GUARD_ENV}: the run is not in a guarded child, which is what is confined)");
         return;
     }
+    crate::clock::choose_source();
     let mut policy = mgfmu_sandbox::Policy::new(limits).with_python_environment();
     policy.read.extend(read.iter().cloned());
     policy.write.push(std::env::temp_dir());

@@ -30,6 +30,7 @@
 
 mod algorithm;
 mod clock;
+pub use clock::choose_source as choose_clock_source;
 pub mod execution;
 pub mod federation;
 #[cfg(unix)]
