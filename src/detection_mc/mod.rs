@@ -352,10 +352,7 @@ fn run_system(base: &CheckedSystem, system: &System, config: &Config, spec: &Run
         |name: &str| components.iter().position(|c| c.name == name).ok_or_else(|| format!("no component `{name}`"));
     let (plant, attack, controller) = (index("plant")?, index("attack")?, index("controller")?);
     let var = |c: usize, name: &str| {
-        components[c]
-            .variable(name)
-            .cloned()
-            .ok_or_else(|| format!("`{}` has no variable `{name}`", components[c].name))
+        components[c].variable_index(name).ok_or_else(|| format!("`{}` has no variable `{name}`", components[c].name))
     };
     let connect = |from: usize, fv: &str, to: usize, tv: &str| -> Result<Connection, String> {
         Ok(Connection {
@@ -366,9 +363,9 @@ fn run_system(base: &CheckedSystem, system: &System, config: &Config, spec: &Run
                 end_connector: tv.into(),
             },
             from_component: from,
-            from: var(from, fv)?,
+            from_variable: var(from, fv)?,
             to_component: to,
-            to: var(to, tv)?,
+            to_variable: var(to, tv)?,
         })
     };
     // The port convention's connections, with every measurement of the

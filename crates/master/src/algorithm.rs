@@ -254,10 +254,11 @@ impl Coupling {
         let n_slaves = slaves.len();
         let mut ports: Vec<Ports> = (0..system.components.len()).map(|_| Ports::default()).collect();
         for c in &system.connections {
-            let k = kind_of(c.from.base_type()) as usize;
-            let idx = ports[c.from_component].source(k, c.from.value_reference);
+            let (from, to) = (system.start_of(c), system.end_of(c));
+            let k = kind_of(from.base_type()) as usize;
+            let idx = ports[c.from_component].source(k, from.value_reference);
             let dst = &mut ports[c.to_component];
-            dst.inputs[k].vrs.push(c.to.value_reference);
+            dst.inputs[k].vrs.push(to.value_reference);
             dst.inputs[k].vals.push(0.0);
             dst.input_from[k].push((c.from_component, idx));
         }

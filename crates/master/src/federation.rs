@@ -141,15 +141,15 @@ impl Plan {
         let mut publications: Vec<Port> = Vec::new();
         let mut subscriptions = Vec::new();
         for c in &system.connections {
-            let key = format!("{}.{}", system.components[c.from_component].name, c.from.name);
+            let key = format!("{}.{}", system.components[c.from_component].name, system.start_of(c).name);
             match (local(c.from_component), local(c.to_component)) {
                 (Some(from), None) if !publications.iter().any(|p| p.key == key) => {
                     let component = system.components[c.from_component].name.clone();
-                    publications.push(Port { key, component, variable: c.from.clone(), local: from });
+                    publications.push(Port { key, component, variable: system.start_of(c).clone(), local: from });
                 }
                 (None, Some(to)) => {
                     let component = system.components[c.to_component].name.clone();
-                    subscriptions.push(Port { key, component, variable: c.to.clone(), local: to });
+                    subscriptions.push(Port { key, component, variable: system.end_of(c).clone(), local: to });
                 }
                 _ => {}
             }

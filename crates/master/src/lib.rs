@@ -219,8 +219,10 @@ fn resolve_one(
             var.causality()
         )));
     }
-    if let Some(c) =
-        system.connections.iter().find(|c| c.to_component == ci && c.to.value_reference == var.value_reference)
+    if let Some(c) = system
+        .connections
+        .iter()
+        .find(|c| c.to_component == ci && system.end_of(c).value_reference == var.value_reference)
     {
         return Err(err(format!(
             "`{}` is fed by the connection {}; a set value would be overwritten",

@@ -92,8 +92,13 @@ impl Component {
     }
 
     pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
+        self.variable_index(name).map(|k| &self.md.variables()[k])
+    }
+
+    /// Where the variable `name` is in [`Component::variables`].
+    pub fn variable_index(&self, name: &str) -> Option<usize> {
         let vars = self.md.variables();
-        self.by_name.get(name, |k| &vars[k as usize].name).map(|k| &vars[k as usize])
+        self.by_name.get(name, |k| &vars[k as usize].name).map(|k| k as usize)
     }
 
     fn model_name(&self) -> &str {
@@ -170,15 +175,18 @@ impl Instances {
     }
 }
 
-/// A checked connection: output `from` of component `from_component`
-/// feeds input `to` of `to_component`.
+/// A checked connection: output `from_variable` of component
+/// `from_component` feeds input `to_variable` of `to_component`, each the
+/// index of the variable in its component's [`Component::variables`] (no
+/// copies of the variables: a 10,000-DG system has 92,500 connections);
+/// [`CheckedSystem::start_of`] and [`CheckedSystem::end_of`] give them.
 #[derive(Debug, Clone)]
 pub struct Connection {
     pub def: ConnectionDef,
     pub from_component: usize,
-    pub from: ScalarVariable,
+    pub from_variable: usize,
     pub to_component: usize,
-    pub to: ScalarVariable,
+    pub to_variable: usize,
 }
 
 pub struct CheckedSystem {
@@ -191,6 +199,16 @@ pub struct CheckedSystem {
 }
 
 impl CheckedSystem {
+    /// The output connection `c` starts at.
+    pub fn start_of(&self, c: &Connection) -> &ScalarVariable {
+        &self.components[c.from_component].variables()[c.from_variable]
+    }
+
+    /// The input connection `c` feeds.
+    pub fn end_of(&self, c: &Connection) -> &ScalarVariable {
+        &self.components[c.to_component].variables()[c.to_variable]
+    }
+
     pub fn component_index(&self, name: &str) -> Option<usize> {
         self.components.iter().position(|c| c.name == name)
     }
@@ -344,7 +362,8 @@ fn check(package: SspPackage, prefetched: Vec<Prefetched>) -> Result<CheckedSyst
     let mut fed = HashMap::new();
     for (di, def) in ssd.connections.iter().enumerate() {
         let connection = check_connection(ssd, &declared, &package.lines, &components, &connections, &fed, di, def)?;
-        fed.insert((connection.to_component, connection.to.value_reference), connections.len());
+        let to = &components[connection.to_component].variables()[connection.to_variable];
+        fed.insert((connection.to_component, to.value_reference), connections.len());
         connections.push(connection);
     }
     let name = if ssd.name.is_empty() { ssd.system_name.clone() } else { ssd.name.clone() };
@@ -482,8 +501,9 @@ fn check_connection(
     let end = |element: &str, connector: &str, role: &str| {
         connection_end(ssd, declared, components, element, connector, role).map_err(err)
     };
-    let (fi, from) = end(&def.start_element, &def.start_connector, "start")?;
-    let (ti, to) = end(&def.end_element, &def.end_connector, "end")?;
+    let (fi, from_variable) = end(&def.start_element, &def.start_connector, "start")?;
+    let (ti, to_variable) = end(&def.end_element, &def.end_connector, "end")?;
+    let (from, to) = (&components[fi].variables()[from_variable], &components[ti].variables()[to_variable]);
     if from.causality() != Causality::Output {
         return Err(err(format!("the start `{}` is a {} , not an output", from.name, from.causality())));
     }
@@ -494,9 +514,9 @@ fn check_connection(
         return Err(err(format!(
             "type mismatch: `{}` is {} but `{}` is {}",
             from.name,
-            type_name(&from),
+            type_name(from),
             to.name,
-            type_name(&to)
+            type_name(to)
         )));
     }
     if matches!(from.base_type(), Some(VarType::String) | None) {
@@ -505,11 +525,11 @@ fn check_connection(
     if let Some(other) = fed.get(&(ti, to.value_reference)).map(|&k| &earlier[k]) {
         return Err(err(format!("the input is already fed by {}", other.def)));
     }
-    Ok(Connection { def: def.clone(), from_component: fi, from, to_component: ti, to })
+    Ok(Connection { def: def.clone(), from_component: fi, from_variable, to_component: ti, to_variable })
 }
 
-/// One end (the `role`: start or end) of a connection: a component, and a
-/// connector it declares that is a variable of its FMU.
+/// One end (the `role`: start or end) of a connection: a component, and
+/// (the index of) a connector it declares that is a variable of its FMU.
 fn connection_end(
     ssd: &Ssd,
     declared: &Declared<'_>,
@@ -517,7 +537,7 @@ fn connection_end(
     element: &str,
     connector: &str,
     role: &str,
-) -> Result<(usize, ScalarVariable), String> {
+) -> Result<(usize, usize), String> {
     let ci = ssd
         .components
         .iter()
@@ -525,8 +545,8 @@ fn connection_end(
         .ok_or_else(|| format!("there is no component `{element}` (the {role})"))?;
     let declared = declared.0[ci].contains(connector);
     let comp = &components[ci];
-    match (declared, comp.variable(connector)) {
-        (true, Some(v)) => Ok((ci, v.clone())),
+    match (declared, comp.variable_index(connector)) {
+        (true, Some(k)) => Ok((ci, k)),
         (false, Some(_)) => Err(format!(
             "component `{element}` declares no connector `{connector}` (the FMU has the variable; add an ssd:Connector)"
         )),
@@ -568,8 +588,7 @@ pub fn in_process(system: &mgfmu_system::System) -> Result<CheckedSystem, String
         let (fi, ti) = (index(l.from), index(l.to));
         let var = |ci: usize, name: &str| {
             components[ci]
-                .variable(name)
-                .cloned()
+                .variable_index(name)
                 .ok_or_else(|| format!("`{}` has no variable `{name}`", components[ci].name))
         };
         connections.push(Connection {
@@ -580,9 +599,9 @@ pub fn in_process(system: &mgfmu_system::System) -> Result<CheckedSystem, String
                 end_connector: l.to_var.clone(),
             },
             from_component: fi,
-            from: var(fi, &l.from_var)?,
+            from_variable: var(fi, &l.from_var)?,
             to_component: ti,
-            to: var(ti, &l.to_var)?,
+            to_variable: var(ti, &l.to_var)?,
         });
     }
     let step =
