@@ -189,6 +189,18 @@ pub struct Connection {
     pub to_variable: usize,
 }
 
+impl Connection {
+    /// The output it starts at, among `components` (the system's).
+    fn start<'a>(&self, components: &'a [Component]) -> &'a ScalarVariable {
+        &components[self.from_component].variables()[self.from_variable]
+    }
+
+    /// The input it feeds, among `components` (the system's).
+    fn end<'a>(&self, components: &'a [Component]) -> &'a ScalarVariable {
+        &components[self.to_component].variables()[self.to_variable]
+    }
+}
+
 pub struct CheckedSystem {
     pub name: String,
     pub components: Vec<Component>,
@@ -201,12 +213,12 @@ pub struct CheckedSystem {
 impl CheckedSystem {
     /// The output connection `c` starts at.
     pub fn start_of(&self, c: &Connection) -> &ScalarVariable {
-        &self.components[c.from_component].variables()[c.from_variable]
+        c.start(&self.components)
     }
 
     /// The input connection `c` feeds.
     pub fn end_of(&self, c: &Connection) -> &ScalarVariable {
-        &self.components[c.to_component].variables()[c.to_variable]
+        c.end(&self.components)
     }
 
     pub fn component_index(&self, name: &str) -> Option<usize> {
@@ -362,8 +374,7 @@ fn check(package: SspPackage, prefetched: Vec<Prefetched>) -> Result<CheckedSyst
     let mut fed = HashMap::new();
     for (di, def) in ssd.connections.iter().enumerate() {
         let connection = check_connection(ssd, &declared, &package.lines, &components, &connections, &fed, di, def)?;
-        let to = &components[connection.to_component].variables()[connection.to_variable];
-        fed.insert((connection.to_component, to.value_reference), connections.len());
+        fed.insert((connection.to_component, connection.end(&components).value_reference), connections.len());
         connections.push(connection);
     }
     let name = if ssd.name.is_empty() { ssd.system_name.clone() } else { ssd.name.clone() };
