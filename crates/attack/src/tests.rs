@@ -544,7 +544,7 @@ fn init_error(setup: &[(&str, f64)]) -> String {
 fn model_init_error(name: &str, v: i32) -> String {
     let mut run = Run::new();
     let vr = run.inst.table().vr::<i32>(name).unwrap_or_else(|| panic!("{name} is not an Integer"));
-    let mut values = run.inst.values().clone();
+    let mut values = run.inst.values().expect("values").clone();
     values[vr] = v;
     let mut model = run.model().clone();
     model
@@ -624,7 +624,7 @@ fn a_bad_tunable_mid_run_fails_the_step_and_leaves_the_state_alone() {
     // Behind the bounds the model refuses it at the step, state intact.
     {
         let vr = bad.inst.table().vr::<i32>("link[2,3].mP_P.kind").unwrap();
-        let mut values = bad.inst.values().clone();
+        let mut values = bad.inst.values().expect("values").clone();
         values[vr] = 12;
         let mut model = bad.model().clone();
         model.parameters_changed();
@@ -646,7 +646,7 @@ fn a_bad_tunable_mid_run_fails_the_step_and_leaves_the_state_alone() {
         good.step(0.01).unwrap();
         bad.set_inputs(k);
         bad.step(0.01).unwrap();
-        assert_eq!(good.inst.values(), bad.inst.values());
+        assert_eq!(good.inst.values().expect("values"), bad.inst.values().expect("values"));
     }
 }
 
@@ -683,18 +683,19 @@ fn cloned_and_deserialized_states_continue_identically() {
             r.set_inputs(k);
             r.step(0.01).unwrap();
         }
-        let bits = |r: &Run| r.inst.values().real.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&runs[0]), bits(&runs[1]), "serialized round trip at step {k}");
+        let bits = |r: &mut Run| r.inst.values().expect("values").real.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let [a, b] = &mut runs;
+        assert_eq!(bits(a), bits(b), "serialized round trip at step {k}");
     }
     // Back to the saved state of step 40 and on again: the same values.
-    let at_100 = runs[0].inst.values().clone();
+    let at_100 = runs[0].inst.values().expect("values").clone();
     assert_eq!(runs[0].inst.set_state(id), mgfmu_model::fmi2::Status::Ok);
     runs[0].t = 0.4;
     for k in 40..100 {
         runs[0].set_inputs(k);
         runs[0].step(0.01).unwrap();
     }
-    assert_eq!(runs[0].inst.values(), &at_100, "restored state replays bit for bit");
+    assert_eq!(runs[0].inst.values().expect("values"), &at_100, "restored state replays bit for bit");
     // Every attack did something in that window.
     for name in ["link[2,1].omega.delta", "link[2,3].omega.delta", "link[3,4].mP_P.delta", "link[1,4].omega.delta"] {
         assert_ne!(runs[0].get(name), 0.0, "{name}");

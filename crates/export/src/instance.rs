@@ -93,6 +93,15 @@ pub struct Instance {
     /// check after every step reads them as slices (a branch-free scan that
     /// vectorizes), `computed` only names the culprit.
     computed_runs: Vec<std::ops::Range<usize>>,
+    /// The model's on-demand values ([`SimModel::on_demand`]): which value
+    /// references they are (empty when the model has none), and as
+    /// (value reference, slot) and slot runs, like `computed`, for their
+    /// own finiteness check when they are completed.
+    on_demand: Vec<bool>,
+    on_demand_computed: Vec<(u32, usize)>,
+    on_demand_runs: Vec<std::ops::Range<usize>>,
+    /// The last fmi2DoStep left the on-demand values to be completed.
+    outputs_stale: bool,
     /// Model Exchange: the cache of the last evaluation; the state
     /// derivatives' value references (for messages) and the states'
     /// nominals, in state-vector order.
@@ -261,12 +270,22 @@ impl Instance {
         let nominals =
             states.iter().map(|&(s, _)| table.get(s).and_then(|v| v.nominal).unwrap_or(1.0)).collect::<Vec<_>>();
         let derivative_vrs = states.iter().map(|&(_, d)| d).collect();
-        let computed = table
+        let mut on_demand = vec![false; table.len()];
+        for vr in model.on_demand() {
+            if let Some(v) = table.get(vr).filter(|v| v.is_computed() && v.ty == BaseType::Real) {
+                on_demand[v.vr as usize] = true;
+            }
+        }
+        let (on_demand_computed, computed): (Vec<_>, Vec<_>) = table
             .iter()
             .filter(|v| v.is_computed() && v.ty == BaseType::Real)
             .map(|v| (v.vr, v.slot as usize))
-            .collect::<Vec<_>>();
+            .partition(|&(vr, _)| on_demand[vr as usize]);
+        if on_demand_computed.is_empty() {
+            on_demand = Vec::new();
+        }
         let computed_runs = runs(computed.iter().map(|&(_, slot)| slot));
+        let on_demand_runs = runs(on_demand_computed.iter().map(|&(_, slot)| slot));
         Instance {
             name,
             guid,
@@ -286,6 +305,10 @@ impl Instance {
             c_strings: Vec::new(),
             computed,
             computed_runs,
+            on_demand,
+            on_demand_computed,
+            on_demand_runs,
+            outputs_stale: false,
             me: MeCache::new(nominals.len(), event_indicators),
             derivative_vrs,
             nominals,
@@ -320,15 +343,48 @@ impl Instance {
         Ok(Instance::new(name.to_string(), guid, interface, model, built.table, indicators, logger))
     }
 
-    /// The first computed value that is not finite, as `name = value`.
+    /// The first computed value that is not finite, as `name = value`; the
+    /// on-demand values too unless they are stale.
     fn non_finite_computed(&self) -> Option<String> {
+        self.non_finite_in(&self.computed_runs, &self.computed).or_else(|| {
+            if self.outputs_stale {
+                None
+            } else {
+                self.non_finite_in(&self.on_demand_runs, &self.on_demand_computed)
+            }
+        })
+    }
+
+    fn non_finite_in(&self, runs: &[std::ops::Range<usize>], computed: &[(u32, usize)]) -> Option<String> {
         let real = &self.values.real;
-        if self.computed_runs.iter().all(|r| real[r.clone()].iter().fold(true, |ok, v| ok & v.is_finite())) {
+        if runs.iter().all(|r| real[r.clone()].iter().fold(true, |ok, v| ok & v.is_finite())) {
             return None;
         }
-        let &(vr, slot) = self.computed.iter().find(|&&(_, slot)| !self.values.real[slot].is_finite())?;
+        let &(vr, slot) = computed.iter().find(|&&(_, slot)| !real[slot].is_finite())?;
         let name = self.table.get(vr).map_or("?", |v| v.name.as_str());
-        Some(format!("`{name}` = {} is not finite", self.values.real[slot]))
+        Some(format!("`{name}` = {} is not finite", real[slot]))
+    }
+
+    /// Compute the on-demand values the last step left stale (a no-op when
+    /// none are): before one is read or the state is saved.
+    fn complete_outputs(&mut self, function: Call) -> Result<(), Status> {
+        if !self.outputs_stale || self.state == Error {
+            return Ok(());
+        }
+        self.outputs_stale = false;
+        let failure = match self.model.complete_outputs(&mut self.values) {
+            Ok(()) => self.non_finite_in(&self.on_demand_runs, &self.on_demand_computed),
+            Err(ModelError(msg)) => Some(msg),
+        };
+        match failure {
+            None => Ok(()),
+            Some(what) => {
+                // The outputs of the step are spoilt, and so is its state.
+                self.state = Error;
+                let msg = format!("the outputs of the step to t = {:?} s failed: {what}", self.time);
+                Err(self.error(function, msg))
+            }
+        }
     }
 
     pub(crate) fn time(&self) -> f64 {
@@ -339,8 +395,11 @@ impl Instance {
         &self.table
     }
 
-    pub fn values(&self) -> &Values {
-        &self.values
+    /// Every value, the on-demand ones completed (for tests and in-process
+    /// diagnostics; an importer reads through [`Instance::get`]).
+    pub fn values(&mut self) -> Result<&Values, Status> {
+        self.complete_outputs(Call::GetReal)?;
+        Ok(&self.values)
     }
 
     /// Log an error and answer fmi2Error.
@@ -421,6 +480,8 @@ impl Instance {
 
     fn run_initialize(&mut self, function: Call) -> Status {
         let mut log = ModelLog(&mut self.logger);
+        // Initialization computes every value, the on-demand ones too.
+        self.outputs_stale = false;
         match self.model.initialize(&mut self.values, self.start_time, &mut log) {
             Ok(()) => match self.non_finite_computed() {
                 None => {
@@ -469,6 +530,7 @@ impl Instance {
         self.start_time = 0.0;
         self.stop_time = None;
         self.init_dirty = true;
+        self.outputs_stale = false;
         self.state = Instantiated;
         Status::Ok
     }
@@ -517,6 +579,12 @@ impl Instance {
         }
         if let Err(s) = self.refresh_in_initialization(function).and_then(|()| self.evaluate(function)) {
             return s;
+        }
+        if self.outputs_stale && T::Stored::BASE == BaseType::Real && vrs.iter().any(|&vr| self.on_demand[vr as usize])
+        {
+            if let Err(s) = self.complete_outputs(function) {
+                return s;
+            }
         }
         let stored = T::Stored::storage(&self.values);
         for (o, &vr) in out.iter_mut().zip(vrs) {
@@ -630,6 +698,8 @@ impl Instance {
                 return self.error(F, format!("the step to {} goes past stopTime = {stop}", t + h));
             }
         }
+        // From here the on-demand values are the step's to complete.
+        self.outputs_stale = !self.on_demand_runs.is_empty();
         let mut log = ModelLog(&mut self.logger);
         match self.model.do_step(&mut self.values, t, h, &mut log) {
             Ok(()) => match self.non_finite_computed() {
@@ -675,6 +745,7 @@ impl Instance {
     /// fmi2GetFMUstate with a new state: its handle.
     pub fn new_state_handle(&mut self) -> Result<usize, Status> {
         self.check_state(Call::GetFMUstate)?;
+        self.complete_outputs(Call::GetFMUstate)?;
         let saved = self.saved();
         Ok(self.store_state(saved))
     }
@@ -682,7 +753,7 @@ impl Instance {
     /// Overwrite a state previously handed out (fmi2GetFMUstate with a
     /// non-NULL *FMUstate reuses it, as the standard allows).
     pub(crate) fn update_state(&mut self, id: usize) -> Status {
-        if let Err(s) = self.check_state(Call::GetFMUstate) {
+        if let Err(s) = self.check_state(Call::GetFMUstate).and_then(|()| self.complete_outputs(Call::GetFMUstate)) {
             return s;
         }
         let saved = self.saved();
@@ -710,6 +781,8 @@ impl Instance {
         self.stop_time = saved.stop_time;
         self.state = saved.state;
         self.init_dirty = saved.state == InitializationMode;
+        // A state is saved with its on-demand values completed.
+        self.outputs_stale = false;
         self.me = saved.me;
         Status::Ok
     }
@@ -1003,7 +1076,12 @@ impl Instance {
 
     /// The current value of a variable as f64 (Booleans 0/1), for tests and
     /// in-process observers; `None` for an unknown reference or a String.
+    /// `None` too for an on-demand value a step left stale: [`Instance::get`]
+    /// and [`Instance::values`] complete it.
     pub fn value(&self, vr: u32) -> Option<f64> {
+        if self.outputs_stale && self.on_demand.get(vr as usize) == Some(&true) {
+            return None;
+        }
         let v = self.table.get(vr)?;
         let slot = v.slot as usize;
         match v.ty {
@@ -1199,5 +1277,133 @@ mod tests {
         assert_eq!(inst.set_state(id2), Status::Ok);
         assert_eq!(inst.value(Y), Some(f64::INFINITY));
         assert!(inst.deserialize_state(&bytes[..bytes.len() / 2]).is_err());
+    }
+
+    /// y' = u, and z = exp(y) an on-demand output that counts the times it
+    /// was completed.
+    #[derive(Clone, Serialize, Deserialize)]
+    struct Lazy {
+        y: f64,
+        completed: usize,
+        stale: bool,
+        u: Vr<f64>,
+        out_y: Vr<f64>,
+        out_z: Vr<f64>,
+    }
+
+    impl SimModel for Lazy {
+        type Config = ();
+        const KIND: &'static str = "lazy";
+
+        fn build(_: &()) -> Result<Built<Lazy>, ModelError> {
+            let mut table = VariableTable::new();
+            let mut d = Declare::new(&mut table);
+            let u = d.real("u", "input (1)").input(0.0).add()?;
+            let out_y = d.real("y", "integral of u (s)").output().add()?;
+            let out_z = d.real("z", "exp(y) (1)").output().add()?;
+            let info = ModelInfo {
+                kind: "lazy",
+                model_name: "lazy".into(),
+                model_identifier: "lazy".into(),
+                description: "y' = u, z = exp(y) on demand".into(),
+                default_experiment: DefaultExperiment {
+                    start_time: 0.0,
+                    stop_time: 1.0,
+                    step_size: 0.1,
+                    tolerance: None,
+                },
+                model_exchange: None,
+            };
+            Ok(Built { model: Lazy { y: 0.0, completed: 0, stale: false, u, out_y, out_z }, table, info })
+        }
+
+        fn initialize(&mut self, values: &mut Values, _t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+            self.y = 0.0;
+            self.stale = false;
+            values[self.out_y] = self.y;
+            values[self.out_z] = self.y.exp();
+            Ok(())
+        }
+
+        fn do_step(&mut self, values: &mut Values, _t: f64, h: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
+            self.y += values[self.u] * h;
+            values[self.out_y] = self.y;
+            self.stale = true;
+            Ok(())
+        }
+
+        fn on_demand(&self) -> Vec<u32> {
+            vec![self.out_z.vr()]
+        }
+
+        fn complete_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
+            if std::mem::take(&mut self.stale) {
+                self.completed += 1;
+                values[self.out_z] = self.y.exp();
+            }
+            Ok(())
+        }
+    }
+
+    const LAZY_U: u32 = 0;
+    const LAZY_Y: u32 = 1;
+    const LAZY_Z: u32 = 2;
+
+    fn lazy() -> (Instance, Lines) {
+        let lines: Lines = Arc::default();
+        let sink = Arc::clone(&lines);
+        let logger =
+            Logger::rust("test", Box::new(move |s, _cat, m| sink.lock().unwrap().push((s, m.to_string()))), false);
+        let mut inst = Instance::in_process::<Lazy>("lazy", &(), logger).unwrap();
+        assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+        assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+        (inst, lines)
+    }
+
+    fn completions(inst: &mut Instance) -> usize {
+        inst.model_mut::<Lazy>().unwrap().completed
+    }
+
+    #[test]
+    fn on_demand_outputs_are_computed_once_when_read_and_as_the_step_left_them() {
+        let (mut inst, lines) = lazy();
+        assert_eq!(inst.set(&[LAZY_U], &[2.0]), Status::Ok);
+        for k in 0..3 {
+            assert_eq!(inst.do_step(f64::from(k) * 0.25, 0.25), Status::Ok);
+        }
+        assert_eq!(get(&mut inst, LAZY_Y), (Status::Ok, 1.5), "the eager output");
+        assert_eq!(completions(&mut inst), 0, "three steps and a read of y completed nothing");
+        assert_eq!(inst.value(LAZY_Z), None, "a stale value is not handed out");
+        // The next step's input is set before the read: z is the step's.
+        assert_eq!(inst.set(&[LAZY_U], &[-7.0]), Status::Ok);
+        assert_eq!(get(&mut inst, LAZY_Z), (Status::Ok, 1.5f64.exp()));
+        assert_eq!(get(&mut inst, LAZY_Z), (Status::Ok, 1.5f64.exp()));
+        assert_eq!(completions(&mut inst), 1, "read twice, completed once");
+        assert_eq!(inst.value(LAZY_Z), Some(1.5f64.exp()));
+
+        // A saved state holds the completed value; restoring it needs no
+        // completion.
+        assert_eq!(inst.do_step(0.75, 0.25), Status::Ok);
+        let id = inst.new_state_handle().unwrap();
+        assert_eq!(completions(&mut inst), 2, "fmi2GetFMUstate completed the step's z");
+        let z_saved = (1.5f64 - 7.0 * 0.25).exp();
+        assert_eq!(inst.do_step(1.0, 0.25), Status::Ok);
+        assert_eq!(inst.set_state(id), Status::Ok);
+        assert_eq!(inst.value(LAZY_Z), Some(z_saved));
+        assert!(take(&lines).is_empty());
+    }
+
+    #[test]
+    fn a_non_finite_on_demand_output_fails_when_it_is_read() {
+        let (mut inst, lines) = lazy();
+        assert_eq!(inst.set(&[LAZY_U], &[1e4]), Status::Ok);
+        assert_eq!(inst.do_step(0.0, 1.0), Status::Ok, "y = 1e4 is finite; z is not computed yet");
+        assert_eq!(get(&mut inst, LAZY_Y), (Status::Ok, 1e4));
+        assert_eq!(get(&mut inst, LAZY_Z).0, Status::Error);
+        assert_eq!(inst.state, State::Error);
+        let log = take(&lines);
+        assert_eq!(log.len(), 1, "{log:?}");
+        assert!(log[0].1.contains("`z` = inf is not finite") && log[0].1.contains("t = 1.0"), "{log:?}");
+        assert_eq!(inst.do_step(1.0, 1.0), Status::Error, "the instance is in Error");
     }
 }

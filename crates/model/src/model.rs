@@ -158,7 +158,8 @@ pub trait SimModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn initialize(&mut self, values: &mut Values, t_start: f64, log: &mut dyn Log) -> Result<(), ModelError>;
 
     /// Advance from `t` to `t + h` (h > 0) with the inputs in `values`
-    /// held constant, and update the outputs.
+    /// held constant, and update the outputs (all but those it names in
+    /// [`SimModel::on_demand`], which may wait for `complete_outputs`).
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError>;
 
     /// Called after an fmi2Set* call wrote a parameter (fixed or tunable;
@@ -166,6 +167,26 @@ pub trait SimModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// parameters between steps drops the cache here and reads them again
     /// at its next step; one that reads everything every step ignores it.
     fn parameters_changed(&mut self) {}
+
+    /// The Real variables (value references) whose values `do_step` may
+    /// leave to [`SimModel::complete_outputs`]: outputs that cost a
+    /// model evaluation of their own and that an importer reads less often
+    /// than it steps (a recorder every tenth step, a connection never). The
+    /// export layer completes them before any of them is read, before an
+    /// FMU state is saved, and checks them finite then. Empty (the default):
+    /// `do_step` computes everything.
+    fn on_demand(&self) -> Vec<u32> {
+        Vec::new()
+    }
+
+    /// Compute the on-demand values the last `do_step` left stale, exactly
+    /// as that step would have: from the model's own state and the inputs
+    /// it stepped with, never from `values` (the importer may have set the
+    /// next step's inputs since). Called at most once per step; a model
+    /// with nothing left to do returns at once.
+    fn complete_outputs(&mut self, _values: &mut Values) -> Result<(), ModelError> {
+        Ok(())
+    }
 
     /// The model's Model Exchange interface; `None` (the default) for a
     /// co-simulation-only model. A model that returns `Some` declares its
@@ -182,6 +203,8 @@ pub trait Model: Send {
     fn initialize(&mut self, values: &mut Values, t_start: f64, log: &mut dyn Log) -> Result<(), ModelError>;
     fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> Result<(), ModelError>;
     fn parameters_changed(&mut self);
+    fn on_demand(&self) -> Vec<u32>;
+    fn complete_outputs(&mut self, values: &mut Values) -> Result<(), ModelError>;
     fn model_exchange(&mut self) -> Option<&mut dyn ModelExchange>;
     fn clone_box(&self) -> Box<dyn Model>;
     /// The state as bytes, for FMU-state serialization.
@@ -202,6 +225,12 @@ impl<T: SimModel> Model for T {
     }
     fn parameters_changed(&mut self) {
         SimModel::parameters_changed(self)
+    }
+    fn on_demand(&self) -> Vec<u32> {
+        SimModel::on_demand(self)
+    }
+    fn complete_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
+        SimModel::complete_outputs(self, values)
     }
     fn model_exchange(&mut self) -> Option<&mut dyn ModelExchange> {
         SimModel::model_exchange(self)

@@ -75,8 +75,14 @@ fn run(label: &str, system: &System, fidelity: i32, method_dq: i32, sim_s: f64, 
     let t2 = Instant::now();
     let cpu0 = thread_cpu_s();
     let mut t = 0.0;
-    for _ in 0..steps {
+    // The on-demand outputs (bus voltages, load powers, dx) as a recorder
+    // every 10 ms reads them, `mgfmu run`'s CSV at its default interval.
+    let every = ((0.01 / h).round() as usize).max(1);
+    for k in 1..=steps {
         plant.do_step(&mut values, t, h, &mut log).expect("step");
+        if k % every == 0 {
+            plant.complete_outputs(&mut values).expect("outputs");
+        }
         t += h;
     }
     let wall_s = t2.elapsed().as_secs_f64();

@@ -370,26 +370,26 @@ impl Dq {
     }
 
     pub(crate) fn outputs(&mut self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) -> Result<(), ModelError> {
-        // Evaluating f at the state gives the algebraic bus voltages (and
-        // the dx that Model Exchange and the derivative outputs report).
-        self.evaluate_dx(net, inp)?;
+        self.evaluated_outputs(net, inp, out)?;
+        self.state_outputs(net, inp, out);
+        Ok(())
+    }
+
+    /// The outputs that read the state alone: every macro step.
+    pub(crate) fn state_outputs(&self, net: &Network, inp: &Inputs<'_>, out: &mut Outputs) {
         let n = net.n_dg();
         let off = NX_DG * n;
         let x = &self.x;
         let cur = |k: usize| C64::new(x[off + 2 * k], x[off + 2 * k + 1]);
-        out.clear();
+        out.clear_state_part();
         for (i, d) in net.dg.iter().enumerate() {
             let b = &x[NX_DG * i..NX_DG * (i + 1)];
             out.omega.push(inp.omega_n[i] - d.m_p * b[PF]);
             out.p.push(b[PF]);
             out.q.push(b[QF]);
-            out.p_inst.push(self.p_inst[i]);
             out.v_dg.push(b[VO_D].hypot(b[VO_Q]));
             out.delta.push(b[DELTA]);
         }
-        let v = &self.rhs;
-        out.v_bus.extend(v.iter().map(|c| c.abs()));
-        let nl = net.line.len();
         let mut loss = 0.0;
         for (i, d) in net.dg.iter().enumerate() {
             loss += d.r * cur(i).norm_sqr();
@@ -398,7 +398,28 @@ impl Dq {
             loss += l.r * cur(n + k).norm_sqr();
         }
         out.p_loss = loss;
-        out.p_load.clear();
+    }
+
+    /// The outputs that need f at the state: the algebraic bus voltages,
+    /// the load powers and the dx that Model Exchange and the derivative
+    /// outputs report. A model evaluation of their own, so in
+    /// co-simulation they wait until one of them is read.
+    pub(crate) fn evaluated_outputs(
+        &mut self,
+        net: &Network,
+        inp: &Inputs<'_>,
+        out: &mut Outputs,
+    ) -> Result<(), ModelError> {
+        self.evaluate_dx(net, inp)?;
+        let n = net.n_dg();
+        let off = NX_DG * n;
+        let x = &self.x;
+        let cur = |k: usize| C64::new(x[off + 2 * k], x[off + 2 * k + 1]);
+        out.clear_evaluated_part();
+        out.p_inst.extend_from_slice(&self.p_inst);
+        let v = &self.rhs;
+        out.v_bus.extend(v.iter().map(|c| c.abs()));
+        let nl = net.line.len();
         out.p_load.extend(net.load.iter().enumerate().map(|(k, l)| (v[l.bus] * cur(n + nl + k).conj()).re));
         Ok(())
     }

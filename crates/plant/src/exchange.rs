@@ -188,6 +188,11 @@ impl StateVars {
         self.x.len()
     }
 
+    /// The derivatives' value references, both fidelities'.
+    pub(crate) fn derivative_vrs(&self) -> impl Iterator<Item = u32> + '_ {
+        self.dx.iter().map(|d| d.vr())
+    }
+
     /// The part of x that `fidelity` integrates.
     fn range(&self, fidelity: &Fidelity) -> std::ops::Range<usize> {
         match fidelity {
@@ -221,14 +226,21 @@ impl Fidelity {
 }
 
 impl Plant {
-    /// The chosen fidelity's x and dx/dt into their variables (after
-    /// `outputs`, which computes dx).
-    pub(crate) fn write_states(&self, values: &mut Values) {
+    /// The chosen fidelity's x into its variables.
+    pub(crate) fn write_x(&self, values: &mut Values) {
         let Some(f) = &self.state else { return };
         let s = &self.vr.states;
-        let r = s.range(f);
-        for ((&vr, &v), (&dvr, &dv)) in s.x[r.clone()].iter().zip(f.x()).zip(s.dx[r].iter().zip(f.dx())) {
+        for (&vr, &v) in s.x[s.range(f)].iter().zip(f.x()) {
             values[vr] = v;
+        }
+    }
+
+    /// The chosen fidelity's dx/dt into its variables (after `outputs`,
+    /// which computes dx).
+    pub(crate) fn write_dx(&self, values: &mut Values) {
+        let Some(f) = &self.state else { return };
+        let s = &self.vr.states;
+        for (&dvr, &dv) in s.dx[s.range(f)].iter().zip(f.dx()) {
             values[dvr] = dv;
         }
     }
@@ -265,6 +277,7 @@ impl ModelExchange for Plant {
         let inp = crate::Inputs { omega_n: &self.omega_n, v_n: &self.v_n, scale: &self.scale };
         let state = self.state.as_mut().ok_or_else(|| ModelError::new("plant: evaluated before initialize"))?;
         state.outputs(&self.net, &inp, &mut self.out).map_err(|e| ModelError::new(format!("{e} (at t = {t} s)")))?;
+        self.outputs_deferred = false;
         dx.fill(0.0);
         dx[self.vr.states.range(state)].copy_from_slice(state.dx());
         self.write_outputs(values);

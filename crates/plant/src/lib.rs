@@ -72,12 +72,23 @@ struct Outputs {
 
 impl Outputs {
     fn clear(&mut self) {
-        for v in [&mut self.omega, &mut self.p, &mut self.q, &mut self.p_inst, &mut self.v_dg, &mut self.delta] {
+        self.clear_state_part();
+        self.clear_evaluated_part();
+    }
+
+    /// What the averaged dq fidelity reads off its state.
+    fn clear_state_part(&mut self) {
+        for v in [&mut self.omega, &mut self.p, &mut self.q, &mut self.v_dg, &mut self.delta] {
             v.clear();
         }
-        self.v_bus.clear();
-        self.p_load.clear();
         self.p_loss = 0.0;
+    }
+
+    /// What it needs an evaluation of f for.
+    fn clear_evaluated_part(&mut self) {
+        for v in [&mut self.p_inst, &mut self.v_bus, &mut self.p_load] {
+            v.clear();
+        }
     }
 }
 
@@ -379,6 +390,9 @@ pub struct Plant {
     /// answer). Part of the configuration, so not of the FMU state.
     #[serde(skip)]
     steady: Option<Arc<powerflow::OperatingPoint>>,
+    /// The last step left the outputs that need an evaluation of f (bus
+    /// voltages, load powers, dx) to `complete_outputs`.
+    outputs_deferred: bool,
 }
 
 fn convention_code(c: PowerConvention) -> i32 {
@@ -440,6 +454,11 @@ impl Plant {
     }
 
     fn write_outputs(&self, values: &mut Values) {
+        self.write_state_outputs(values);
+        self.write_evaluated_outputs(values);
+    }
+
+    fn write_state_outputs(&self, values: &mut Values) {
         let o = &self.out;
         let f = self.factor;
         for (i, (d, vr)) in self.net.dg.iter().zip(&self.vr.dg).enumerate() {
@@ -450,14 +469,21 @@ impl Plant {
             values[vr.v] = o.v_dg[i];
             values[vr.delta] = o.delta[i];
         }
+        values[self.vr.p_loss] = f * o.p_loss;
+        self.write_x(values);
+    }
+
+    /// The values `on_demand` names.
+    fn write_evaluated_outputs(&self, values: &mut Values) {
+        let o = &self.out;
+        let f = self.factor;
         for (b, vr) in self.vr.bus.iter().enumerate() {
             values[vr.v] = o.v_bus[b];
         }
         for (k, vr) in self.vr.load_out.iter().enumerate() {
             values[vr.P] = f * o.p_load[k];
         }
-        values[self.vr.p_loss] = f * o.p_loss;
-        self.write_states(values);
+        self.write_dx(values);
     }
 }
 
@@ -507,6 +533,7 @@ impl SimModel for Plant {
             scale: vec![],
             held: vec![0.0; n_states],
             steady: Some(Arc::new(config.steady.clone())),
+            outputs_deferred: false,
         };
         Ok(Built { model: plant, table, info })
     }
@@ -599,6 +626,7 @@ impl SimModel for Plant {
         if let Some(s) = self.state.as_mut() {
             s.outputs(&self.net, &inp, &mut self.out)?;
         }
+        self.outputs_deferred = false;
         self.write_outputs(values);
         self.write_held(values);
         Ok(())
@@ -611,8 +639,38 @@ impl SimModel for Plant {
         state
             .step(&self.net, &inp, h, &self.solver)
             .map_err(|e| ModelError::new(format!("{e} (step from t = {t} s, h = {h} s)")))?;
-        state.outputs(&self.net, &inp, &mut self.out)?;
-        self.write_outputs(values);
+        match state {
+            // f at the new state is a fifth evaluation per Rosenbrock step
+            // (8 % of it) for outputs no connection of the reference system
+            // reads: left to `complete_outputs`.
+            Fidelity::Dq(d) => {
+                d.state_outputs(&self.net, &inp, &mut self.out);
+                self.write_state_outputs(values);
+                self.outputs_deferred = true;
+            }
+            Fidelity::Phasor(_) => {
+                state.outputs(&self.net, &inp, &mut self.out)?;
+                self.write_outputs(values);
+            }
+        }
+        Ok(())
+    }
+
+    fn on_demand(&self) -> Vec<u32> {
+        let bus = self.vr.bus.iter().map(|b| b.v.vr());
+        let load = self.vr.load_out.iter().map(|l| l.P.vr());
+        bus.chain(load).chain(self.vr.states.derivative_vrs()).collect()
+    }
+
+    fn complete_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
+        if !std::mem::take(&mut self.outputs_deferred) {
+            return Ok(());
+        }
+        let inp = Inputs { omega_n: &self.omega_n, v_n: &self.v_n, scale: &self.scale };
+        if let Some(Fidelity::Dq(d)) = self.state.as_mut() {
+            d.evaluated_outputs(&self.net, &inp, &mut self.out)?;
+            self.write_evaluated_outputs(values);
+        }
         Ok(())
     }
 

@@ -110,9 +110,13 @@ impl Rig {
         }
     }
 
-    pub(crate) fn get(&self, name: &str) -> f64 {
+    pub(crate) fn get(&mut self, name: &str) -> f64 {
         let vr = self.inst.table().by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr;
-        self.inst.value(vr).unwrap_or(f64::NAN)
+        let mut out = [f64::NAN];
+        match self.inst.get(&[vr], &mut out) {
+            mgfmu_model::fmi2::Status::Ok => out[0],
+            s => panic!("fmi2GetReal of {name}: {s:?}"),
+        }
     }
 
     pub(crate) fn try_init(&mut self) -> Result<(), String> {
@@ -146,7 +150,7 @@ impl Rig {
         self.config.electrical.dg.len()
     }
 
-    pub(crate) fn powers(&self) -> Vec<f64> {
+    pub(crate) fn powers(&mut self) -> Vec<f64> {
         (1..=self.n_dg()).map(|i| self.get(&format!("dg[{i}].P"))).collect()
     }
 
@@ -169,7 +173,7 @@ impl Rig {
         }
     }
 
-    pub(crate) fn power_balance_error(&self) -> f64 {
+    pub(crate) fn power_balance_error(&mut self) -> f64 {
         let gen: f64 = self.powers().iter().sum();
         let nl = self.config.electrical.load.len();
         let load: f64 = (1..=nl).map(|k| self.get(&format!("load[{k}].P"))).sum();

@@ -78,9 +78,9 @@ fn phasor_secondary_loop_reaches_paper_sharing() {
 
 #[test]
 fn dq_secondary_loop_reaches_paper_sharing_and_agrees_with_phasor() {
-    let (rated, stepped, dq) = secondary_scenario(2.0, 1e-3);
+    let (rated, stepped, mut dq) = secondary_scenario(2.0, 1e-3);
     check_against_paper("dq", &rated, &stepped);
-    let (rated_ph, stepped_ph, ph) = secondary_scenario(1.0, 1e-3);
+    let (rated_ph, stepped_ph, mut ph) = secondary_scenario(1.0, 1e-3);
     let mut worst = 0.0f64;
     for (a, b) in [(&rated, &rated_ph), (&stepped, &stepped_ph)] {
         for i in 0..4 {
@@ -114,7 +114,7 @@ fn initialization_is_at_rest() {
     for fidelity in [1.0, 2.0] {
         let mut rig = Rig::reference(fidelity);
         rig.init();
-        let before = rig.inst.values().clone();
+        let before = rig.inst.values().expect("values").clone();
         for i in 1..=4 {
             assert!((rig.get(&format!("dg[{i}].omega")) - 314.0).abs() < 1e-6, "fidelity {fidelity}: omega_{i}");
         }
@@ -134,7 +134,7 @@ fn initialization_is_at_rest() {
             .collect();
         for (name, vr) in outputs {
             let slot = rig.inst.table().get(vr).unwrap().slot as usize;
-            let (a, b) = (before.real[slot], rig.inst.values().real[slot]);
+            let (a, b) = (before.real[slot], rig.inst.values().expect("values").real[slot]);
             assert!((a - b).abs() <= 1e-7 * a.abs().max(1.0), "fidelity {fidelity}: {name} drifted {a} -> {b}");
         }
     }
@@ -248,7 +248,7 @@ fn bad_parameters_and_inputs_are_errors() {
     // Inside the declared range but not a model the plant can build: the
     // model's own check, at initialization.
     let mut plant = rig.plant().clone();
-    let mut values = rig.inst.values().clone();
+    let mut values = rig.inst.values().expect("values").clone();
     let fidelity = rig.inst.table().vr::<i32>("fidelity").unwrap();
     values[fidelity] = 3;
     let e = plant.initialize(&mut values, 0.0, &mut mgfmu_model::VecLog::default()).unwrap_err().to_string();
@@ -265,9 +265,9 @@ fn bad_parameters_and_inputs_are_errors() {
     assert!(rig.try_set("dg[1].omega_n", f64::INFINITY).is_err());
     // The dq solver settings: checked at initialization, named.
     let mut plant = Rig::reference(2.0).plant().clone();
-    let rig = Rig::reference(2.0);
+    let mut rig = Rig::reference(2.0);
     for (name, bad) in [("solver.method_dq", 3.0), ("solver.rtol_dq", 0.0), ("solver.rtol_dq", f64::NAN)] {
-        let mut values = rig.inst.values().clone();
+        let mut values = rig.inst.values().expect("values").clone();
         match rig.inst.table().by_name(name).unwrap().ty {
             mgfmu_model::fmi2::BaseType::Integer => values[rig.inst.table().vr::<i32>(name).unwrap()] = bad as i32,
             _ => values[rig.inst.table().vr::<f64>(name).unwrap()] = bad,
@@ -292,7 +292,7 @@ fn state_survives_serialization() {
         copy.t = rig.t;
         rig.step(1e-3);
         copy.step(1e-3);
-        assert_eq!(rig.inst.values(), copy.inst.values());
+        assert_eq!(rig.inst.values().expect("values"), copy.inst.values().expect("values"));
     }
 }
 
@@ -432,4 +432,44 @@ fn dq_rosenbrock_meets_its_accuracy_against_rk4() {
             last = k;
         }
     }
+}
+
+/// The averaged dq step leaves the bus voltages, load powers and dx to be
+/// completed when read: an importer that reads them after every step and
+/// one that reads them once at the end see the same bits, and they are the
+/// values of the step (not stale ones from before it).
+#[test]
+fn dq_on_demand_outputs_are_the_steps_own() {
+    let real_vrs = |rig: &Rig| -> Vec<u32> {
+        rig.inst
+            .table()
+            .iter()
+            .filter(|v| v.ty == mgfmu_model::fmi2::BaseType::Real && v.is_computed())
+            .map(|v| v.vr)
+            .collect()
+    };
+    let mut every_step = Rig::reference(2.0);
+    let mut at_the_end = Rig::reference(2.0);
+    let vrs = real_vrs(&every_step);
+    for rig in [&mut every_step, &mut at_the_end] {
+        rig.init();
+    }
+    let v_bus_at_rest = at_the_end.get("bus[2].v");
+    let mut read = vec![0.0; vrs.len()];
+    for k in 0..200 {
+        if k == 20 {
+            for rig in [&mut every_step, &mut at_the_end] {
+                rig.set("load[2].scale", 1.5);
+            }
+        }
+        every_step.step(1e-3);
+        at_the_end.step(1e-3);
+        assert_eq!(every_step.inst.get(&vrs, &mut read), mgfmu_model::fmi2::Status::Ok);
+    }
+    let mut last = vec![0.0; vrs.len()];
+    assert_eq!(at_the_end.inst.get(&vrs, &mut last), mgfmu_model::fmi2::Status::Ok);
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&read), bits(&last));
+    let v_bus = at_the_end.get("bus[2].v");
+    assert!((v_bus - v_bus_at_rest).abs() > 1.0, "the load step moved bus 2: {v_bus_at_rest} -> {v_bus} V");
 }
