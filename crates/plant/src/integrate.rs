@@ -397,18 +397,17 @@ struct Bordered {
     /// rows and columns of the block's border states zero.
     a_inv: Vec<(usize, Vec<f64>)>,
     size: usize,
-    /// The blocks' range of states, 0..span.
-    span: usize,
     /// The border's states, in the order of S.
     border: Vec<usize>,
     /// -C restricted to its nonzero columns (a border's length each), and
     /// which block states they are.
     minus_c: Vec<f64>,
     c_cols: Vec<usize>,
-    /// -(A^-1 B) restricted to the nonzero columns of B (each over the
-    /// blocks' whole range of states), and which border positions they are.
-    minus_a_inv_b: Vec<f64>,
-    b_cols: Vec<usize>,
+    /// -(A^-1 B) by blocks: for each block, its rows of the columns of B
+    /// that reach it (size x cols column-major) and which border positions
+    /// those columns are. A^-1 is block diagonal, so a border state that
+    /// one block reads (a DG's feeder current) costs that block's rows only.
+    minus_a_inv_b: Vec<(Vec<f64>, Vec<usize>)>,
     /// S^-1, column-major.
     s_inv: Vec<f64>,
 }
@@ -460,7 +459,15 @@ impl Bordered {
         let inner: Vec<usize> = (0..span).filter(|&s| part.inner[s]).collect();
         let b_cols: Vec<usize> = (0..nb).filter(|&j| inner.iter().any(|&r| at(r, border[j]) != 0.0)).collect();
         let c_cols: Vec<usize> = inner.iter().copied().filter(|&c| border.iter().any(|&r| at(r, c) != 0.0)).collect();
-        let bordered_cost = count * size * size + nb * (c_cols.len() + nb) + span * b_cols.len() + 3 * nb;
+        // The border positions each block reads.
+        let reads: Vec<Vec<usize>> = (0..count)
+            .map(|k| {
+                let rows: Vec<usize> = (k * size..(k + 1) * size).filter(|&r| part.inner[r]).collect();
+                b_cols.iter().copied().filter(|&j| rows.iter().any(|&r| at(r, border[j]) != 0.0)).collect()
+            })
+            .collect();
+        let a_inv_b_cost: usize = reads.iter().map(|c| size * c.len()).sum();
+        let bordered_cost = count * size * size + nb * (c_cols.len() + nb) + a_inv_b_cost + 3 * nb;
         if inner.is_empty() || bordered_cost >= n * n {
             return None;
         }
@@ -499,17 +506,23 @@ impl Bordered {
             mat_vec_add(&minus_c, &gathered, &mut s[b * nb..(b + 1) * nb]);
         }
         let s_inv = invert(s, nb).ok()?;
-        Some(Bordered {
-            a_inv,
-            size,
-            span,
-            border,
-            minus_c,
-            c_cols,
-            minus_a_inv_b: a_inv_b.iter().map(|v| -v).collect(),
-            b_cols,
-            s_inv,
-        })
+        // A^-1 B is zero in the rows of a block that does not read the
+        // column (A^-1 is block diagonal): keep each block's own columns.
+        let minus_a_inv_b = reads
+            .into_iter()
+            .enumerate()
+            .map(|(k, cols)| {
+                let sub: Vec<f64> = cols
+                    .iter()
+                    .flat_map(|&b| {
+                        let j = b_cols.iter().position(|&c| c == b).expect("a column of B");
+                        a_inv_b[j * span + k * size..j * span + (k + 1) * size].iter().map(|v| -v)
+                    })
+                    .collect();
+                (sub, cols)
+            })
+            .collect();
+        Some(Bordered { a_inv, size, border, minus_c, c_cols, minus_a_inv_b, s_inv })
     }
 
     /// y = W^-1 v, y zero on entry.
@@ -527,7 +540,7 @@ impl Bordered {
         let nb = self.border.len();
         vb.resize(nb, 0.0);
         yb.resize(nb, 0.0);
-        gather.resize(self.c_cols.len().max(self.b_cols.len()), 0.0);
+        gather.resize(self.c_cols.len().max(size), 0.0);
         for (d, &s) in vb.iter_mut().zip(&self.border) {
             *d = v[s];
         }
@@ -538,12 +551,16 @@ impl Bordered {
         mat_vec_add(&self.minus_c, c_gather, vb);
         yb.iter_mut().for_each(|y| *y = 0.0);
         mat_vec_add(&self.s_inv, vb, yb);
-        // y_a = z - (A^-1 B) y_b, then the border's values.
-        let b_gather = &mut gather[..self.b_cols.len()];
-        for (g, &b) in b_gather.iter_mut().zip(&self.b_cols) {
-            *g = yb[b];
+        // y_a = z - (A^-1 B) y_b block by block (each y a sum in the
+        // order of the border as before: only exact zeros are skipped),
+        // then the border's values.
+        for (k, (sub, cols)) in self.minus_a_inv_b.iter().enumerate() {
+            let b_gather = &mut gather[..cols.len()];
+            for (g, &b) in b_gather.iter_mut().zip(cols) {
+                *g = yb[b];
+            }
+            mat_vec_add(sub, b_gather, &mut y[k * size..(k + 1) * size]);
         }
-        mat_vec_add(&self.minus_a_inv_b, b_gather, &mut y[..self.span]);
         for (&s, &yi) in self.border.iter().zip(yb.iter()) {
             y[s] = yi;
         }
