@@ -21,7 +21,7 @@
 //! an open load, not a division by zero.
 
 use crate::exchange::{Known, StateInfo};
-use crate::integrate::{substeps, Rk4, RosW, SolverCounts};
+use crate::integrate::{substeps, Rk4, RosW, SolverCounts, Structure};
 use crate::network::{y_rl, Network, Stamps};
 use crate::powerflow::OperatingPoint;
 use crate::sparse::{Ldl, C64};
@@ -79,6 +79,33 @@ pub(crate) struct Dq {
     coef: Coef,
     /// dx/dt at x as of the last `outputs` (what Model Exchange reports).
     pub(crate) dx: Vec<f64>,
+    /// Kirchhoff's current law at every bus, for the d and q axes: linear
+    /// invariants of f over the branch currents (see `kcl`).
+    kcl: Vec<Vec<(usize, f64)>>,
+}
+
+/// The sum of the branch currents leaving each bus, d and q axes apart, as
+/// (state, coefficient) rows. f keeps its derivative 0 (the bus voltages
+/// are solved for that), so the integrator may solve for the independent
+/// currents only.
+fn kcl(net: &Network) -> Vec<Vec<(usize, f64)>> {
+    let n = net.n_dg();
+    let off = NX_DG * n;
+    let nl = net.line.len();
+    let mut rows: Vec<Vec<(usize, f64)>> = vec![Vec::new(); net.n_bus];
+    for (i, d) in net.dg.iter().enumerate() {
+        rows[d.bus].push((i, -1.0));
+    }
+    for (k, l) in net.line.iter().enumerate() {
+        rows[l.from].push((n + k, 1.0));
+        rows[l.to].push((n + k, -1.0));
+    }
+    for (k, l) in net.load.iter().enumerate() {
+        rows[l.bus].push((n + nl + k, 1.0));
+    }
+    rows.iter()
+        .flat_map(|row| (0..2).map(move |axis| row.iter().map(|&(k, c)| (off + 2 * k + axis, c)).collect()))
+        .collect()
 }
 
 #[derive(Debug, Clone, Default)]
@@ -167,6 +194,7 @@ impl Dq {
             nominal,
             coef: Coef::of(net),
             dx: Vec::new(),
+            kcl: kcl(net),
         })
     }
 
@@ -328,7 +356,8 @@ impl Dq {
             // Each DG's block reads the others only through the branch
             // currents (and DG1's frequency): W^-1 by blocks.
             DqSolver::RosW { rtol } => {
-                self.ros.advance(&mut self.x, h, rtol, &self.nominal, inp.scale, (NX_DG, net.n_dg()), f)
+                let structure = Structure { blocks: (NX_DG, net.n_dg()), invariants: &self.kcl };
+                self.ros.advance(&mut self.x, h, rtol, &self.nominal, inp.scale, structure, f)
             }
         }
     }
@@ -336,6 +365,12 @@ impl Dq {
     /// What the adaptive integrator did so far.
     pub(crate) fn solver_counts(&self) -> SolverCounts {
         self.ros.counts
+    }
+
+    /// The rows of Kirchhoff's current law the integrator reduces by.
+    #[cfg(test)]
+    pub(crate) fn kcl_rows(&self) -> &[Vec<(usize, f64)>] {
+        &self.kcl
     }
 
     /// The derivative at the current state (for tests of the rest point).

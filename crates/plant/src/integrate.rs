@@ -351,6 +351,23 @@ struct Partition {
     count: usize,
     /// inner[s]: state s stays in its block (else it is in the border).
     inner: Vec<bool>,
+    /// Linear invariants of f over border states (see `Structure`).
+    invariants: Vec<Vec<(usize, f64)>>,
+}
+
+/// What a model tells the integrator about its states.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Structure<'a> {
+    /// (size, count): leading blocks of states that the model expects to be
+    /// coupled only through the rest (checked on J; see `Partition::of`).
+    pub(crate) blocks: (usize, usize),
+    /// Linear invariants of f: each a list of (state, coefficient) whose sum
+    /// of coefficient * f_state is 0 at every x (to round-off), such as
+    /// Kirchhoff's current law at a bus without a shunt element. Then
+    /// K J = 0 and K W^-1 v = 0 for every v with K v = 0, so that W^-1
+    /// needs to be applied on the independent states only (see
+    /// `Bordered::of`).
+    pub(crate) invariants: &'a [Vec<(usize, f64)>],
 }
 
 impl Partition {
@@ -368,13 +385,18 @@ impl Partition {
             (0..n).any(|r| block_of(r).is_some() && block_of(r) != b && jac[s * n + r] != 0.0)
         };
         let inner = (0..n).map(|s| block_of(s).is_some() && !read_elsewhere(s)).collect();
-        Partition { size, count, inner }
+        Partition { size, count, inner, invariants: Vec::new() }
+    }
+
+    fn with_invariants(mut self, invariants: &[Vec<(usize, f64)>]) -> Partition {
+        self.invariants = invariants.to_vec();
+        self
     }
 
     /// Every state in the border: W^-1 dense.
     #[cfg(test)]
     fn none(n: usize) -> Partition {
-        Partition { size: 0, count: 0, inner: vec![false; n] }
+        Partition { size: 0, count: 0, inner: vec![false; n], invariants: Vec::new() }
     }
 }
 
@@ -410,6 +432,61 @@ struct Bordered {
     minus_a_inv_b: Vec<(Vec<f64>, Vec<usize>)>,
     /// S^-1, column-major.
     s_inv: Vec<f64>,
+    /// The border states that the invariants determine, each from the
+    /// independent border states.
+    dependent: Vec<Dependent>,
+}
+
+/// A border state that the invariants determine: (state, [(independent
+/// state, coefficient)]).
+type Dependent = (usize, Vec<(usize, f64)>);
+
+/// The invariants solved for some border states: Gauss-Jordan elimination
+/// of K (rows over the border), each pivot in a column that no block reads
+/// (so that B, the blocks' reads of the border, keeps its columns), the
+/// largest there. None when an invariant reaches a block state or the
+/// unread columns do not have the invariants' rank.
+fn eliminate(invariants: &[Vec<(usize, f64)>], border: &[usize], unread: &[bool]) -> Option<Vec<Dependent>> {
+    let nb = border.len();
+    let position = |s: usize| border.iter().position(|&b| b == s);
+    let mut k = vec![vec![0.0; nb]; invariants.len()];
+    for (row, inv) in k.iter_mut().zip(invariants) {
+        for &(s, c) in inv {
+            row[position(s)?] += c;
+        }
+    }
+    let mut pivots: Vec<usize> = Vec::with_capacity(k.len());
+    for i in 0..k.len() {
+        let scale = k[i].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let p = (0..nb)
+            .filter(|&c| unread[c] && !pivots.contains(&c))
+            .max_by(|&a, &b| k[i][a].abs().total_cmp(&k[i][b].abs()))?;
+        if !(k[i][p].abs() > 1e-12 * scale) {
+            return None;
+        }
+        let d = k[i][p];
+        k[i].iter_mut().for_each(|v| *v /= d);
+        let pivot_row = k[i].clone();
+        for (r, row) in k.iter_mut().enumerate() {
+            let f = row[p];
+            if r != i && f != 0.0 {
+                row.iter_mut().zip(&pivot_row).for_each(|(v, q)| *v -= f * q);
+                row[p] = 0.0;
+            }
+        }
+        pivots.push(p);
+    }
+    // Row i: x_p + sum over the other columns = 0 (the other pivots' are 0).
+    Some(
+        pivots
+            .iter()
+            .zip(&k)
+            .map(|(&p, row)| {
+                let terms = (0..nb).filter(|&c| row[c] != 0.0 && !pivots.contains(&c)).map(|c| (border[c], -row[c]));
+                (border[p], terms.collect())
+            })
+            .collect(),
+    )
 }
 
 /// Scratch of the bordered product.
@@ -455,8 +532,27 @@ impl Bordered {
         let span = size * count;
         let at = |r: usize, c: usize| w[c * n + r];
         let border: Vec<usize> = (0..n).filter(|&s| !part.inner[s]).collect();
-        let nb = border.len();
         let inner: Vec<usize> = (0..span).filter(|&s| part.inner[s]).collect();
+        // With invariants, W is applied to the independent border states
+        // and the dependent ones follow: rows of the dependent states
+        // dropped, their columns folded into the others' (D' = E D T).
+        let dependent = if part.invariants.is_empty() {
+            Vec::new()
+        } else {
+            let unread: Vec<bool> = border.iter().map(|&b| inner.iter().all(|&r| at(r, b) == 0.0)).collect();
+            eliminate(&part.invariants, &border, &unread).unwrap_or_default()
+        };
+        let border: Vec<usize> = border.into_iter().filter(|s| !dependent.iter().any(|(d, _)| d == s)).collect();
+        let nb = border.len();
+        // W' (r, c) for a border column c: its own column and the dependent
+        // states' that it determines.
+        let mut folded: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+        for (d, terms) in &dependent {
+            for &(c, t) in terms {
+                folded[c].push((*d, t));
+            }
+        }
+        let at_folded = |r: usize, c: usize| folded[c].iter().fold(at(r, c), |sum, &(d, t)| sum + at(r, d) * t);
         let b_cols: Vec<usize> = (0..nb).filter(|&j| inner.iter().any(|&r| at(r, border[j]) != 0.0)).collect();
         let c_cols: Vec<usize> = inner.iter().copied().filter(|&c| border.iter().any(|&r| at(r, c) != 0.0)).collect();
         // The border positions each block reads.
@@ -467,7 +563,8 @@ impl Bordered {
             })
             .collect();
         let a_inv_b_cost: usize = reads.iter().map(|c| size * c.len()).sum();
-        let bordered_cost = count * size * size + nb * (c_cols.len() + nb) + a_inv_b_cost + 3 * nb;
+        let dependent_cost: usize = dependent.iter().map(|(_, t)| t.len()).sum();
+        let bordered_cost = count * size * size + nb * (c_cols.len() + nb) + a_inv_b_cost + 3 * nb + dependent_cost;
         if inner.is_empty() || bordered_cost >= n * n {
             return None;
         }
@@ -500,7 +597,7 @@ impl Bordered {
         }
         // S = D - C A^-1 B, inverted.
         let minus_c: Vec<f64> = c_cols.iter().flat_map(|&c| border.iter().map(move |&r| -at(r, c))).collect();
-        let mut s: Vec<f64> = (0..nb * nb).map(|q| at(border[q % nb], border[q / nb])).collect();
+        let mut s: Vec<f64> = (0..nb * nb).map(|q| at_folded(border[q % nb], border[q / nb])).collect();
         for (j, &b) in b_cols.iter().enumerate() {
             let gathered: Vec<f64> = c_cols.iter().map(|&c| a_inv_b[j * span + c]).collect();
             mat_vec_add(&minus_c, &gathered, &mut s[b * nb..(b + 1) * nb]);
@@ -522,7 +619,7 @@ impl Bordered {
                 (sub, cols)
             })
             .collect();
-        Some(Bordered { a_inv, size, border, minus_c, c_cols, minus_a_inv_b, s_inv })
+        Some(Bordered { a_inv, size, border, minus_c, c_cols, minus_a_inv_b, s_inv, dependent })
     }
 
     /// y = W^-1 v, y zero on entry.
@@ -563,6 +660,9 @@ impl Bordered {
         }
         for (&s, &yi) in self.border.iter().zip(yb.iter()) {
             y[s] = yi;
+        }
+        for (d, terms) in &self.dependent {
+            y[*d] = terms.iter().fold(0.0, |sum, &(c, t)| sum + t * y[c]);
         }
     }
 }
@@ -651,14 +751,16 @@ impl RosW {
         self.counts.jacobians += 1;
     }
 
-    /// The cached inverse of W for step hs, made if missing. `blocks` =
-    /// (size, count): the model's proposal of independent blocks of states
-    /// (see `Partition::of`).
-    fn w_inverse(&mut self, hs: f64, n: usize, blocks: (usize, usize)) -> Result<usize, ModelError> {
+    /// The cached inverse of W for step hs, made if missing, by the
+    /// model's `structure`.
+    fn w_inverse(&mut self, hs: f64, n: usize, structure: Structure<'_>) -> Result<usize, ModelError> {
         if let Some(k) = self.w_inv.iter().position(|(h, _)| *h == hs) {
             return Ok(k);
         }
-        let part = self.partition.get_or_insert_with(|| Partition::of(&self.jac, n, blocks.0, blocks.1));
+        let (size, count) = structure.blocks;
+        let part = self
+            .partition
+            .get_or_insert_with(|| Partition::of(&self.jac, n, size, count).with_invariants(structure.invariants));
         let diag = 1.0 / (tableau().gamma * hs);
         let mut w: Vec<f64> = self.jac.iter().map(|j| -j).collect();
         for i in 0..n {
@@ -681,9 +783,8 @@ impl RosW {
     /// Advance x by h with error control: the error estimate of every
     /// accepted step is at most rtol times max(|x_i|, scale_i) in each
     /// component. `key` are the inputs whose change makes J worth
-    /// re-evaluating at once (the load scales). `blocks` = (size, count):
-    /// leading blocks of states that the model expects to be coupled only
-    /// through the rest (checked on J; see `Partition::of`).
+    /// re-evaluating at once (the load scales). `structure`: what the model
+    /// knows of its states' coupling and invariants.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn advance<F>(
         &mut self,
@@ -692,7 +793,7 @@ impl RosW {
         rtol: f64,
         scale: &[f64],
         key: &[f64],
-        blocks: (usize, usize),
+        structure: Structure<'_>,
         mut f: F,
     ) -> Result<(), ModelError>
     where
@@ -729,7 +830,7 @@ impl RosW {
                 )));
             }
             let hs = h * 0.5f64.powi(level as i32);
-            let k = self.w_inverse(hs, n, blocks)?;
+            let k = self.w_inverse(hs, n, structure)?;
             let w_inv = &self.w_inv[k].1;
             let w = &mut self.work;
             for i in 0..4 {
@@ -851,6 +952,60 @@ mod tests {
             let wy: f64 = (0..n).map(|c| w[c * n + r] * y_blocks[c]).sum();
             assert!((wy - v[r]).abs() <= 1e-12 * largest, "row {r}: {wy} against {}", v[r]);
         }
+    }
+
+    /// Invariants K f = 0 over border states (as KCL over branch
+    /// currents): W^-1 solved for the independent border states and the
+    /// dependent ones derived is W^-1 on every v with K v = 0, and the
+    /// border shrinks by one state per invariant. An invariant that
+    /// reaches a block state is not used (W^-1 by blocks as without it).
+    #[test]
+    fn invariants_shrink_the_border_and_keep_the_inverse() {
+        let (mut jac, n, size, count) = dq_like_jacobian();
+        // Blocks read states 44..52 of the border; the rest are unread.
+        let invariants: Vec<Vec<(usize, f64)>> = vec![
+            vec![(44, -1.0), (52, 1.0), (60, 1.0)],
+            vec![(45, -1.0), (53, 1.0), (61, 1.0)],
+            vec![(47, 1.0), (55, -1.0), (57, 2.0), (63, 0.5)],
+        ];
+        // K J = 0: each invariant's last row is the combination of the others.
+        for inv in &invariants {
+            let (&(last, c_last), rest) = inv.split_last().unwrap();
+            for col in 0..n {
+                let sum: f64 = rest.iter().map(|&(s, c)| c * jac[col * n + s]).sum();
+                jac[col * n + last] = -sum / c_last;
+            }
+        }
+        let w: Vec<f64> = (0..n * n).map(|k| if k % (n + 1) == 0 { 3.0 } else { 0.0 } - jac[k]).collect();
+        let mut v: Vec<f64> = (0..n).map(|k| (k as f64 * 0.37).sin()).collect();
+        for inv in &invariants {
+            let (&(last, c_last), rest) = inv.split_last().unwrap();
+            v[last] = -rest.iter().map(|&(s, c)| c * v[s]).sum::<f64>() / c_last;
+        }
+        let dense = WInverse::of(w.clone(), n, &Partition::none(n)).unwrap();
+        let mut work = ApplyWork::default();
+        let mut y_dense = vec![0.0; n];
+        dense.apply(&v, &mut y_dense, &mut work);
+        let largest = y_dense.iter().fold(0.0f64, |m, y| m.max(y.abs()));
+        let plain = Partition::of(&jac, n, size, count);
+        let border_of = |inv: &WInverse| match inv {
+            WInverse::Bordered(b) => (b.border.len(), b.dependent.len()),
+            WInverse::Dense(_) => panic!("by blocks expected"),
+        };
+        let reaching_a_block = vec![vec![(3, 1.0), (60, 1.0)]];
+        for (invs, expect) in [(&invariants, (27 - 3, 3)), (&reaching_a_block, (27, 0))] {
+            let reduced = WInverse::of(w.clone(), n, &plain.clone().with_invariants(invs)).unwrap();
+            assert_eq!(border_of(&reduced), expect);
+            let mut y = vec![0.0; n];
+            reduced.apply(&v, &mut y, &mut work);
+            for (a, b) in y_dense.iter().zip(&y) {
+                assert!((a - b).abs() <= 1e-12 * largest, "{a} against {b}");
+            }
+        }
+        // Unread columns of too small a rank: the invariant is not used.
+        let unsolvable = vec![vec![(44, 1.0), (46, 1.0)]];
+        let reduced = WInverse::of(w, n, &plain.with_invariants(&unsolvable)).unwrap();
+        assert_eq!(border_of(&reduced), (27, 0));
     }
 
     /// Not a test: how long one product takes, dense and by blocks

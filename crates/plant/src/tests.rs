@@ -473,3 +473,30 @@ fn dq_on_demand_outputs_are_the_steps_own() {
     let v_bus = at_the_end.get("bus[2].v");
     assert!((v_bus - v_bus_at_rest).abs() > 1.0, "the load step moved bus 2: {v_bus_at_rest} -> {v_bus} V");
 }
+
+/// The KCL rows that the Rosenbrock integrator solves the dependent branch
+/// currents from are invariants of f: at a state off the rest point (every
+/// state moved), each row's sum of derivatives vanishes to round-off.
+#[test]
+fn dq_kcl_rows_are_invariants_of_f() {
+    let mut rig = Rig::reference(2.0);
+    rig.set("load[3].scale", 0.6);
+    rig.init();
+    let plant = rig.plant();
+    let inp = Inputs { omega_n: &plant.omega_n.clone(), v_n: &plant.v_n.clone(), scale: &[1.3, 0.0, 0.8, 1.1, 0.9] };
+    let net = plant.net.clone();
+    assert_eq!(inp.scale.len(), net.load.len());
+    let Some(Fidelity::Dq(dq)) = plant.state.as_mut() else { panic!("fidelity 2 must build the dq state") };
+    for (k, x) in dq.x.iter_mut().enumerate() {
+        *x *= 1.0 + 0.05 * ((k as f64) * 0.71).sin();
+    }
+    let dx = dq.derivative(&net, &inp).unwrap();
+    let rows = dq.kcl_rows().to_vec();
+    assert_eq!(rows.len(), 2 * net.n_bus);
+    for (r, row) in rows.iter().enumerate() {
+        let sum: f64 = row.iter().map(|&(s, c)| c * dx[s]).sum();
+        let size: f64 = row.iter().map(|&(s, c)| (c * dx[s]).abs()).sum();
+        assert!(size > 1.0, "row {r} is not exercised: {size}");
+        assert!(sum.abs() <= 1e-12 * size, "row {r}: {sum:e} of {size:e}");
+    }
+}
