@@ -1102,6 +1102,18 @@ mod tests {
     use mgfmu_model::{Built, Declare, DefaultExperiment, ModelInfo, Vr};
     use std::sync::Mutex;
 
+    /// The metadata of a test model: Co-Simulation, 1 s in steps of 0.1 s.
+    fn test_info(kind: &'static str, description: &str) -> ModelInfo {
+        ModelInfo {
+            kind,
+            model_name: kind.into(),
+            model_identifier: kind.into(),
+            description: description.into(),
+            default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1, tolerance: None },
+            model_exchange: None,
+        }
+    }
+
     /// y' = u; fails when `fail` is set, and overflows to infinity for huge u.
     #[derive(Clone, Serialize, Deserialize)]
     struct Integrator {
@@ -1121,20 +1133,7 @@ mod tests {
             let u = d.real("u", "input (1)").input(0.0).add()?;
             let fail = d.boolean("fail", "fail the next step").tunable(false).add()?;
             let out = d.real("y", "integral of u (s)").output().add()?;
-            let info = ModelInfo {
-                kind: "integrator",
-                model_name: "integrator".into(),
-                model_identifier: "integrator".into(),
-                description: "y' = u".into(),
-                default_experiment: DefaultExperiment {
-                    start_time: 0.0,
-                    stop_time: 1.0,
-                    step_size: 0.1,
-                    tolerance: None,
-                },
-                model_exchange: None,
-            };
-            Ok(Built { model: Integrator { y: 0.0, u, fail, out }, table, info })
+            Ok(Built { model: Integrator { y: 0.0, u, fail, out }, table, info: test_info("integrator", "y' = u") })
         }
 
         fn initialize(&mut self, values: &mut Values, _t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
@@ -1159,15 +1158,20 @@ mod tests {
 
     type Lines = Arc<Mutex<Vec<(Status, String)>>>;
 
-    fn instance() -> (Instance, Lines) {
+    /// An initialized instance of test model M and the lines it logs.
+    fn initialized<M: SimModel<Config = ()>>() -> (Instance, Lines) {
         let lines: Lines = Arc::default();
         let sink = Arc::clone(&lines);
         let logger =
             Logger::rust("test", Box::new(move |s, _cat, m| sink.lock().unwrap().push((s, m.to_string()))), false);
-        let mut inst = Instance::in_process::<Integrator>("test", &(), logger).unwrap();
+        let mut inst = Instance::in_process::<M>(M::KIND, &(), logger).unwrap();
         assert_eq!(inst.enter_initialization_mode(), Status::Ok);
         assert_eq!(inst.exit_initialization_mode(), Status::Ok);
         (inst, lines)
+    }
+
+    fn instance() -> (Instance, Lines) {
+        initialized::<Integrator>()
     }
 
     fn take(lines: &Lines) -> Vec<(Status, String)> {
@@ -1301,20 +1305,8 @@ mod tests {
             let u = d.real("u", "input (1)").input(0.0).add()?;
             let out_y = d.real("y", "integral of u (s)").output().add()?;
             let out_z = d.real("z", "exp(y) (1)").output().add()?;
-            let info = ModelInfo {
-                kind: "lazy",
-                model_name: "lazy".into(),
-                model_identifier: "lazy".into(),
-                description: "y' = u, z = exp(y) on demand".into(),
-                default_experiment: DefaultExperiment {
-                    start_time: 0.0,
-                    stop_time: 1.0,
-                    step_size: 0.1,
-                    tolerance: None,
-                },
-                model_exchange: None,
-            };
-            Ok(Built { model: Lazy { y: 0.0, completed: 0, stale: false, u, out_y, out_z }, table, info })
+            let model = Lazy { y: 0.0, completed: 0, stale: false, u, out_y, out_z };
+            Ok(Built { model, table, info: test_info("lazy", "y' = u, z = exp(y) on demand") })
         }
 
         fn initialize(&mut self, values: &mut Values, _t: f64, _log: &mut dyn Log) -> Result<(), ModelError> {
@@ -1350,14 +1342,7 @@ mod tests {
     const LAZY_Z: u32 = 2;
 
     fn lazy() -> (Instance, Lines) {
-        let lines: Lines = Arc::default();
-        let sink = Arc::clone(&lines);
-        let logger =
-            Logger::rust("test", Box::new(move |s, _cat, m| sink.lock().unwrap().push((s, m.to_string()))), false);
-        let mut inst = Instance::in_process::<Lazy>("lazy", &(), logger).unwrap();
-        assert_eq!(inst.enter_initialization_mode(), Status::Ok);
-        assert_eq!(inst.exit_initialization_mode(), Status::Ok);
-        (inst, lines)
+        initialized::<Lazy>()
     }
 
     fn completions(inst: &mut Instance) -> usize {
