@@ -131,11 +131,14 @@ const METHOD_AUTO: i32 = 0;
 const METHOD_RK4: i32 = 1;
 const METHOD_ROSW: i32 = 2;
 /// solver.method_dq = 0 takes ROS34PW2 up to this many dq states, RK4 above:
-/// the border of its W^-1 by blocks (every branch current) is a dense
-/// matrix, n_b^2 per stage. The plant bench at 1 ms macro steps (CPU): 1.92
-/// us per step against RK4's 10.9 on the reference (70 states), 12 against
-/// 45 at 16 DGs (about 280), 284 against 165 us at 64 DGs (about 1100).
-const AUTO_ROSW_MAX_STATES: usize = 300;
+/// the border of its W^-1 by blocks (the independent branch currents) is a
+/// dense matrix, n_b^2 per stage. Time in the plant's fmi2DoStep per 1 ms
+/// macro step, generated systems with one Jacobian (issue 13, sixth pass),
+/// ROS34PW2 against RK4 at 0.05 ms: 10 against 40 us at 16 DGs (280 states),
+/// 30 against 80 at 32 (564), 60 against 120 at 48 (846), 140 against 160 at
+/// 64 (1128), 740 against 340 at 128 (2260). Up to 900 it is at least twice
+/// as fast, with room for the Jacobians that load changes cost it.
+const AUTO_ROSW_MAX_STATES: usize = 900;
 
 /// The secondary-controlled operating point of a network at its rated
 /// loads and v_n = v_ref: every omega_i = omega* and m_P_i P_i equal for all
