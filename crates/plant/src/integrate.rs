@@ -533,13 +533,14 @@ impl Bordered {
         let at = |r: usize, c: usize| w[c * n + r];
         let border: Vec<usize> = (0..n).filter(|&s| !part.inner[s]).collect();
         let inner: Vec<usize> = (0..span).filter(|&s| part.inner[s]).collect();
+        let read_by_blocks = |s: usize| inner.iter().any(|&r| at(r, s) != 0.0);
         // With invariants, W is applied to the independent border states
         // and the dependent ones follow: rows of the dependent states
         // dropped, their columns folded into the others' (D' = E D T).
         let dependent = if part.invariants.is_empty() {
             Vec::new()
         } else {
-            let unread: Vec<bool> = border.iter().map(|&b| inner.iter().all(|&r| at(r, b) == 0.0)).collect();
+            let unread: Vec<bool> = border.iter().map(|&b| !read_by_blocks(b)).collect();
             eliminate(&part.invariants, &border, &unread).unwrap_or_default()
         };
         let border: Vec<usize> = border.into_iter().filter(|s| !dependent.iter().any(|(d, _)| d == s)).collect();
@@ -553,7 +554,7 @@ impl Bordered {
             }
         }
         let at_folded = |r: usize, c: usize| folded[c].iter().fold(at(r, c), |sum, &(d, t)| sum + at(r, d) * t);
-        let b_cols: Vec<usize> = (0..nb).filter(|&j| inner.iter().any(|&r| at(r, border[j]) != 0.0)).collect();
+        let b_cols: Vec<usize> = (0..nb).filter(|&j| read_by_blocks(border[j])).collect();
         let c_cols: Vec<usize> = inner.iter().copied().filter(|&c| border.iter().any(|&r| at(r, c) != 0.0)).collect();
         // The border positions each block reads.
         let reads: Vec<Vec<usize>> = (0..count)
