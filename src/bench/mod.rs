@@ -147,6 +147,8 @@ struct Timed {
     /// The part of `in_do_step` inside the plant's fmi2DoStep (the
     /// component named `plant`; 0 when there is none).
     plant_do_step: f64,
+    /// Each component's time in its fmi2DoStep, in the system's order.
+    by_component: Vec<(String, f64)>,
     steps: usize,
     recorder: Recorder,
 }
@@ -161,6 +163,7 @@ fn run_mgfmu(ssp: &Path, scenario: &Scenario, opts: RunOptions) -> Result<Timed>
         plant_do_step: (o.stats.in_do_step_by_component.iter())
             .find(|(name, _)| name == "plant")
             .map_or(0.0, |(_, d)| d.as_secs_f64()),
+        by_component: (o.stats.in_do_step_by_component.iter()).map(|(name, d)| (name.clone(), d.as_secs_f64())).collect(),
         steps: o.stats.steps,
         recorder: o.recorder,
     })
@@ -376,6 +379,7 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
         ("averaged dq", 2, 1e-2, RK4_01),
     ];
     let mut reference: Option<Recorder> = None;
+    let mut budgets: Vec<String> = Vec::new();
     for (fid, code, h, settings) in configs {
         {
             for with_csv in [true, false] {
@@ -453,6 +457,9 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
                         _ => "-".to_string(),
                     }
                 };
+                if settings.is_empty() && h == 1e-3 && !with_csv {
+                    budgets.push(step_budget(fid, &r, stop / 500.0));
+                }
                 let output = match (with_csv, code) {
                     (true, _) => "CSV, 151 columns every 10 ms",
                     (false, 1) => "3 signal groups in memory",
@@ -482,7 +489,27 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
          |x_ref| of the same quantity (d and q axes together, all branch currents together), and over the \
          largest |x_ref| of all states."
     )?;
+    for b in budgets {
+        writeln!(t, "\n{b}")?;
+    }
     Ok(t)
+}
+
+/// Where a macro step's time goes in a run of table 2, against the time
+/// per step at which the run would meet `goal_wall` (s).
+fn step_budget(fidelity: &str, r: &Timed, goal_wall: f64) -> String {
+    let per_step = |s: f64| s / r.steps as f64 * 1e6;
+    let parts: Vec<String> =
+        r.by_component.iter().map(|(name, s)| format!("the {name}'s fmi2DoStep {:.2}", per_step(*s))).collect();
+    format!(
+        "Per 1 ms macro step, {fidelity} plant at its defaults, signals in memory (us): whole run {:.2}, of which {}, \
+         and the master with the FMI calls around the steps and the recording {:.2}. 500x real time leaves {:.2} \
+         for all of it.",
+        per_step(r.wall),
+        parts.join(", "),
+        per_step(r.wall - r.in_do_step),
+        per_step(goal_wall),
+    )
 }
 
 /// The generated system of table 3 (seed 7) and of `mgfmu generate`:
