@@ -854,7 +854,10 @@ impl RosW {
                 err = f64::INFINITY;
             }
             // Third-order method, second-order estimate: err ~ h^3.
-            let factor = (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 4.0);
+            // Below 0.011 the factor is at its clamp: 0.9 * 0.011^(-1/3) =
+            // 4.05. Most steps of a macro step this short are there, and
+            // pow was 2 % of the plant's step.
+            let factor = if err < 0.011 { 4.0 } else { (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 4.0) };
             let units = 1u64 << (MAX_LEVEL - level);
             if err <= 1.0 {
                 x.copy_from_slice(&w.x1);
