@@ -482,7 +482,10 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
     writeln!(
         t,
         "\nGoal (issue 13): averaged dq case 3 at >= 500x real time at the plant's default settings, with the \
-         state error against RK4 at 0.05 ms <= 1e-6 after the load step (30 s). \"The plant's fmi2DoStep\" is the time \
+         state error against RK4 at 0.05 ms <= 1e-6 after the load step (30 s), on the basis of the issue's 67x: the \
+         whole run at case 3's benchmark step h = 10 ms with the signals in memory (docs/performance.md, \"The macro \
+         step and the plant substeps chosen for case 3\"); at h = 1 ms, the step of `mgfmu demo`, the plant's own \
+         fmi2DoStep carries the goal and the whole run is bounded by the per-step budget below. \"The plant's fmi2DoStep\" is the time \
          inside the plant FMU's fmi2DoStep alone (the FMI layer's checks included; the plant bench, without \
          FMI and without the other FMUs sharing the caches, is faster); the whole run also pays the controller, \
          the attack FMU and the master, which cap even the phasor plant at 1 ms macro steps. State error: the recorded dq states every 10 ms from 30 s to 80 s; per kind = over the largest \
