@@ -163,7 +163,9 @@ fn run_mgfmu(ssp: &Path, scenario: &Scenario, opts: RunOptions) -> Result<Timed>
         plant_do_step: (o.stats.in_do_step_by_component.iter())
             .find(|(name, _)| name == "plant")
             .map_or(0.0, |(_, d)| d.as_secs_f64()),
-        by_component: (o.stats.in_do_step_by_component.iter()).map(|(name, d)| (name.clone(), d.as_secs_f64())).collect(),
+        by_component: (o.stats.in_do_step_by_component.iter())
+            .map(|(name, d)| (name.clone(), d.as_secs_f64()))
+            .collect(),
         steps: o.stats.steps,
         recorder: o.recorder,
     })
