@@ -144,13 +144,18 @@ fn attack_only_ssp(system: &System, dir: &Path) -> Result<PathBuf> {
 struct Timed {
     wall: f64,
     in_do_step: f64,
-    /// The part of `in_do_step` inside the plant's fmi2DoStep (the
-    /// component named `plant`; 0 when there is none).
-    plant_do_step: f64,
     /// Each component's time in its fmi2DoStep, in the system's order.
     by_component: Vec<(String, f64)>,
     steps: usize,
     recorder: Recorder,
+}
+
+impl Timed {
+    /// The part of `in_do_step` inside the plant's fmi2DoStep (the
+    /// component named `plant`; 0 when there is none).
+    fn plant_do_step(&self) -> f64 {
+        self.by_component.iter().find(|(name, _)| name == "plant").map_or(0.0, |&(_, s)| s)
+    }
 }
 
 fn run_mgfmu(ssp: &Path, scenario: &Scenario, opts: RunOptions) -> Result<Timed> {
@@ -160,9 +165,6 @@ fn run_mgfmu(ssp: &Path, scenario: &Scenario, opts: RunOptions) -> Result<Timed>
     Ok(Timed {
         wall: o.stats.wall.as_secs_f64(),
         in_do_step: o.stats.in_do_step.as_secs_f64(),
-        plant_do_step: (o.stats.in_do_step_by_component.iter())
-            .find(|(name, _)| name == "plant")
-            .map_or(0.0, |(_, d)| d.as_secs_f64()),
         by_component: (o.stats.in_do_step_by_component.iter())
             .map(|(name, d)| (name.clone(), d.as_secs_f64()))
             .collect(),
@@ -474,8 +476,8 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
                     r.wall,
                     stop / r.wall,
                     r.in_do_step,
-                    r.plant_do_step,
-                    stop / r.plant_do_step,
+                    r.plant_do_step(),
+                    stop / r.plant_do_step(),
                     (r.wall - r.in_do_step) / r.steps as f64 * 1e6
                 )?;
             }
