@@ -462,7 +462,7 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
                     }
                 };
                 if settings.is_empty() && h == 1e-3 && !with_csv {
-                    budgets.push(step_budget(fid, &r, stop / 500.0));
+                    budgets.push(step_budget(fid, h, &r, stop / 500.0));
                 }
                 let output = match (with_csv, code) {
                     (true, _) => "CSV, 151 columns every 10 ms",
@@ -502,16 +502,18 @@ pub fn table_rtf(fmus: &Path, system: &System) -> Result<String> {
     Ok(t)
 }
 
-/// Where a macro step's time goes in a run of table 2, against the time
-/// per step at which the run would meet `goal_wall` (s).
-fn step_budget(fidelity: &str, r: &Timed, goal_wall: f64) -> String {
+/// Where a macro step (`h`, s) goes in a run of table 2 with the plant at
+/// its defaults and the signals in memory, against the time per step at
+/// which the run would meet `goal_wall` (s).
+fn step_budget(fidelity: &str, h: f64, r: &Timed, goal_wall: f64) -> String {
     let per_step = |s: f64| s / r.steps as f64 * 1e6;
     let parts: Vec<String> =
         r.by_component.iter().map(|(name, s)| format!("the {name}'s fmi2DoStep {:.2}", per_step(*s))).collect();
     format!(
-        "Per 1 ms macro step, {fidelity} plant at its defaults, signals in memory (us): whole run {:.2}, of which {}, \
+        "Per {} ms macro step, {fidelity} plant at its defaults, signals in memory (us): whole run {:.2}, of which {}, \
          and the master with the FMI calls around the steps and the recording {:.2}. 500x real time leaves {:.2} \
          for all of it.",
+        h * 1e3,
         per_step(r.wall),
         parts.join(", "),
         per_step(r.wall - r.in_do_step),
